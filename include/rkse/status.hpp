@@ -1,0 +1,42 @@
+// Status flags returned by every real-time step. A step never throws and never returns NaN/Inf;
+// what happened is reported here. Flags combine with |.
+#pragma once
+#include <cstdint>
+
+namespace rkse {
+
+enum class Status : std::uint32_t {
+  ok = 0,
+  transition_reset = 1u << 0,   // eq. (26): the count changed, estimate reset to the crossed boundary
+  saturation_reset = 1u << 1,   // eq. (27): |y_hat - y_q| > Delta/2, estimate clamped to the cell
+  multi_level_jump = 1u << 2,   // the count moved by more than one level since the previous sample
+  input_rejected = 1u << 3,     // a non-finite input was ignored (the last valid value is held)
+  step_rejected = 1u << 4,      // h was not finite and positive: the whole sample was ignored
+  rediscretized = 1u << 5,      // h differed from the nominal period: Phi, Gamma recomputed
+  not_initialized = 1u << 6,    // step called before init(): the sample initialised the state
+  output_clamped = 1u << 7,     // an output hit its configured limit (controller/DOB)
+  invalid_config = 1u << 8,     // coefficients were non-finite or inconsistent: object refuses to run
+};
+
+constexpr Status operator|(Status a, Status b) noexcept {
+  return static_cast<Status>(static_cast<std::uint32_t>(a) | static_cast<std::uint32_t>(b));
+}
+constexpr Status& operator|=(Status& a, Status b) noexcept { return a = a | b; }
+constexpr Status operator&(Status a, Status b) noexcept {
+  return static_cast<Status>(static_cast<std::uint32_t>(a) & static_cast<std::uint32_t>(b));
+}
+/// True when every flag of `flag` is set in `s`.
+constexpr bool has(Status s, Status flag) noexcept {
+  return (static_cast<std::uint32_t>(s) & static_cast<std::uint32_t>(flag)) ==
+             static_cast<std::uint32_t>(flag) &&
+         static_cast<std::uint32_t>(flag) != 0;
+}
+/// True when the sample was not (fully) used: an input or the whole step was refused.
+constexpr bool is_error(Status s) noexcept {
+  return (static_cast<std::uint32_t>(s) &
+          static_cast<std::uint32_t>(Status::input_rejected | Status::step_rejected |
+                                     Status::invalid_config)) != 0;
+}
+constexpr std::uint32_t bits(Status s) noexcept { return static_cast<std::uint32_t>(s); }
+
+}  // namespace rkse

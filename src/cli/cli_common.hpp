@@ -1,0 +1,21 @@
+// Shared pieces of the rkse subcommands: error reporting and flag validation.
+#pragma once
+#include <CLI/CLI.hpp>
+#include <string>
+
+namespace rkse::cli {
+
+/// Exit code for bad input (flag, scenario key, CSV field).
+inline constexpr int kBadInput = 2;
+
+/// The flag name a design-layer parameter comes from: "bandwidth_hz" -> "--bandwidth-hz".
+std::string flag_for(const std::string& parameter);
+
+/// CLI11 validator: a finite number > 0.
+extern const CLI::Validator PositiveFinite;
+/// CLI11 validator: a finite number >= 0.
+extern const CLI::Validator NonNegativeFinite;
+/// CLI11 validator: any finite number.
+extern const CLI::Validator Finite;
+
+}  // namespace rkse::cli

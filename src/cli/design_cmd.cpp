@@ -1,0 +1,150 @@
+#include "design_cmd.hpp"
+
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "cli_common.hpp"
+#include "rkse/design/kinematic.hpp"
+#include "rkse/io/atomic_file.hpp"
+#include "rkse/io/errors.hpp"
+#include "rkse/io/replay.hpp"
+
+namespace rkse::cli {
+
+namespace {
+
+struct EstimatorFlags {
+  double bandwidth_hz = 30, zeta = 0.707, resolution_um = 10, ky = 1e6, reset_interval_s = 0;
+  std::string direction = "paper";
+};
+
+void add_estimator_flags(CLI::App* cmd, EstimatorFlags& f) {
+  cmd->add_option("--bandwidth-hz", f.bandwidth_hz, "Estimator bandwidth f_n of eq. (33), Hz")->check(PositiveFinite)->capture_default_str();
+  cmd->add_option("--zeta", f.zeta, "Damping zeta of eq. (33)")->check(PositiveFinite)->capture_default_str();
+  cmd->add_option("--resolution-um", f.resolution_um, "Encoder resolution Delta, um")->check(PositiveFinite)->capture_default_str();
+  cmd->add_option("--ky", f.ky, "Position scale k_y, um per m")->check(PositiveFinite)->capture_default_str();
+  cmd->add_option("--reset-interval-s", f.reset_interval_s, "RKSE saturation reset interval T, s (0: every sample)")
+      ->check(NonNegativeFinite)->capture_default_str();
+  cmd->add_option("--reset-direction", f.direction, "RKSE reset direction H: paper (eq. 17-18), balanced, position")
+      ->check(CLI::IsMember({"paper", "balanced", "position"}))->capture_default_str();
+}
+
+design::KinematicSpec spec_from(const EstimatorFlags& f, double step_s) {
+  design::KinematicSpec s;
+  s.bandwidth_hz = f.bandwidth_hz;
+  s.zeta = f.zeta;
+  s.resolution_um = f.resolution_um;
+  s.ky = f.ky;
+  s.step_s = step_s;
+  s.reset_interval_s = f.reset_interval_s;
+  s.direction = f.direction == "balanced"   ? design::ResetDirection::balanced_lyapunov
+                : f.direction == "position" ? design::ResetDirection::position_only
+                                            : design::ResetDirection::paper_lyapunov;
+  return s;
+}
+
+nlohmann::json matrix_json(const Eigen::MatrixXd& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    nlohmann::json row = nlohmann::json::array();
+    for (Eigen::Index j = 0; j < m.cols(); ++j) row.push_back(m(i, j));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+void print_design(const design::KinematicDesign& d, bool json) {
+  if (json) {
+    nlohmann::json j;
+    j["equations"] = "Zheng & Fu 2009: L eq. (33), P eq. (18), H eq. (17), Phi/Gamma ZOH of eq. (15)";
+    j["units"] = {{"y", "um"}, {"v", "m/s"}, {"a_m", "m/s^2"}, {"t", "s"}};
+    j["bandwidth_hz"] = d.spec.bandwidth_hz;
+    j["zeta"] = d.spec.zeta;
+    j["resolution_um"] = d.spec.resolution_um;
+    j["ky"] = d.spec.ky;
+    j["step_s"] = d.spec.step_s;
+    j["reset_interval_s"] = d.spec.reset_interval_s;
+    j["L"] = {d.l(0), d.l(1)};
+    j["P"] = matrix_json(d.p);
+    j["H"] = {d.h(0), d.h(1)};
+    j["Ae"] = matrix_json(d.a_e);
+    nlohmann::json ev = nlohmann::json::array();
+    for (const auto& l : d.ae_eigenvalues) ev.push_back({l.real(), l.imag()});
+    j["Ae_eigenvalues"] = ev;
+    j["Phi"] = matrix_json(d.phi);
+    j["Gamma"] = matrix_json(d.gamma);
+    j["Gamma_inputs"] = {"a_m", "y_q"};
+    std::cout << std::setw(2) << j << '\n';
+    return;
+  }
+  std::cout << std::setprecision(9);
+  std::cout << "Kinematic estimator design (Zheng & Fu 2009, Section V)\n"
+            << "  units: y [um], v [m/s], a_m [m/s^2]\n"
+            << "  f_n = " << d.spec.bandwidth_hz << " Hz, zeta = " << d.spec.zeta << ", Delta = " << d.spec.resolution_um
+            << " um, k_y = " << d.spec.ky << ", h = " << d.spec.step_s << " s\n"
+            << "  L (33)      = [" << d.l(0) << ", " << d.l(1) << "]\n"
+            << "  eig(A_e)    = ";
+  for (const auto& l : d.ae_eigenvalues) std::cout << l.real() << (l.imag() < 0 ? " - " : " + ") << std::fabs(l.imag()) << "i  ";
+  std::cout << "\n  P (18)      = [[" << d.p(0, 0) << ", " << d.p(0, 1) << "], [" << d.p(1, 0) << ", " << d.p(1, 1) << "]]\n"
+            << "  H (17)      = [" << d.h(0) << ", " << d.h(1) << "]\n"
+            << "  Phi         = [[" << d.phi(0, 0) << ", " << d.phi(0, 1) << "], [" << d.phi(1, 0) << ", " << d.phi(1, 1) << "]]\n"
+            << "  Gamma       = [[" << d.gamma(0, 0) << ", " << d.gamma(0, 1) << "], [" << d.gamma(1, 0) << ", " << d.gamma(1, 1)
+            << "]]  (columns: a_m, y_q)\n";
+}
+
+}  // namespace
+
+void add_design_command(CLI::App& app) {
+  auto flags = std::make_shared<EstimatorFlags>();
+  auto step_s = std::make_shared<double>(50e-6);
+  auto json = std::make_shared<bool>(false);
+  CLI::App* cmd = app.add_subcommand("design", "Print the design of the kinematic estimator (L, P, H, Phi, Gamma)");
+  add_estimator_flags(cmd, *flags);
+  cmd->add_option("--step-s", *step_s, "Sample period h, s")->check(PositiveFinite)->capture_default_str();
+  cmd->add_flag("--json", *json, "Print JSON instead of a table");
+  cmd->callback([flags, step_s, json] { print_design(design::design_kinematic(spec_from(*flags, *step_s)), *json); });
+}
+
+void add_replay_command(CLI::App& app) {
+  auto flags = std::make_shared<EstimatorFlags>();
+  auto opt = std::make_shared<io::ReplayOptions>();
+  auto input = std::make_shared<std::string>();
+  auto output = std::make_shared<std::string>("-");
+  auto step_s = std::make_shared<double>(0);
+  auto init_y = std::make_shared<double>(0);
+  auto init_v = std::make_shared<double>(0);
+  CLI::App* cmd = app.add_subcommand("replay", "Run an estimator over a CSV log (t_s,y_q_um,a_m_mps2)");
+  add_estimator_flags(cmd, *flags);
+  cmd->add_option("--estimator", opt->estimator, "Estimator: sse or rkse")->check(CLI::IsMember({"sse", "rkse"}))->capture_default_str();
+  cmd->add_option("--input", *input, "Input CSV (- for stdin)")->required();
+  cmd->add_option("--output", *output, "Output CSV t_s,y_hat_um,v_hat_mps (- for stdout)")->capture_default_str();
+  cmd->add_option("--step-s", *step_s, "Nominal sample period, s (default: the log's first interval)")->check(PositiveFinite);
+  auto* oy = cmd->add_option("--initial-y-um", *init_y, "Initial position estimate, um (default y_q(0))")->check(Finite);
+  auto* ov = cmd->add_option("--initial-v-mps", *init_v, "Initial velocity estimate, m/s (default 0)")->check(Finite);
+  cmd->add_flag("--skip-bad-rows", opt->skip_bad_rows, "Skip, count and report bad rows instead of stopping");
+  cmd->callback([=] {
+    io::ReplayOptions o = *opt;
+    o.spec = spec_from(*flags, *step_s);
+    if (oy->count()) o.initial_y_um = *init_y;
+    if (ov->count()) o.initial_v_mps = *init_v;
+    std::ifstream file;
+    std::istream* in = &std::cin;
+    if (*input != "-") {
+      file.open(*input, std::ios::binary);
+      if (!file) throw io::InputError("--input: cannot open '" + *input + "'");
+      in = &file;
+    }
+    io::AtomicFile out(*output);
+    const io::ReplaySummary s = io::replay(o, *in, *input == "-" ? "<stdin>" : *input, out.stream());
+    out.commit();
+    std::cerr << "rkse replay: " << s.rows << " rows, " << s.transition_resets << " transition resets, "
+              << s.saturation_resets << " saturation resets, " << s.rediscretized << " off-nominal periods";
+    if (s.bad_rows) std::cerr << ", " << s.bad_rows << " bad rows skipped (first: " << s.first_bad << ")";
+    std::cerr << '\n';
+  });
+}
+
+}  // namespace rkse::cli

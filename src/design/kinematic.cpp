@@ -1,0 +1,124 @@
+#include "rkse/design/kinematic.hpp"
+
+#include <cmath>
+
+namespace rkse::design {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+}
+
+Eigen::Vector2d gain_from_bandwidth(double bandwidth_hz, double zeta, double ky) {
+  require_positive("bandwidth_hz", bandwidth_hz);
+  require_positive("zeta", zeta);
+  require_positive("ky", ky);
+  return {4 * kPi * zeta * bandwidth_hz, 4 * kPi * kPi * bandwidth_hz * bandwidth_hz / ky};  // eq. (33)
+}
+
+Eigen::Matrix2d kinematic_a(double ky) {
+  Eigen::Matrix2d a;
+  a << 0, ky, 0, 0;  // eq. (14)
+  return a;
+}
+
+Eigen::Matrix2d error_matrix(const Eigen::Vector2d& l, double ky) {
+  Eigen::Matrix2d a = kinematic_a(ky);
+  a.col(0) -= l;  // A_e = A_r - L C_r, C_r = [1 0]
+  return a;
+}
+
+KinematicDesign design_kinematic(const KinematicSpec& spec) {
+  require_positive("ky", spec.ky);
+  require_finite("b", spec.b);
+  require_positive("resolution_um", spec.resolution_um);
+  require_positive("step_s", spec.step_s);
+  require_finite("reset_interval_s", spec.reset_interval_s);
+  if (spec.reset_interval_s < 0)
+    throw DesignError("reset_interval_s", "= " + format_value(spec.reset_interval_s) + ": must be >= 0 (0 = every sample)");
+  if (spec.reset_interval_s > 0) {
+    const double ratio = spec.reset_interval_s / spec.step_s;
+    if (ratio < 1 - 1e-9 || std::fabs(ratio - std::round(ratio)) > 1e-6 * ratio)
+      throw DesignError("reset_interval_s", "= " + format_value(spec.reset_interval_s) +
+                                                ": must be a whole multiple of step_s = " + format_value(spec.step_s));
+  }
+  KinematicDesign d;
+  d.spec = spec;
+  if (spec.explicit_gain) {
+    require_finite("L[0]", spec.l(0));
+    require_finite("L[1]", spec.l(1));
+    d.l = spec.l;
+  } else {
+    d.l = gain_from_bandwidth(spec.bandwidth_hz, spec.zeta, spec.ky);
+  }
+  d.a_e = error_matrix(d.l, spec.ky);
+  if (!is_hurwitz(d.a_e)) {
+    throw DesignError("L", "= [" + format_value(d.l(0)) + ", " + format_value(d.l(1)) +
+                               "]: A_r - L C_r is not Hurwitz (needs l1 > 0 and l2 > 0)");
+  }
+  d.ae_eigenvalues = eigenvalues(d.a_e);
+  const Eigen::RowVector2d c(1, 0);
+  switch (spec.direction) {
+    case ResetDirection::paper_lyapunov:
+      // eq. (18) with the identity weight in the state's units, and eq. (17).
+      d.p = lyapunov(d.a_e, Eigen::Matrix2d::Identity());
+      break;
+    case ResetDirection::balanced_lyapunov: {
+      // Identity weight on (y [um], w = k_y v [um/s]): P = T^T P_w T with T = diag(1, k_y).
+      const Eigen::Matrix2d t = Eigen::Vector2d(1, spec.ky).asDiagonal();
+      const Eigen::Matrix2d aw = t * d.a_e * t.inverse();
+      d.p = t.transpose() * lyapunov(aw, Eigen::Matrix2d::Identity()) * t;
+      break;
+    }
+    case ResetDirection::position_only:
+      d.p = lyapunov(d.a_e, Eigen::Matrix2d::Identity());
+      break;
+  }
+  if (spec.direction == ResetDirection::position_only) {
+    d.h = Eigen::Vector2d(1, 0);
+  } else {
+    const Eigen::Vector2d pic = d.p.ldlt().solve(c.transpose());  // P^-1 C^T
+    d.h = pic / (c * pic)(0);                                      // eq. (17)
+    d.h(0) = 1;  // C_r H = 1 by construction; make it exact so the reset lands on the boundary
+  }
+  Eigen::Matrix2d bin;
+  bin << 0, d.l(0), spec.b, d.l(1);  // inputs [u; y_q]: [B_r, L]
+  const Zoh z = zoh(d.a_e, bin, spec.step_s);
+  d.phi = z.phi;
+  d.gamma = z.gamma;
+
+  EstimatorCoeffs<double>& k = d.coeffs;
+  k.ky = spec.ky;
+  k.b = spec.b;
+  k.l1 = d.l(0);
+  k.l2 = d.l(1);
+  k.h1 = d.h(0);
+  k.h2 = d.h(1);
+  k.delta_um = spec.resolution_um;
+  k.step_s = spec.step_s;
+  for (int i = 0; i < 2; ++i) {
+    for (int j = 0; j < 2; ++j) k.phi[i][j] = d.phi(i, j);
+    k.gamma_u[i] = d.gamma(i, 0);
+  }
+  k.reset_interval_s = spec.reset_interval_s;
+  return d;
+}
+
+EstimatorCoeffs<float> to_float(const EstimatorCoeffs<double>& c) {
+  EstimatorCoeffs<float> f;
+  f.ky = static_cast<float>(c.ky);
+  f.b = static_cast<float>(c.b);
+  f.l1 = static_cast<float>(c.l1);
+  f.l2 = static_cast<float>(c.l2);
+  f.h1 = static_cast<float>(c.h1);
+  f.h2 = static_cast<float>(c.h2);
+  f.delta_um = static_cast<float>(c.delta_um);
+  f.step_s = static_cast<float>(c.step_s);
+  for (int i = 0; i < 2; ++i) {
+    for (int j = 0; j < 2; ++j) f.phi[i][j] = static_cast<float>(c.phi[i][j]);
+    f.gamma_u[i] = static_cast<float>(c.gamma_u[i]);
+  }
+  f.reset_interval_s = static_cast<float>(c.reset_interval_s);
+  return f;
+}
+
+}  // namespace rkse::design

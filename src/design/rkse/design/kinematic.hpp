@@ -1,0 +1,65 @@
+// Design of the kinematic estimators (SSE/RKSE) of Zheng & Fu (2009), Section V.
+#pragma once
+#include <complex>
+#include <vector>
+
+#include "rkse/design/linalg.hpp"
+#include "rkse/kinematic_estimator.hpp"
+
+namespace rkse::design {
+
+/// eq. (33): L = [4 pi zeta f_n; 4 pi^2 f_n^2 / k_y], placing the poles of A_e at
+/// 2 pi f_n (-zeta +- j sqrt(1 - zeta^2)).
+Eigen::Vector2d gain_from_bandwidth(double bandwidth_hz, double zeta, double ky);
+
+/// eq. (14): A_r, and A_e = A_r - L C_r.
+Eigen::Matrix2d kinematic_a(double ky);
+Eigen::Matrix2d error_matrix(const Eigen::Vector2d& l, double ky);
+
+/// How the reset direction H is chosen.
+enum class ResetDirection {
+  /// The paper's eq. (17)-(18): P from A_e^T P + P A_e + I = 0 in the state's own units
+  /// (y in um, v in m/s). With k_y = 1e6 this weights position and velocity very unequally and
+  /// makes h2 tiny: the paper's reset moves the position and leaves the velocity almost alone.
+  paper_lyapunov,
+  /// Same Lyapunov weight I but in the balanced coordinates (y in um, v in um/s) so that
+  /// both components count; H = [1; h2] with h2 of a useful size (an alternative for studies).
+  balanced_lyapunov,
+  /// H = [1; 0]: reset the position only.
+  position_only,
+};
+
+struct KinematicSpec {
+  double bandwidth_hz = 30;     // f_n of eq. (33)
+  double zeta = 0.707;          // eq. (33)
+  bool explicit_gain = false;   // use l below instead of (bandwidth_hz, zeta)
+  Eigen::Vector2d l{0, 0};      // explicit L
+  double ky = 1e6;              // um per m
+  double b = 1;                 // input scale of B_r = [0; b]
+  double resolution_um = 10;    // Delta
+  double step_s = 50e-6;        // nominal sample period
+  double reset_interval_s = 0;  // saturation reset interval T; 0 = every sample
+  ResetDirection direction = ResetDirection::paper_lyapunov;
+};
+
+struct KinematicDesign {
+  KinematicSpec spec;
+  Eigen::Vector2d l;
+  Eigen::Matrix2d a_e;
+  Eigen::Matrix2d p;     // eq. (18) (for paper_lyapunov; the balanced P mapped back otherwise)
+  Eigen::Vector2d h;     // eq. (17)
+  std::vector<std::complex<double>> ae_eigenvalues;
+  Eigen::Matrix2d phi;   // expm(A_e h)
+  Eigen::Matrix2d gamma; // ZOH input matrix for [u; y_q]
+  EstimatorCoeffs<double> coeffs;  // what the real-time core consumes
+};
+
+/// Validates the spec (bandwidth > 0, 0 < zeta, finite positive k_y, Delta, step, T >= 0, and
+/// T a whole multiple of the step), computes L, checks A_e is Hurwitz, solves (18), forms H (17)
+/// and the ZOH matrices. Throws DesignError naming the offending parameter.
+KinematicDesign design_kinematic(const KinematicSpec& spec);
+
+/// The coefficients converted to float for a float core.
+EstimatorCoeffs<float> to_float(const EstimatorCoeffs<double>& c);
+
+}  // namespace rkse::design

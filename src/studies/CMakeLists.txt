@@ -1,0 +1,1 @@
+# Studies layer: sweeps, metrics and reports of the paper's studies.

@@ -1,0 +1,16 @@
+include(GoogleTest)
+# Each layer's tests live in their own folder; helpers are in tests/common.
+add_subdirectory(core)
+add_subdirectory(design)
+if(RKSE_BUILD_TOOLS)
+  foreach(dir sim studies cli)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+      add_subdirectory(${dir})
+    endif()
+  endforeach()
+endif()
+
+# find_package(rkse) from another project, against this build installed into a scratch prefix.
+add_test(NAME consumer_find_package
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DBUILD=${CMAKE_BINARY_DIR}
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer_work -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)

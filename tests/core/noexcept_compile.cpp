@@ -1,0 +1,14 @@
+// Compiled with -fno-exceptions -fno-rtti (see CMakeLists.txt): instantiates every core class
+// for float and double, and checks that the step functions are noexcept.
+#include "rkse/kinematic_estimator.hpp"
+#include "rkse/quantizer.hpp"
+#include "rkse/status.hpp"
+
+template class rkse::KinematicEstimator<float>;
+template class rkse::KinematicEstimator<double>;
+
+static_assert(noexcept(rkse::KinematicEstimator<float>{}.step(rkse::Count{0}, 0.0f)), "step must be noexcept");
+static_assert(noexcept(rkse::KinematicEstimator<double>{}.step(rkse::Count{0}, 0.0, 1e-3)), "step must be noexcept");
+static_assert(noexcept(rkse::quantize_count(1.0f, 1.0f)), "quantizer must be noexcept");
+
+extern "C" int rkse_core_noexcept_anchor() { return 0; }
