@@ -2,7 +2,7 @@
 file(GLOB RKSE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(rkse ${RKSE_CLI_SOURCES})
 target_include_directories(rkse PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(rkse PRIVATE rkse_io rkse::design nlohmann_json::nlohmann_json CLI11::CLI11 rkse_warnings)
+target_link_libraries(rkse PRIVATE rkse_io rkse_sim rkse::design nlohmann_json::nlohmann_json CLI11::CLI11 rkse_warnings)
 if(TARGET rkse_studies)
   target_link_libraries(rkse PRIVATE rkse_studies)
 endif()

@@ -6,6 +6,8 @@
 #include "design_cmd.hpp"
 #include "rkse/design/errors.hpp"
 #include "rkse/io/errors.hpp"
+#include "rkse/sim/params.hpp"
+#include "rkse/sim/scenario.hpp"
 
 #include <cmath>
 
@@ -47,6 +49,7 @@ int main(int argc, char** argv) {
   app.set_help_all_flag("--help-all", "Help for every subcommand");
   rkse::cli::add_design_command(app);
   rkse::cli::add_replay_command(app);
+  rkse::cli::add_reproduce_command(app);
   bool known = false;
   std::string names;
   for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
@@ -71,6 +74,12 @@ int main(int argc, char** argv) {
     return rkse::cli::kBadInput;
   } catch (const rkse::io::InputError& e) {
     std::cerr << "rkse: error: " << e.what() << '\n';
+    return rkse::cli::kBadInput;
+  } catch (const rkse::sim::ScenarioError& e) {
+    std::cerr << "rkse: error: " << e.what() << '\n';
+    return rkse::cli::kBadInput;
+  } catch (const rkse::sim::ConfigError& e) {
+    std::cerr << "rkse: error: scenario " << e.what() << '\n';
     return rkse::cli::kBadInput;
   } catch (const std::exception& e) {
     std::cerr << "rkse: internal error: " << e.what() << '\n';

@@ -1,0 +1,166 @@
+#include "rkse/sim/output.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace rkse::sim {
+
+void ErrorAccumulator::add(double t_s, double e) noexcept {
+  if (!w_.contains(t_s)) return;
+  ++n_;
+  if (!std::isfinite(e)) {
+    ++bad_;
+    return;
+  }
+  // Kahan-compensated sum of squares: long windows keep full precision.
+  const double y = e * e - comp_;
+  const double t = sum_sq_ + y;
+  comp_ = (t - sum_sq_) - y;
+  sum_sq_ = t;
+  const double a = std::fabs(e);
+  if (a > max_ || std::isnan(t_max_)) {
+    max_ = a;
+    t_max_ = t_s;
+  }
+}
+
+ErrorStats ErrorAccumulator::stats() const noexcept {
+  ErrorStats s;
+  s.count = n_;
+  s.nonfinite = bad_;
+  s.max_abs = max_;
+  s.t_max_s = t_max_;
+  if (bad_ > 0) s.rms = std::numeric_limits<double>::quiet_NaN();
+  else s.rms = n_ > 0 ? std::sqrt(sum_sq_ / static_cast<double>(n_)) : 0.0;
+  return s;
+}
+
+ErrorStats error_stats(const std::vector<double>& t_s, const std::vector<double>& e, TimeWindow w) {
+  if (t_s.size() != e.size())
+    throw std::invalid_argument("error_stats: " + std::to_string(t_s.size()) + " times but " +
+                                std::to_string(e.size()) + " errors");
+  ErrorAccumulator acc(w);
+  for (std::size_t i = 0; i < e.size(); ++i) acc.add(t_s[i], e[i]);
+  return acc.stats();
+}
+
+nlohmann::json to_json(const ErrorStats& s, const TimeWindow& w, const std::string& unit) {
+  nlohmann::json j;
+  j["count"] = s.count;
+  j["rms"] = std::isfinite(s.rms) ? nlohmann::json(s.rms) : nlohmann::json(nullptr);
+  j["max_abs"] = s.max_abs;
+  j["t_max_s"] = std::isfinite(s.t_max_s) ? nlohmann::json(s.t_max_s) : nlohmann::json(nullptr);
+  j["nonfinite"] = s.nonfinite;
+  j["unit"] = unit;
+  j["window"] = {{"begin_s", w.begin_s},
+                 {"end_s", std::isfinite(w.end_s) ? nlohmann::json(w.end_s) : nlohmann::json(nullptr)}};
+  return j;
+}
+
+AtomicFile::AtomicFile(std::string path) : path_(std::move(path)), tmp_(path_ + ".partial") {
+  f_ = std::fopen(tmp_.c_str(), "wb");
+  if (!f_) throw std::runtime_error(tmp_ + ": cannot create file");
+  buf_.resize(1 << 16);
+  std::setvbuf(f_, buf_.data(), _IOFBF, buf_.size());
+}
+
+AtomicFile::~AtomicFile() {
+  if (f_) {
+    std::fclose(f_);
+    std::remove(tmp_.c_str());
+  }
+}
+
+void AtomicFile::write(const std::string& text) {
+  if (!f_) throw std::runtime_error(path_ + ": write after commit");
+  if (std::fwrite(text.data(), 1, text.size(), f_) != text.size()) throw std::runtime_error(tmp_ + ": write failed");
+}
+
+void AtomicFile::commit() {
+  if (!f_) throw std::runtime_error(path_ + ": committed twice");
+  const bool ok = std::fflush(f_) == 0 && !std::ferror(f_);
+  const bool closed = std::fclose(f_) == 0;
+  f_ = nullptr;
+  if (!ok || !closed) {
+    std::remove(tmp_.c_str());
+    throw std::runtime_error(tmp_ + ": write failed");
+  }
+  if (std::rename(tmp_.c_str(), path_.c_str()) != 0) {
+    std::remove(tmp_.c_str());
+    throw std::runtime_error(path_ + ": cannot rename " + tmp_ + " into place");
+  }
+}
+
+void write_json_file(const std::string& path, const nlohmann::json& j) {
+  AtomicFile f(path);
+  f.write(j.dump(2) + "\n");
+  f.commit();
+}
+
+namespace {
+
+void append_number(std::string& out, double x) {
+  if (std::isnan(x)) {
+    out += "nan";
+    return;
+  }
+  if (std::isinf(x)) {
+    out += x > 0 ? "inf" : "-inf";
+    return;
+  }
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  out.append(buf, r.ptr);
+}
+
+bool valid_name(const std::string& n) {
+  if (n.empty()) return false;
+  for (char c : n) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '.';
+    if (!ok) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+const std::vector<std::string>& TraceWriter::base_columns() {
+  static const std::vector<std::string> cols = {"t_s",      "y_um", "v_mps", "a_mps2", "count",   "y_q_um",
+                                                "a_m_mps2", "u_v",  "d_n",   "y_ref_um"};
+  return cols;
+}
+
+TraceWriter::TraceWriter(const std::string& path, std::vector<std::string> extra) : file_(path), n_extra_(extra.size()) {
+  std::vector<std::string> all = base_columns();
+  for (const auto& n : extra) {
+    if (!valid_name(n)) throw std::invalid_argument("trace column name '" + n + "': use [A-Za-z0-9_.] only");
+    for (const auto& m : all)
+      if (m == n) throw std::invalid_argument("trace column name '" + n + "' is used twice");
+    all.push_back(n);
+  }
+  std::string header;
+  for (std::size_t i = 0; i < all.size(); ++i) header += (i ? "," : "") + all[i];
+  file_.write(header + "\n");
+}
+
+void TraceWriter::row(const Sample& s, const double* extras, std::size_t n) {
+  if (n != n_extra_)
+    throw std::invalid_argument("trace row with " + std::to_string(n) + " extra values, header has " +
+                                std::to_string(n_extra_));
+  line_.clear();
+  append_number(line_, s.t_s);
+  const double vals[] = {s.y_um, s.v_mps, s.a_mps2};
+  for (double v : vals) line_ += ',', append_number(line_, v);
+  line_ += ',';
+  line_ += std::to_string(s.count);
+  const double rest[] = {s.y_q_um, s.a_m_mps2, s.u_v, s.d_n, s.ref.y_um};
+  for (double v : rest) line_ += ',', append_number(line_, v);
+  for (std::size_t i = 0; i < n; ++i) line_ += ',', append_number(line_, extras[i]);
+  line_ += '\n';
+  file_.write(line_);
+  ++rows_;
+}
+
+}  // namespace rkse::sim

@@ -1,0 +1,132 @@
+#include "rkse/sim/params.hpp"
+
+#include <charconv>
+#include <cmath>
+
+namespace rkse::sim {
+
+std::string format_number(double x) {
+  if (std::isnan(x)) return "nan";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, r.ptr);
+}
+
+namespace {
+
+[[noreturn]] void fail(const std::string& name, double value, const std::string& what) {
+  throw ConfigError(name, format_number(value), what);
+}
+
+void finite(const std::string& n, double x) {
+  if (!std::isfinite(x)) fail(n, x, "must be finite");
+}
+void positive(const std::string& n, double x) {
+  finite(n, x);
+  if (!(x > 0)) fail(n, x, "must be > 0");
+}
+void non_negative(const std::string& n, double x) {
+  finite(n, x);
+  if (!(x >= 0)) fail(n, x, "must be >= 0");
+}
+
+}  // namespace
+
+std::int64_t steps_per(double period_s, double step_s, const std::string& parameter) {
+  positive(parameter, period_s);
+  positive("loop.step_s", step_s);
+  const double ratio = period_s / step_s;
+  if (ratio > 9e15) fail(parameter, period_s, "too many steps of loop.step_s = " + format_number(step_s));
+  const double n = std::round(ratio);
+  if (n < 1 || std::fabs(ratio - n) > 1e-9 * ratio)
+    fail(parameter, period_s, "must be an integer multiple of loop.step_s = " + format_number(step_s) + " (ratio " + format_number(ratio) + ")");
+  return static_cast<std::int64_t>(n);
+}
+
+void validate(const Scenario& s) {
+  const auto& p = s.plant;
+  positive("plant.mass_kg", p.mass_kg);
+  positive("plant.force_constant_n_per_v", p.force_constant_n_per_v);
+  non_negative("plant.payload_kg", p.payload_kg);
+  positive("plant.amplifier_limit_v", p.amplifier_limit_v);
+  finite("plant.travel_min_m", p.travel_min_m);
+  finite("plant.travel_max_m", p.travel_max_m);
+  if (!(p.travel_max_m > p.travel_min_m))
+    fail("plant.travel_max_m", p.travel_max_m, "must be > plant.travel_min_m = " + format_number(p.travel_min_m));
+  finite("plant.initial_position_um", p.initial_position_um);
+  const double y0_m = p.initial_position_um * 1e-6;
+  if (y0_m < p.travel_min_m || y0_m > p.travel_max_m)
+    fail("plant.initial_position_um", p.initial_position_um, "must lie within the travel limits");
+  finite("plant.initial_velocity_mps", p.initial_velocity_mps);
+
+  const auto& f = s.friction;
+  non_negative("friction.viscous_n_s_per_m", f.viscous_n_s_per_m);
+  non_negative("friction.coulomb_n", f.coulomb_n);
+  non_negative("friction.static_n", f.static_n);
+  positive("friction.stribeck_velocity_mps", f.stribeck_velocity_mps);
+  positive("friction.stick_band_mps", f.stick_band_mps);
+  if (f.stick_band_mps > 1e-3) fail("friction.stick_band_mps", f.stick_band_mps, "must be <= 1e-3 (a wider band makes the stage stick while moving)");
+  non_negative("friction.ripple_amplitude_n", f.ripple_amplitude_n);
+  positive("friction.ripple_period_m", f.ripple_period_m);
+  finite("friction.ripple_phase_rad", f.ripple_phase_rad);
+
+  const auto& d = s.disturbance;
+  finite("disturbance.amplitude_n", d.amplitude_n);
+  if (d.kind == DisturbanceKind::noise) non_negative("disturbance.amplitude_n", d.amplitude_n);
+  non_negative("disturbance.start_time_s", d.start_time_s);
+  positive("disturbance.frequency_hz", d.frequency_hz);
+  finite("disturbance.phase_rad", d.phase_rad);
+  positive("disturbance.bandwidth_hz", d.bandwidth_hz);
+
+  positive("encoder.resolution_um", s.encoder.resolution_um);
+
+  const auto& l = s.loop;
+  positive("loop.step_s", l.step_s);
+  if (l.step_s > 1e-3) fail("loop.step_s", l.step_s, "must be <= 1e-3 s");
+  steps_per(l.estimator_period_s, l.step_s, "loop.estimator_period_s");
+  steps_per(l.controller_period_s, l.step_s, "loop.controller_period_s");
+  positive("loop.duration_s", l.duration_s);
+  if (l.duration_s / l.step_s > 1e13) fail("loop.duration_s", l.duration_s, "too many steps");
+  non_negative("loop.dac_resolution_v", l.dac_resolution_v);
+
+  const auto& a = s.accelerometer;
+  non_negative("accelerometer.noise_variance_mps2sq", a.noise_variance_mps2sq);
+  non_negative("accelerometer.noise_psd_mps2sq_per_hz", a.noise_psd_mps2sq_per_hz);
+  non_negative("accelerometer.noise_asd_umps2_per_rthz", a.noise_asd_umps2_per_rthz);
+  steps_per(a.noise_period_s, l.step_s, "accelerometer.noise_period_s");
+  non_negative("accelerometer.colored_psd_mps2sq_per_hz", a.colored_psd_mps2sq_per_hz);
+  positive("accelerometer.colored_corner_hz", a.colored_corner_hz);
+  if (a.filter_order < 0 || a.filter_order > 2)
+    fail("accelerometer.filter_order", a.filter_order, "must be 0 (off), 1 or 2");
+  positive("accelerometer.bandwidth_hz", a.bandwidth_hz);
+  if (a.filter_order > 0 && a.bandwidth_hz * l.step_s > 0.1)
+    fail("accelerometer.bandwidth_hz", a.bandwidth_hz, "must be below 0.1 / loop.step_s");
+  positive("accelerometer.range_mps2", a.range_mps2);
+  finite("accelerometer.bias_mps2", a.bias_mps2);
+  finite("accelerometer.scale_factor_error", a.scale_factor_error);
+  if (!(a.scale_factor_error > -1)) fail("accelerometer.scale_factor_error", a.scale_factor_error, "must be > -1");
+  non_negative("accelerometer.adc_resolution_mps2", a.adc_resolution_mps2);
+
+  const auto& r = s.reference;
+  finite("reference.offset_um", r.offset_um);
+  finite("reference.amplitude_um", r.amplitude_um);
+  non_negative("reference.frequency_hz", r.frequency_hz);
+  finite("reference.phase_rad", r.phase_rad);
+  finite("reference.step_um", r.step_um);
+  non_negative("reference.start_time_s", r.start_time_s);
+  finite("reference.target_um", r.target_um);
+  positive("reference.max_velocity_mps", r.max_velocity_mps);
+  positive("reference.max_acceleration_mps2", r.max_acceleration_mps2);
+  positive("reference.max_jerk_mps3", r.max_jerk_mps3);
+
+  const auto& c = s.controller;
+  positive("controller.bandwidth_hz", c.bandwidth_hz);
+  positive("controller.derivative_filter_hz", c.derivative_filter_hz);
+  positive("estimator.bandwidth_hz", s.estimator.bandwidth_hz);
+  positive("estimator.zeta", s.estimator.zeta);
+  if (c.kind == ControllerKind::pid && c.bandwidth_hz * l.controller_period_s > 0.1)
+    fail("controller.bandwidth_hz", c.bandwidth_hz, "must be below 0.1 / loop.controller_period_s");
+}
+
+}  // namespace rkse::sim

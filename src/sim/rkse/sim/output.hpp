@@ -1,0 +1,96 @@
+// Output of runs: trace CSV (streamed to a temporary file, renamed into place on commit so that
+// no half-written file looks complete) and summary metrics (RMS and max|e| over a time window)
+// as JSON. error_stats / ErrorAccumulator is the project's one metric function.
+#pragma once
+#include <cstddef>
+#include <cstdio>
+#include <initializer_list>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "rkse/sim/simulator.hpp"
+
+namespace rkse::sim {
+
+/// Samples with begin_s <= t < end_s count.
+struct TimeWindow {
+  double begin_s = 0;
+  double end_s = std::numeric_limits<double>::infinity();
+  bool contains(double t_s) const noexcept { return t_s >= begin_s && t_s < end_s; }
+};
+
+struct ErrorStats {
+  std::size_t count = 0;        // samples in the window
+  double rms = 0;               // sqrt(sum e^2 / N), eq. (32); NaN if any e was not finite
+  double max_abs = 0;           // max |e|
+  double t_max_s = std::numeric_limits<double>::quiet_NaN();  // time of max |e|
+  std::size_t nonfinite = 0;    // non-finite errors seen in the window
+};
+
+/// Streaming form of the metric: add (t, e) in any order, read stats() at any time.
+class ErrorAccumulator {
+ public:
+  explicit ErrorAccumulator(TimeWindow w = {}) noexcept : w_(w) {}
+  void add(double t_s, double e) noexcept;
+  ErrorStats stats() const noexcept;
+  const TimeWindow& window() const noexcept { return w_; }
+
+ private:
+  TimeWindow w_;
+  std::size_t n_ = 0, bad_ = 0;
+  double sum_sq_ = 0, comp_ = 0, max_ = 0, t_max_ = std::numeric_limits<double>::quiet_NaN();
+};
+
+/// RMS and max|e| of e over the samples whose t lies in w (t and e of equal length, else
+/// std::invalid_argument).
+ErrorStats error_stats(const std::vector<double>& t_s, const std::vector<double>& e, TimeWindow w = {});
+
+/// {"count", "rms", "max_abs", "t_max_s", "unit", "window": {"begin_s", "end_s"}} (end_s null if open).
+nlohmann::json to_json(const ErrorStats& s, const TimeWindow& w, const std::string& unit);
+
+/// A file written under `path + ".partial"` and renamed to `path` by commit(); destroyed without
+/// commit, the temporary is removed. Throws std::runtime_error naming the path on I/O errors.
+class AtomicFile {
+ public:
+  explicit AtomicFile(std::string path);
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+  std::FILE* get() noexcept { return f_; }
+  void write(const std::string& text);
+  void commit();
+  const std::string& path() const noexcept { return path_; }
+  const std::string& temp_path() const noexcept { return tmp_; }
+
+ private:
+  std::string path_, tmp_;
+  std::FILE* f_ = nullptr;
+  std::vector<char> buf_;
+};
+
+/// Writes `j` (pretty, 2 spaces) to path atomically.
+void write_json_file(const std::string& path, const nlohmann::json& j);
+
+/// Trace CSV: header t_s,y_um,v_mps,a_mps2,count,y_q_um,a_m_mps2,u_v,d_n,y_ref_um then the extra
+/// (e.g. estimator) columns; numbers in shortest round-trip form.
+class TraceWriter {
+ public:
+  static const std::vector<std::string>& base_columns();
+  /// extra column names: non-empty, [A-Za-z0-9_.] only, distinct from each other and the base.
+  TraceWriter(const std::string& path, std::vector<std::string> extra_columns);
+  /// One row; extras.size() must equal the number of extra columns (std::invalid_argument).
+  void row(const Sample& s, const double* extras, std::size_t n_extras);
+  void row(const Sample& s, std::initializer_list<double> extras) { row(s, extras.begin(), extras.size()); }
+  void commit() { file_.commit(); }
+  std::size_t rows() const noexcept { return rows_; }
+
+ private:
+  AtomicFile file_;
+  std::size_t n_extra_;
+  std::size_t rows_ = 0;
+  std::string line_;
+};
+
+}  // namespace rkse::sim

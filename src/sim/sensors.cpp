@@ -1,0 +1,42 @@
+#include "rkse/sim/sensors.hpp"
+
+#include "rkse/detail/expm_zoh.hpp"
+
+namespace rkse::sim {
+
+SensorFilter::SensorFilter(int order, double bandwidth_hz, double h_s) noexcept : order_(order) {
+  const double w = kTwoPi * bandwidth_hz;
+  if (order_ == 1) {
+    p00_ = std::exp(-w * h_s);  // exact ZOH of dx/dt = w (u - x)
+    g0_ = 1 - p00_;
+  } else if (order_ == 2) {
+    // Balanced coordinates z = (x1, x2 / w): A_z = w [[0, 1], [-1, -sqrt 2]], B_z = [0; w].
+    // One discretisation routine for the project: the core's 3x3 augmented expm (ZOH).
+    const double wh = w * h_s;
+    const detail::Mat3<double> a{{{0, wh, 0}, {-wh, -std::sqrt(2.0) * wh, wh}, {0, 0, 0}}};
+    const detail::Mat3<double> e = detail::expm3(a);
+    p00_ = e.m[0][0];
+    p01_ = e.m[0][1] / w;
+    p10_ = e.m[1][0] * w;
+    p11_ = e.m[1][1];
+    g0_ = e.m[0][2];
+    g1_ = e.m[1][2] * w;
+  } else {
+    order_ = 0;
+  }
+}
+
+Accelerometer::Accelerometer(const AccelerometerParams& p, double step_s, std::uint64_t seed)
+    : filter_(p.filter_order, p.bandwidth_hz, step_s),
+      white_(std::sqrt(p.white_variance_mps2sq()),
+             steps_per(p.noise_period_s, step_s, "accelerometer.noise_period_s"),
+             make_normal(seed, Stream::accel_white)),
+      colored_(GaussMarkov::std_from_psd(p.colored_psd_mps2sq_per_hz, p.colored_corner_hz), p.colored_corner_hz,
+               step_s, make_normal(seed, Stream::accel_colored)),
+      colored_on_(p.colored_psd_mps2sq_per_hz > 0),
+      scale_error_(p.scale_factor_error),
+      bias_(p.bias_mps2),
+      range_(p.range_mps2),
+      adc_(p.adc_resolution_mps2) {}
+
+}  // namespace rkse::sim

@@ -1,0 +1,94 @@
+#include "rkse/sim/simulator.hpp"
+
+#include <cmath>
+
+namespace rkse::sim {
+
+Simulator::Simulator(const Scenario& s) : s_(s) {
+  validate(s_);
+  total_steps_ = steps_per(s_.loop.duration_s, s_.loop.step_s, "loop.duration_s");
+  n_est_ = steps_per(s_.loop.estimator_period_s, s_.loop.step_s, "loop.estimator_period_s");
+  n_ctl_ = steps_per(s_.loop.controller_period_s, s_.loop.step_s, "loop.controller_period_s");
+}
+
+RunResult Simulator::run(const EstimatorCallback& on_estimator, const ControllerCallback& on_controller) const {
+  const double h = s_.loop.step_s;
+  Plant plant(s_.plant, s_.friction);
+  Encoder encoder(s_.encoder);
+  Accelerometer accel(s_.accelerometer, h, s_.seed);
+  Disturbance dist(s_.disturbance, h, s_.seed);
+  const Reference reference(s_.reference);
+  Pid pid(s_.controller, s_.plant, s_.loop.controller_period_s);
+  const bool use_pid = !on_controller && s_.controller.kind == ControllerKind::pid;
+  const double dac = s_.loop.dac_resolution_v;
+  const double y_lo = s_.plant.travel_min_m, y_hi = s_.plant.travel_max_m;
+
+  RunResult res;
+  double u_applied = 0, f_amp = 0, d = 0;
+  std::int64_t next_est = 0, next_ctl = 0;
+  std::int64_t k = 0;
+  while (k < total_steps_) {
+    const bool est = k == next_est, ctl = k == next_ctl;
+    if (est || ctl) {
+      Sample smp;
+      smp.step = k;
+      smp.t_s = static_cast<double>(k) * h;
+      smp.y_um = plant.y_um();
+      smp.v_mps = plant.v_mps();
+      smp.a_mps2 = plant.acceleration_mps2(f_amp - d);
+      smp.count = encoder.count(smp.y_um);
+      smp.y_q_um = encoder.position_um(smp.count);
+      smp.a_m_mps2 = accel.output();
+      smp.u_v = u_applied;
+      smp.d_n = d;
+      smp.ref = reference.at(smp.t_s);
+      smp.stuck = plant.stuck();
+      smp.estimator_tick = est;
+      smp.controller_tick = ctl;
+      if (est) {
+        if (accel.saturated()) ++res.accel_saturated_samples;
+        ++res.estimator_samples;
+        if (on_estimator) on_estimator(smp);
+        next_est += n_est_;
+      }
+      if (ctl) {
+        double u = 0;
+        if (on_controller) u = on_controller(smp);
+        else if (use_pid) u = pid.update(smp.ref.y_um, smp.y_um, smp.ref.a_mps2);
+        if (!std::isfinite(u)) {
+          res.nonfinite_control = true;
+          u = 0;
+        }
+        if (dac > 0) u = std::floor(u / dac + 0.5) * dac;  // ZOH DAC quantisation
+        bool sat = false;
+        f_amp = plant.amplifier_force_n(u, &sat);
+        u_applied = f_amp / s_.plant.force_constant_n_per_v;
+        if (sat) ++res.amplifier_saturations;
+        ++res.controller_updates;
+        next_ctl += n_ctl_;
+      }
+    }
+    // Tight inner loop up to the next tick: no callbacks, no virtual calls.
+    std::int64_t end = next_est < next_ctl ? next_est : next_ctl;
+    if (end > total_steps_) end = total_steps_;
+    for (; k < end; ++k) {
+      d = dist.next(static_cast<double>(k) * h);
+      plant.step(f_amp - d, h);
+      accel.step(plant.mean_a_mps2());
+      const double y = plant.y_m();
+      if (!(y >= y_lo && y <= y_hi)) {  // leaving the travel is an error, never a clamp
+        res.travel_limit_exceeded = true;
+        res.travel_limit_time_s = static_cast<double>(k + 1) * h;
+        res.steps = k + 1;
+        res.end_time_s = res.travel_limit_time_s;
+        return res;
+      }
+    }
+  }
+  res.steps = k;
+  res.end_time_s = static_cast<double>(k) * h;
+  res.completed = true;
+  return res;
+}
+
+}  // namespace rkse::sim

@@ -1,0 +1,22 @@
+// `rkse reproduce`: the paper's studies from the command line, with a report.
+#pragma once
+#include <string>
+
+namespace rkse::studies {
+
+struct ReproduceOptions {
+  std::string out_dir = "out";
+  std::string only = "all";      // all | table3
+  std::string scenario_path;     // default: the built-in paper scenario
+  bool quick = false;            // fewer seeds and a coarser grid
+  int seeds = 0;                 // 0: 24 (quick: 3)
+  unsigned threads = 0;          // 0: all cores
+  bool quiet = false;
+  bool plots = true;             // PNG figures through /usr/bin/python3 + matplotlib
+};
+
+/// Runs the selected studies and writes DIR/table3.json, fig8.csv, fig9.csv, readings.json,
+/// report.md and the PNG figures. Returns the number of the paper's claims that failed.
+int reproduce(const ReproduceOptions& o);
+
+}  // namespace rkse::studies

@@ -1,0 +1,113 @@
+// Scenario files: the shipped paper setup, and every kind of bad input with its one-line message.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "rkse/sim/scenario.hpp"
+
+using namespace rkse::sim;
+
+namespace {
+
+std::string error_of(const std::string& text) {
+  try {
+    load_scenario_string(text, "x.toml");
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
+}  // namespace
+
+TEST(Scenario, PaperFileIsTheSetupOfTheExperiment) {
+  const Scenario s = load_scenario_file(std::string(RKSE_SOURCE_DIR) + "/scenarios/paper.toml");
+  EXPECT_EQ(s.name, "paper");
+  EXPECT_EQ(s.plant.mass_kg, 3.31);                  // Table II
+  EXPECT_EQ(s.plant.force_constant_n_per_v, 50.0);
+  EXPECT_EQ(s.friction.viscous_n_s_per_m, 8.6);
+  EXPECT_EQ(s.friction.coulomb_n, 11.5);
+  EXPECT_EQ(s.friction.static_n, 3.3);
+  EXPECT_EQ(s.friction.stribeck_velocity_mps, 0.023);
+  EXPECT_EQ(s.encoder.resolution_um, 10.0);          // eq. (6)
+  EXPECT_EQ(s.plant.initial_position_um, 23.0);      // eq. (34)
+  EXPECT_EQ(s.accelerometer.noise_form, NoiseForm::variance_per_sample);
+  EXPECT_EQ(s.accelerometer.noise_variance_mps2sq, 7.3);
+  EXPECT_EQ(s.accelerometer.range_mps2, 39.2);
+  EXPECT_EQ(s.loop.estimator_period_s, 50e-6);
+  EXPECT_EQ(s.loop.controller_period_s, 2e-4);
+  EXPECT_EQ(s.reference.kind, ReferenceKind::sinusoid);
+  EXPECT_EQ(s.reference.amplitude_um, 50.0);
+  EXPECT_EQ(s.reference.frequency_hz, 10.0);
+  EXPECT_EQ(s.estimator.zeta, 0.707);
+}
+
+TEST(Scenario, OtherShippedScenariosLoad) {
+  for (const char* f : {"step_payload.toml", "point_to_point.toml"})
+    EXPECT_NO_THROW(load_scenario_file(std::string(RKSE_SOURCE_DIR) + "/scenarios/" + f)) << f;
+}
+
+TEST(Scenario, UnknownKeyAndSection) {
+  EXPECT_EQ(error_of("[encoder]\n\nresolutio_um = 10\n"), "x.toml:3: key 'encoder.resolutio_um' = 10: unknown key");
+  EXPECT_EQ(error_of("[encodr]\nresolution_um = 10\n"),
+            "x.toml:1: key 'encodr' = <table>: unknown section or key");
+  EXPECT_EQ(error_of("[plant.extra]\nx = 1\n"), "x.toml:1: key 'plant.extra' = <table>: unknown key");
+}
+
+TEST(Scenario, WrongTypes) {
+  EXPECT_EQ(error_of("[encoder]\nresolution_um = \"10\"\n"),
+            "x.toml:2: key 'encoder.resolution_um' = \"10\": must be a number");
+  EXPECT_EQ(error_of("[friction]\nenabled = 1\n"), "x.toml:2: key 'friction.enabled' = 1: must be a boolean");
+  EXPECT_EQ(error_of("[accelerometer]\nfilter_order = 1.5\n"),
+            "x.toml:2: key 'accelerometer.filter_order' = 1.5: must be an integer");
+  EXPECT_EQ(error_of("[reference]\nkind = \"sine\"\n"),
+            "x.toml:2: key 'reference.kind' = \"sine\": must be one of \"none\", \"sinusoid\", \"step\", "
+            "\"point_to_point\"");
+}
+
+TEST(Scenario, NonFiniteAndOutOfRange) {
+  EXPECT_EQ(error_of("[encoder]\nresolution_um = nan\n"), "x.toml:2: key 'encoder.resolution_um' = nan: must be finite");
+  EXPECT_EQ(error_of("[plant]\nmass_kg = inf\n"), "x.toml:2: key 'plant.mass_kg' = inf: must be finite");
+  EXPECT_EQ(error_of("[encoder]\nresolution_um = -3\n"), "x.toml:2: key 'encoder.resolution_um' = -3: must be > 0");
+  EXPECT_EQ(error_of("[accelerometer]\nfilter_order = 3\n"),
+            "x.toml:2: key 'accelerometer.filter_order' = 3: must be 0 (off), 1 or 2");
+  EXPECT_EQ(error_of("[seed]\nvalue = -1\n"), "x.toml:2: key 'seed.value' = -1: must be >= 0");
+}
+
+TEST(Scenario, InconsistentRatesNameTheKeyAndLine) {
+  EXPECT_EQ(error_of("[loop]\nstep_s = 1e-6\nestimator_period_s = 5.05e-5\n"),
+            "x.toml:3: key 'loop.estimator_period_s' = 5.05e-05: must be an integer multiple of loop.step_s = "
+            "1e-06 (ratio 50.5)");
+  // A default made inconsistent by a key of the file is reported as a default.
+  EXPECT_EQ(error_of("[loop]\nstep_s = 3e-6\n").rfind("x.toml: key 'loop.estimator_period_s' = 5e-05 (default)", 0), 0u)
+      << error_of("[loop]\nstep_s = 3e-6\n");
+}
+
+TEST(Scenario, OneNoiseFormOnly) {
+  EXPECT_EQ(error_of("[accelerometer]\nnoise_variance_mps2sq = 1\nnoise_psd_mps2sq_per_hz = 1e-5\n"),
+            "x.toml:3: key 'accelerometer.noise_psd_mps2sq_per_hz': give only one of "
+            "accelerometer.noise_variance_mps2sq, noise_psd_mps2sq_per_hz, noise_asd_umps2_per_rthz");
+  const Scenario s = load_scenario_string("[accelerometer]\nnoise_psd_mps2sq_per_hz = 1e-5\nnoise_period_s = 5e-5\n");
+  EXPECT_EQ(s.accelerometer.noise_form, NoiseForm::psd);
+  EXPECT_DOUBLE_EQ(s.accelerometer.white_variance_mps2sq(), 1e-5 / (2 * 5e-5));  // S = 2 sigma^2 T_n
+}
+
+TEST(Scenario, ParseErrorHasLine) {
+  const std::string e = error_of("[plant]\nmass_kg = \n");
+  EXPECT_EQ(e.rfind("x.toml:2: TOML parse error:", 0), 0u) << e;
+  EXPECT_EQ(e.find('\n'), std::string::npos);
+}
+
+TEST(Scenario, MissingFile) {
+  EXPECT_THROW(load_scenario_file("/nonexistent/none.toml"), ScenarioError);
+}
+
+TEST(Scenario, RoundTripThroughToml) {
+  Scenario s = load_scenario_file(std::string(RKSE_SOURCE_DIR) + "/scenarios/point_to_point.toml");
+  const std::string text = scenario_to_toml(s);
+  const Scenario back = load_scenario_string(text, "roundtrip");
+  EXPECT_EQ(scenario_to_toml(back), text);
+  EXPECT_EQ(back.accelerometer.noise_form, NoiseForm::asd_um);
+  EXPECT_EQ(back.reference.target_um, 20000.0);
+  EXPECT_EQ(back.loop.dac_resolution_v, 0.0048828125);
+}
