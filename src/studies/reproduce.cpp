@@ -310,6 +310,26 @@ int reproduce(const ReproduceOptions& o) {
   md << "| paper | | " << kPaper[0].rkse_rms << "@" << kPaper[0].rkse_bw << " | " << kPaper[0].sse_rms << "@" << kPaper[0].sse_bw
      << " | " << kPaper[0].q_rms << " |\n";
 
+  // Where the advantage comes from: the chosen reading with the RMS over the steady-state window.
+  for (std::size_t i = 0; i < readings.size(); ++i) {
+    const Reading& r = readings[i];
+    if (i == chosen || r.estimator_period_s != reading.estimator_period_s || r.noise_period_s != reading.noise_period_s ||
+        r.accel_filter_order != reading.accel_filter_order || r.init_zero != reading.init_zero ||
+        r.pid_bandwidth_hz != reading.pid_bandwidth_hz || r.rms_window.start_s == reading.rms_window.start_s)
+      continue;
+    const RowResult& a = cal_rows[chosen].second;
+    const RowResult& b = cal_rows[i].second;
+    md << "\n### Transient and steady state\n\nThe same reading with the RMS taken over t in [" << r.rms_window.start_s << ", "
+       << r.rms_window.end_s << ") s instead, at r = 50 um: RKSE " << fmt(b.rkse.rms_um[b.rkse.best]) << " um @ "
+       << fmt(cal.bandwidths_hz[b.rkse.best], 0) << " Hz, SSE " << fmt(b.sse.rms_um[b.sse.best]) << " um @ "
+       << fmt(cal.bandwidths_hz[b.sse.best], 0) << " Hz, quantizer " << fmt(b.quantizer_rms_um) << " um (with the chosen window: RKSE "
+       << fmt(a.rkse.rms_um[a.rkse.best]) << ", SSE " << fmt(a.sse.rms_um[a.sse.best]) << "). "
+       << "The ratio SSE/RKSE is " << fmt(a.sse.rms_um[a.sse.best] / a.rkse.rms_um[a.rkse.best], 2) << " with the chosen window and "
+       << fmt(b.sse.rms_um[b.sse.best] / b.rkse.rms_um[b.rkse.best], 2)
+       << " in steady state: how much of RKSE's advantage in Table III comes from its faster convergence from the initial "
+       << "error (Fig. 9) rather than from a smaller steady-state error.\n";
+  }
+
   write_file(dir / "table3.json", table3.dump(2) + "\n");
   write_file(dir / "readings.json", jread.dump(2) + "\n");
   write_file(dir / "fig8.csv", f8.str());
