@@ -19,6 +19,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
 endif()
+include(GNUInstallDirs)  # before the subdirectories: they install into CMAKE_INSTALL_INCLUDEDIR
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
@@ -63,7 +64,6 @@ if(RKSE_BUILD_BENCH AND RKSE_BUILD_TOOLS AND TARGET rkse_sim)
 endif()
 
 # ---- install / export: find_package(rkse) from another project -------------------------------
-include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/rkse DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS rkse_core rkse_design EXPORT rkseTargets
