@@ -2,6 +2,7 @@ include(GoogleTest)
 # Each layer's tests live in their own folder; helpers are in tests/common.
 add_subdirectory(core)
 add_subdirectory(design)
+add_subdirectory(loop)
 if(RKSE_BUILD_TOOLS)
   foreach(dir sim studies cli)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)

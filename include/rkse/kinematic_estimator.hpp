@@ -95,6 +95,15 @@ class KinematicEstimator {
     return advance(count, u, h_s, phi, gamma, Status::rediscretized);
   }
 
+  /// Replace the held input u(k) of the current sample (for an input known only after the step,
+  /// such as the control u_c(k) of the model-based SSE, which is computed from this estimate).
+  /// A non-finite u is ignored (the previous value stays held).
+  Status hold_input(S u) noexcept {
+    if (!std::isfinite(u)) return Status::input_rejected;
+    u_held_ = u;
+    return Status::ok;
+  }
+
   Count count() const noexcept { return count_; }
   /// y_hat - count*Delta, um: the part of the estimate inside (or near) the current cell.
   S y_offset_um() const noexcept { return y_; }

@@ -13,6 +13,7 @@
 #include "rkse/io/atomic_file.hpp"
 #include "rkse/sim/scenario.hpp"
 #include "rkse/studies/estimation_study.hpp"
+#include "rkse/studies/progress.hpp"
 
 namespace rkse::studies {
 
@@ -58,6 +59,13 @@ json reading_json(const Reading& r) {
 
 double sq(double x) { return x * x; }
 
+struct CalRow {
+  double score;
+  RowResult row;
+  std::vector<double> grid;
+  int stage;  // 1: all readings, few seeds; 2: the best few again, more seeds, finer grid
+};
+
 // How far a reading's r = 50 row is from the paper: mean squared log-ratio over the five
 // numbers the paper gives for it (three RMS values, two best bandwidths).
 double score(const RowResult& row, const std::vector<double>& grid) {
@@ -100,7 +108,7 @@ std::vector<Reading> candidate_readings() {
       for (int filt : {0, 1})
         for (bool zero : {true, false})
           for (int win = 0; win < 2; ++win)
-            for (double pid : {50.0, 70.0, 100.0}) {
+            for (double pid : {50.0, 100.0, 150.0, 200.0}) {
               Reading r;
               r.estimator_period_s = est;
               r.noise_period_s = np;
@@ -133,19 +141,42 @@ int reproduce(const ReproduceOptions& o) {
   const int seeds = o.seeds > 0 ? o.seeds : (o.quick ? 3 : 24);
 
   // 1. Calibrate the reading on r = 50 only.
+  // Stage 1: every reading, few seeds, a coarse grid. Stage 2: the best few again with more
+  // seeds and a finer grid; the best of stage 2 is chosen.
   SweepConfig cal = cfg;
   cal.r_um = {50};
-  cal.seeds = o.quick ? 2 : 6;
-  cal.bandwidths_hz = log_grid(5, 800, o.quick ? 10 : 16);
+  cal.seeds = 2;
+  cal.bandwidths_hz = log_grid(5, 800, 10);
+  SweepConfig cal2 = cal;
+  cal2.seeds = o.quick ? 3 : 6;
+  cal2.bandwidths_hz = log_grid(5, 800, 16);
+  const std::size_t stage2_count = o.quick ? 3 : 8;
   std::vector<Reading> readings = candidate_readings();
-  std::vector<std::pair<double, RowResult>> cal_rows;
-  for (const Reading& r : readings) {
-    const auto rows = run_estimation_sweep(cal, r);
-    cal_rows.emplace_back(score(rows[0], cal.bandwidths_hz), rows[0]);
+  std::vector<CalRow> cal_rows;
+  {
+    Progress bar("calibration", static_cast<std::int64_t>(readings.size() + stage2_count), o.quiet);
+    SweepConfig quiet_cal = cal;
+    quiet_cal.quiet = true;
+    for (const Reading& r : readings) {
+      const auto rows = run_estimation_sweep(quiet_cal, r);
+      cal_rows.push_back({score(rows[0], cal.bandwidths_hz), rows[0], cal.bandwidths_hz, 1});
+      bar.tick();
+    }
+    std::vector<std::size_t> rank(readings.size());
+    for (std::size_t i = 0; i < rank.size(); ++i) rank[i] = i;
+    std::stable_sort(rank.begin(), rank.end(), [&](std::size_t a, std::size_t b) { return cal_rows[a].score < cal_rows[b].score; });
+    SweepConfig quiet_cal2 = cal2;
+    quiet_cal2.quiet = true;
+    for (std::size_t k = 0; k < stage2_count && k < rank.size(); ++k) {
+      const std::size_t i = rank[k];
+      const auto rows = run_estimation_sweep(quiet_cal2, readings[i]);
+      cal_rows[i] = {score(rows[0], cal2.bandwidths_hz), rows[0], cal2.bandwidths_hz, 2};
+      bar.tick();
+    }
   }
-  std::size_t chosen = 0;
-  for (std::size_t i = 1; i < readings.size(); ++i)
-    if (cal_rows[i].first < cal_rows[chosen].first) chosen = i;
+  std::size_t chosen = readings.size();
+  for (std::size_t i = 0; i < readings.size(); ++i)
+    if (cal_rows[i].stage == 2 && (chosen == readings.size() || cal_rows[i].score < cal_rows[chosen].score)) chosen = i;
   const Reading reading = readings[chosen];
 
   // 2. Predict every r with that reading, nothing retuned; more seeds, a finer grid.
@@ -184,12 +215,15 @@ int reproduce(const ReproduceOptions& o) {
   // ---- readings.json: every candidate with its r = 50 numbers ----
   json jread = json::array();
   for (std::size_t i = 0; i < readings.size(); ++i) {
-    const RowResult& r = cal_rows[i].second;
+    const RowResult& r = cal_rows[i].row;
+    const std::vector<double>& cg = cal_rows[i].grid;
     jread.push_back({{"reading", reading_json(readings[i])},
-                     {"score", cal_rows[i].first},
+                     {"score", cal_rows[i].score},
+                     {"stage", cal_rows[i].stage},
+                     {"seeds", cal_rows[i].stage == 2 ? cal2.seeds : cal.seeds},
                      {"chosen", i == chosen},
-                     {"rkse", {{"rms_um", r.rkse.rms_um[r.rkse.best]}, {"bandwidth_hz", cal.bandwidths_hz[r.rkse.best]}}},
-                     {"sse", {{"rms_um", r.sse.rms_um[r.sse.best]}, {"bandwidth_hz", cal.bandwidths_hz[r.sse.best]}}},
+                     {"rkse", {{"rms_um", r.rkse.rms_um[r.rkse.best]}, {"bandwidth_hz", cg[r.rkse.best]}}},
+                     {"sse", {{"rms_um", r.sse.rms_um[r.sse.best]}, {"bandwidth_hz", cg[r.sse.best]}}},
                      {"quantizer", {{"rms_um", r.quantizer_rms_um}}}});
   }
 
@@ -287,7 +321,8 @@ int reproduce(const ReproduceOptions& o) {
      << " (data: fig9.csv).*\n\n";
   md << "## The reading\n\nThe paper leaves open what the noise variance applies to, whether the accelerometer's "
      << "100 Hz bandwidth is modelled, the PID gains, the estimators' initial state and which samples the RMS counts. "
-     << "Every combination below was run at r = 50 um (" << cal.seeds << " seeds, " << cal.bandwidths_hz.size()
+     << "Every combination below was run at r = 50 um (stage 1: " << cal.seeds << " seeds, " << cal.bandwidths_hz.size()
+     << "-point grid; the best " << stage2_count << " again in stage 2: " << cal2.seeds << " seeds, " << cal2.bandwidths_hz.size()
      << "-point grid) and scored by the mean squared log-ratio to the paper's five numbers for that row (RKSE, SSE and "
      << "quantizer RMS; RKSE and SSE best bandwidth). The lowest score was chosen:\n\n**" << reading.name << "**: "
      << "estimators stepped every " << fmt(reading.estimator_period_s * 1e6, 0) << " us with saturation resets every 50 us; "
@@ -297,17 +332,21 @@ int reproduce(const ReproduceOptions& o) {
      << " us) on the true position; estimators started at " << (reading.init_zero ? "zero" : "[y_q(0); 0]")
      << "; RMS over t in [" << reading.rms_window.start_s << ", " << reading.rms_window.end_s << ") s; max over ["
      << reading.max_window.start_s << ", " << reading.max_window.end_s << ") s.\n\n"
-     << "| reading | score | RKSE RMS@bw | SSE RMS@bw | quantizer RMS |\n|---|---|---|---|---|\n";
+     << "| reading | stage | score | RKSE RMS@bw | SSE RMS@bw | quantizer RMS |\n|---|---|---|---|---|---|\n";
   std::vector<std::size_t> order(readings.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cal_rows[a].first < cal_rows[b].first; });
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return cal_rows[a].stage != cal_rows[b].stage ? cal_rows[a].stage > cal_rows[b].stage : cal_rows[a].score < cal_rows[b].score;
+  });
   for (std::size_t i : order) {
-    const RowResult& r = cal_rows[i].second;
-    md << "| " << readings[i].name << (i == chosen ? " (chosen)" : "") << " | " << fmt(cal_rows[i].first, 4) << " | "
-       << fmt(r.rkse.rms_um[r.rkse.best]) << "@" << fmt(cal.bandwidths_hz[r.rkse.best], 0) << " | " << fmt(r.sse.rms_um[r.sse.best])
-       << "@" << fmt(cal.bandwidths_hz[r.sse.best], 0) << " | " << fmt(r.quantizer_rms_um) << " |\n";
+    const RowResult& r = cal_rows[i].row;
+    const std::vector<double>& cg = cal_rows[i].grid;
+    md << "| " << readings[i].name << (i == chosen ? " (chosen)" : "") << " | " << cal_rows[i].stage << " | "
+       << (std::isfinite(cal_rows[i].score) ? fmt(cal_rows[i].score, 4) : std::string("- (stage did not move)")) << " | "
+       << fmt(r.rkse.rms_um[r.rkse.best]) << "@" << fmt(cg[r.rkse.best], 0) << " | " << fmt(r.sse.rms_um[r.sse.best])
+       << "@" << fmt(cg[r.sse.best], 0) << " | " << fmt(r.quantizer_rms_um) << " |\n";
   }
-  md << "| paper | | " << kPaper[0].rkse_rms << "@" << kPaper[0].rkse_bw << " | " << kPaper[0].sse_rms << "@" << kPaper[0].sse_bw
+  md << "| paper | | | " << kPaper[0].rkse_rms << "@" << kPaper[0].rkse_bw << " | " << kPaper[0].sse_rms << "@" << kPaper[0].sse_bw
      << " | " << kPaper[0].q_rms << " |\n";
 
   // Where the advantage comes from: the chosen reading with the RMS over the steady-state window.
@@ -317,12 +356,13 @@ int reproduce(const ReproduceOptions& o) {
         r.accel_filter_order != reading.accel_filter_order || r.init_zero != reading.init_zero ||
         r.pid_bandwidth_hz != reading.pid_bandwidth_hz || r.rms_window.start_s == reading.rms_window.start_s)
       continue;
-    const RowResult& a = cal_rows[chosen].second;
-    const RowResult& b = cal_rows[i].second;
+    const RowResult& a = cal_rows[chosen].row;
+    const RowResult& b = cal_rows[i].row;
+    const std::vector<double>& gb = cal_rows[i].grid;
     md << "\n### Transient and steady state\n\nThe same reading with the RMS taken over t in [" << r.rms_window.start_s << ", "
        << r.rms_window.end_s << ") s instead, at r = 50 um: RKSE " << fmt(b.rkse.rms_um[b.rkse.best]) << " um @ "
-       << fmt(cal.bandwidths_hz[b.rkse.best], 0) << " Hz, SSE " << fmt(b.sse.rms_um[b.sse.best]) << " um @ "
-       << fmt(cal.bandwidths_hz[b.sse.best], 0) << " Hz, quantizer " << fmt(b.quantizer_rms_um) << " um (with the chosen window: RKSE "
+       << fmt(gb[b.rkse.best], 0) << " Hz, SSE " << fmt(b.sse.rms_um[b.sse.best]) << " um @ "
+       << fmt(gb[b.sse.best], 0) << " Hz, quantizer " << fmt(b.quantizer_rms_um) << " um (with the chosen window: RKSE "
        << fmt(a.rkse.rms_um[a.rkse.best]) << ", SSE " << fmt(a.sse.rms_um[a.sse.best]) << "). "
        << "The ratio SSE/RKSE is " << fmt(a.sse.rms_um[a.sse.best] / a.rkse.rms_um[a.rkse.best], 2) << " with the chosen window and "
        << fmt(b.sse.rms_um[b.sse.best] / b.rkse.rms_um[b.rkse.best], 2)
