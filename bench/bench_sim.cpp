@@ -2,6 +2,7 @@
 // >= 20 million steps/s on one core). Items are plant steps.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <cstdint>
 
 #include "rkse/sim/params.hpp"

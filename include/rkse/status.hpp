@@ -16,6 +16,12 @@ enum class Status : std::uint32_t {
   not_initialized = 1u << 6,    // step called before init(): the sample initialised the state
   output_clamped = 1u << 7,     // an output hit its configured limit (controller/DOB)
   invalid_config = 1u << 8,     // coefficients were non-finite or inconsistent: object refuses to run
+  // Sensor-fault flags (sensor_guard.hpp):
+  encoder_glitch = 1u << 9,     // a count change inconsistent with the estimated motion was held back
+  encoder_reanchored = 1u << 10,// an inconsistent count persisted: the estimate was re-anchored to it
+  encoder_stuck = 1u << 11,     // the count has not moved although the estimate crossed cells
+  accel_saturated = 1u << 12,   // |a_m| at or beyond the sensor's range: the value is a bound only
+  accel_stuck = 1u << 13,       // a_m repeated bit for bit while the stage moved: treated as dropout
 };
 
 constexpr Status operator|(Status a, Status b) noexcept {

@@ -11,3 +11,6 @@ target_link_libraries(rkse_sim
   PUBLIC rkse::core tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
   PRIVATE rkse_warnings)
 target_compile_features(rkse_sim PUBLIC cxx_std_17)
+# The portable normal transform (random.hpp, inline) relies on every a*b+c being rounded twice:
+# no contraction into fused multiply-adds, on any target that has them.
+target_compile_options(rkse_sim PUBLIC $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>)

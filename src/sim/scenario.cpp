@@ -100,6 +100,11 @@ std::vector<Field> fields(Scenario& s) {
     o.check = C::non_negative;
     v.push_back(o);
   }
+  {
+    Field t{"accelerometer", "noise_through_filter", Kind::boolean};
+    t.b = &a.noise_through_filter;
+    v.push_back(t);
+  }
   v.push_back(real("accelerometer", "bandwidth_hz", &a.bandwidth_hz, C::positive));
   v.push_back(real("accelerometer", "range_mps2", &a.range_mps2, C::positive));
   v.push_back(real("accelerometer", "bias_mps2", &a.bias_mps2, C::finite));
@@ -208,7 +213,8 @@ class Loader {
         if (it == by_key.end()) fail(line, dotted, node_text(node), "unknown key");
         set(*it->second, node, dotted, line);
         lines_[dotted] = line;
-        if (dotted.rfind("accelerometer.noise_", 0) == 0 && dotted != "accelerometer.noise_period_s")
+        if (dotted == "accelerometer.noise_variance_mps2sq" || dotted == "accelerometer.noise_psd_mps2sq_per_hz" ||
+            dotted == "accelerometer.noise_asd_umps2_per_rthz")
           noise_keys[dotted] = line;
       }
     }

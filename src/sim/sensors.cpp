@@ -34,6 +34,7 @@ Accelerometer::Accelerometer(const AccelerometerParams& p, double step_s, std::u
       colored_(GaussMarkov::std_from_psd(p.colored_psd_mps2sq_per_hz, p.colored_corner_hz), p.colored_corner_hz,
                step_s, make_normal(seed, Stream::accel_colored)),
       colored_on_(p.colored_psd_mps2sq_per_hz > 0),
+      through_(p.noise_through_filter && p.filter_order > 0),
       scale_error_(p.scale_factor_error),
       bias_(p.bias_mps2),
       range_(p.range_mps2),

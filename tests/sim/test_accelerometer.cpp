@@ -150,6 +150,32 @@ TEST(Accelerometer, ColoredComponentMatchesLowPassSpectrum) {
   EXPECT_NEAR(var / x.size() / (2e-6 * kPi * 1000 / 2), 1.0, 0.05);
 }
 
+// Noise at the sensing element (noise_through_filter): the output density is S |H(jw)|^2.
+// A 5 kHz first-order bandwidth, sampled every 10 us, compared up to 10 kHz (aliasing from
+// above the 50 kHz Nyquist adds < 2 % there).
+TEST(Accelerometer, NoiseThroughFilterIsShapedByTheBandwidth) {
+  AccelerometerParams p = quiet();
+  p.noise_variance_mps2sq = 1.0;
+  p.noise_period_s = 1e-6;  // S = 2e-6 (m/s^2)^2/Hz
+  p.filter_order = 1;
+  p.bandwidth_hz = 5000;
+  p.noise_through_filter = true;
+  const double fs = 1e5, S = 2e-6;
+  const auto x = record(p, 1 << 19, 10);
+  const std::size_t nseg = 2048;
+  const auto psd = welch(x, fs, nseg);
+  for (double f : {500.0, 1000.0, 2000.0, 5000.0, 10000.0}) {
+    const std::size_t k0 = static_cast<std::size_t>(std::lround(f * nseg / fs));
+    double s = 0, expected = 0;
+    for (std::size_t k = k0 - 3; k <= k0 + 3; ++k) {
+      const double fk = static_cast<double>(k) * fs / nseg;
+      s += psd[k];
+      expected += S / (1 + (fk / 5000) * (fk / 5000));
+    }
+    EXPECT_NEAR(s / expected, 1.0, 0.10) << f;
+  }
+}
+
 // Gain and phase of a sinusoid through the discrete filter vs the analytic H(jw):
 // 1st order 1 / (1 + j w/wc); 2nd order Butterworth 1 / (1 - (w/wc)^2 + j sqrt2 w/wc).
 TEST(Accelerometer, FilterMatchesTransferFunction) {

@@ -191,3 +191,38 @@ TEST(Loop, DrivesCoreEstimatorStepObjects) {
   EXPECT_LE(worst, s.encoder.resolution_um + 1e-9);
   EXPECT_GT(transitions, 10);  // 50 um at 10 Hz crosses many 10 um cells
 }
+
+// Disturbance on a free mass (no friction, 0 V): a step d = 2 N from t0 gives
+// y(t) = y0 - d (t - t0)^2 / (2 (M + m_p)); band-limited noise has the configured standard deviation.
+TEST(Loop, StepDisturbanceAcceleratesTheFreeMass) {
+  Scenario s = short_paper(0.05);
+  s.friction.enabled = false;
+  s.controller.kind = ControllerKind::none;
+  s.plant.payload_kg = 1.0;
+  s.disturbance.kind = DisturbanceKind::step;
+  s.disturbance.amplitude_n = 2.0;
+  s.disturbance.start_time_s = 0.01;
+  Simulator sim(s);
+  double worst = 0;
+  sim.run([&](const Sample& smp) {
+    const double t = std::fmax(smp.t_s - 0.01, 0.0);
+    const double y = 23.0 - 1e6 * 2.0 * t * t / (2 * 4.31);
+    worst = std::fmax(worst, std::fabs(smp.y_um - y));
+  });
+  EXPECT_LT(worst, 1e-6);
+}
+
+TEST(Loop, NoiseDisturbanceHasConfiguredStd) {
+  DisturbanceParams p;
+  p.kind = DisturbanceKind::noise;
+  p.amplitude_n = 0.5;
+  p.bandwidth_hz = 1000;
+  Disturbance d(p, 1e-6, 4);
+  double s2 = 0;
+  const int n = 4000000;  // 25000 correlation times
+  for (int k = 0; k < n; ++k) {
+    const double x = d.next(k * 1e-6);
+    s2 += x * x;
+  }
+  EXPECT_NEAR(std::sqrt(s2 / n) / 0.5, 1.0, 0.03);
+}

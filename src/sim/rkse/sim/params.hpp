@@ -100,6 +100,8 @@ struct AccelerometerParams {
   double colored_psd_mps2sq_per_hz = 0.0;
   double colored_corner_hz = 1.0;
   int filter_order = 1;                 // sensor bandwidth: 0 = off, 1 or 2 (Butterworth)
+  bool noise_through_filter = false;    // false: n_a added at the output (after the bandwidth);
+                                        // true: at the sensing element, band-limited by H
   double bandwidth_hz = 100.0;          // DC-100 Hz (Section II.B)
   double range_mps2 = 39.2;             // output saturation +-range
   double bias_mps2 = 0.0;

@@ -7,8 +7,8 @@
 //    draws) `stream` times, so streams never overlap.
 //  - Normal deviates by Marsaglia's polar method with a logarithm written here (portable_log):
 //    std::log, like std::normal_distribution, may differ by an ulp between libraries, +, *, / and
-//    sqrt are correctly rounded by IEEE-754 and so identical everywhere. (The build uses ISO C++,
-//    in which GCC does not contract a*b+c into an FMA.)
+//    sqrt are correctly rounded by IEEE-754 and so identical everywhere. rkse_sim compiles its
+//    users with -ffp-contract=off so that no compiler fuses a*b+c into an FMA.
 #pragma once
 #include <cmath>
 #include <cstdint>

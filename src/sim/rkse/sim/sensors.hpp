@@ -110,31 +110,36 @@ class Accelerometer {
 
   /// Advance one plant step with the true (step-mean) acceleration a (m/s^2).
   void step(double a_mps2) noexcept {
-    filter_.step(a_mps2);
     n_white_ = white_.step();
     if (colored_on_) n_colored_ = colored_.step();
+    filter_.step(through_ ? a_mps2 - (n_white_ + n_colored_) : a_mps2);
   }
   /// Measured acceleration now: a_m = a - n_a through scale, bias, range and ADC.
   double output() const noexcept {
-    double a = (1 + scale_error_) * filter_.output() + bias_ - (n_white_ + n_colored_);
+    double a = unclipped();
     if (a > range_) a = range_;
     else if (a < -range_) a = -range_;
     if (adc_ > 0) a = std::floor(a / adc_ + 0.5) * adc_;
     return a;
   }
   bool saturated() const noexcept {
-    const double a = (1 + scale_error_) * filter_.output() + bias_ - (n_white_ + n_colored_);
+    const double a = unclipped();
     return a > range_ || a < -range_;
   }
-  /// Current noise n_a (m/s^2), white + coloured; a_m = ... - n_a.
+  /// Current noise n_a (m/s^2), white + coloured; a_m = ... - n_a (before the filter when
+  /// noise_through_filter is set).
   double noise_mps2() const noexcept { return n_white_ + n_colored_; }
   double filtered_mps2() const noexcept { return filter_.output(); }
 
  private:
+  double unclipped() const noexcept {
+    return (1 + scale_error_) * filter_.output() + bias_ - (through_ ? 0.0 : n_white_ + n_colored_);
+  }
+
   SensorFilter filter_;
   HeldWhiteNoise white_;
   GaussMarkov colored_;
-  bool colored_on_;
+  bool colored_on_, through_;
   double scale_error_, bias_, range_, adc_;
   double n_white_ = 0, n_colored_ = 0;
 };
