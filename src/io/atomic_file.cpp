@@ -1,7 +1,5 @@
 #include "rkse/io/atomic_file.hpp"
 
-#include <unistd.h>
-
 #include <cstdio>
 #include <iostream>
 
@@ -14,7 +12,7 @@ AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
     to_stdout_ = true;
     return;
   }
-  tmp_ = path_ + ".tmp." + std::to_string(::getpid());
+  tmp_ = path_ + ".partial";
   file_.open(tmp_, std::ios::out | std::ios::trunc | std::ios::binary);
   if (!file_) throw InputError(path_ + ": cannot open for writing");
 }
@@ -35,9 +33,10 @@ void AtomicFile::commit() {
     return;
   }
   file_.flush();
-  if (!file_) throw InputError(path_ + ": write failed");
+  const bool ok = static_cast<bool>(file_);
   file_.close();
-  if (std::rename(tmp_.c_str(), path_.c_str()) != 0) throw InputError(path_ + ": cannot rename the finished file into place");
+  if (!ok || file_.fail()) throw InputError(path_ + ": write failed");  // the destructor removes the temporary
+  if (std::rename(tmp_.c_str(), path_.c_str()) != 0) throw InputError(path_ + ": cannot rename " + tmp_ + " into place");
   committed_ = true;
 }
 

@@ -59,42 +59,8 @@ nlohmann::json to_json(const ErrorStats& s, const TimeWindow& w, const std::stri
   return j;
 }
 
-AtomicFile::AtomicFile(std::string path) : path_(std::move(path)), tmp_(path_ + ".partial") {
-  f_ = std::fopen(tmp_.c_str(), "wb");
-  if (!f_) throw std::runtime_error(tmp_ + ": cannot create file");
-  buf_.resize(1 << 16);
-  std::setvbuf(f_, buf_.data(), _IOFBF, buf_.size());
-}
-
-AtomicFile::~AtomicFile() {
-  if (f_) {
-    std::fclose(f_);
-    std::remove(tmp_.c_str());
-  }
-}
-
-void AtomicFile::write(const std::string& text) {
-  if (!f_) throw std::runtime_error(path_ + ": write after commit");
-  if (std::fwrite(text.data(), 1, text.size(), f_) != text.size()) throw std::runtime_error(tmp_ + ": write failed");
-}
-
-void AtomicFile::commit() {
-  if (!f_) throw std::runtime_error(path_ + ": committed twice");
-  const bool ok = std::fflush(f_) == 0 && !std::ferror(f_);
-  const bool closed = std::fclose(f_) == 0;
-  f_ = nullptr;
-  if (!ok || !closed) {
-    std::remove(tmp_.c_str());
-    throw std::runtime_error(tmp_ + ": write failed");
-  }
-  if (std::rename(tmp_.c_str(), path_.c_str()) != 0) {
-    std::remove(tmp_.c_str());
-    throw std::runtime_error(path_ + ": cannot rename " + tmp_ + " into place");
-  }
-}
-
 void write_json_file(const std::string& path, const nlohmann::json& j) {
-  AtomicFile f(path);
+  io::AtomicFile f(path);
   f.write(j.dump(2) + "\n");
   f.commit();
 }

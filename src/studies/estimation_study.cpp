@@ -63,10 +63,16 @@ Bank make_bank(const sim::Scenario& s, const std::vector<double>& grid) {
 }
 
 struct JobResult {
-  std::vector<ErrorStats> rkse_rms, sse_rms, rkse_max, sse_max;
-  ErrorStats q_rms, q_max;
+  std::vector<sim::ErrorStats> rkse_rms, sse_rms, rkse_max, sse_max;  // per bandwidth
+  sim::ErrorStats q_rms, q_max;
   bool ok = true;
 };
+
+std::vector<sim::ErrorStats> stats_of(const std::vector<sim::ErrorAccumulator>& acc) {
+  std::vector<sim::ErrorStats> out;
+  for (const auto& a : acc) out.push_back(a.stats());
+  return out;
+}
 
 JobResult run_job(const sim::Scenario& s, const Bank& bank, const Reading& reading) {
   const std::size_t n = bank.coeffs.size();
@@ -78,15 +84,13 @@ JobResult run_job(const sim::Scenario& s, const Bank& bank, const Reading& readi
     ss.emplace_back(c, ResetMode::none);
   }
   JobResult r;
-  r.rkse_rms.resize(n);
-  r.sse_rms.resize(n);
-  r.rkse_max.resize(n);
-  r.sse_max.resize(n);
+  std::vector<sim::ErrorAccumulator> rk_rms(n, sim::ErrorAccumulator(reading.rms_window)), ss_rms = rk_rms;
+  std::vector<sim::ErrorAccumulator> rk_max(n, sim::ErrorAccumulator(reading.max_window)), ss_max = rk_max;
+  sim::ErrorAccumulator q_rms(reading.rms_window), q_max(reading.max_window);
   bool first = true;
   const double delta = s.encoder.resolution_um;
   sim::Simulator simulator(s);
   const sim::RunResult run = simulator.run([&](const sim::Sample& smp) {
-    const bool in_rms = reading.rms_window.contains(smp.t_s), in_max = reading.max_window.contains(smp.t_s);
     for (std::size_t i = 0; i < n; ++i) {
       if (first) {
         const double off = reading.init_zero ? -count_to_position(smp.count, delta) : 0.0;
@@ -97,25 +101,26 @@ JobResult run_job(const sim::Scenario& s, const Bank& bank, const Reading& readi
         ss[i].step(smp.count, smp.a_m_mps2);
       }
       const double er = smp.y_um - rk[i].y_um(), es = smp.y_um - ss[i].y_um();
-      if (in_rms) {
-        r.rkse_rms[i].add(er);
-        r.sse_rms[i].add(es);
-      }
-      if (in_max) {
-        r.rkse_max[i].add(er);
-        r.sse_max[i].add(es);
-      }
+      rk_rms[i].add(smp.t_s, er);
+      ss_rms[i].add(smp.t_s, es);
+      rk_max[i].add(smp.t_s, er);
+      ss_max[i].add(smp.t_s, es);
     }
     first = false;
-    const double eq = smp.y_um - smp.y_q_um;
-    if (in_rms) r.q_rms.add(eq);
-    if (in_max) r.q_max.add(eq);
+    q_rms.add(smp.t_s, smp.y_um - smp.y_q_um);
+    q_max.add(smp.t_s, smp.y_um - smp.y_q_um);
   });
+  r.rkse_rms = stats_of(rk_rms);
+  r.sse_rms = stats_of(ss_rms);
+  r.rkse_max = stats_of(rk_max);
+  r.sse_max = stats_of(ss_max);
+  r.q_rms = q_rms.stats();
+  r.q_max = q_max.stats();
   r.ok = run.ok();
   return r;
 }
 
-void fill_curve(Curve& c, const std::vector<const std::vector<ErrorStats>*>& rms, const std::vector<const std::vector<ErrorStats>*>& mx,
+void fill_curve(Curve& c, const std::vector<const std::vector<sim::ErrorStats>*>& rms, const std::vector<const std::vector<sim::ErrorStats>*>& mx,
                 const std::vector<double>& grid) {
   const std::size_t n = grid.size(), seeds = rms.size();
   c.rms_um.assign(n, 0);
@@ -123,7 +128,7 @@ void fill_curve(Curve& c, const std::vector<const std::vector<ErrorStats>*>& rms
   for (std::size_t i = 0; i < n; ++i) {
     double ms = 0;
     for (std::size_t k = 0; k < seeds; ++k) {
-      ms += (*rms[k])[i].rms() * (*rms[k])[i].rms();
+      ms += (*rms[k])[i].rms * (*rms[k])[i].rms;
       c.max_um[i] = std::max(c.max_um[i], (*mx[k])[i].max_abs);
     }
     c.rms_um[i] = std::sqrt(ms / static_cast<double>(seeds));
@@ -132,9 +137,9 @@ void fill_curve(Curve& c, const std::vector<const std::vector<ErrorStats>*>& rms
   for (std::size_t k = 0; k < seeds; ++k) {
     std::size_t b = 0;
     for (std::size_t i = 1; i < n; ++i)
-      if ((*rms[k])[i].rms() < (*rms[k])[b].rms()) b = i;
+      if ((*rms[k])[i].rms < (*rms[k])[b].rms) b = i;
     c.best_bw_per_seed.push_back(grid[b]);
-    c.best_rms_per_seed.push_back((*rms[k])[c.best].rms());
+    c.best_rms_per_seed.push_back((*rms[k])[c.best].rms);
   }
 }
 
@@ -174,23 +179,22 @@ std::vector<RowResult> run_estimation_sweep(const SweepConfig& cfg, const Readin
   for (std::size_t ri = 0; ri < cfg.r_um.size(); ++ri) {
     RowResult row;
     row.r_um = cfg.r_um[ri];
-    std::vector<const std::vector<ErrorStats>*> rr, rm, sr, sm;
-    ErrorStats q_rms, q_max;
-    double q_ms = 0;
+    std::vector<const std::vector<sim::ErrorStats>*> rr, rm, sr, sm;
+    double q_ms = 0, q_max = 0;
     for (int k = 0; k < cfg.seeds; ++k) {
       const JobResult& j = results[ri * static_cast<std::size_t>(cfg.seeds) + static_cast<std::size_t>(k)];
       rr.push_back(&j.rkse_rms);
       rm.push_back(&j.rkse_max);
       sr.push_back(&j.sse_rms);
       sm.push_back(&j.sse_max);
-      q_ms += j.q_rms.rms() * j.q_rms.rms();
-      q_max.merge(j.q_max);
+      q_ms += j.q_rms.rms * j.q_rms.rms;
+      q_max = std::max(q_max, j.q_max.max_abs);
       row.runs_ok = row.runs_ok && j.ok;
     }
     fill_curve(row.rkse, rr, rm, cfg.bandwidths_hz);
     fill_curve(row.sse, sr, sm, cfg.bandwidths_hz);
     row.quantizer_rms_um = std::sqrt(q_ms / cfg.seeds);
-    row.quantizer_max_um = q_max.max_abs;
+    row.quantizer_max_um = q_max;
     rows.push_back(std::move(row));
   }
   return rows;

@@ -50,8 +50,8 @@ json reading_json(const Reading& r) {
           {"pid_bandwidth_hz", r.pid_bandwidth_hz},
           {"pid_period_s", r.pid_period_s},
           {"estimator_initial_state", r.init_zero ? "zero" : "y_q(0), v = 0"},
-          {"rms_window_s", {r.rms_window.start_s, r.rms_window.end_s}},
-          {"max_window_s", {r.max_window.start_s, r.max_window.end_s}},
+          {"rms_window_s", {r.rms_window.begin_s, r.rms_window.end_s}},
+          {"max_window_s", {r.max_window.begin_s, r.max_window.end_s}},
           {"reset_interval_s", 50e-6},
           {"estimator_period_s", r.estimator_period_s},
           {"zeta", 0.707}};
@@ -115,8 +115,8 @@ std::vector<Reading> candidate_readings() {
               r.accel_filter_order = filt;
               r.init_zero = zero;
               r.pid_bandwidth_hz = pid;
-              r.rms_window = win == 0 ? Window{0.0, 0.1} : Window{0.1, 0.2};
-              r.max_window = Window{0.1, 0.2};
+              r.rms_window = win == 0 ? sim::TimeWindow{0.0, 0.1} : sim::TimeWindow{0.1, 0.2};
+              r.max_window = sim::TimeWindow{0.1, 0.2};
               r.name = std::string("est ") + (est < 1e-5 ? "1us" : "50us") + ", noise/" + (np < 1e-5 ? "1us" : "50us") +
                        (filt ? ", lp100" : "") + (zero ? ", init 0" : ", init y_q") +
                        (win == 0 ? ", rms [0,0.1)" : ", rms [0.1,0.2)") + ", pid " + fmt(pid, 0);
@@ -330,8 +330,8 @@ int reproduce(const ReproduceOptions& o) {
      << (reading.accel_filter_order ? ", through a first-order 100 Hz sensor filter" : ", sensor bandwidth not modelled")
      << "; PID (triple pole at " << fmt(reading.pid_bandwidth_hz, 0) << " Hz, period " << fmt(reading.pid_period_s * 1e6, 0)
      << " us) on the true position; estimators started at " << (reading.init_zero ? "zero" : "[y_q(0); 0]")
-     << "; RMS over t in [" << reading.rms_window.start_s << ", " << reading.rms_window.end_s << ") s; max over ["
-     << reading.max_window.start_s << ", " << reading.max_window.end_s << ") s.\n\n"
+     << "; RMS over t in [" << reading.rms_window.begin_s << ", " << reading.rms_window.end_s << ") s; max over ["
+     << reading.max_window.begin_s << ", " << reading.max_window.end_s << ") s.\n\n"
      << "| reading | stage | score | RKSE RMS@bw | SSE RMS@bw | quantizer RMS |\n|---|---|---|---|---|---|\n";
   std::vector<std::size_t> order(readings.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
@@ -354,12 +354,12 @@ int reproduce(const ReproduceOptions& o) {
     const Reading& r = readings[i];
     if (i == chosen || r.estimator_period_s != reading.estimator_period_s || r.noise_period_s != reading.noise_period_s ||
         r.accel_filter_order != reading.accel_filter_order || r.init_zero != reading.init_zero ||
-        r.pid_bandwidth_hz != reading.pid_bandwidth_hz || r.rms_window.start_s == reading.rms_window.start_s)
+        r.pid_bandwidth_hz != reading.pid_bandwidth_hz || r.rms_window.begin_s == reading.rms_window.begin_s)
       continue;
     const RowResult& a = cal_rows[chosen].row;
     const RowResult& b = cal_rows[i].row;
     const std::vector<double>& gb = cal_rows[i].grid;
-    md << "\n### Transient and steady state\n\nThe same reading with the RMS taken over t in [" << r.rms_window.start_s << ", "
+    md << "\n### Transient and steady state\n\nThe same reading with the RMS taken over t in [" << r.rms_window.begin_s << ", "
        << r.rms_window.end_s << ") s instead, at r = 50 um: RKSE " << fmt(b.rkse.rms_um[b.rkse.best]) << " um @ "
        << fmt(gb[b.rkse.best], 0) << " Hz, SSE " << fmt(b.sse.rms_um[b.sse.best]) << " um @ "
        << fmt(gb[b.sse.best], 0) << " Hz, quantizer " << fmt(b.quantizer_rms_um) << " um (with the chosen window: RKSE "

@@ -1,4 +1,4 @@
-// Output of runs: trace CSV (streamed to a temporary file, renamed into place on commit so that
+// Output of runs: trace CSV (streamed through rkse::io::AtomicFile to a temporary file, renamed into place on commit so that
 // no half-written file looks complete) and summary metrics (RMS and max|e| over a time window)
 // as JSON. error_stats / ErrorAccumulator is the project's one metric function.
 #pragma once
@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "rkse/io/atomic_file.hpp"
 #include "rkse/sim/simulator.hpp"
 
 namespace rkse::sim {
@@ -50,26 +51,6 @@ ErrorStats error_stats(const std::vector<double>& t_s, const std::vector<double>
 /// {"count", "rms", "max_abs", "t_max_s", "unit", "window": {"begin_s", "end_s"}} (end_s null if open).
 nlohmann::json to_json(const ErrorStats& s, const TimeWindow& w, const std::string& unit);
 
-/// A file written under `path + ".partial"` and renamed to `path` by commit(); destroyed without
-/// commit, the temporary is removed. Throws std::runtime_error naming the path on I/O errors.
-class AtomicFile {
- public:
-  explicit AtomicFile(std::string path);
-  ~AtomicFile();
-  AtomicFile(const AtomicFile&) = delete;
-  AtomicFile& operator=(const AtomicFile&) = delete;
-  std::FILE* get() noexcept { return f_; }
-  void write(const std::string& text);
-  void commit();
-  const std::string& path() const noexcept { return path_; }
-  const std::string& temp_path() const noexcept { return tmp_; }
-
- private:
-  std::string path_, tmp_;
-  std::FILE* f_ = nullptr;
-  std::vector<char> buf_;
-};
-
 /// Writes `j` (pretty, 2 spaces) to path atomically.
 void write_json_file(const std::string& path, const nlohmann::json& j);
 
@@ -87,7 +68,7 @@ class TraceWriter {
   std::size_t rows() const noexcept { return rows_; }
 
  private:
-  AtomicFile file_;
+  io::AtomicFile file_;  // written to path + ".partial", renamed on commit
   std::size_t n_extra_;
   std::size_t rows_ = 0;
   std::string line_;

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "rkse/sim/params.hpp"
-#include "rkse/studies/metrics.hpp"
+#include "rkse/sim/output.hpp"
 
 namespace rkse::studies {
 
@@ -26,8 +26,8 @@ struct Reading {
   double pid_bandwidth_hz = 50;       // the simple PID on the true position
   double pid_period_s = 50e-6;        // its period
   bool init_zero = true;              // estimators start at [0; 0]; else [y_q(0); 0]
-  Window rms_window{0.0, 0.1};        // samples counted by RMS(e_y), eq. (32)
-  Window max_window{0.1, 0.2};        // "max|e_y| in steady state"
+  sim::TimeWindow rms_window{0.0, 0.1};     // samples counted by RMS(e_y), eq. (32)
+  sim::TimeWindow max_window{0.1, 0.2};     // "max|e_y| in steady state"
 };
 
 struct SweepConfig {
