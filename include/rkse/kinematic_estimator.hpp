@@ -21,6 +21,7 @@
 #include <cstdint>
 #include <type_traits>
 
+#include "rkse/detail/count_delta.hpp"
 #include "rkse/detail/expm_zoh.hpp"
 #include "rkse/quantizer.hpp"
 #include "rkse/status.hpp"
@@ -64,6 +65,8 @@ class KinematicEstimator {
     valid_ = true;
     for (S x : all) valid_ = valid_ && std::isfinite(x);
     valid_ = valid_ && c.step_s > 0 && c.delta_um > 0 && c.ky > 0 && c.reset_interval_s >= 0 && c.h1 == S(1);
+    half_ = S(0.5) * c.delta_um;
+    reset_due_s_ = c.reset_interval_s * S(1 - 1e-6);
     return valid_ ? Status::ok : Status::invalid_config;
   }
 
@@ -128,34 +131,38 @@ class KinematicEstimator {
     else st |= Status::input_rejected;
     const Count prev = count_;
     if (count != prev) {
-      // Re-anchor: y_off relative to the new count. The difference of two int64 counts is exact;
-      // converting it to S rounds only for jumps beyond 2^24 (float) counts.
-      y_ -= static_cast<S>(count - prev) * c_.delta_um;
+      // Re-anchor: y_off relative to the new count (the difference is exact in int64 and rounded
+      // once; count_delta avoids signed overflow for corrupt readings across the int64 range).
+      const S jump = detail::count_delta<S>(count, prev);
+      y_ -= jump * c_.delta_um;
       count_ = count;
-    }
-    if (mode_ == ResetMode::reset) {
-      const S half = S(0.5) * c_.delta_um;
-      if (count != prev) {
+      if (mode_ == ResetMode::reset) {
         // eq. (26): reset to the boundary crossed last. For a one-level change this is the
         // midpoint (y_q(t) + y_q(t-))/2 of eq. (20)-(21); for a jump of several levels the
         // boundary next to the new level. Relative to the new count it is -Delta/2 going up and
         // +Delta/2 going down. y_hat is set to the boundary exactly (h1 = 1), v moves along H.
-        const S boundary = count > prev ? -half : half;
-        const S r = y_ - boundary;
+        const S boundary = count > prev ? -half_ : half_;
+        v_ -= c_.h2 * (y_ - boundary);
         y_ = boundary;
-        v_ -= c_.h2 * r;
         st |= Status::transition_reset;
-        const Count jump = count > prev ? count - prev : prev - count;
-        if (jump > 1) st |= Status::multi_level_jump;
+        if (jump > S(1.5) || jump < S(-1.5)) st |= Status::multi_level_jump;
       }
+    }
+    if (mode_ == ResetMode::reset) {
       // eq. (27) with (24): every reset interval T, clamp y_hat to within Delta/2 of y_q.
-      since_sat_s_ += h;
-      if (c_.reset_interval_s <= 0 || since_sat_s_ >= c_.reset_interval_s * S(1 - 1e-6)) {
-        since_sat_s_ = c_.reset_interval_s > 0 ? std::fmod(since_sat_s_, c_.reset_interval_s) : S(0);
-        if (since_sat_s_ > c_.reset_interval_s * S(1 - 1e-6)) since_sat_s_ = 0;
-        if (y_ > half || y_ < -half) {
-          const S sat = y_ > half ? half : -half;
-          const S r = y_ - sat;
+      bool due = true;
+      if (c_.reset_interval_s > 0) {
+        since_sat_s_ += h;
+        due = since_sat_s_ >= reset_due_s_;
+        if (due) {
+          since_sat_s_ -= c_.reset_interval_s;
+          if (!(since_sat_s_ >= 0 && since_sat_s_ < reset_due_s_)) since_sat_s_ = 0;  // h > T: restart the clock
+        }
+      }
+      if (due) {
+        const S sat = y_ > half_ ? half_ : (y_ < -half_ ? -half_ : y_);
+        const S r = y_ - sat;
+        if (r != 0) {
           y_ = sat;
           v_ -= c_.h2 * r;
           st |= Status::saturation_reset;
@@ -179,6 +186,7 @@ class KinematicEstimator {
   Count count_ = 0;
   S y_ = 0, v_ = 0, u_held_ = 0;
   S since_sat_s_ = 0;
+  S half_ = 5, reset_due_s_ = 0;  // Delta/2 and T (1 - 1e-6), from configure()
 };
 
 template <class S>

@@ -1,0 +1,173 @@
+// Cost of one estimator step (issue 6): BM_Step/<estimator>/<float|double>, one step per
+// iteration, so the reported time is ns per step. Input: a 100 um, 19.5 Hz sinusoid quantised to
+// Delta = 10 um and a_m with N(0, 0.5^2) m/s^2 noise per sample, precomputed (4096 samples,
+// exactly 4 periods, so the index wraps without a jump). The particle filter (not real-time) at
+// a few particle counts: BM_Step/pf/double/<N>.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "rkse/pf/particle_filter.hpp"
+#include "rkse/sim/random.hpp"
+#include "rkse/design/baselines.hpp"
+#include "rkse/design/kinematic.hpp"
+#include "rkse/diff_estimator.hpp"
+#include "rkse/kalman_estimator.hpp"
+#include "rkse/kinematic_estimator.hpp"
+#include "rkse/pll_estimator.hpp"
+
+namespace {
+
+namespace design = rkse::design;
+constexpr std::size_t kSamples = 4096;
+constexpr double kStep = 50e-6, kDelta = 10, kSigma = 0.5;
+
+struct Input {
+  std::vector<rkse::Count> count;
+  std::vector<double> a_m;
+};
+
+const Input& input() {
+  static const Input in = [] {
+    Input r;
+    rkse::sim::NormalGenerator noise(2024);
+    const double w = 2 * 3.14159265358979323846 * 4 / (kSamples * kStep), amp_m = 100e-6;
+    for (std::size_t k = 0; k < kSamples; ++k) {
+      const double t = static_cast<double>(k) * kStep;
+      r.count.push_back(rkse::quantize_count(1e6 * amp_m * std::sin(w * t), kDelta));
+      r.a_m.push_back(-amp_m * w * w * std::sin(w * t) + kSigma * noise.next());
+    }
+    return r;
+  }();
+  return in;
+}
+
+template <class S>
+struct Arrays {
+  std::vector<rkse::Count> count;
+  std::vector<S> a_m;
+  Arrays() : count(input().count) {
+    for (double a : input().a_m) a_m.push_back(static_cast<S>(a));
+  }
+};
+
+template <class S, class E>
+void run(benchmark::State& state, E& e) {
+  static const Arrays<S> in;
+  e.init(in.count[0], in.a_m[0]);
+  std::size_t k = 1;
+  for (auto _ : state) {
+    const std::size_t i = k++ & (kSamples - 1);
+    const rkse::Status st = e.step(in.count[i], in.a_m[i]);
+    benchmark::DoNotOptimize(st);
+    const double y = e.y_um();
+    const S v = e.v_mps();
+    benchmark::DoNotOptimize(y);
+    benchmark::DoNotOptimize(v);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+rkse::EstimatorCoeffs<double> kinematic_coeffs() {
+  design::KinematicSpec s;
+  s.bandwidth_hz = 30;
+  s.resolution_um = kDelta;
+  s.step_s = kStep;
+  return design::design_kinematic(s).coeffs;
+}
+
+design::KalmanDesign kalman(bool bias, rkse::KalmanGainMode mode) {
+  design::KalmanSpec s;
+  s.accel_noise_psd_m2ps3 = design::accel_psd_from_sample_std(kSigma, kStep);
+  s.bias_state = bias;
+  s.mode = mode;
+  s.resolution_um = kDelta;
+  s.step_s = kStep;
+  return design::design_kalman(s);
+}
+
+template <class S>
+auto coeffs(const rkse::EstimatorCoeffs<double>& c) {
+  if constexpr (std::is_same<S, float>::value) return design::to_float(c);
+  else return c;
+}
+template <class S>
+auto coeffs(const rkse::KalmanCoeffs<double>& c) {
+  if constexpr (std::is_same<S, float>::value) return design::to_float(c);
+  else return c;
+}
+template <class S>
+auto coeffs(const rkse::PllCoeffs<double>& c) {
+  if constexpr (std::is_same<S, float>::value) return design::to_float(c);
+  else return c;
+}
+template <class S>
+auto coeffs(const rkse::DiffCoeffs<double>& c) {
+  if constexpr (std::is_same<S, float>::value) return design::to_float(c);
+  else return c;
+}
+
+template <class S>
+void BM_Sse(benchmark::State& state) {
+  rkse::KinematicEstimator<S> e(coeffs<S>(kinematic_coeffs()), rkse::ResetMode::none);
+  run<S>(state, e);
+}
+template <class S>
+void BM_Rkse(benchmark::State& state) {
+  rkse::KinematicEstimator<S> e(coeffs<S>(kinematic_coeffs()), rkse::ResetMode::reset);
+  run<S>(state, e);
+}
+template <class S, int N, rkse::KalmanGainMode M>
+void BM_Kkf(benchmark::State& state) {
+  rkse::KalmanEstimator<S, N> e(coeffs<S>(kalman(N == 3, M).coeffs));
+  run<S>(state, e);
+}
+template <class S>
+void BM_Pll(benchmark::State& state) {
+  rkse::PllEstimator<S> e(coeffs<S>(design::design_pll({40, kDelta, kStep, 1e6}).coeffs));
+  run<S>(state, e);
+}
+template <class S>
+void BM_Diff(benchmark::State& state) {
+  rkse::DiffEstimator<S> e(coeffs<S>(design::design_diff({300, kDelta, kStep, 1e6}).coeffs));
+  run<S>(state, e);
+}
+void BM_Pf(benchmark::State& state) {
+  const auto kd = kalman(false, rkse::KalmanGainMode::steady_state);
+  rkse::pf::PfCoeffs<double> c;
+  c.ky = kd.coeffs.ky;
+  c.delta_um = kd.coeffs.delta_um;
+  c.step_s = kd.coeffs.step_s;
+  c.q_w = kd.coeffs.q_w;
+  c.noise_held = kd.coeffs.noise_held;
+  c.particles = state.range(0);
+  c.soft_um = 0.01 * kDelta;
+  rkse::pf::ParticleFilter<double> e(c);
+  run<double>(state, e);
+}
+
+using rkse::KalmanGainMode;
+[[maybe_unused]] const int registered = [] {
+  benchmark::RegisterBenchmark("BM_Step/sse/float", BM_Sse<float>);
+  benchmark::RegisterBenchmark("BM_Step/sse/double", BM_Sse<double>);
+  benchmark::RegisterBenchmark("BM_Step/rkse/float", BM_Rkse<float>);
+  benchmark::RegisterBenchmark("BM_Step/rkse/double", BM_Rkse<double>);
+  benchmark::RegisterBenchmark("BM_Step/kkf/float", BM_Kkf<float, 2, KalmanGainMode::steady_state>);
+  benchmark::RegisterBenchmark("BM_Step/kkf/double", BM_Kkf<double, 2, KalmanGainMode::steady_state>);
+  benchmark::RegisterBenchmark("BM_Step/kkf_tv/float", BM_Kkf<float, 2, KalmanGainMode::time_varying>);
+  benchmark::RegisterBenchmark("BM_Step/kkf_tv/double", BM_Kkf<double, 2, KalmanGainMode::time_varying>);
+  benchmark::RegisterBenchmark("BM_Step/kkf_bias/float", BM_Kkf<float, 3, KalmanGainMode::steady_state>);
+  benchmark::RegisterBenchmark("BM_Step/kkf_bias/double", BM_Kkf<double, 3, KalmanGainMode::steady_state>);
+  benchmark::RegisterBenchmark("BM_Step/kkf_bias_tv/float", BM_Kkf<float, 3, KalmanGainMode::time_varying>);
+  benchmark::RegisterBenchmark("BM_Step/kkf_bias_tv/double", BM_Kkf<double, 3, KalmanGainMode::time_varying>);
+  benchmark::RegisterBenchmark("BM_Step/pll/float", BM_Pll<float>);
+  benchmark::RegisterBenchmark("BM_Step/pll/double", BM_Pll<double>);
+  benchmark::RegisterBenchmark("BM_Step/diff/float", BM_Diff<float>);
+  benchmark::RegisterBenchmark("BM_Step/diff/double", BM_Diff<double>);
+  benchmark::RegisterBenchmark("BM_Step/pf/double", BM_Pf)->Arg(100)->Arg(1000)->Arg(10000);  // .../<N>
+  return 0;
+}();
+
+}  // namespace

@@ -1,0 +1,88 @@
+// Instruction counts per step for `scripts/callgrind-steps.sh`: runs 1e6 steps of one estimator
+// (argv[1]) on precomputed inputs (a 100 um sinusoid through a 10 um encoder, noisy a_m) inside
+// run_steps(), which callgrind counts alone (--toggle-collect). "none" runs the same loop with a
+// do-nothing estimator so that the loop's own cost can be subtracted.
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <vector>
+
+#include "rkse/design/baselines.hpp"
+#include "rkse/design/kinematic.hpp"
+#include "rkse/diff_estimator.hpp"
+#include "rkse/kalman_estimator.hpp"
+#include "rkse/kinematic_estimator.hpp"
+#include "rkse/pll_estimator.hpp"
+#include "rkse/sim/random.hpp"
+
+namespace design = rkse::design;
+static std::vector<rkse::Count> cnt;
+static std::vector<double> am;
+volatile double sink_y, sink_v;
+volatile unsigned sink_s;
+
+template <class E>
+__attribute__((noinline)) void run_steps(E& e, int n) {
+  e.init(cnt[0], am[0]);
+  for (int k = 1; k < n; ++k) {
+    const std::size_t i = static_cast<std::size_t>(k) & 4095;
+    sink_s = rkse::bits(e.step(cnt[i], am[i]));
+    sink_y = e.y_um();
+    sink_v = e.v_mps();
+  }
+}
+
+struct None {
+  void init(rkse::Count, double) {}
+  rkse::Status step(rkse::Count c, double a) {
+    y = static_cast<double>(c);
+    v = a;
+    return rkse::Status::ok;
+  }
+  double y_um() const { return y; }
+  double v_mps() const { return v; }
+  double y = 0, v = 0;
+};
+
+int main(int argc, char** argv) {
+  rkse::sim::NormalGenerator noise(2024);
+  const double w = 2 * 3.14159265358979323846 * 4 / (4096 * 50e-6);
+  for (int k = 0; k < 4096; ++k) {
+    const double t = k * 50e-6;
+    cnt.push_back(rkse::quantize_count(100 * std::sin(w * t), 10.0));
+    am.push_back(-100e-6 * w * w * std::sin(w * t) + 0.5 * noise.next());
+  }
+  const int n = 1000000;
+  const char* which = argc > 1 ? argv[1] : "none";
+  design::KinematicSpec ks;
+  ks.bandwidth_hz = 30;
+  design::KalmanSpec kk;
+  kk.accel_noise_psd_m2ps3 = design::accel_psd_from_sample_std(0.5, 50e-6);
+  if (!std::strcmp(which, "none")) {
+    None e;
+    run_steps(e, n);
+  } else if (!std::strcmp(which, "sse")) {
+    rkse::KinematicEstimator<double> e(design::design_kinematic(ks).coeffs, rkse::ResetMode::none);
+    run_steps(e, n);
+  } else if (!std::strcmp(which, "rkse")) {
+    rkse::KinematicEstimator<double> e(design::design_kinematic(ks).coeffs, rkse::ResetMode::reset);
+    run_steps(e, n);
+  } else if (!std::strcmp(which, "kkf")) {
+    rkse::Kkf<double> e(design::design_kalman(kk).coeffs);
+    run_steps(e, n);
+  } else if (!std::strcmp(which, "kkf_tv")) {
+    kk.mode = rkse::KalmanGainMode::time_varying;
+    rkse::Kkf<double> e(design::design_kalman(kk).coeffs);
+    run_steps(e, n);
+  } else if (!std::strcmp(which, "pll")) {
+    rkse::PllEstimator<double> e(design::design_pll({40, 10, 50e-6, 1e6}).coeffs);
+    run_steps(e, n);
+  } else if (!std::strcmp(which, "diff")) {
+    rkse::DiffEstimator<double> e(design::design_diff({300, 10, 50e-6, 1e6}).coeffs);
+    run_steps(e, n);
+  } else {
+    std::fprintf(stderr, "unknown estimator '%s'\n", which);
+    return 2;
+  }
+  return 0;
+}

@@ -1,0 +1,239 @@
+// Kinematic Kalman filter (kkf) of Jeon & Tomizuka (2007), the paper's reference [21]: the
+// accelerometer reading a_m is the input of the kinematic model, the encoder position the
+// measurement. One step per sample, same discrete-time semantics as kinematic_estimator.hpp.
+//
+// Model (continuous, balanced units: y in um, w = k_y v in um/s, beta = k_y b_a in um/s^2):
+//   dy/dt = w,  dw/dt = k_y a_m - beta - n_w,  dbeta/dt = n_b  (bias state optional, N = 3),
+// with a_m = a + b_a + n_a, n_w = k_y n_a white with two-sided density q_w = k_y^2 q_a and n_b a
+// bias random walk of density q_beta. Measurement y_q(k) = y(t_k) + e_q, e_q ~ (0, R = Delta^2/12).
+//
+// Discretisation over h (exact ZOH of the held a_m):
+//   Phi = [[1, h, -h^2/2], [0, 1, -h], [0, 0, 1]],  Gamma = [h^2/2; h; 0] (times k_y a_m),
+//   Q = int_0^h Phi(s) G Q_c G^T Phi(s)^T ds, G Q_c G^T = diag(0, q_w, q_beta):
+//     q_w   * [[h^3/3, h^2/2, 0], [h^2/2, h, 0], [0, 0, 0]]
+//   + q_beta * [[h^5/20, h^4/8, -h^3/6], [h^4/8, h^3/3, -h^2/2], [-h^3/6, -h^2/2, h]].
+//   When the accelerometer noise is a sample held over each period (noise_held = 1) instead of
+//   continuous white noise, its contribution is exact as (q_w / h) Gamma Gamma^T
+//   = q_w [[h^3/4, h^2/2], [h^2/2, h]] (sample variance sigma^2 = q_a / h).
+//
+// Step k: x(t_k-) = Phi x(t_{k-1}) + Gamma k_y a_m(k-1), P- = Phi P Phi^T + Q; then the measurement
+// of sample k: K = P- C^T / (C P- C^T + R), x = x- + K (y_q(k) - C x-), Joseph form
+// P = (I - K C) P- (I - K C)^T + K R K^T, kept symmetric. In steady-state mode K is the design-time
+// gain from the DARE (rkse::design::design_kalman) and P is not propagated.
+//
+// Anchoring as in kinematic_estimator.hpp: the position is an int64 count plus an offset; after
+// re-anchoring to the new count the innovation y_q(k) - C x- is simply -y_off.
+#pragma once
+#include <cmath>
+#include <cstdint>
+#include <type_traits>
+
+#include "rkse/detail/count_delta.hpp"
+#include "rkse/quantizer.hpp"
+#include "rkse/status.hpp"
+
+namespace rkse {
+
+/// Time-varying covariance (full Kalman filter) or the design-time steady-state gain.
+enum class KalmanGainMode : std::uint8_t { steady_state = 0, time_varying = 1 };
+
+/// Coefficients from rkse::design::design_kalman. All matrices in balanced units (um, um/s,
+/// um/s^2); 3x3 storage, the 2-state filter uses the upper-left 2x2.
+template <class S>
+struct KalmanCoeffs {
+  S ky = S(1e6);             // um per m, eq. (12)
+  S delta_um = 10;           // Delta, eq. (3)
+  S step_s = S(50e-6);       // nominal h
+  S q_w = 0;                 // k_y^2 q_a, um^2/s^3 (continuous two-sided density of n_w)
+  S q_beta = 0;              // bias random-walk density, um^2/s^5 (3-state filter only)
+  S noise_held = 0;          // 1: a_m noise is one sample held over h; 0: continuous white
+  S r_um2 = S(100.0 / 12);   // R = Delta^2 / 12
+  KalmanGainMode mode = KalmanGainMode::steady_state;
+  S phi[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  S gamma[3] = {0, 0, 0};    // input column for k_y a_m
+  S q[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};  // discrete Q for the nominal h
+  S k[3] = {0, 0, 0};        // steady-state (a posteriori) gain, balanced units
+  S p0[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};  // covariance at init (time-varying mode)
+};
+
+namespace detail {
+/// Phi, Gamma and Q of the balanced kinematic model over h (closed form, see the file comment).
+template <class S>
+inline void kalman_discretize(S h, S q_w, S q_beta, bool held, S phi[3][3], S gamma[3], S q[3][3]) noexcept {
+  const S h2 = h * h, h3 = h2 * h, h4 = h3 * h, h5 = h4 * h;
+  const S p[3][3] = {{1, h, -h2 / 2}, {0, 1, -h}, {0, 0, 1}};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) phi[i][j] = p[i][j];
+  gamma[0] = h2 / 2;
+  gamma[1] = h;
+  gamma[2] = 0;
+  const S qyy = held ? h3 / 4 : h3 / 3;
+  q[0][0] = q_w * qyy + q_beta * h5 / 20;
+  q[0][1] = q[1][0] = q_w * h2 / 2 + q_beta * h4 / 8;
+  q[1][1] = q_w * h + q_beta * h3 / 3;
+  q[0][2] = q[2][0] = -q_beta * h3 / 6;
+  q[1][2] = q[2][1] = -q_beta * h2 / 2;
+  q[2][2] = q_beta * h;
+}
+}  // namespace detail
+
+/// N = 2: x = [y; v]. N = 3: x = [y; v; b_a] with the accelerometer-bias state.
+template <class S, int N = 2>
+class KalmanEstimator {
+  static_assert(std::is_floating_point<S>::value, "Scalar must be float or double");
+  static_assert(N == 2 || N == 3, "2 states (y, v) or 3 (y, v, accelerometer bias)");
+
+ public:
+  static constexpr int kStates = N;
+  KalmanEstimator() noexcept = default;
+  explicit KalmanEstimator(const KalmanCoeffs<S>& c) noexcept { configure(c); }
+
+  /// Install coefficients; invalid_config if any is non-finite, h, Delta, k_y or R <= 0, a noise
+  /// density < 0, or P0 / Q not symmetric.
+  Status configure(const KalmanCoeffs<S>& c) noexcept {
+    c_ = c;
+    initialized_ = false;
+    valid_ = std::isfinite(c.ky) && std::isfinite(c.delta_um) && std::isfinite(c.step_s) && std::isfinite(c.q_w) &&
+             std::isfinite(c.q_beta) && std::isfinite(c.noise_held) && std::isfinite(c.r_um2);
+    for (int i = 0; i < 3; ++i) {
+      valid_ = valid_ && std::isfinite(c.gamma[i]) && std::isfinite(c.k[i]);
+      for (int j = 0; j < 3; ++j)
+        valid_ = valid_ && std::isfinite(c.phi[i][j]) && std::isfinite(c.q[i][j]) && std::isfinite(c.p0[i][j]) &&
+                 c.q[i][j] == c.q[j][i] && c.p0[i][j] == c.p0[j][i];
+    }
+    valid_ = valid_ && c.ky > 0 && c.delta_um > 0 && c.step_s > 0 && c.r_um2 > 0 && c.q_w >= 0 && c.q_beta >= 0 &&
+             (c.mode == KalmanGainMode::steady_state || c.mode == KalmanGainMode::time_varying);
+    return valid_ ? Status::ok : Status::invalid_config;
+  }
+
+  /// State at t_0: offset (um, relative to count*Delta), v (m/s), bias (m/s^2, N = 3); P = P0.
+  Status init(Count count, S a_m0, S y_offset_um = 0, S v_mps = 0, S bias_mps2 = 0) noexcept {
+    if (!valid_) return Status::invalid_config;
+    Status st = Status::ok;
+    count_ = count;
+    const S in[3] = {y_offset_um, v_mps * c_.ky, bias_mps2 * c_.ky};
+    for (int i = 0; i < 3; ++i) {
+      x_[i] = (i < N && std::isfinite(in[i])) ? in[i] : S(0);
+      if (i < N && !std::isfinite(in[i])) st |= Status::input_rejected;
+    }
+    u_held_ = 0;
+    if (std::isfinite(a_m0 * c_.ky)) u_held_ = a_m0 * c_.ky;
+    else st |= Status::input_rejected;
+    reset_covariance();
+    initialized_ = true;
+    return st;
+  }
+
+  /// One sample at the nominal period.
+  Status step(Count count, S a_m) noexcept { return advance(count, a_m, c_.phi, c_.gamma, c_.q, Status::ok); }
+
+  /// One sample after an arbitrary period h (s): Phi, Gamma, Q recomputed in closed form. In
+  /// steady-state mode the design-time gain is kept (it is the gain for the nominal h).
+  Status step(Count count, S a_m, S h_s) noexcept {
+    if (!(std::isfinite(h_s) && h_s > 0)) return Status::step_rejected;
+    if (std::fabs(h_s - c_.step_s) <= S(1e-6) * c_.step_s) return step(count, a_m);
+    S phi[3][3], gamma[3], q[3][3];
+    detail::kalman_discretize(h_s, c_.q_w, c_.q_beta, c_.noise_held > S(0.5), phi, gamma, q);
+    return advance(count, a_m, phi, gamma, q, Status::rediscretized);
+  }
+
+  Count count() const noexcept { return count_; }
+  S y_offset_um() const noexcept { return x_[0]; }
+  double y_um() const noexcept { return absolute_position(count_, x_[0], static_cast<double>(c_.delta_um)); }
+  S v_mps() const noexcept { return x_[1] / c_.ky; }
+  /// Accelerometer bias estimate b_a (m/s^2); 0 for the 2-state filter.
+  S bias_mps2() const noexcept { return N == 3 ? x_[2] / c_.ky : S(0); }
+  /// Covariance entry (balanced units um, um/s, um/s^2): the a posteriori P of the last step
+  /// (time-varying mode); P0 in steady-state mode.
+  S p(int i, int j) const noexcept { return p_[i][j]; }
+  /// Gain used in the last step (balanced units).
+  S gain(int i) const noexcept { return k_[i]; }
+  bool initialized() const noexcept { return initialized_; }
+  bool valid() const noexcept { return valid_; }
+  const KalmanCoeffs<S>& coeffs() const noexcept { return c_; }
+
+ private:
+  void reset_covariance() noexcept {
+    for (int i = 0; i < 3; ++i) {
+      k_[i] = c_.k[i];
+      for (int j = 0; j < 3; ++j) p_[i][j] = c_.p0[i][j];
+    }
+  }
+
+  Status advance(Count count, S a_m, const S (&phi)[3][3], const S (&gamma)[3], const S (&q)[3][3], Status st) noexcept {
+    if (!valid_) return Status::invalid_config;
+    if (!initialized_) return init(count, a_m) | Status::not_initialized;
+    // Propagation over [t_{k-1}, t_k] with a_m(k-1) held; y_q(k-1) - c Delta = 0 (anchoring).
+    S xp[N];
+    for (int i = 0; i < N; ++i) {
+      S s = gamma[i] * u_held_;
+      for (int j = 0; j < N; ++j) s += phi[i][j] * x_[j];
+      xp[i] = s;
+    }
+    if (std::isfinite(a_m * c_.ky)) u_held_ = a_m * c_.ky;  // k_y a_m may overflow in float
+    else st |= Status::input_rejected;
+    if (count != count_) {
+      xp[0] -= detail::count_delta<S>(count, count_) * c_.delta_um;
+      count_ = count;
+    }
+    const S innovation = -xp[0];  // y_q(k) - C x-, with y_q(k) = count * Delta
+    if (c_.mode == KalmanGainMode::time_varying) {
+      // P- = Phi P Phi^T + Q
+      S t[N][N], pm[N][N];
+      for (int i = 0; i < N; ++i)
+        for (int j = 0; j < N; ++j) {
+          S s = 0;
+          for (int l = 0; l < N; ++l) s += phi[i][l] * p_[l][j];
+          t[i][j] = s;
+        }
+      for (int i = 0; i < N; ++i)
+        for (int j = i; j < N; ++j) {
+          S s = q[i][j];
+          for (int l = 0; l < N; ++l) s += t[i][l] * phi[j][l];
+          pm[i][j] = s;
+          pm[j][i] = s;
+        }
+      const S sv = pm[0][0] + c_.r_um2;  // C P- C^T + R > 0 (R > 0, P- >= 0)
+      for (int i = 0; i < N; ++i) k_[i] = pm[i][0] / sv;
+      // Joseph form: M = (I - K C) P-, P = M (I - K C)^T + R K K^T, upper triangle mirrored.
+      S m[N][N];
+      for (int i = 0; i < N; ++i)
+        for (int j = 0; j < N; ++j) m[i][j] = pm[i][j] - k_[i] * pm[0][j];
+      for (int i = 0; i < N; ++i)
+        for (int j = i; j < N; ++j) {
+          const S s = m[i][j] - m[i][0] * k_[j] + c_.r_um2 * k_[i] * k_[j];
+          p_[i][j] = s;
+          p_[j][i] = s;
+        }
+    }
+    for (int i = 0; i < N; ++i) x_[i] = xp[i] + k_[i] * innovation;
+    bool finite = true;
+    for (int i = 0; i < N; ++i) finite = finite && std::isfinite(x_[i]);
+    if (c_.mode == KalmanGainMode::time_varying)
+      for (int i = 0; i < N; ++i)
+        for (int j = i; j < N; ++j) finite = finite && std::isfinite(p_[i][j]);
+    if (!finite) {
+      // Only reachable through overflow of absurd inputs: fall back to the reading at rest.
+      for (S& xi : x_) xi = 0;
+      reset_covariance();
+      st |= Status::input_rejected;
+    }
+    return st;
+  }
+
+  KalmanCoeffs<S> c_{};
+  bool valid_ = false;
+  bool initialized_ = false;
+  Count count_ = 0;
+  S x_[3] = {0, 0, 0};
+  S u_held_ = 0;  // k_y a_m(k-1), um/s^2
+  S p_[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+  S k_[3] = {0, 0, 0};
+};
+
+template <class S>
+using Kkf = KalmanEstimator<S, 2>;
+template <class S>
+using KkfBias = KalmanEstimator<S, 3>;
+
+}  // namespace rkse

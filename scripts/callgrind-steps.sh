@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Instructions per estimator step, counted by callgrind (repeatable, unlike timings):
+# (Ir of run_steps with the estimator - Ir with a do-nothing estimator) / 1e6 steps.
+# Usage: scripts/callgrind-steps.sh [build-dir] [estimator ...]
+set -euo pipefail
+build=${1:-build}
+shift || true
+names=("$@")
+((${#names[@]})) || names=(sse rkse kkf kkf_tv pll diff)
+bin="$build/bin/rkse_callgrind_steps"
+tmp=$(mktemp -d)
+count() {
+  valgrind --tool=callgrind --toggle-collect='*run_steps*' --callgrind-out-file="$tmp/$1.out" "$bin" "$1" >/dev/null 2>&1
+  callgrind_annotate "$tmp/$1.out" 2>/dev/null | awk '/PROGRAM TOTALS/ {gsub(",", "", $1); print $1; exit}'
+}
+base=$(count none)
+printf 'estimator instructions_per_step\n'
+for n in "${names[@]}"; do
+  ir=$(count "$n")
+  awk -v a="$ir" -v b="$base" -v n="$n" 'BEGIN { printf "%s %.1f\n", n, (a - b) / 1e6 }'
+done
+rm -rf "$tmp"

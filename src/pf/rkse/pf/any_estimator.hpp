@@ -1,0 +1,101 @@
+// One type for every estimator of the comparison (issue 6), so that a study or `rkse replay`
+// can select one by name and drive it through the same step interface. Not part of the real-time
+// core: a std::variant over the core step objects (which stay allocation-free inside) and the
+// particle filter (which is not real-time).
+#pragma once
+#include <optional>
+#include <string_view>
+#include <variant>
+
+#include "rkse/diff_estimator.hpp"
+#include "rkse/kalman_estimator.hpp"
+#include "rkse/kinematic_estimator.hpp"
+#include "rkse/pf/particle_filter.hpp"
+#include "rkse/pll_estimator.hpp"
+
+namespace rkse::pf {
+
+/// Estimator names of the comparison: sse, rkse, kkf, pll, diff, pf (kkf with the bias state is
+/// "kkf" with a tuning flag; kind kkf_bias here).
+enum class EstimatorKind { sse, rkse, kkf, kkf_bias, pll, diff, pf };
+
+constexpr std::string_view estimator_name(EstimatorKind k) noexcept {
+  switch (k) {
+    case EstimatorKind::sse: return "sse";
+    case EstimatorKind::rkse: return "rkse";
+    case EstimatorKind::kkf: return "kkf";
+    case EstimatorKind::kkf_bias: return "kkf";
+    case EstimatorKind::pll: return "pll";
+    case EstimatorKind::diff: return "diff";
+    case EstimatorKind::pf: return "pf";
+  }
+  return "";
+}
+
+/// sse, rkse, kkf, pll, diff, pf -> kind; nullopt for anything else.
+inline std::optional<EstimatorKind> parse_estimator(std::string_view name) noexcept {
+  for (EstimatorKind k : {EstimatorKind::sse, EstimatorKind::rkse, EstimatorKind::kkf, EstimatorKind::pll,
+                          EstimatorKind::diff, EstimatorKind::pf})
+    if (estimator_name(k) == name) return k;
+  return std::nullopt;
+}
+
+template <class S>
+class AnyEstimator {
+ public:
+  using Variant = std::variant<KinematicEstimator<S>, Kkf<S>, KkfBias<S>, PllEstimator<S>, DiffEstimator<S>,
+                               ParticleFilter<S>>;
+
+  static AnyEstimator sse(const EstimatorCoeffs<S>& c) {
+    return AnyEstimator(EstimatorKind::sse, Variant(std::in_place_index<0>, c, ResetMode::none));
+  }
+  static AnyEstimator rkse(const EstimatorCoeffs<S>& c) {
+    return AnyEstimator(EstimatorKind::rkse, Variant(std::in_place_index<0>, c, ResetMode::reset));
+  }
+  /// kkf with 2 states, or 3 (bias) when `bias_state` (coefficients from design_kalman with the
+  /// same choice).
+  static AnyEstimator kkf(const KalmanCoeffs<S>& c, bool bias_state) {
+    if (bias_state) return AnyEstimator(EstimatorKind::kkf_bias, Variant(std::in_place_index<2>, c));
+    return AnyEstimator(EstimatorKind::kkf, Variant(std::in_place_index<1>, c));
+  }
+  static AnyEstimator pll(const PllCoeffs<S>& c) {
+    return AnyEstimator(EstimatorKind::pll, Variant(std::in_place_index<3>, c));
+  }
+  static AnyEstimator diff(const DiffCoeffs<S>& c) {
+    return AnyEstimator(EstimatorKind::diff, Variant(std::in_place_index<4>, c));
+  }
+  static AnyEstimator pf(const PfCoeffs<S>& c) {
+    return AnyEstimator(EstimatorKind::pf, Variant(std::in_place_index<5>, c));
+  }
+
+  EstimatorKind kind() const noexcept { return kind_; }
+  std::string_view name() const noexcept { return estimator_name(kind_); }
+  bool valid() const noexcept {
+    return std::visit([](const auto& e) { return e.valid(); }, v_);
+  }
+
+  Status init(Count count, S a_m) {
+    return std::visit([&](auto& e) { return e.init(count, a_m); }, v_);
+  }
+  Status step(Count count, S a_m) {
+    return std::visit([&](auto& e) { return e.step(count, a_m); }, v_);
+  }
+  Status step(Count count, S a_m, S h_s) {
+    return std::visit([&](auto& e) { return e.step(count, a_m, h_s); }, v_);
+  }
+  double y_um() const noexcept {
+    return std::visit([](const auto& e) { return e.y_um(); }, v_);
+  }
+  S v_mps() const noexcept {
+    return std::visit([](const auto& e) { return e.v_mps(); }, v_);
+  }
+  Variant& variant() noexcept { return v_; }
+  const Variant& variant() const noexcept { return v_; }
+
+ private:
+  AnyEstimator(EstimatorKind k, Variant v) : kind_(k), v_(std::move(v)) {}
+  EstimatorKind kind_;
+  Variant v_;
+};
+
+}  // namespace rkse::pf
