@@ -10,7 +10,8 @@
 #include "rkse/design/kinematic.hpp"
 #include "rkse/io/atomic_file.hpp"
 #include "rkse/io/errors.hpp"
-#include "rkse/io/replay.hpp"
+#include "rkse/io/format.hpp"
+#include "rkse/studies/replay.hpp"
 
 namespace rkse::cli {
 
@@ -110,7 +111,7 @@ void add_design_command(CLI::App& app) {
 
 void add_replay_command(CLI::App& app) {
   auto flags = std::make_shared<EstimatorFlags>();
-  auto opt = std::make_shared<io::ReplayOptions>();
+  auto opt = std::make_shared<studies::ReplayOptions>();
   auto input = std::make_shared<std::string>();
   auto output = std::make_shared<std::string>("-");
   auto step_s = std::make_shared<double>(0);
@@ -118,7 +119,16 @@ void add_replay_command(CLI::App& app) {
   auto init_v = std::make_shared<double>(0);
   CLI::App* cmd = app.add_subcommand("replay", "Run an estimator over a CSV log (t_s,y_q_um,a_m_mps2)");
   add_estimator_flags(cmd, *flags);
-  cmd->add_option("--estimator", opt->estimator, "Estimator: sse or rkse")->check(CLI::IsMember({"sse", "rkse"}))->capture_default_str();
+  cmd->add_option("--estimator", opt->estimator, "Estimator: sse, rkse, kkf, pll, diff, pf")
+      ->check(CLI::IsMember({"sse", "rkse", "kkf", "pll", "diff", "pf"}))->capture_default_str();
+  auto kalman_mode = std::make_shared<std::string>("steady");
+  cmd->add_option("--accel-noise-psd", opt->kalman.accel_noise_psd_m2ps3,
+                  "kkf/pf: accelerometer white-noise density q_a, (m/s^2)^2/Hz")->check(PositiveFinite)->capture_default_str();
+  cmd->add_option("--kalman-mode", *kalman_mode, "kkf: steady (DARE gain) or time-varying")
+      ->check(CLI::IsMember({"steady", "time-varying"}))->capture_default_str();
+  cmd->add_flag("--bias-state", opt->kalman.bias_state, "kkf: estimate an accelerometer bias (3 states)");
+  cmd->add_option("--particles", opt->particles, "pf: number of particles")->check(CLI::Range(1, 10000000))->capture_default_str();
+  cmd->add_option("--seed", opt->seed, "pf: random seed")->capture_default_str();
   cmd->add_option("--input", *input, "Input CSV (- for stdin)")->required();
   cmd->add_option("--output", *output, "Output CSV t_s,y_hat_um,v_hat_mps (- for stdout)")->capture_default_str();
   cmd->add_option("--step-s", *step_s, "Nominal sample period, s (default: the log's first interval)")->check(PositiveFinite);
@@ -126,7 +136,8 @@ void add_replay_command(CLI::App& app) {
   auto* ov = cmd->add_option("--initial-v-mps", *init_v, "Initial velocity estimate, m/s (default 0)")->check(Finite);
   cmd->add_flag("--skip-bad-rows", opt->skip_bad_rows, "Skip, count and report bad rows instead of stopping");
   cmd->callback([=] {
-    io::ReplayOptions o = *opt;
+    studies::ReplayOptions o = *opt;
+    o.kalman.mode = *kalman_mode == "time-varying" ? KalmanGainMode::time_varying : KalmanGainMode::steady_state;
     o.spec = spec_from(*flags, *step_s);
     if (oy->count()) o.initial_y_um = *init_y;
     if (ov->count()) o.initial_v_mps = *init_v;
@@ -138,7 +149,7 @@ void add_replay_command(CLI::App& app) {
       in = &file;
     }
     io::AtomicFile out(*output);
-    const io::ReplaySummary s = io::replay(o, *in, *input == "-" ? "<stdin>" : *input, out.stream());
+    const studies::ReplaySummary s = studies::replay(o, *in, *input == "-" ? "<stdin>" : *input, out.stream());
     out.commit();
     std::cerr << "rkse replay: " << s.rows << " rows, " << s.transition_resets << " transition resets, "
               << s.saturation_resets << " saturation resets, " << s.rediscretized << " off-nominal periods";

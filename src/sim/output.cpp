@@ -1,5 +1,7 @@
 #include "rkse/sim/output.hpp"
 
+#include "rkse/io/format.hpp"
+
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -67,20 +69,6 @@ void write_json_file(const std::string& path, const nlohmann::json& j) {
 
 namespace {
 
-void append_number(std::string& out, double x) {
-  if (std::isnan(x)) {
-    out += "nan";
-    return;
-  }
-  if (std::isinf(x)) {
-    out += x > 0 ? "inf" : "-inf";
-    return;
-  }
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, x);
-  out.append(buf, r.ptr);
-}
-
 bool valid_name(const std::string& n) {
   if (n.empty()) return false;
   for (char c : n) {
@@ -116,14 +104,14 @@ void TraceWriter::row(const Sample& s, const double* extras, std::size_t n) {
     throw std::invalid_argument("trace row with " + std::to_string(n) + " extra values, header has " +
                                 std::to_string(n_extra_));
   line_.clear();
-  append_number(line_, s.t_s);
+  io::append_double(line_, s.t_s);
   const double vals[] = {s.y_um, s.v_mps, s.a_mps2};
-  for (double v : vals) line_ += ',', append_number(line_, v);
+  for (double v : vals) line_ += ',', io::append_double(line_, v);
   line_ += ',';
   line_ += std::to_string(s.count);
   const double rest[] = {s.y_q_um, s.a_m_mps2, s.u_v, s.d_n, s.ref.y_um};
-  for (double v : rest) line_ += ',', append_number(line_, v);
-  for (std::size_t i = 0; i < n; ++i) line_ += ',', append_number(line_, extras[i]);
+  for (double v : rest) line_ += ',', io::append_double(line_, v);
+  for (std::size_t i = 0; i < n; ++i) line_ += ',', io::append_double(line_, extras[i]);
   line_ += '\n';
   file_.write(line_);
   ++rows_;

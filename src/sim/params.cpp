@@ -1,22 +1,16 @@
 #include "rkse/sim/params.hpp"
 
+#include "rkse/io/format.hpp"
+
 #include <charconv>
 #include <cmath>
 
 namespace rkse::sim {
 
-std::string format_number(double x) {
-  if (std::isnan(x)) return "nan";
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, x);
-  return std::string(buf, r.ptr);
-}
-
 namespace {
 
 [[noreturn]] void fail(const std::string& name, double value, const std::string& what) {
-  throw ConfigError(name, format_number(value), what);
+  throw ConfigError(name, io::format_double(value), what);
 }
 
 void finite(const std::string& n, double x) {
@@ -37,10 +31,10 @@ std::int64_t steps_per(double period_s, double step_s, const std::string& parame
   positive(parameter, period_s);
   positive("loop.step_s", step_s);
   const double ratio = period_s / step_s;
-  if (ratio > 9e15) fail(parameter, period_s, "too many steps of loop.step_s = " + format_number(step_s));
+  if (ratio > 9e15) fail(parameter, period_s, "too many steps of loop.step_s = " + io::format_double(step_s));
   const double n = std::round(ratio);
   if (n < 1 || std::fabs(ratio - n) > 1e-9 * ratio)
-    fail(parameter, period_s, "must be an integer multiple of loop.step_s = " + format_number(step_s) + " (ratio " + format_number(ratio) + ")");
+    fail(parameter, period_s, "must be an integer multiple of loop.step_s = " + io::format_double(step_s) + " (ratio " + io::format_double(ratio) + ")");
   return static_cast<std::int64_t>(n);
 }
 
@@ -53,7 +47,7 @@ void validate(const Scenario& s) {
   finite("plant.travel_min_m", p.travel_min_m);
   finite("plant.travel_max_m", p.travel_max_m);
   if (!(p.travel_max_m > p.travel_min_m))
-    fail("plant.travel_max_m", p.travel_max_m, "must be > plant.travel_min_m = " + format_number(p.travel_min_m));
+    fail("plant.travel_max_m", p.travel_max_m, "must be > plant.travel_min_m = " + io::format_double(p.travel_min_m));
   finite("plant.initial_position_um", p.initial_position_um);
   const double y0_m = p.initial_position_um * 1e-6;
   if (y0_m < p.travel_min_m || y0_m > p.travel_max_m)

@@ -8,6 +8,8 @@
 #include <toml++/toml.h>
 #include <vector>
 
+#include "rkse/io/format.hpp"
+
 namespace rkse::sim {
 namespace {
 
@@ -145,7 +147,7 @@ std::vector<Field> fields(Scenario& s) {
 std::string node_text(const toml::node& n) {
   if (n.is_table()) return "<table>";
   if (n.is_array()) return "<array>";
-  if (auto x = n.as_floating_point()) return format_number(x->get());
+  if (auto x = n.as_floating_point()) return io::format_double(x->get());
   if (auto x = n.as_integer()) return std::to_string(x->get());
   if (auto x = n.as_boolean()) return x->get() ? "true" : "false";
   if (auto x = n.as_string()) {
@@ -352,7 +354,7 @@ std::string scenario_to_toml(const Scenario& s_in) {
     os << f.key << " = ";
     switch (f.kind) {
       case Kind::real: {
-        std::string t = format_number(*f.d);
+        std::string t = io::format_double(*f.d);
         if (t.find_first_of(".en") == std::string::npos) t += ".0";  // a TOML float
         os << t;
         break;

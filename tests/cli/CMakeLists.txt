@@ -2,5 +2,5 @@
 add_test(NAME cli_bad_inputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_table.sh $<TARGET_FILE:rkse>
   ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs.tsv ${CMAKE_CURRENT_BINARY_DIR}/bad_inputs_work)
 add_executable(rkse_io_tests replay_test.cpp)
-target_link_libraries(rkse_io_tests PRIVATE rkse_io GTest::gtest_main rkse_warnings)
+target_link_libraries(rkse_io_tests PRIVATE rkse_studies GTest::gtest_main rkse_warnings)
 gtest_discover_tests(rkse_io_tests DISCOVERY_TIMEOUT 60)

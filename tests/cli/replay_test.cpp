@@ -11,7 +11,8 @@
 
 #include "rkse/io/errors.hpp"
 #include "rkse/io/sample_csv.hpp"
-#include "rkse/io/replay.hpp"
+#include "rkse/io/format.hpp"
+#include "rkse/studies/replay.hpp"
 
 namespace {
 
@@ -44,7 +45,7 @@ std::vector<std::vector<double>> parse_output(const std::string& text) {
   std::istringstream in(text);
   std::string line;
   std::getline(in, line);
-  EXPECT_EQ(line, rkse::io::kEstimateHeader);
+  EXPECT_EQ(line, rkse::studies::kEstimateHeader);
   std::vector<std::vector<double>> out;
   while (std::getline(in, line)) {
     std::vector<double> v;
@@ -59,12 +60,12 @@ std::vector<std::vector<double>> parse_output(const std::string& text) {
 TEST(Replay, MatchesDirectSteppingOfTheCoreBitForBit) {
   const auto rows = sinusoid_log(4000, 50e-6);
   for (const char* name : {"sse", "rkse"}) {
-    rkse::io::ReplayOptions o;
+    rkse::studies::ReplayOptions o;
     o.estimator = name;
     o.spec.step_s = 0;  // from the log
     std::istringstream in(to_csv(rows));
     std::ostringstream out;
-    const auto sum = rkse::io::replay(o, in, "mem", out);
+    const auto sum = rkse::studies::replay(o, in, "mem", out);
     EXPECT_EQ(sum.rows, rows.size());
     EXPECT_DOUBLE_EQ(sum.step_s, 50e-6);
     const auto est = parse_output(out.str());
@@ -86,7 +87,7 @@ TEST(Replay, MatchesDirectSteppingOfTheCoreBitForBit) {
 
 TEST(Replay, EstimatorsWithExactAccelerationBeatTheQuantizer) {
   const auto rows = sinusoid_log(40000, 50e-6);  // 2 s
-  rkse::io::ReplayOptions o;
+  rkse::studies::ReplayOptions o;
   for (const char* name : {"sse", "rkse"}) {
   o.estimator = name;
   // With a noise-free a_m the best bandwidth is low: the L term only pulls towards y_q.
@@ -94,7 +95,7 @@ TEST(Replay, EstimatorsWithExactAccelerationBeatTheQuantizer) {
   o.initial_v_mps = 50e-6 * 2 * kPi * 10;  // the true initial velocity (flag --initial-v-mps)
   std::istringstream in(to_csv(rows));
   std::ostringstream out;
-  rkse::io::replay(o, in, "mem", out);
+  rkse::studies::replay(o, in, "mem", out);
   const auto est = parse_output(out.str());
   double se = 0, sq = 0;
   int n = 0;
@@ -113,25 +114,25 @@ TEST(Replay, NonUniformTimesAreRediscretised) {
   auto rows = sinusoid_log(100, 50e-6);
   for (size_t k = 10; k < rows.size(); ++k) rows[k].t += 20e-6;  // one late sample at k = 10
   for (size_t k = 50; k < rows.size(); ++k) rows[k].t += 100e-6; // and one at k = 50
-  rkse::io::ReplayOptions o;
+  rkse::studies::ReplayOptions o;
   std::istringstream in(to_csv(rows));
   std::ostringstream out;
-  const auto sum = rkse::io::replay(o, in, "mem", out);
+  const auto sum = rkse::studies::replay(o, in, "mem", out);
   EXPECT_EQ(sum.rediscretized, 2u);
 }
 
 TEST(Replay, SkipBadRowsCountsThem) {
   std::istringstream in("t_s,y_q_um,a_m_mps2\n0,0,0\n1e-3,abc,0\n2e-3,10,0\n2e-3,10,0\n3e-3,15,0\n4e-3,20,inf\n5e-3,20,0\n");
-  rkse::io::ReplayOptions o;
+  rkse::studies::ReplayOptions o;
   o.skip_bad_rows = true;
   std::ostringstream out;
-  const auto sum = rkse::io::replay(o, in, "log.csv", out);
+  const auto sum = rkse::studies::replay(o, in, "log.csv", out);
   EXPECT_EQ(sum.rows, 3u);
   EXPECT_EQ(sum.bad_rows, 4u);
   EXPECT_EQ(sum.first_bad.rfind("log.csv:3:", 0), 0u) << sum.first_bad;
   std::istringstream in2("t_s,y_q_um,a_m_mps2\n0,0,0\n1e-3,abc,0\n");
   o.skip_bad_rows = false;
-  EXPECT_THROW(rkse::io::replay(o, in2, "log.csv", out), rkse::io::InputError);
+  EXPECT_THROW(rkse::studies::replay(o, in2, "log.csv", out), rkse::io::InputError);
 }
 
 // A log of n rows generated on the fly, so the test itself holds no file in memory.
@@ -169,18 +170,55 @@ long max_rss_kb() {
 TEST(Replay, StreamsInConstantMemory) {
   NullOut null_buf;
   std::ostream out(&null_buf);
-  rkse::io::ReplayOptions o;
+  rkse::studies::ReplayOptions o;
   {
     GeneratedLog warm(1000);
     std::istream in(&warm);
-    rkse::io::replay(o, in, "gen", out);
+    rkse::studies::replay(o, in, "gen", out);
   }
   const long before = max_rss_kb();
   GeneratedLog big(2000000);  // 2e6 rows, ~60 MB of text
   std::istream in(&big);
-  const auto sum = rkse::io::replay(o, in, "gen", out);
+  const auto sum = rkse::studies::replay(o, in, "gen", out);
   EXPECT_EQ(sum.rows, 2000000u);
   EXPECT_LT(max_rss_kb() - before, 8 * 1024) << "replay must not hold the log in memory";
+}
+
+}  // namespace
+
+namespace {
+
+// Every estimator through the same replay path, each checked against what it must do.
+TEST(Replay, EveryEstimatorRuns) {
+  const auto rows = sinusoid_log(20000, 50e-6);  // 1 s, exact a_m
+  for (const char* name : {"sse", "rkse", "kkf", "pll", "diff", "pf"}) {
+    rkse::studies::ReplayOptions o;
+    o.estimator = name;
+    o.spec.bandwidth_hz = std::string(name) == "diff" ? 500 : std::string(name) == "pll" ? 40 : 3;
+    o.kalman.accel_noise_psd_m2ps3 = 1e-9;  // nearly noise-free a_m
+    o.particles = 300;
+    o.initial_v_mps = 50e-6 * 2 * kPi * 10;
+    std::istringstream in(to_csv(rows));
+    std::ostringstream out;
+    rkse::studies::replay(o, in, "mem", out);
+    const auto est = parse_output(out.str());
+    ASSERT_EQ(est.size(), rows.size()) << name;
+    double se = 0, sq = 0, max_diff_yq = 0;
+    int n = 0;
+    for (size_t k = 10000; k < rows.size(); ++k, ++n) {
+      se += std::pow(rows[k].y - est[k][1], 2);
+      sq += std::pow(rows[k].y - rows[k].yq, 2);
+      max_diff_yq = std::max(max_diff_yq, std::fabs(est[k][1] - rows[k].yq));
+    }
+    const double rms_e = std::sqrt(se / n), rms_q = std::sqrt(sq / n);
+    if (std::string(name) == "diff") {
+      EXPECT_EQ(max_diff_yq, 0.0) << "diff reports y_q as its position";
+    } else if (std::string(name) == "pll") {
+      EXPECT_LT(rms_e, 1.5 * rms_q) << "encoder-only loop: no better than the quantizer, but bounded";
+    } else {
+      EXPECT_LT(rms_e, 0.5 * rms_q) << name << ": with the accelerometer it beats the quantizer";
+    }
+  }
 }
 
 }  // namespace

@@ -2,10 +2,13 @@
 // for float and double, and checks that the step functions are noexcept.
 #include "rkse/kinematic_estimator.hpp"
 #include "rkse/quantizer.hpp"
+#include "rkse/sensor_guard.hpp"
 #include "rkse/status.hpp"
 
 template class rkse::KinematicEstimator<float>;
 template class rkse::KinematicEstimator<double>;
+template class rkse::SensorGuard<rkse::KinematicEstimator<float>, float>;
+template class rkse::SensorGuard<rkse::KinematicEstimator<double>, double>;
 
 static_assert(noexcept(rkse::KinematicEstimator<float>{}.step(rkse::Count{0}, 0.0f)), "step must be noexcept");
 static_assert(noexcept(rkse::KinematicEstimator<double>{}.step(rkse::Count{0}, 0.0, 1e-3)), "step must be noexcept");

@@ -77,6 +77,10 @@ class AnyEstimator {
   Status init(Count count, S a_m) {
     return std::visit([&](auto& e) { return e.init(count, a_m); }, v_);
   }
+  /// Initial state: position offset from count*Delta (um) and velocity (m/s).
+  Status init(Count count, S a_m, S y_offset_um, S v_mps) {
+    return std::visit([&](auto& e) { return e.init(count, a_m, y_offset_um, v_mps); }, v_);
+  }
   Status step(Count count, S a_m) {
     return std::visit([&](auto& e) { return e.step(count, a_m); }, v_);
   }

@@ -181,9 +181,6 @@ struct Scenario {
   EstimatorParams estimator;
 };
 
-/// Shortest decimal text that reads back as x (std::to_chars); "nan", "inf", "-inf".
-std::string format_number(double x);
-
 /// Number of simulation steps in `period_s`; throws ConfigError naming `parameter` unless the
 /// period is a positive integer multiple of step_s (relative tolerance 1e-9).
 std::int64_t steps_per(double period_s, double step_s, const std::string& parameter);

@@ -1,4 +1,5 @@
-// Run an estimator over a log of samples (rkse replay). Streams: constant memory for any size.
+// Run any estimator of the project over a log of samples (rkse replay). Streams: constant memory
+// for any log size.
 #pragma once
 #include <cstdint>
 #include <istream>
@@ -6,15 +7,20 @@
 #include <ostream>
 #include <string>
 
+#include "rkse/design/baselines.hpp"
 #include "rkse/design/kinematic.hpp"
 
-namespace rkse::io {
+namespace rkse::studies {
 
 inline constexpr const char* kEstimateHeader = "t_s,y_hat_um,v_hat_mps";
 
 struct ReplayOptions {
-  std::string estimator = "rkse";   // sse | rkse
-  design::KinematicSpec spec;       // spec.step_s <= 0: take the first sample interval
+  std::string estimator = "rkse";   // sse | rkse | kkf | pll | diff | pf
+  design::KinematicSpec spec;       // sse/rkse; bandwidth_hz is also the pll bandwidth and the
+                                    // diff cutoff; spec.step_s <= 0: the log's first interval
+  design::KalmanSpec kalman;        // kkf and pf (process noise); step and resolution from spec
+  std::int64_t particles = 1000;    // pf
+  std::uint64_t seed = 1;           // pf
   std::optional<double> initial_y_um, initial_v_mps;
   bool skip_bad_rows = false;
 };
@@ -27,10 +33,7 @@ struct ReplaySummary {
 };
 
 /// Reads samples from `in` (named `in_name` in messages), writes one estimate row per sample.
-/// Throws InputError (bad data) or design::DesignError (bad parameters).
+/// Throws io::InputError (bad data or estimator name) or design::DesignError (bad parameters).
 ReplaySummary replay(const ReplayOptions& options, std::istream& in, const std::string& in_name, std::ostream& out);
 
-/// Shortest round-trip decimal text of a double (std::to_chars), identical on any platform.
-std::string format_double(double v);
-
-}  // namespace rkse::io
+}  // namespace rkse::studies
