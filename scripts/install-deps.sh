@@ -12,6 +12,7 @@ packages=(
   nlohmann-json3-dev      # JSON output
   python3 python3-matplotlib python3-numpy  # figures (/usr/bin/python3)
   valgrind                # callgrind instruction counts
+  gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm  # Cortex-M4F target tests (ctest -L target)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,5 +1,8 @@
 #!/usr/bin/python3
-"""Figures of `rkse reproduce` from its CSV files: fig8.png and fig9.png in the output folder.
+"""Figures of `rkse reproduce` from its CSV files: fig8.png ... fig12.png in the output folder.
+
+Each figure is drawn only when its CSV exists (`--only table3` writes fig8/fig9, `--only closed_loop`
+fig10-fig12).
 
 Run by rkse itself; by hand: /usr/bin/python3 scripts/plot_reproduction.py OUT_DIR
 """
@@ -68,7 +71,75 @@ def fig9(out):
     save(fig, os.path.join(out, "fig9.png"))
 
 
+def fig10(out):
+    d = read(os.path.join(out, "fig10.csv"))
+    t = [x * 1e3 for x in d["t_s"]]
+    fig, axes = plt.subplots(3, 2, figsize=(11, 7.5), sharex=True)
+    for col, (p, title, color) in enumerate((("a", "(a) Exp A: accelerometer, RKSE", "b"),
+                                             ("b", "(b) Exp B: no accelerometer, SSE", "r"))):
+        ax = axes[0][col]
+        ax.plot(t, d[p + "_y_r_um"], "k--", lw=1, label="y_r")
+        ax.plot(t, d[p + "_y_um"], color + "-", lw=0.9, label="y")
+        ax.set_ylabel("position (um)")
+        ax.set_title(title, fontsize=10)
+        ax.legend(loc="upper right", fontsize=8)
+        ax = axes[1][col]
+        ax.plot(t, d[p + "_u_v"], color + "-", lw=0.7)
+        ax.set_ylabel("u (V)")
+        ax = axes[2][col]
+        ax.plot(t, d[p + "_e_t_um"], color + "-", lw=0.7)
+        ax.set_ylabel("e_t (um)")
+        ax.set_xlabel("time (ms)")
+    for row in range(1, 3):
+        lo = min(min(axes[row][0].get_ylim()[0], axes[row][1].get_ylim()[0]), 0)
+        hi = max(axes[row][0].get_ylim()[1], axes[row][1].get_ylim()[1])
+        for col in range(2):
+            axes[row][col].set_ylim(lo, hi)
+    for ax in axes.flat:
+        ax.grid(True, alpha=0.3)
+    fig.suptitle("Fig. 10: position tracking, r = 50 um (simulation)")
+    fig.tight_layout()
+    save(fig, os.path.join(out, "fig10.png"))
+
+
+def fig11(out):
+    d = read(os.path.join(out, "fig11.csv"))
+    fig, axes = plt.subplots(2, 2, figsize=(9, 6.5), sharex=True)
+    panels = (("rms_et_um", "RMS(e_t) (um)"), ("max_et_um", "max|e_t| (um)"), ("rms_u_v", "RMS(u) (V)"), ("max_u_v", "max|u| (V)"))
+    for ax, (key, label) in zip(axes.flat, panels):
+        ax.plot(d["r_um"], d["a_" + key], "bo-", label="Exp A")
+        ax.plot(d["r_um"], d["b_" + key], "rs--", label="Exp B")
+        ax.set_ylabel(label)
+        ax.set_ylim(bottom=0)
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=8)
+    for ax in axes[1]:
+        ax.set_xlabel("reference amplitude r (um)")
+    fig.suptitle("Fig. 11: tracking performance against r (simulation)")
+    fig.tight_layout()
+    save(fig, os.path.join(out, "fig11.png"))
+
+
+def fig12(out):
+    d = read(os.path.join(out, "fig12.csv"))
+    m = d["payload_kg"][0] if d.get("payload_kg") else 1
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    ax.plot(d["r_um"], d["a_rms_et_um_no_payload"], "bo-", label="Exp A, no payload")
+    ax.plot(d["r_um"], d["a_rms_et_um_payload"], "b^:", label=f"Exp A, {m:g} kg payload")
+    ax.plot(d["r_um"], d["b_rms_et_um_no_payload"], "rs--", label="Exp B, no payload")
+    ax.plot(d["r_um"], d["b_rms_et_um_payload"], "rv:", label=f"Exp B, {m:g} kg payload")
+    ax.set_xlabel("reference amplitude r (um)")
+    ax.set_ylabel("RMS(e_t) (um)")
+    ax.set_ylim(bottom=0)
+    ax.set_title("Fig. 12: RMS(e_t) with and without payload (simulation)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    save(fig, os.path.join(out, "fig12.png"))
+
+
 if __name__ == "__main__":
     out_dir = sys.argv[1]
-    fig8(out_dir)
-    fig9(out_dir)
+    for name, draw in (("fig8", fig8), ("fig9", fig9), ("fig10", fig10), ("fig11", fig11), ("fig12", fig12)):
+        if os.path.exists(os.path.join(out_dir, name + ".csv")):
+            draw(out_dir)

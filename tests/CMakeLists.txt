@@ -10,6 +10,8 @@ if(RKSE_BUILD_TOOLS)
       add_subdirectory(${dir})
     endif()
   endforeach()
+  add_subdirectory(capi)    # C API (include/rkse/rkse.h) against the C++ core
+  add_subdirectory(target)  # Cortex-M4F cross build + QEMU test vectors (ctest -L target)
 endif()
 
 # find_package(rkse) from another project, against this build installed into a scratch prefix.

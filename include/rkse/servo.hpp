@@ -115,8 +115,9 @@ class Servo {
       u_d_ = 0;
     }
     st |= static_cast<Status>(bits(sd) & ~bits(Status::not_initialized));  // the estimator reports it
-    // eq. (48); y_hat converted from (count, offset) in double, then to S.
-    const S y_hat = static_cast<S>(est_.y_um());
+    // eq. (48); y_hat = count * Delta + offset formed in S: no double arithmetic, which an FPU
+    // without double (Cortex-M4F) would emulate in software at ~160 instructions.
+    const S y_hat = static_cast<S>(est_.count()) * c_.estimator.delta_um + est_.y_offset_um();
     st |= imp_.step(y_hat, est_.v_mps(), y_r_um, u_d_);
     u_c_ = imp_.u_c();
     u_ = u_c_ + u_d_;

@@ -7,8 +7,10 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_common.hpp"
+#include "rkse/design/control.hpp"
 #include "rkse/design/kinematic.hpp"
 #include "rkse/io/atomic_file.hpp"
+#include "rkse/io/emit_c.hpp"
 #include "rkse/io/errors.hpp"
 #include "rkse/io/format.hpp"
 #include "rkse/studies/replay.hpp"
@@ -106,7 +108,30 @@ void add_design_command(CLI::App& app) {
   add_estimator_flags(cmd, *flags);
   cmd->add_option("--step-s", *step_s, "Sample period h, s")->check(PositiveFinite)->capture_default_str();
   cmd->add_flag("--json", *json, "Print JSON instead of a table");
-  cmd->callback([flags, step_s, json] { print_design(design::design_kinematic(spec_from(*flags, *step_s)), *json); });
+  // --emit-c: the composed servo's coefficients as a C header for include/rkse/rkse.h (docs/target.md).
+  auto emit = std::make_shared<std::string>();
+  auto use_float = std::make_shared<bool>(false);
+  auto experiment = std::make_shared<std::string>("a");
+  auto ratio = std::make_shared<int>(1);
+  auto* emit_opt = cmd->add_option("--emit-c", *emit, "Write the servo's coefficients as a C header for firmware (T_s = --step-s x --estimator-ratio)");
+  cmd->add_flag("--float", *use_float, "With --emit-c: float coefficients (rkse_f_servo_coeffs)")->needs(emit_opt);
+  cmd->add_option("--experiment", *experiment, "With --emit-c: a (accel DOB + RKSE) or b (position DOB + SSE)")
+      ->check(CLI::IsMember({"a", "b"}))->capture_default_str()->needs(emit_opt);
+  cmd->add_option("--estimator-ratio", *ratio, "With --emit-c: estimator ticks per controller tick N")
+      ->check(CLI::Range(1, 1000))->capture_default_str()->needs(emit_opt);
+  cmd->callback([flags, step_s, json, emit, use_float, experiment, ratio] {
+    if (emit->empty()) return print_design(design::design_kinematic(spec_from(*flags, *step_s)), *json);
+    design::ServoSpec s;
+    s.experiment = *experiment == "b" ? design::Experiment::b : design::Experiment::a;
+    s.estimator = spec_from(*flags, *step_s);
+    s.estimator_ratio = *ratio;
+    s.step_s = *step_s * *ratio;
+    io::AtomicFile out(*emit);
+    io::emit_c_header(design::design_servo(s), *use_float, out.stream(), "rkse_design",
+                      "rkse design --emit-c: experiment " + *experiment + ", --step-s " + io::format_double(*step_s) +
+                          ", --estimator-ratio " + std::to_string(*ratio));
+    out.commit();
+  });
 }
 
 void add_replay_command(CLI::App& app) {

@@ -38,6 +38,9 @@ struct LoopVariant {
   AccelNoiseModel noise = AccelNoiseModel::density;
   int accel_filter_order = 0;               // the sensor's DC-100 Hz bandwidth: 0 = not modelled
   double accel_bandwidth_hz = 100;
+  double noise_scale = 1;                   // accelerometer noise density x this
+  double position_dob_tau_s = 0.0016;       // Exp B: tau of eq. (51)
+  bool friction = true;                     // Table II friction in the plant
 };
 
 /// One tuning problem: the estimator bandwidth is searched for it.
@@ -55,6 +58,7 @@ struct Indices {
   double rms_et_um = 0, max_et_um = 0;  // e_t = y_r - y (true position)
   double rms_u_v = 0, max_u_v = 0;      // u = u_c + u_d, the applied drive
   double rms_du_v = 0;                  // u(k) - u(k-1) inside the window
+  std::int64_t u_limited_samples = 0;   // window samples where |u| hit u_limit_v (all seeds)
   bool ok = true;                       // every run completed (no travel-limit / non-finite u)
 };
 
@@ -74,43 +78,59 @@ struct ClosedLoopConfig {
   std::vector<double> r_um{50, 100, 150, 200, 250};
   std::vector<double> payloads_kg{0, 1};     // 1 kg: Delta_m = 1/(3.31 + 1)
   double step_s = 2e-4;                      // T_s
-  double settle_s = 0.5;                     // simulated before the window opens
+  double settle_s = 0.3;                     // simulated before the window opens
   int samples = 2501;                        // controller samples in the window
   LoopVariant variant{};                     // the main table's loop
   double accel_dob_bandwidth_hz = 600;       // Section VII
-  double position_dob_tau_s = 0.0016;        // eq. (51)
   double noise_density_mps2sq_per_hz = 2 * 7.3 * 1e-6;  // the calibrated reading
-  double bw_min_hz = 4, bw_max_hz = 1000;    // search range of f_n
-  int grid_per_decade = 5;                   // coarse log grid
-  int refine_iterations = 8;                 // golden-section steps on log f_n around the grid's best
-  int seeds = 2;
+  double bw_min_hz_a = 5, bw_min_hz_b = 100; // search range of f_n (Exp B's optimum is always high)
+  double bw_max_hz = 1000;
+  int grid_per_decade = 4;                   // coarse log grid
+  int refine_iterations = 5;                 // golden-section evaluations on log f_n around the grid's best
+  int seeds = 3;
   std::uint64_t first_seed = 1;
-  // The cost claim: Exp B at r = resolution_r_um with a finer encoder, scan (descending) then
-  // bisection in log Delta on the first bracket where Exp B reaches Exp A's RMS(e_t) at 10 um.
+  // The cost claim: Exp B at r = resolution_r_um with a finer (or coarser) encoder, scanned, then
+  // bisected in log Delta on the first bracket where Exp B crosses Exp A's RMS(e_t) at Delta0.
   bool resolution_equivalence = true;
   double resolution_r_um = 50;
-  std::vector<double> resolution_scan_um{8, 6, 5, 4, 3, 2.5, 2, 1.5, 1, 0.5};
-  int resolution_bisections = 3;
-  // Sensitivity of Exp A / B at r = 50 to the loop choices (estimator rate, noise, sensor filter).
+  std::vector<double> resolution_down_um{8, 5, 3, 2, 1, 0.5};
+  std::vector<double> resolution_up_um{12.5, 15, 20, 30};
+  int resolution_bisections = 2;
+  std::size_t resolution_chunk = 2;          // Delta values tuned per batch while scanning
+  // The same with the position DOB's tau re-tuned at each Delta (a finer encoder permits a faster DOB).
+  std::vector<double> retuned_tau_s{0.0016, 0.0011, 0.0008, 0.0006};
+  // Sensitivity of Exp A / B at the first r to the loop choices (estimator rate, noise, sensor filter).
   bool sensitivity = true;
   unsigned threads = 0;                      // 0: hardware concurrency
   bool quiet = false;
 };
 
+/// Exp B at one encoder resolution, the best over the DOB taus tried.
+struct Level {
+  double resolution_um = 0;
+  Tuned best;
+  std::vector<Tuned> all;  // one per tau
+};
+
 struct ResolutionEquivalence {
+  std::string name;
   double r_um = 50;
   double exp_a_resolution_um = 10;
-  double target_rms_et_um = 0;               // Exp A's RMS(e_t) at 10 um
-  double exp_b_resolution_um = 0;            // NaN: not reached within the scan
-  double ratio = 0;                          // 10 / exp_b_resolution_um
-  std::vector<Tuned> scan;                   // Exp B at each Delta tried (scan and bisection)
+  double target_rms_et_um = 0;               // Exp A's RMS(e_t) at Delta0
+  std::vector<double> taus_s;                // position DOB taus tried at each Delta
+  bool reached = false;                      // Exp B crosses the target within the scan
+  double exp_b_resolution_um = 0;            // NaN unless reached
+  double ratio = 0;                          // Delta0 / exp_b_resolution_um (NaN unless reached)
+  double bound_um = 0;                       // not reached: the last Delta tried
+  std::vector<Level> levels;                 // in order of evaluation
 };
 
 struct ClosedLoopResult {
   ClosedLoopConfig cfg;
   std::vector<Tuned> rows;                   // r-major, then payload, then A, B
   std::vector<TracePoint> trace_a, trace_b;  // Fig. 10: r = first r, no payload, first seed
-  ResolutionEquivalence resolution;
+  ResolutionEquivalence resolution;          // Exp B as specified (tau = 1.6 ms), f_n re-tuned
+  ResolutionEquivalence resolution_retuned;  // f_n and the DOB's tau re-tuned
   std::vector<Tuned> sensitivity;
   double wall_s = 0;
 };

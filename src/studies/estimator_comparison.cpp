@@ -1,0 +1,703 @@
+#include "rkse/studies/estimator_comparison.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "rkse/design/baselines.hpp"
+#include "rkse/design/kinematic.hpp"
+#include "rkse/diff_estimator.hpp"
+#include "rkse/io/atomic_file.hpp"
+#include "rkse/kalman_estimator.hpp"
+#include "rkse/kinematic_estimator.hpp"
+#include "rkse/pf/design.hpp"
+#include "rkse/pf/particle_filter.hpp"
+#include "rkse/pll_estimator.hpp"
+#include "rkse/sim/simulator.hpp"
+#include "rkse/studies/estimation_study.hpp"
+#include "rkse/studies/progress.hpp"
+
+namespace rkse::studies {
+
+using nlohmann::json;
+
+namespace {
+
+constexpr double kResetIntervalS = 50e-6;  // Section V.C: saturation resets every 50 us
+constexpr std::uint64_t kPfSeedOffset = 0x5eed0000;  // pf generator seed = noise seed + this
+
+// The calibrated reading of docs/reproduction.md ("The reading"), with the estimators started at
+// [y_q(0); 0] and the metrics over the steady-state window.
+Reading comparison_reading(const ComparisonConfig& cfg) {
+  Reading r;
+  r.name = "comparison";
+  r.noise_period_s = 1e-6;
+  r.estimator_period_s = 1e-6;
+  r.accel_filter_order = 0;
+  r.pid_bandwidth_hz = 100;
+  r.pid_period_s = 50e-6;
+  r.init_zero = false;
+  r.rms_window = cfg.window;
+  r.max_window = cfg.window;
+  return r;
+}
+
+bool parse_r(const std::string& name, const std::string& prefix, double& r_um) {
+  if (name.rfind(prefix, 0) != 0) return false;
+  const std::string digits = name.substr(prefix.size());
+  if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos) return false;
+  r_um = std::stod(digits);
+  return true;
+}
+
+// The estimator names of the comparison, in the order of the rows.
+const std::vector<std::string>& estimator_order() {
+  static const std::vector<std::string> names{"sse", "rkse", "rkse_balanced", "kkf", "kkf_tv", "pll", "diff", "pf"};
+  return names;
+}
+
+struct Candidate {
+  std::string estimator;
+  double parameter = 0;   // the swept value
+  json tuning;
+};
+
+// Every grid point of every real-time estimator for one scenario, stepped by one simulation.
+struct Bank {
+  std::vector<Candidate> cand;  // kin, then kkf, then pll, then diff (the order of the vectors below)
+  std::vector<EstimatorCoeffs<double>> kin_c;
+  std::vector<ResetMode> kin_mode;
+  std::vector<KalmanCoeffs<double>> kkf_c;
+  std::vector<KalmanGainMode> kkf_mode;
+  std::vector<PllCoeffs<double>> pll_c;
+  std::vector<DiffCoeffs<double>> diff_c;
+  design::KalmanDesign true_kalman;  // the true noise model (for pf)
+  double q_true = 0;
+};
+
+double true_accel_psd(const sim::Scenario& s) {
+  return s.accelerometer.white_variance_mps2sq() * s.accelerometer.noise_period_s;  // two-sided sigma^2 T_n
+}
+
+design::AccelNoiseModel noise_model(const sim::Scenario& s) {
+  // Noise drawn once per estimator period is exactly the held-per-sample model; otherwise white.
+  return std::fabs(s.accelerometer.noise_period_s - s.loop.estimator_period_s) <= 1e-9 * s.loop.estimator_period_s
+             ? design::AccelNoiseModel::held_per_sample
+             : design::AccelNoiseModel::white;
+}
+
+json grid_json(const std::vector<double>& g) { return {{"min", g.front()}, {"max", g.back()}, {"points", g.size()}}; }
+
+Bank make_bank(const ComparisonConfig& cfg, const sim::Scenario& s) {
+  Bank b;
+  const double h = s.loop.estimator_period_s, delta = s.encoder.resolution_um;
+  struct Kin {
+    const char* name;
+    ResetMode mode;
+    design::ResetDirection dir;
+    const char* dir_name;
+  };
+  for (const Kin& k : {Kin{"sse", ResetMode::none, design::ResetDirection::paper_lyapunov, "none"},
+                       Kin{"rkse", ResetMode::reset, design::ResetDirection::paper_lyapunov, "paper_lyapunov"},
+                       Kin{"rkse_balanced", ResetMode::reset, design::ResetDirection::balanced_lyapunov, "balanced_lyapunov"}}) {
+    for (double bw : cfg.bandwidths_hz) {
+      design::KinematicSpec spec;
+      spec.bandwidth_hz = bw;
+      spec.zeta = s.estimator.zeta;
+      spec.resolution_um = delta;
+      spec.step_s = h;
+      spec.reset_interval_s = kResetIntervalS;
+      spec.direction = k.dir;
+      b.kin_c.push_back(design::design_kinematic(spec).coeffs);
+      b.kin_mode.push_back(k.mode);
+      json t = {{"bandwidth_hz", bw}, {"zeta", s.estimator.zeta}, {"grid_hz", grid_json(cfg.bandwidths_hz)}};
+      if (k.mode == ResetMode::reset) {
+        t["reset_direction"] = k.dir_name;
+        t["reset_interval_s"] = kResetIntervalS;
+      }
+      b.cand.push_back({k.name, bw, t});
+    }
+  }
+  b.q_true = true_accel_psd(s);
+  design::KalmanSpec ks;
+  ks.noise_model = noise_model(s);
+  ks.resolution_um = delta;
+  ks.step_s = h;
+  ks.accel_noise_psd_m2ps3 = b.q_true;
+  b.true_kalman = design::design_kalman(ks);
+  std::vector<KalmanGainMode> modes{KalmanGainMode::steady_state};
+  if (cfg.kkf_time_varying) modes.push_back(KalmanGainMode::time_varying);
+  for (KalmanGainMode mode : modes)
+    for (double ratio : cfg.kkf_noise_ratios) {
+      ks.accel_noise_psd_m2ps3 = ratio * b.q_true;
+      ks.mode = mode;
+      b.kkf_c.push_back(design::design_kalman(ks).coeffs);
+      b.kkf_mode.push_back(mode);
+      b.cand.push_back({mode == KalmanGainMode::steady_state ? "kkf" : "kkf_tv", ratio,
+                        {{"accel_noise_psd_m2ps3", ks.accel_noise_psd_m2ps3},
+                         {"ratio_to_true", ratio},
+                         {"true_accel_noise_psd_m2ps3", b.q_true},
+                         {"noise_model", ks.noise_model == design::AccelNoiseModel::held_per_sample ? "held_per_sample" : "white"},
+                         {"measurement_noise_um2", delta * delta / 12},
+                         {"gain", mode == KalmanGainMode::steady_state ? "steady_state" : "time_varying"},
+                         {"ratio_grid", grid_json(cfg.kkf_noise_ratios)}}});
+    }
+  for (double bw : cfg.pll_bandwidths_hz) {
+    design::PllSpec ps;
+    ps.bandwidth_hz = bw;
+    ps.resolution_um = delta;
+    ps.step_s = h;
+    const design::PllDesign d = design::design_pll(ps);
+    b.pll_c.push_back(d.coeffs);
+    b.cand.push_back({"pll", bw, {{"bandwidth_hz", bw}, {"minus3db_hz", d.minus3db_hz}, {"grid_hz", grid_json(cfg.pll_bandwidths_hz)}}});
+  }
+  for (double fc : cfg.diff_cutoffs_hz) {
+    design::DiffSpec ds;
+    ds.cutoff_hz = fc;
+    ds.resolution_um = delta;
+    ds.step_s = h;
+    b.diff_c.push_back(design::design_diff(ds).coeffs);
+    b.cand.push_back({"diff", fc, {{"cutoff_hz", fc}, {"grid_hz", grid_json(cfg.diff_cutoffs_hz)},
+                                   {"note", "position = y_q for every cutoff; the cutoff is chosen by the velocity RMS"}}});
+  }
+  return b;
+}
+
+struct Stats {
+  double ms_y = 0, max_y = 0, ms_v = 0;
+};
+
+struct JobOut {
+  std::vector<Stats> est;     // per candidate (bank jobs) or one (pf jobs)
+  Stats quantizer;
+  bool ok = true;
+};
+
+// Steps every estimator of `v` with the sample and adds its errors to acc[offset + i].
+template <class E>
+void drive(std::vector<E>& v, const sim::Sample& smp, bool first, bool in_window, std::vector<sim::ErrorAccumulator>& ay,
+           std::vector<sim::ErrorAccumulator>& av, std::size_t offset) {
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    E& e = v[i];
+    if (first) e.init(smp.count, smp.a_m_mps2);  // [y_q(0); 0]
+    else e.step(smp.count, smp.a_m_mps2);
+    if (in_window) {
+      ay[offset + i].add(smp.t_s, smp.y_um - e.y_um());
+      av[offset + i].add(smp.t_s, smp.v_mps - static_cast<double>(e.v_mps()));
+    }
+  }
+}
+
+Stats to_stats(const sim::ErrorAccumulator& y, const sim::ErrorAccumulator& v) {
+  const sim::ErrorStats sy = y.stats(), sv = v.stats();
+  return {sy.rms * sy.rms, sy.max_abs, sv.rms * sv.rms};
+}
+
+JobOut run_bank_job(const sim::Scenario& s, const Bank& b, const sim::TimeWindow& w) {
+  std::vector<KinematicEstimator<double>> kin;
+  for (std::size_t i = 0; i < b.kin_c.size(); ++i) kin.emplace_back(b.kin_c[i], b.kin_mode[i]);
+  std::vector<Kkf<double>> kkf;
+  for (const auto& c : b.kkf_c) kkf.emplace_back(c);
+  std::vector<PllEstimator<double>> pll;
+  for (const auto& c : b.pll_c) pll.emplace_back(c);
+  std::vector<DiffEstimator<double>> diff;
+  for (const auto& c : b.diff_c) diff.emplace_back(c);
+  const std::size_t n = b.cand.size();
+  std::vector<sim::ErrorAccumulator> ay(n, sim::ErrorAccumulator(w)), av = ay;
+  sim::ErrorAccumulator qy(w), qv(w);
+  bool first = true;
+  const sim::Simulator simulator(s);
+  const sim::RunResult run = simulator.run([&](const sim::Sample& smp) {
+    const bool in = w.contains(smp.t_s);
+    std::size_t off = 0;
+    drive(kin, smp, first, in, ay, av, off);
+    off += kin.size();
+    drive(kkf, smp, first, in, ay, av, off);
+    off += kkf.size();
+    drive(pll, smp, first, in, ay, av, off);
+    off += pll.size();
+    drive(diff, smp, first, in, ay, av, off);
+    first = false;
+    if (in) qy.add(smp.t_s, smp.y_um - smp.y_q_um);
+  });
+  JobOut out;
+  for (std::size_t i = 0; i < n; ++i) out.est.push_back(to_stats(ay[i], av[i]));
+  out.quantizer = to_stats(qy, qv);
+  out.ok = run.ok();
+  return out;
+}
+
+// pf: started warm_up_s before the window from the state of a kkf with the true noise model that
+// runs from t = 0. The pf costs O(N) per 1 us sample, and it is a reference for how low RMS(e_y)
+// can go in operation, not a real-time estimator whose start-up is compared. (Started cold at
+// t = 0 with a few hundred to a thousand particles it is worse in the window: its cloud does not
+// recover fully from the start-up within 0.1 s.)
+JobOut run_pf_job(const sim::Scenario& s, const Bank& b, std::int64_t particles, const sim::TimeWindow& w,
+                  double warm_up_s) {
+  pf::ParticleFilter<double> f(pf::pf_coeffs(b.true_kalman, particles, s.seed + kPfSeedOffset));
+  Kkf<double> starter(b.true_kalman.coeffs);
+  std::vector<sim::ErrorAccumulator> ay(1, sim::ErrorAccumulator(w)), av = ay;
+  const double t_start = std::max(0.0, w.begin_s - warm_up_s);
+  bool first = true, pf_on = false;
+  const double delta = s.encoder.resolution_um;
+  const sim::Simulator simulator(s);
+  const sim::RunResult run = simulator.run([&](const sim::Sample& smp) {
+    if (first) starter.init(smp.count, smp.a_m_mps2);
+    else starter.step(smp.count, smp.a_m_mps2);
+    first = false;
+    if (!pf_on) {
+      if (smp.t_s < t_start) return;
+      f.init(smp.count, smp.a_m_mps2, starter.y_um() - count_to_position(smp.count, delta), starter.v_mps());
+      pf_on = true;
+    } else {
+      f.step(smp.count, smp.a_m_mps2);
+    }
+    if (w.contains(smp.t_s)) {
+      ay[0].add(smp.t_s, smp.y_um - f.y_um());
+      av[0].add(smp.t_s, smp.v_mps - f.v_mps());
+    }
+  });
+  JobOut out;
+  out.est.push_back(to_stats(ay[0], av[0]));
+  out.ok = run.ok();
+  return out;
+}
+
+SeedSpread spread(const std::vector<double>& rms) {
+  SeedSpread s;
+  if (rms.empty()) return s;
+  s.min = *std::min_element(rms.begin(), rms.end());
+  s.max = *std::max_element(rms.begin(), rms.end());
+  for (double x : rms) s.mean += x;
+  s.mean /= static_cast<double>(rms.size());
+  double v = 0;
+  for (double x : rms) v += (x - s.mean) * (x - s.mean);
+  s.std = rms.size() > 1 ? std::sqrt(v / static_cast<double>(rms.size() - 1)) : 0.0;
+  return s;
+}
+
+json spread_json(const SeedSpread& s) { return {{"mean", s.mean}, {"std", s.std}, {"min", s.min}, {"max", s.max}}; }
+
+// Pools the per-seed stats of one candidate.
+ComparisonRow pool(const std::vector<const Stats*>& per_seed) {
+  ComparisonRow r;
+  double ms_y = 0, ms_v = 0;
+  std::vector<double> rms;
+  for (const Stats* s : per_seed) {
+    ms_y += s->ms_y;
+    ms_v += s->ms_v;
+    r.max_um = std::max(r.max_um, s->max_y);
+    rms.push_back(std::sqrt(s->ms_y));
+  }
+  const double n = static_cast<double>(per_seed.size());
+  r.rms_um = std::sqrt(ms_y / n);
+  r.rms_v_mps = std::sqrt(ms_v / n);
+  r.rms_seeds = spread(rms);
+  r.seeds = static_cast<int>(per_seed.size());
+  return r;
+}
+
+std::string fmt(double v, int prec) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(prec) << v;
+  return s.str();
+}
+
+std::string fmt_g(double v) {
+  std::ostringstream s;
+  s << std::setprecision(3) << v;
+  return s.str();
+}
+
+}  // namespace
+
+ComparisonConfig default_comparison_config() {
+  ComparisonConfig c;
+  c.bandwidths_hz = log_grid(3, 1000, 8);
+  c.pll_bandwidths_hz = log_grid(3, 3000, 8);
+  c.diff_cutoffs_hz = log_grid(3, 3000, 8);
+  c.kkf_noise_ratios = log_grid(1e-6, 1e2, 3);
+  return c;
+}
+
+sim::Scenario comparison_scenario(const ComparisonConfig& cfg, const std::string& name, std::uint64_t seed) {
+  const Reading reading = comparison_reading(cfg);
+  SweepConfig sc;
+  sc.base = cfg.base;
+  double r_um = 0;
+  if (parse_r(name, "table3_r", r_um)) return job_scenario(sc, reading, r_um, seed);
+  if (name == "res1um_r100" || name == "res20um_r100") {
+    sim::Scenario s = job_scenario(sc, reading, 100, seed);
+    s.encoder.resolution_um = name == "res1um_r100" ? 1.0 : 20.0;
+    return s;
+  }
+  if (name == "point_to_point") {
+    // A 2 mm rest-to-rest S-curve (|v| <= 0.1 m/s, |a| <= 1 m/s^2, |jerk| <= 100 m/s^3: peak
+    // velocity 0.04 m/s, 0.1 s long) from the start of the window, after the stage has settled
+    // from y(0) = 23 um onto y_r = 0.
+    sim::Scenario s = job_scenario(sc, reading, 0, seed);
+    s.reference.kind = sim::ReferenceKind::point_to_point;
+    s.reference.offset_um = 0;
+    s.reference.target_um = 2000;
+    s.reference.start_time_s = cfg.window.begin_s;
+    s.reference.max_velocity_mps = 0.1;
+    s.reference.max_acceleration_mps2 = 1.0;
+    s.reference.max_jerk_mps3 = 100.0;
+    return s;
+  }
+  throw std::invalid_argument("estimator comparison: unknown scenario '" + name +
+                              "' (table3_r<um>, point_to_point, res1um_r100, res20um_r100)");
+}
+
+ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
+  ComparisonConfig cfg = cfg_in;
+  const ComparisonConfig def = default_comparison_config();
+  if (cfg.bandwidths_hz.empty()) cfg.bandwidths_hz = def.bandwidths_hz;
+  if (cfg.pll_bandwidths_hz.empty()) cfg.pll_bandwidths_hz = def.pll_bandwidths_hz;
+  if (cfg.diff_cutoffs_hz.empty()) cfg.diff_cutoffs_hz = def.diff_cutoffs_hz;
+  if (cfg.kkf_noise_ratios.empty()) cfg.kkf_noise_ratios = def.kkf_noise_ratios;
+  if (cfg.scenarios.empty() || cfg.seeds < 1 || cfg.pf_seeds < 0 || cfg.pf_seeds > cfg.seeds)
+    throw std::invalid_argument("estimator comparison: need scenarios, seeds >= 1 and 0 <= pf_seeds <= seeds");
+  if (!(cfg.window.end_s > cfg.window.begin_s && cfg.window.begin_s >= 0 && std::isfinite(cfg.window.end_s)))
+    throw std::invalid_argument("estimator comparison: the window must be finite with end > begin >= 0");
+  if (!(cfg.pf_warm_up_s >= 0 && std::isfinite(cfg.pf_warm_up_s)))
+    throw std::invalid_argument("estimator comparison: pf_warm_up_s must be finite and >= 0");
+  for (std::int64_t n : cfg.pf_particles)
+    if (n < 1) throw std::invalid_argument("estimator comparison: pf particle counts must be >= 1");
+  if (cfg.pf_seeds == 0) cfg.pf_particles.clear();
+
+  const std::size_t n_sc = cfg.scenarios.size(), n_seed = static_cast<std::size_t>(cfg.seeds);
+  const std::size_t n_pf = cfg.pf_particles.size(), n_pf_seed = static_cast<std::size_t>(cfg.pf_seeds);
+  std::vector<Bank> banks;
+  for (const std::string& name : cfg.scenarios) banks.push_back(make_bank(cfg, comparison_scenario(cfg, name, cfg.first_seed)));
+
+  // Jobs: pf first (the longest, largest particle count first), then the banks.
+  struct Job {
+    std::size_t sc, seed, pf;  // pf == n_pf: bank job
+  };
+  std::vector<Job> jobs;
+  std::vector<std::size_t> pf_order(n_pf);
+  for (std::size_t i = 0; i < n_pf; ++i) pf_order[i] = i;
+  std::stable_sort(pf_order.begin(), pf_order.end(),
+                   [&](std::size_t a, std::size_t b) { return cfg.pf_particles[a] > cfg.pf_particles[b]; });
+  for (std::size_t p : pf_order)
+    for (std::size_t sc = 0; sc < n_sc; ++sc)
+      for (std::size_t k = 0; k < n_pf_seed; ++k) jobs.push_back({sc, k, p});
+  for (std::size_t sc = 0; sc < n_sc; ++sc)
+    for (std::size_t k = 0; k < n_seed; ++k) jobs.push_back({sc, k, n_pf});
+
+  std::vector<JobOut> out(jobs.size());
+  std::vector<std::string> errors(jobs.size());
+  std::atomic<std::size_t> next{0};
+  Progress progress("estimator comparison", static_cast<std::int64_t>(jobs.size()), cfg.quiet);
+  auto worker = [&] {
+    for (std::size_t j = next++; j < jobs.size(); j = next++) {
+      const Job& job = jobs[j];
+      try {
+        const sim::Scenario s = comparison_scenario(cfg, cfg.scenarios[job.sc], cfg.first_seed + job.seed);
+        out[j] = job.pf == n_pf ? run_bank_job(s, banks[job.sc], cfg.window)
+                                : run_pf_job(s, banks[job.sc], cfg.pf_particles[job.pf], cfg.window, cfg.pf_warm_up_s);
+      } catch (const std::exception& e) {
+        errors[j] = e.what();
+      }
+      progress.tick();
+    }
+  };
+  unsigned threads = cfg.threads ? cfg.threads : std::max(1u, std::thread::hardware_concurrency());
+  threads = static_cast<unsigned>(std::min<std::size_t>(threads, jobs.size()));
+  std::vector<std::thread> pool_threads;
+  for (unsigned t = 1; t < threads; ++t) pool_threads.emplace_back(worker);
+  worker();
+  for (auto& t : pool_threads) t.join();
+  for (const std::string& e : errors)
+    if (!e.empty()) throw std::runtime_error(e);
+
+  // Gather in a fixed order: job index -> (scenario, seed, pf).
+  auto find_job = [&](std::size_t sc, std::size_t seed, std::size_t p) -> const JobOut& {
+    for (std::size_t j = 0; j < jobs.size(); ++j)
+      if (jobs[j].sc == sc && jobs[j].seed == seed && jobs[j].pf == p) return out[j];
+    throw std::logic_error("estimator comparison: job not found");
+  };
+
+  ComparisonResult res;
+  res.config = cfg;
+  for (std::size_t sc = 0; sc < n_sc; ++sc) {
+    const Bank& b = banks[sc];
+    const sim::Scenario s0 = comparison_scenario(cfg, cfg.scenarios[sc], cfg.first_seed);
+    ScenarioSummary sum;
+    sum.name = cfg.scenarios[sc];
+    double q_ms = 0;
+    std::vector<const JobOut*> bank_jobs;
+    for (std::size_t k = 0; k < n_seed; ++k) {
+      bank_jobs.push_back(&find_job(sc, k, n_pf));
+      q_ms += bank_jobs.back()->quantizer.ms_y;
+      sum.quantizer_max_um = std::max(sum.quantizer_max_um, bank_jobs.back()->quantizer.max_y);
+      sum.runs_ok = sum.runs_ok && bank_jobs.back()->ok;
+    }
+    sum.quantizer_rms_um = std::sqrt(q_ms / static_cast<double>(n_seed));
+    sum.description = {{"resolution_um", s0.encoder.resolution_um},
+                       {"reference", s0.reference.kind == sim::ReferenceKind::point_to_point ? "point_to_point" : "sinusoid"},
+                       {"amplitude_um", s0.reference.amplitude_um},
+                       {"frequency_hz", s0.reference.frequency_hz},
+                       {"target_um", s0.reference.target_um},
+                       {"move_start_s", s0.reference.start_time_s},
+                       {"duration_s", s0.loop.duration_s},
+                       {"estimator_period_s", s0.loop.estimator_period_s},
+                       {"accel_noise_variance_mps2sq", s0.accelerometer.white_variance_mps2sq()},
+                       {"accel_noise_period_s", s0.accelerometer.noise_period_s},
+                       {"true_accel_noise_psd_m2ps3", b.q_true}};
+
+    // Real-time estimators: best grid point per estimator name.
+    for (const std::string& name : estimator_order()) {
+      if (name == "pf") continue;
+      std::vector<std::size_t> idx;
+      for (std::size_t i = 0; i < b.cand.size(); ++i)
+        if (b.cand[i].estimator == name) idx.push_back(i);
+      if (idx.empty()) continue;
+      std::vector<ComparisonRow> pooled;
+      for (std::size_t i : idx) {
+        std::vector<const Stats*> ps;
+        for (const JobOut* j : bank_jobs) ps.push_back(&j->est[i]);
+        pooled.push_back(pool(ps));
+      }
+      // diff's position is y_q whatever the corner: choose the corner by the velocity RMS.
+      const bool by_v = name == "diff";
+      std::size_t best = 0;
+      for (std::size_t k = 1; k < pooled.size(); ++k) {
+        const double a = by_v ? pooled[k].rms_v_mps : pooled[k].rms_um, bb = by_v ? pooled[best].rms_v_mps : pooled[best].rms_um;
+        if (a < bb) best = k;
+      }
+      ComparisonRow row = pooled[best];
+      row.scenario = sum.name;
+      row.estimator = name;
+      row.tuning = b.cand[idx[best]].tuning;
+      row.at_grid_edge = best == 0 || best + 1 == pooled.size();
+      res.rows.push_back(row);
+    }
+    // pf: the particle count with the smallest RMS; every count's spread in the tuning.
+    if (n_pf > 0) {
+      std::vector<ComparisonRow> pooled;
+      json by_n = json::array();
+      for (std::size_t p = 0; p < n_pf; ++p) {
+        std::vector<const Stats*> ps;
+        for (std::size_t k = 0; k < n_pf_seed; ++k) ps.push_back(&find_job(sc, k, p).est[0]);
+        pooled.push_back(pool(ps));
+        by_n.push_back({{"particles", cfg.pf_particles[p]},
+                        {"rms_um", pooled.back().rms_um},
+                        {"max_um", pooled.back().max_um},
+                        {"rms_v_mps", pooled.back().rms_v_mps},
+                        {"rms_um_over_seeds", spread_json(pooled.back().rms_seeds)}});
+      }
+      std::size_t best = 0;
+      for (std::size_t p = 1; p < n_pf; ++p)
+        if (pooled[p].rms_um < pooled[best].rms_um) best = p;
+      ComparisonRow row = pooled[best];
+      row.scenario = sum.name;
+      row.estimator = "pf";
+      row.tuning = {{"particles", cfg.pf_particles[best]},
+                    {"accel_noise_psd_m2ps3", b.q_true},
+                    {"soft_fraction", 0.01},
+                    {"resample_fraction", 0.5},
+                    {"start_s", std::max(0.0, cfg.window.begin_s - cfg.pf_warm_up_s)},
+                    {"started_from", "state of a steady-state kkf with the true noise model"},
+                    {"seed", "noise seed + " + std::to_string(kPfSeedOffset)},
+                    {"by_particles", by_n}};
+      row.at_grid_edge = false;
+      res.rows.push_back(row);
+    }
+    res.scenarios.push_back(sum);
+  }
+  return res;
+}
+
+// Cost per sample. ns/step: CPU time, double, Release -O3, from docs/baselines.md ("Measured",
+// 2026-12-13: `rkse_bench --benchmark_filter=BM_Step --benchmark_repetitions=5
+// --benchmark_report_aggregates_only=true --benchmark_min_time=0.2`, medians; taken before the
+// RKSE step was shortened from 84.9 to 67.5 instructions). Instructions/step: callgrind,
+// `scripts/callgrind-steps.sh build-lead` on the tree of commit 7cbd78a (2026-12-13). rkse_balanced
+// runs the same step as rkse (only the coefficients differ). pf: 5.0 / 49.8 / 513 us per step at
+// N = 100 / 1000 / 10000 (BM_Step/pf/double/N), linear in N, so N * 50 ns is used for other N.
+StepCost step_cost(const std::string& estimator, std::int64_t pf_particles) {
+  struct C {
+    const char* name;
+    double ns, ir;
+  };
+  static constexpr C kCosts[] = {{"sse", 8.4, 51.6},    {"rkse", 8.8, 67.5},   {"rkse_balanced", 8.8, 67.5},
+                                 {"kkf", 7.8, 64.5},    {"kkf_tv", 17.7, 162.5}, {"pll", 4.8, 31.5},
+                                 {"diff", 3.2, 19.0}};
+  for (const C& c : kCosts)
+    if (estimator == c.name) return {estimator, c.ns, c.ir};
+  if (estimator == "pf") {
+    const double n = static_cast<double>(pf_particles);
+    const double ns = pf_particles == 100 ? 5.0e3 : pf_particles == 1000 ? 49.8e3 : pf_particles == 10000 ? 513e3 : 50.0 * n;
+    return {estimator, ns, 0};
+  }
+  return {estimator, 0, 0};
+}
+
+json to_json(const ComparisonResult& r) {
+  json rows = json::array();
+  for (const ComparisonRow& row : r.rows) {
+    const std::int64_t n = row.estimator == "pf" ? row.tuning.value("particles", std::int64_t{0}) : 0;
+    const StepCost c = step_cost(row.estimator, n);
+    json cost = {{"ns_per_step_double", c.ns_double}};
+    if (c.instructions > 0) cost["instructions_per_step"] = c.instructions;
+    rows.push_back({{"scenario", row.scenario},
+                    {"estimator", row.estimator},
+                    {"rms_um", row.rms_um},
+                    {"max_um", row.max_um},
+                    {"rms_v_mps", row.rms_v_mps},
+                    {"tuning", row.tuning},
+                    {"tuning_at_grid_edge", row.at_grid_edge},
+                    {"seeds", row.seeds},
+                    {"rms_um_over_seeds", spread_json(row.rms_seeds)},
+                    {"cost", cost}});
+  }
+  json sc = json::array();
+  for (const ScenarioSummary& s : r.scenarios)
+    sc.push_back({{"name", s.name},
+                  {"quantizer_rms_um", s.quantizer_rms_um},
+                  {"quantizer_max_um", s.quantizer_max_um},
+                  {"simulation_ok", s.runs_ok},
+                  {"setup", s.description}});
+  const ComparisonConfig& c = r.config;
+  json pfn = json::array();
+  for (std::int64_t n : c.pf_particles) pfn.push_back(n);
+  return {{"rows", rows},
+          {"scenarios", sc},
+          {"window_s", {c.window.begin_s, c.window.end_s}},
+          {"seeds", c.seeds},
+          {"pf_seeds", c.pf_seeds},
+          {"first_seed", c.first_seed},
+          {"pf_particles", pfn},
+          {"estimator_initial_state", "y_q(0), v = 0"},
+          {"selection", "per estimator the grid point with the smallest RMS(e_y) pooled over seeds (diff: smallest velocity RMS)"},
+          {"reading", "estimators every 1 us, saturation resets every 50 us, a_m noise 7.3 (m/s^2)^2 per 1 us draw, "
+                      "no sensor filter, PID 100 Hz every 50 us on the true position"}};
+}
+
+void write_comparison_markdown(const ComparisonResult& r, std::ostream& md) {
+  const ComparisonConfig& c = r.config;
+  md << "\n## Estimators on the same data (issue 6)\n\n"
+     << "Every estimator on the same simulated runs, each at its own best tuning. Setup: the Section V.C stage in the "
+     << "calibrated reading (estimators stepped every 1 us, saturation resets every 50 us, a_m noise 7.3 (m/s^2)^2 per "
+     << "1 us draw, no sensor filter, PID at 100 Hz every 50 us on the true position). Unlike Table III, every estimator "
+     << "starts at [y_q(0); 0] and the metrics are taken over the **steady-state window t in [" << c.window.begin_s << ", "
+     << c.window.end_s << ") s**, after the start-up transient, so they say how good each estimator is in operation. "
+     << "(The paper's Table III window, the first 0.1 s from a zero initial state, mostly measures convergence from a "
+     << "wrong initial state: docs/reproduction.md, \"Transient and steady state\".)\n\n"
+     << "Tuning: a log grid per estimator, the point with the smallest RMS(e_y) pooled over " << c.seeds
+     << " noise seeds kept: sse / rkse / rkse_balanced f_n " << fmt_g(c.bandwidths_hz.front()) << "-" << fmt_g(c.bandwidths_hz.back())
+     << " Hz (" << c.bandwidths_hz.size() << " points, zeta 0.707; rkse = the paper's Lyapunov H, rkse_balanced = "
+     << "`ResetDirection::balanced_lyapunov`); pll w/2pi " << fmt_g(c.pll_bandwidths_hz.front()) << "-"
+     << fmt_g(c.pll_bandwidths_hz.back()) << " Hz (" << c.pll_bandwidths_hz.size() << " points); kkf assumed accelerometer "
+     << "noise density " << fmt_g(c.kkf_noise_ratios.front()) << "-" << fmt_g(c.kkf_noise_ratios.back()) << " times the true one ("
+     << c.kkf_noise_ratios.size() << " points; R = Delta^2/12; steady-state gain = kkf, time-varying = kkf_tv); diff: position "
+     << "= y_q whatever the corner, so its low-pass corner (" << fmt_g(c.diff_cutoffs_hz.front()) << "-"
+     << fmt_g(c.diff_cutoffs_hz.back()) << " Hz) is chosen by the velocity RMS. pf: the true noise model, not swept, "
+     << "started " << fmt_g(c.pf_warm_up_s * 1e3) << " ms before the window from the state of a steady-state kkf with the "
+     << "true noise model (the pf costs O(N) per 1 us sample; started cold at t = 0 like the others it does worse in the "
+     << "window, e.g. 0.615 instead of 0.478 um at N = 1000 on table3_r50 seed 1: with so few particles its cloud does not "
+     << "recover fully from the start-up within 0.1 s); particle counts";
+  for (std::int64_t n : c.pf_particles) md << " " << n;
+  md << ", " << c.pf_seeds << " seeds each; the row shows the best count, the spread over seeds is in brackets "
+     << "(min-max of the per-seed RMS). Tunings marked * lie on the edge of their grid. pll and diff see only the encoder, "
+     << "and the trajectory does not depend on the accelerometer noise (the PID acts on the true position), so every "
+     << "seed gives them the same data and their spread is zero.\n\n";
+
+  // Summary: RMS(e_y) per scenario.
+  md << "### RMS(e_y) in um, every scenario\n\n| estimator |";
+  for (const ScenarioSummary& s : r.scenarios) md << " " << s.name << " |";
+  md << " ns/step (double) | instructions/step |\n|---|";
+  for (std::size_t i = 0; i < r.scenarios.size(); ++i) md << "---:|";
+  md << "---:|---:|\n";
+  for (const std::string& name : estimator_order()) {
+    bool any = false;
+    std::ostringstream line;
+    line << "| " << name << " |";
+    std::int64_t pf_n = 0;
+    for (const ScenarioSummary& s : r.scenarios) {
+      const ComparisonRow* row = nullptr;
+      for (const ComparisonRow& x : r.rows)
+        if (x.scenario == s.name && x.estimator == name) row = &x;
+      if (row) {
+        any = true;
+        line << " " << fmt(row->rms_um, 3) << (row->at_grid_edge ? "*" : "") << " |";
+        if (name == "pf") pf_n = std::max(pf_n, row->tuning.value("particles", std::int64_t{0}));
+      } else {
+        line << " |";
+      }
+    }
+    if (!any) continue;
+    const StepCost cost = step_cost(name, pf_n);
+    if (name == "pf")
+      line << " " << fmt(cost.ns_double / 1e3, 1) << " us at N = " << pf_n << " |  |\n";
+    else
+      line << " " << fmt(cost.ns_double, 1) << " | " << fmt(cost.instructions, 1) << " |\n";
+    md << line.str();
+  }
+  md << "| quantizer (y_q) |";
+  for (const ScenarioSummary& s : r.scenarios) md << " " << fmt(s.quantizer_rms_um, 3) << " |";
+  md << " | |\n\n";
+  md << "Cost per sample: ns/step is the CPU time of `BM_Step/<estimator>/double` from docs/baselines.md (\"Measured\", "
+     << "`rkse_bench --benchmark_filter=BM_Step --benchmark_repetitions=5 --benchmark_report_aggregates_only=true "
+     << "--benchmark_min_time=0.2`, medians, 2 shared cores at 2.1 GHz; measured before the RKSE step was shortened, "
+     << "so rkse's figure is an upper bound); instructions/step from callgrind, `scripts/callgrind-steps.sh build-lead` "
+     << "(sse 51.6, rkse 67.5, kkf 64.5, kkf_tv 162.5, pll 31.5, diff 19.0; RKSE / SSE = 1.31). rkse_balanced runs "
+     << "the same step as rkse with other coefficients. pf: BM_Step/pf/double/N is 5.0 / 49.8 / 513 us at N = 100 / "
+     << "1000 / 10000, linear in N; other N are scaled at 50 ns per particle.\n";
+
+  for (const ScenarioSummary& s : r.scenarios) {
+    md << "\n### " << s.name << "\n\n" << "Delta = " << fmt_g(s.description.value("resolution_um", 0.0)) << " um; ";
+    if (s.description.value("reference", std::string()) == "point_to_point")
+      md << "2 mm S-curve move (|v| <= 0.1 m/s, |a| <= 1 m/s^2, |jerk| <= 100 m/s^3) from t = "
+         << fmt_g(s.description.value("move_start_s", 0.0)) << " s";
+    else
+      md << "y_r = " << fmt_g(s.description.value("amplitude_um", 0.0)) << " sin(2 pi 10 t) um";
+    md << "; quantizer RMS " << fmt(s.quantizer_rms_um, 3) << " um, max " << fmt(s.quantizer_max_um, 2) << " um"
+       << (s.runs_ok ? "" : "; **a simulation failed**") << ".\n\n"
+       << "| estimator | RMS(e_y) um | max abs(e_y) um | RMS(e_v) mm/s | tuning | ns/step (double) | instructions/step |\n"
+       << "|---|---:|---:|---:|---|---:|---:|\n";
+    for (const ComparisonRow& row : r.rows) {
+      if (row.scenario != s.name) continue;
+      std::string tuning;
+      const json& t = row.tuning;
+      if (row.estimator == "sse" || row.estimator == "rkse" || row.estimator == "rkse_balanced")
+        tuning = "f_n " + fmt_g(t.value("bandwidth_hz", 0.0)) + " Hz";
+      else if (row.estimator == "kkf" || row.estimator == "kkf_tv")
+        tuning = "q_a " + fmt_g(t.value("accel_noise_psd_m2ps3", 0.0)) + " m^2/s^3 (" + fmt_g(t.value("ratio_to_true", 0.0)) +
+                 " x true)";
+      else if (row.estimator == "pll")
+        tuning = "w/2pi " + fmt_g(t.value("bandwidth_hz", 0.0)) + " Hz (-3 dB " + fmt_g(t.value("minus3db_hz", 0.0)) + " Hz)";
+      else if (row.estimator == "diff")
+        tuning = "f_c " + fmt_g(t.value("cutoff_hz", 0.0)) + " Hz";
+      else if (row.estimator == "pf") {
+        tuning = "N = " + std::to_string(t.value("particles", std::int64_t{0})) + "; by N:";
+        for (const json& b : t.at("by_particles"))
+          tuning += " " + std::to_string(b.value("particles", std::int64_t{0})) + ": " + fmt(b.value("rms_um", 0.0), 3) + " (" +
+                    fmt(b.at("rms_um_over_seeds").value("min", 0.0), 3) + "-" + fmt(b.at("rms_um_over_seeds").value("max", 0.0), 3) + ")";
+      }
+      if (row.at_grid_edge) tuning += " *";
+      const std::int64_t n = row.estimator == "pf" ? t.value("particles", std::int64_t{0}) : 0;
+      const StepCost cost = step_cost(row.estimator, n);
+      md << "| " << row.estimator << " | " << fmt(row.rms_um, 3) << " (" << fmt(row.rms_seeds.min, 3) << "-"
+         << fmt(row.rms_seeds.max, 3) << ") | " << fmt(row.max_um, 2) << " | " << fmt(row.rms_v_mps * 1e3, 3) << " | " << tuning
+         << " | " << (row.estimator == "pf" ? fmt(cost.ns_double / 1e3, 1) + " us" : fmt(cost.ns_double, 1)) << " | "
+         << (cost.instructions > 0 ? fmt(cost.instructions, 1) : std::string("")) << " |\n";
+    }
+  }
+}
+
+void write_comparison_outputs(const ComparisonResult& r, const std::string& dir, std::ostream& md) {
+  io::AtomicFile f((std::filesystem::path(dir) / "estimators.json").string());
+  f.stream() << to_json(r).dump(2) << "\n";
+  f.commit();
+  write_comparison_markdown(r, md);
+}
+
+}  // namespace rkse::studies

@@ -1,0 +1,30 @@
+# The C API (include/rkse/rkse.h, src/capi) from C99 against the C++ core, and the C headers
+# written by rkse::io::emit_c_header (src/io/rkse/io/emit_c.hpp).
+enable_language(C)
+
+add_executable(rkse_capi_gen_headers gen_headers.cpp)
+target_include_directories(rkse_capi_gen_headers PRIVATE ${PROJECT_SOURCE_DIR}/src/io)
+target_link_libraries(rkse_capi_gen_headers PRIVATE rkse::design rkse_warnings)
+
+set(RKSE_CAPI_GEN ${CMAKE_CURRENT_BINARY_DIR}/generated)
+set(RKSE_CAPI_HEADERS)
+foreach(n a_f a_d b_f b_d)
+  list(APPEND RKSE_CAPI_HEADERS ${RKSE_CAPI_GEN}/rkse_ctest_${n}.h)
+endforeach()
+add_custom_command(OUTPUT ${RKSE_CAPI_HEADERS}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${RKSE_CAPI_GEN}
+  COMMAND rkse_capi_gen_headers ${RKSE_CAPI_GEN}
+  DEPENDS rkse_capi_gen_headers
+  COMMENT "Emitting the C API test headers")
+
+# The C side: strict C99, warnings are errors whatever RKSE_WERROR says (it is test code).
+add_library(rkse_capi_c_side STATIC capi_c_side.c ${RKSE_CAPI_HEADERS})
+set_target_properties(rkse_capi_c_side PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_include_directories(rkse_capi_c_side PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/include PRIVATE ${RKSE_CAPI_GEN})
+target_compile_options(rkse_capi_c_side PRIVATE -Wall -Wextra -Wpedantic -Werror)
+target_link_libraries(rkse_capi_c_side PUBLIC rkse_c)
+
+add_executable(rkse_capi_tests capi_test.cpp)
+target_include_directories(rkse_capi_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/io)
+target_link_libraries(rkse_capi_tests PRIVATE rkse_capi_c_side rkse::design GTest::gtest_main rkse_warnings)
+gtest_discover_tests(rkse_capi_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,195 @@
+// Integration test of the estimator comparison (issue 6) on a reduced set: table3_r50, short
+// window, coarse grids, few seeds. Asserts what must hold whatever the tuning details.
+#include "rkse/studies/estimator_comparison.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "rkse/design/baselines.hpp"
+#include "rkse/design/kinematic.hpp"
+#include "rkse/kalman_estimator.hpp"
+#include "rkse/kinematic_estimator.hpp"
+#include "rkse/pll_estimator.hpp"
+#include "rkse/sim/output.hpp"
+#include "rkse/sim/simulator.hpp"
+#include "rkse/studies/estimation_study.hpp"
+
+namespace rkse::studies {
+namespace {
+
+ComparisonConfig reduced() {
+  ComparisonConfig c;
+  c.scenarios = {"table3_r50"};
+  c.window = {0.05, 0.1};
+  c.seeds = 2;
+  c.pf_seeds = 1;
+  c.pf_particles = {1000};
+  c.pf_warm_up_s = 0.005;
+  c.bandwidths_hz = log_grid(10, 300, 3);
+  c.pll_bandwidths_hz = log_grid(10, 1000, 3);
+  c.diff_cutoffs_hz = log_grid(10, 1000, 2);
+  c.kkf_noise_ratios = log_grid(1e-6, 1, 1);
+  c.threads = 2;
+  c.quiet = true;
+  return c;
+}
+
+std::map<std::string, ComparisonRow> by_name(const ComparisonResult& r) {
+  std::map<std::string, ComparisonRow> m;
+  for (const ComparisonRow& row : r.rows) m[row.estimator] = row;
+  return m;
+}
+
+class EstimatorComparison : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { result_ = new ComparisonResult(run_estimator_comparison(reduced())); }
+  static void TearDownTestSuite() {
+    delete result_;
+    result_ = nullptr;
+  }
+  static ComparisonResult* result_;
+};
+ComparisonResult* EstimatorComparison::result_ = nullptr;
+
+TEST_F(EstimatorComparison, EveryEstimatorHasOneRowWithFiniteMetrics) {
+  const auto m = by_name(*result_);
+  for (const char* name : {"sse", "rkse", "rkse_balanced", "kkf", "kkf_tv", "pll", "diff", "pf"}) {
+    ASSERT_EQ(m.count(name), 1u) << name;
+    const ComparisonRow& r = m.at(name);
+    EXPECT_EQ(r.scenario, "table3_r50");
+    EXPECT_TRUE(std::isfinite(r.rms_um) && r.rms_um > 0) << name;
+    EXPECT_TRUE(std::isfinite(r.rms_v_mps) && r.rms_v_mps > 0) << name;
+    EXPECT_GE(r.max_um, r.rms_um) << name;  // max |e| >= RMS over the same samples
+    EXPECT_LE(r.rms_seeds.min, r.rms_um + 1e-12) << name;
+    EXPECT_GE(r.rms_seeds.max, r.rms_um - 1e-12) << name;
+  }
+  EXPECT_EQ(result_->rows.size(), 8u);
+  ASSERT_EQ(result_->scenarios.size(), 1u);
+  EXPECT_TRUE(result_->scenarios[0].runs_ok);
+}
+
+TEST_F(EstimatorComparison, EveryEstimatorBeatsTheQuantizerExceptDiffWhichIsIt) {
+  const double q = result_->scenarios[0].quantizer_rms_um;
+  // Delta / sqrt(12) = 2.89 um for a moving stage, within a few percent over a short window.
+  EXPECT_NEAR(q, 10 / std::sqrt(12.0), 0.5);
+  for (const ComparisonRow& r : result_->rows) {
+    if (r.estimator == "diff") {
+      EXPECT_DOUBLE_EQ(r.rms_um, q);  // position = y_q
+      EXPECT_DOUBLE_EQ(r.max_um, result_->scenarios[0].quantizer_max_um);
+    } else {
+      EXPECT_LT(r.rms_um, q) << r.estimator;
+    }
+  }
+}
+
+TEST_F(EstimatorComparison, AccelerometerEstimatorsBeatEncoderOnlyOnes) {
+  const auto m = by_name(*result_);
+  for (const char* with_a : {"rkse", "kkf"})
+    for (const char* encoder_only : {"pll", "diff"}) {
+      EXPECT_LT(m.at(with_a).rms_um, m.at(encoder_only).rms_um) << with_a << " vs " << encoder_only;
+      EXPECT_LT(m.at(with_a).rms_v_mps, m.at(encoder_only).rms_v_mps) << with_a << " vs " << encoder_only;
+    }
+}
+
+TEST_F(EstimatorComparison, DeterministicForASeedAndAnyThreadCount) {
+  ComparisonConfig c = reduced();
+  c.threads = 1;
+  const ComparisonResult again = run_estimator_comparison(c);
+  ASSERT_EQ(again.rows.size(), result_->rows.size());
+  for (std::size_t i = 0; i < again.rows.size(); ++i) {
+    EXPECT_EQ(again.rows[i].estimator, result_->rows[i].estimator);
+    EXPECT_EQ(again.rows[i].rms_um, result_->rows[i].rms_um) << again.rows[i].estimator;  // bit-identical
+    EXPECT_EQ(again.rows[i].max_um, result_->rows[i].max_um);
+    EXPECT_EQ(again.rows[i].rms_v_mps, result_->rows[i].rms_v_mps);
+    EXPECT_EQ(again.rows[i].tuning, result_->rows[i].tuning);
+  }
+}
+
+TEST_F(EstimatorComparison, JsonHasTheIssueSchema) {
+  const nlohmann::json j = to_json(*result_);
+  ASSERT_TRUE(j.at("rows").is_array());
+  for (const auto& row : j.at("rows")) {
+    for (const char* k : {"scenario", "estimator", "rms_um", "max_um", "rms_v_mps", "tuning"}) EXPECT_TRUE(row.contains(k)) << k;
+    EXPECT_TRUE(row.at("tuning").is_object());
+  }
+}
+
+// Second method: one grid point per estimator, the rows recomputed by stepping each estimator
+// alone on its own simulation of the same seed and the one metric function over the trace.
+TEST(EstimatorComparisonSingle, RowsMatchAnIndependentRunOfEachEstimator) {
+  ComparisonConfig c = reduced();
+  c.seeds = 1;
+  c.pf_seeds = 0;
+  c.bandwidths_hz = {40};
+  c.pll_bandwidths_hz = {200};
+  c.diff_cutoffs_hz = {100};
+  c.kkf_noise_ratios = {1e-3};
+  const auto m = by_name(run_estimator_comparison(c));
+  EXPECT_EQ(m.count("pf"), 0u);
+
+  const sim::Scenario s = comparison_scenario(c, "table3_r50", c.first_seed);
+  design::KinematicSpec ks;
+  ks.bandwidth_hz = 40;
+  ks.zeta = s.estimator.zeta;
+  ks.resolution_um = s.encoder.resolution_um;
+  ks.step_s = s.loop.estimator_period_s;
+  ks.reset_interval_s = 50e-6;
+  const auto paper = design::design_kinematic(ks).coeffs;
+  ks.direction = design::ResetDirection::balanced_lyapunov;
+  const auto balanced = design::design_kinematic(ks).coeffs;
+  design::KalmanSpec kk;
+  kk.resolution_um = s.encoder.resolution_um;
+  kk.step_s = s.loop.estimator_period_s;
+  kk.noise_model = design::AccelNoiseModel::held_per_sample;  // noise drawn every estimator step
+  kk.accel_noise_psd_m2ps3 = 1e-3 * s.accelerometer.noise_variance_mps2sq * s.accelerometer.noise_period_s;
+  const auto kkf_c = design::design_kalman(kk).coeffs;
+  design::PllSpec ps;
+  ps.bandwidth_hz = 200;
+  ps.resolution_um = s.encoder.resolution_um;
+  ps.step_s = s.loop.estimator_period_s;
+  const auto pll_c = design::design_pll(ps).coeffs;
+
+  auto check = [&](const char* name, auto est) {
+    std::vector<double> t, ey, ev;
+    bool first = true;
+    sim::Simulator(s).run([&](const sim::Sample& smp) {
+      if (first) est.init(smp.count, smp.a_m_mps2);
+      else est.step(smp.count, smp.a_m_mps2);
+      first = false;
+      t.push_back(smp.t_s);
+      ey.push_back(smp.y_um - est.y_um());
+      ev.push_back(smp.v_mps - static_cast<double>(est.v_mps()));
+    });
+    const sim::ErrorStats sy = sim::error_stats(t, ey, c.window), sv = sim::error_stats(t, ev, c.window);
+    EXPECT_NEAR(m.at(name).rms_um, sy.rms, 1e-12 * sy.rms) << name;
+    EXPECT_EQ(m.at(name).max_um, sy.max_abs) << name;
+    EXPECT_NEAR(m.at(name).rms_v_mps, sv.rms, 1e-12 * sv.rms) << name;
+  };
+  check("sse", KinematicEstimator<double>(paper, ResetMode::none));
+  check("rkse", KinematicEstimator<double>(paper, ResetMode::reset));
+  check("rkse_balanced", KinematicEstimator<double>(balanced, ResetMode::reset));
+  check("kkf", Kkf<double>(kkf_c));
+  check("pll", PllEstimator<double>(pll_c));
+}
+
+TEST(EstimatorComparisonScenarios, NamesMapToTheirSetups) {
+  const ComparisonConfig c = default_comparison_config();
+  EXPECT_EQ(comparison_scenario(c, "table3_r150", 3).reference.amplitude_um, 150);
+  EXPECT_EQ(comparison_scenario(c, "table3_r150", 3).seed, 3u);
+  EXPECT_EQ(comparison_scenario(c, "res1um_r100", 1).encoder.resolution_um, 1);
+  EXPECT_EQ(comparison_scenario(c, "res20um_r100", 1).encoder.resolution_um, 20);
+  EXPECT_EQ(comparison_scenario(c, "res20um_r100", 1).reference.amplitude_um, 100);
+  const sim::Scenario p = comparison_scenario(c, "point_to_point", 1);
+  EXPECT_EQ(p.reference.kind, sim::ReferenceKind::point_to_point);
+  EXPECT_EQ(p.reference.target_um - p.reference.offset_um, 2000);
+  EXPECT_GE(p.loop.duration_s, c.window.end_s);
+  EXPECT_THROW(comparison_scenario(c, "table3_rx", 1), std::invalid_argument);
+  EXPECT_THROW(comparison_scenario(c, "nope", 1), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace rkse::studies
