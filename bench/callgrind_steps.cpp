@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <type_traits>
 #include <vector>
 
 #include "rkse/design/baselines.hpp"
@@ -13,6 +14,8 @@
 #include "rkse/kalman_estimator.hpp"
 #include "rkse/kinematic_estimator.hpp"
 #include "rkse/pll_estimator.hpp"
+#include "rkse/design/control.hpp"
+#include "rkse/servo.hpp"
 #include "rkse/sim/random.hpp"
 
 namespace design = rkse::design;
@@ -43,6 +46,35 @@ struct None {
   double v_mps() const { return v; }
   double y = 0, v = 0;
 };
+
+// The composed servo step (DOB + estimator + IMP) behind the same loop: y_r is a 10 Hz sinusoid
+// (precomputed); "y" reports u and "v" u_c.
+template <class S>
+struct ServoLoop {
+  explicit ServoLoop(const rkse::ServoCoeffs<S>& c) : servo(c) {}
+  void init(rkse::Count, double) {}
+  rkse::Status step(rkse::Count c, double a) {
+    const rkse::Status st = servo.step(c, static_cast<S>(a), yr[k++ & 4095]);
+    return st;
+  }
+  double y_um() const { return static_cast<double>(servo.u()); }
+  double v_mps() const { return static_cast<double>(servo.u_c()); }
+  rkse::Servo<S> servo;
+  std::size_t k = 0;
+  S yr[4096];
+};
+
+template <class S>
+void run_servo(rkse::design::Experiment exp, int n) {
+  rkse::design::ServoSpec spec;
+  spec.experiment = exp;
+  const auto d = rkse::design::design_servo(spec);
+  static ServoLoop<S>* loop = nullptr;
+  if constexpr (std::is_same<S, float>::value) loop = new ServoLoop<S>(rkse::design::to_float(d.coeffs));
+  else loop = new ServoLoop<S>(d.coeffs);
+  for (int i = 0; i < 4096; ++i) loop->yr[i] = static_cast<S>(50 * std::sin(2 * 3.14159265358979323846 * 10 * i * 2e-4));
+  run_steps(*loop, n);
+}
 
 int main(int argc, char** argv) {
   rkse::sim::NormalGenerator noise(2024);
@@ -80,6 +112,14 @@ int main(int argc, char** argv) {
   } else if (!std::strcmp(which, "diff")) {
     rkse::DiffEstimator<double> e(design::design_diff({300, 10, 50e-6, 1e6}).coeffs);
     run_steps(e, n);
+  } else if (!std::strcmp(which, "servo_a")) {
+    run_servo<double>(rkse::design::Experiment::a, n);
+  } else if (!std::strcmp(which, "servo_a_float")) {
+    run_servo<float>(rkse::design::Experiment::a, n);
+  } else if (!std::strcmp(which, "servo_b")) {
+    run_servo<double>(rkse::design::Experiment::b, n);
+  } else if (!std::strcmp(which, "servo_b_float")) {
+    run_servo<float>(rkse::design::Experiment::b, n);
   } else {
     std::fprintf(stderr, "unknown estimator '%s'\n", which);
     return 2;

@@ -133,12 +133,13 @@ int reproduce(const ReproduceOptions& o) {
   if (o.only != "all" && o.only != "table3" && o.only != "closed_loop" && o.only != "estimators")
     throw std::invalid_argument("--only: '" + o.only + "' is not one of all, table3, closed_loop, estimators");
   const std::filesystem::path dir(o.out_dir);
-  std::filesystem::create_directories(dir);
   // Default: the built-in paper setup (rkse::sim::Scenario{}, the same values as scenarios/paper.toml).
   const std::string scen_path = o.scenario_path.empty() ? std::string("built-in paper scenario") : o.scenario_path;
 
   SweepConfig cfg;
   cfg.base = o.scenario_path.empty() ? sim::Scenario{} : sim::load_scenario_file(o.scenario_path);
+  sim::validate(cfg.base);
+  std::filesystem::create_directories(dir);  // only once the input is known to be good
   cfg.threads = o.threads;
   cfg.quiet = o.quiet;
   const int seeds = o.seeds > 0 ? o.seeds : (o.quick ? 3 : 24);
