@@ -6,7 +6,7 @@ namespace rkse::studies {
 
 struct ReproduceOptions {
   std::string out_dir = "out";
-  std::string only = "all";      // all | table3 | closed_loop | estimators
+  std::string only = "all";      // all | table3 | closed_loop | estimators | faults
   std::string scenario_path;     // default: the built-in paper scenario
   bool quick = false;            // fewer seeds and a coarser grid
   int seeds = 0;                 // 0: 24 (quick: 3)
