@@ -18,3 +18,8 @@ endif()
 add_test(NAME consumer_find_package
   COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DBUILD=${CMAKE_BINARY_DIR}
           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer_work -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+
+# libFuzzer targets (clang): CSV reader, scenario loader, estimator step; a short run each.
+add_test(NAME fuzz_short COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${PROJECT_SOURCE_DIR}
+  ${CMAKE_CURRENT_BINARY_DIR}/fuzz_work 20)
+set_tests_properties(fuzz_short PROPERTIES LABELS "fuzz;slow" SKIP_RETURN_CODE 77 TIMEOUT 600)

@@ -1,6 +1,7 @@
 #include "rkse/sim/scenario.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -183,6 +184,20 @@ class Loader {
   }
 
   Scenario load(std::string_view text) {
+    // TOML forbids control characters other than tab, CR and LF; toml++ 3.3 asserts on some of
+    // them inside table headers (found by tests/fuzz, regression test in tests/sim), so they are
+    // rejected here, before the parser sees them.
+    int line = 1;
+    for (const char ch : text) {
+      const auto b = static_cast<unsigned char>(ch);
+      if (b == '\n') ++line;
+      else if ((b < 0x20 && b != '\t' && b != '\r') || b == 0x7f) {
+        char hex[8];
+        std::snprintf(hex, sizeof hex, "0x%02x", b);
+        throw ScenarioError(src_ + ":" + std::to_string(line) + ": control character " + hex + " is not allowed in TOML", src_,
+                            line, "");
+      }
+    }
     toml::table root;
     try {
       root = toml::parse(text, src_);

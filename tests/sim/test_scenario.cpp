@@ -111,3 +111,14 @@ TEST(Scenario, RoundTripThroughToml) {
   EXPECT_EQ(back.reference.target_um, 20000.0);
   EXPECT_EQ(back.loop.dac_resolution_v, 0.0048828125);
 }
+
+// Regression: found by tests/fuzz (fuzz_scenario). A NUL inside a table header made toml++ 3.3
+// assert; the loader now rejects control characters with a one-line message naming the line.
+TEST(Scenario, ControlCharactersAreRejectedBeforeParsing) {
+  const std::string crash("[\0ne\0\0coder]\nresolut]\nresolution_on\xff\x01", 33);
+  EXPECT_EQ(error_of(crash), "x.toml:1: control character 0x00 is not allowed in TOML");
+  EXPECT_EQ(error_of("[plant]\nmass_kg = 3\x07\n"), "x.toml:2: control character 0x07 is not allowed in TOML");
+  EXPECT_EQ(error_of("[plant]\r\n\tmass_kg = 3.0\r\n"), "accepted");  // tab and CRLF stay legal
+  // Also found by the fuzzer: a header that starts with '+' (toml++ asserts only without NDEBUG).
+  EXPECT_EQ(error_of("[+encoder]\nresolution_um = 10\n").rfind("x.toml:1: TOML parse error:", 0), 0u);
+}

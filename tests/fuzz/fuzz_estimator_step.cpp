@@ -1,0 +1,50 @@
+// libFuzzer target: arbitrary bytes as samples (count, a_m, h) into every real-time estimator and
+// the sensor guard; the estimate must stay finite whatever arrives.
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+
+#include "rkse/design/baselines.hpp"
+#include "rkse/design/kinematic.hpp"
+#include "rkse/diff_estimator.hpp"
+#include "rkse/kalman_estimator.hpp"
+#include "rkse/kinematic_estimator.hpp"
+#include "rkse/pll_estimator.hpp"
+#include "rkse/sensor_guard.hpp"
+
+namespace {
+template <class E>
+void feed(E e, const std::uint8_t* data, std::size_t size) {
+  e.init(0, 0.0);
+  for (std::size_t i = 0; i + 24 <= size; i += 24) {
+    rkse::Count c;
+    double a, h;
+    std::memcpy(&c, data + i, 8);
+    std::memcpy(&a, data + i + 8, 8);
+    std::memcpy(&h, data + i + 16, 8);
+    if (data[i] & 1) e.step(c, a, h);
+    else e.step(c, a);
+    if (!std::isfinite(e.y_um()) || !std::isfinite(static_cast<double>(e.v_mps()))) __builtin_trap();
+  }
+}
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  namespace d = rkse::design;
+  static const auto kin = d::design_kinematic({}).coeffs;
+  static const auto kal = d::design_kalman({}).coeffs;
+  static const auto pll = d::design_pll({}).coeffs;
+  static const auto dif = d::design_diff({}).coeffs;
+  feed(rkse::KinematicEstimator<double>(kin, rkse::ResetMode::reset), data, size);
+  feed(rkse::KinematicEstimator<double>(kin, rkse::ResetMode::none), data, size);
+  feed(rkse::Kkf<double>(kal), data, size);
+  feed(rkse::PllEstimator<double>(pll), data, size);
+  feed(rkse::DiffEstimator<double>(dif), data, size);
+  rkse::GuardConfig<double> g;
+  g.glitch_threshold_um = 10;
+  g.accel_stuck_samples = 5;
+  g.stuck_travel_um = 30;
+  feed(rkse::SensorGuard<rkse::KinematicEstimator<double>, double>(rkse::KinematicEstimator<double>(kin, rkse::ResetMode::reset), g), data, size);
+  return 0;
+}
