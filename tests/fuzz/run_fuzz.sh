@@ -22,6 +22,9 @@ for t in sample_csv scenario estimator_step; do
   mkdir -p "$work/corpus_$t"
   cp -r "$src/tests/fuzz/corpus/$t/." "$work/corpus_$t/" 2>/dev/null || true
   echo "fuzzing $t for ${secs}s"
-  "$work/fuzz_$t" -max_total_time="$secs" -timeout=10 -print_final_stats=1 "$work/corpus_$t" 2>&1 | tail -4
+  # crash files go to the work folder; a crash fails this test (set -e, pipefail)
+  (cd "$work" && "./fuzz_$t" -max_total_time="$secs" -timeout=10 -print_final_stats=1 -artifact_prefix="$work/" \
+     "$work/corpus_$t" > "$work/$t.log" 2>&1) || { tail -40 "$work/$t.log"; exit 1; }
+  grep -E "stat::(number_of_executed_units|new_units_added)" "$work/$t.log" || true
 done
 echo "fuzz: 3 passed, 0 failed"
