@@ -6,7 +6,7 @@
 //    Independent streams per noise source are the seeded generator advanced by jump() (2^128
 //    draws) `stream` times, so streams never overlap.
 //  - Normal deviates by Marsaglia's polar method with a logarithm written here (portable_log):
-//    std::log, like std::normal_distribution, may differ by an ulp between libraries, +, *, / and
+//    std::log, like the standard library's distributions, may differ by an ulp between libraries; +, *, / and
 //    sqrt are correctly rounded by IEEE-754 and so identical everywhere. rkse_sim compiles its
 //    users with -ffp-contract=off so that no compiler fuses a*b+c into an FMA.
 #pragma once
