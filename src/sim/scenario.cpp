@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -183,21 +184,62 @@ class Loader {
     throw ScenarioError(msg, src_, line, key);
   }
 
-  Scenario load(std::string_view text) {
-    // TOML forbids control characters other than tab, CR and LF; toml++ 3.3 asserts on some of
-    // them inside table headers (found by tests/fuzz, regression test in tests/sim), so they are
-    // rejected here, before the parser sees them.
+  // TOML 1.0 forbids control characters other than tab (and CR/LF as line ends) everywhere.
+  // toml++ 3.3 asserts on some control characters inside table headers and reaches
+  // __builtin_unreachable on some non-ASCII text in bare keys and in strings (all found by
+  // tests/fuzz; regression tests in tests/sim), so control characters are rejected everywhere and
+  // non-ASCII text everywhere but in comments (where "um" may be written "\u00b5m"), with the
+  // line, before the parser sees them. Scenario keys and values are ASCII.
+  void reject_unsafe_bytes(std::string_view text) const {
+    enum class In { code, comment, basic, literal, ml_basic, ml_literal } in = In::code;
     int line = 1;
-    for (const char ch : text) {
-      const auto b = static_cast<unsigned char>(ch);
-      if (b == '\n') ++line;
-      else if ((b < 0x20 && b != '\t' && b != '\r') || b == 0x7f) {
+    for (std::size_t i = 0; i < text.size(); ++i) {
+      const auto b = static_cast<unsigned char>(text[i]);
+      const bool multiline = in == In::ml_basic || in == In::ml_literal;
+      if ((b < 0x20 && b != '\t' && b != '\r' && b != '\n') || b == 0x7f) {
         char hex[8];
         std::snprintf(hex, sizeof hex, "0x%02x", b);
         throw ScenarioError(src_ + ":" + std::to_string(line) + ": control character " + hex + " is not allowed in TOML", src_,
                             line, "");
       }
+      if (b == '\n') {
+        ++line;
+        if (!multiline) in = In::code;
+        continue;
+      }
+      const auto starts = [&](const char* tok) { return text.substr(i, std::strlen(tok)) == tok; };
+      if (b >= 0x80 && in != In::comment)
+        throw ScenarioError(src_ + ":" + std::to_string(line) + ": non-ASCII character outside a comment (scenario files are ASCII)",
+                            src_, line, "");
+      switch (in) {
+        case In::code:
+          if (b == '#') in = In::comment;
+          else if (starts("\"\"\"")) { in = In::ml_basic; i += 2; }
+          else if (starts("\'\'\'")) { in = In::ml_literal; i += 2; }
+          else if (b == '"') in = In::basic;
+          else if (b == '\'') in = In::literal;
+          break;
+        case In::comment: break;
+        case In::basic:
+          if (b == '\\') ++i;
+          else if (b == '"') in = In::code;
+          break;
+        case In::literal:
+          if (b == '\'') in = In::code;
+          break;
+        case In::ml_basic:
+          if (b == '\\') ++i;
+          else if (starts("\"\"\"")) { in = In::code; i += 2; }
+          break;
+        case In::ml_literal:
+          if (starts("\'\'\'")) { in = In::code; i += 2; }
+          break;
+      }
     }
+  }
+
+  Scenario load(std::string_view text) {
+    reject_unsafe_bytes(text);
     toml::table root;
     try {
       root = toml::parse(text, src_);

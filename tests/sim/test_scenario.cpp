@@ -119,6 +119,12 @@ TEST(Scenario, ControlCharactersAreRejectedBeforeParsing) {
   EXPECT_EQ(error_of(crash), "x.toml:1: control character 0x00 is not allowed in TOML");
   EXPECT_EQ(error_of("[plant]\nmass_kg = 3\x07\n"), "x.toml:2: control character 0x07 is not allowed in TOML");
   EXPECT_EQ(error_of("[plant]\r\n\tmass_kg = 3.0\r\n"), "accepted");  // tab and CRLF stay legal
+  // Found by the fuzzer: a non-ASCII bare key made toml++ 3.3 reach __builtin_unreachable (UB).
+  EXPECT_EQ(error_of("eeso \xcf\xa4 -esoo =[ -eso =oo =[ 3Alut-"),
+            "x.toml:1: non-ASCII character outside a comment (scenario files are ASCII)");
+  EXPECT_EQ(error_of("# r in \xc2\xb5m\n[reference]\namplitude_um = 50 # 50 \xc2\xb5m\n"), "accepted");  // comments may
+  EXPECT_EQ(error_of("[scenario]\nname = \"st\xc3\xa4ge\"\n"),
+            "x.toml:2: non-ASCII character outside a comment (scenario files are ASCII)");  // toml++ 3.3 UB in strings too
   // Also found by the fuzzer: a header that starts with '+' (toml++ asserts only without NDEBUG).
   EXPECT_EQ(error_of("[+encoder]\nresolution_um = 10\n").rfind("x.toml:1: TOML parse error:", 0), 0u);
 }
