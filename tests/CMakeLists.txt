@@ -17,7 +17,8 @@ endif()
 # find_package(rkse) from another project, against this build installed into a scratch prefix.
 add_test(NAME consumer_find_package
   COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DBUILD=${CMAKE_BINARY_DIR}
-          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer_work -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer_work "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 
 # libFuzzer targets (clang): CSV reader, scenario loader, estimator step; a short run each.
 add_test(NAME fuzz_short COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${PROJECT_SOURCE_DIR}

@@ -168,6 +168,9 @@ long max_rss_kb() {
 }
 
 TEST(Replay, StreamsInConstantMemory) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer's quarantine keeps freed memory resident: RSS says nothing here";
+#endif
   NullOut null_buf;
   std::ostream out(&null_buf);
   rkse::studies::ReplayOptions o;

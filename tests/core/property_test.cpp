@@ -46,8 +46,9 @@ Count hostile_count(Rng& r, Count prev) {
     case 0: return std::numeric_limits<Count>::max();
     case 1: return std::numeric_limits<Count>::min();
     case 2: return static_cast<Count>(r.g());
-    case 3: return prev + static_cast<Count>(r.below(1000)) - 500;
-    default: return prev + static_cast<Count>(r.below(3)) - 1;
+    // Offsets wrap around the int64 range (computed unsigned: defined behaviour, like a counter).
+    case 3: return static_cast<Count>(static_cast<std::uint64_t>(prev) + r.below(1000) - 500);
+    default: return static_cast<Count>(static_cast<std::uint64_t>(prev) + r.below(3) - 1);
   }
 }
 
