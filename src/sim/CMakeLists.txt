@@ -4,6 +4,7 @@ add_library(rkse_sim STATIC
   sensors.cpp
   reference.cpp
   simulator.cpp
+  faults.cpp
   scenario.cpp
   output.cpp)
 target_include_directories(rkse_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -27,6 +27,23 @@ void non_negative(const std::string& n, double x) {
 
 }  // namespace
 
+const char* fault_name(FaultKind k) noexcept {
+  switch (k) {
+    case FaultKind::encoder_glitch: return "encoder_glitch";
+    case FaultKind::encoder_lost_counts: return "encoder_lost_counts";
+    case FaultKind::encoder_stuck: return "encoder_stuck";
+    case FaultKind::accel_saturation: return "accel_saturation";
+    case FaultKind::accel_stuck: return "accel_stuck";
+    case FaultKind::accel_zero: return "accel_zero";
+    case FaultKind::accel_nonfinite: return "accel_nonfinite";
+    case FaultKind::accel_bias_step: return "accel_bias_step";
+    case FaultKind::late_sample: return "late_sample";
+    case FaultKind::missing_samples: return "missing_samples";
+    case FaultKind::jitter: return "jitter";
+  }
+  return "unknown";
+}
+
 std::int64_t steps_per(double period_s, double step_s, const std::string& parameter) {
   positive(parameter, period_s);
   positive("loop.step_s", step_s);
@@ -121,6 +138,44 @@ void validate(const Scenario& s) {
   positive("estimator.zeta", s.estimator.zeta);
   if (c.kind == ControllerKind::pid && c.bandwidth_hz * l.controller_period_s > 0.1)
     fail("controller.bandwidth_hz", c.bandwidth_hz, "must be below 0.1 / loop.controller_period_s");
+
+  for (std::size_t i = 0; i < s.faults.size(); ++i) {
+    const FaultParams& ft = s.faults[i];
+    const std::string n = "fault[" + std::to_string(i + 1) + "].";
+    non_negative(n + "start_s", ft.start_s);
+    non_negative(n + "duration_s", ft.duration_s);
+    const bool window_needed = ft.kind == FaultKind::encoder_stuck || ft.kind == FaultKind::accel_saturation ||
+                               ft.kind == FaultKind::accel_stuck || ft.kind == FaultKind::accel_zero ||
+                               ft.kind == FaultKind::accel_nonfinite || ft.kind == FaultKind::missing_samples ||
+                               ft.kind == FaultKind::jitter;
+    if (window_needed && !(ft.duration_s > 0))
+      fail(n + "duration_s", ft.duration_s, std::string("must be > 0 for kind \"") + fault_name(ft.kind) + "\"");
+    switch (ft.kind) {
+      case FaultKind::encoder_glitch:
+      case FaultKind::encoder_lost_counts:
+        if (ft.counts == 0 || ft.counts < -1000000000 || ft.counts > 1000000000)
+          fail(n + "counts", static_cast<double>(ft.counts), "must be a non-zero whole number of counts within +-1e9");
+        break;
+      case FaultKind::accel_saturation: positive(n + "range_mps2", ft.range_mps2); break;
+      case FaultKind::accel_bias_step:
+        finite(n + "bias_mps2", ft.bias_mps2);
+        if (ft.bias_mps2 == 0) fail(n + "bias_mps2", ft.bias_mps2, "must be non-zero");
+        break;
+      case FaultKind::late_sample: {
+        const std::int64_t d = steps_per(ft.delay_s, l.step_s, n + "delay_s");
+        if (d >= steps_per(l.estimator_period_s, l.step_s, "loop.estimator_period_s"))
+          fail(n + "delay_s", ft.delay_s, "must be shorter than loop.estimator_period_s = " + io::format_double(l.estimator_period_s));
+        break;
+      }
+      case FaultKind::jitter: {
+        const std::int64_t j = steps_per(ft.jitter_s, l.step_s, n + "jitter_s");
+        if (2 * j >= steps_per(l.estimator_period_s, l.step_s, "loop.estimator_period_s"))
+          fail(n + "jitter_s", ft.jitter_s, "must be shorter than half of loop.estimator_period_s = " + io::format_double(l.estimator_period_s));
+        break;
+      }
+      default: break;
+    }
+  }
 }
 
 }  // namespace rkse::sim

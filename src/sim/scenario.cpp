@@ -262,6 +262,10 @@ class Loader {
     for (auto&& [sec_key, sec_node] : root) {
       const std::string sec(sec_key.str());
       const int sec_line = static_cast<int>(sec_node.source().begin.line);
+      if (sec == "fault") {
+        load_faults(sec_node, s);
+        continue;
+      }
       if (!sections.count(sec)) fail(sec_line, sec, node_text(sec_node), "unknown section or key");
       const toml::table* tbl = sec_node.as_table();
       if (!tbl) fail(sec_line, sec, node_text(sec_node), "must be a table [" + sec + "]");
@@ -292,6 +296,11 @@ class Loader {
       validate(s);
     } catch (const ConfigError& e) {
       auto it = lines_.find(e.parameter());
+      if (it == lines_.end() && e.parameter().rfind("fault[", 0) == 0) {
+        // A [[fault]] key that was not given: report it at its table.
+        auto tbl = lines_.find(e.parameter().substr(0, e.parameter().find(']') + 1));
+        fail(tbl == lines_.end() ? 0 : tbl->second, e.parameter(), e.value() + " (not given)", e.reason());
+      }
       if (it == lines_.end()) fail(0, e.parameter(), e.value() + " (default)", e.reason());
       fail(it->second, e.parameter(), e.value(), e.reason());
     }
@@ -299,6 +308,74 @@ class Loader {
   }
 
  private:
+  // [[fault]] tables: kind, start_s, duration_s and the one value key of the kind.
+  void load_faults(const toml::node& node, Scenario& s) {
+    const int line0 = static_cast<int>(node.source().begin.line);
+    const toml::array* arr = node.as_array();
+    if (!arr || !arr->is_array_of_tables()) fail(line0, "fault", node_text(node), "must be an array of tables [[fault]]");
+    for (std::size_t i = 0; i < arr->size(); ++i) {
+      const toml::table& t = *(*arr)[i].as_table();
+      const std::string name = "fault[" + std::to_string(i + 1) + "]";
+      const int tline = static_cast<int>(t.source().begin.line);
+      lines_[name] = tline;
+      FaultParams f;
+      const toml::node* kind = t.get("kind");
+      std::string list;
+      for (int k = 0; k < kKinds; ++k) list += (k ? ", \"" : "\"") + std::string(fault_name(static_cast<FaultKind>(k))) + "\"";
+      if (!kind) fail(tline, name + ".kind", "", "missing: must be one of " + list);
+      const int kline = static_cast<int>(kind->source().begin.line);
+      bool known = false;
+      if (auto str = kind->as_string())
+        for (int k = 0; k < kKinds; ++k)
+          if (str->get() == fault_name(static_cast<FaultKind>(k))) {
+            f.kind = static_cast<FaultKind>(k);
+            known = true;
+          }
+      if (!known) fail(kline, name + ".kind", node_text(*kind), "must be one of " + list);
+      const char* value_key = nullptr;
+      switch (f.kind) {
+        case FaultKind::encoder_glitch:
+        case FaultKind::encoder_lost_counts: value_key = "counts"; break;
+        case FaultKind::accel_saturation: value_key = "range_mps2"; break;
+        case FaultKind::accel_bias_step: value_key = "bias_mps2"; break;
+        case FaultKind::late_sample: value_key = "delay_s"; break;
+        case FaultKind::jitter: value_key = "jitter_s"; break;
+        default: break;
+      }
+      for (auto&& [k, v] : t) {
+        const std::string key(k.str());
+        const std::string dotted = name + "." + key;
+        const int line = static_cast<int>(v.source().begin.line);
+        lines_[dotted] = line;
+        if (key == "kind") continue;
+        const std::string text = node_text(v);
+        double x = 0;
+        const bool is_number = v.is_floating_point() || v.is_integer();
+        if (auto fp = v.as_floating_point()) x = fp->get();
+        else if (auto in = v.as_integer()) x = static_cast<double>(in->get());
+        if (key == "start_s" || key == "duration_s" || key == "range_mps2" || key == "bias_mps2" || key == "delay_s" ||
+            key == "jitter_s") {
+          if (key != "start_s" && key != "duration_s" && (!value_key || key != value_key))
+            fail(line, dotted, text, std::string("does not apply to kind \"") + fault_name(f.kind) + "\"");
+          if (!is_number) fail(line, dotted, text, "must be a number");
+          if (!std::isfinite(x)) fail(line, dotted, text, "must be finite");
+          (key == "start_s" ? f.start_s : key == "duration_s" ? f.duration_s : key == "range_mps2" ? f.range_mps2
+           : key == "bias_mps2" ? f.bias_mps2 : key == "delay_s" ? f.delay_s : f.jitter_s) = x;
+        } else if (key == "counts") {
+          if (!value_key || key != value_key)
+            fail(line, dotted, text, std::string("does not apply to kind \"") + fault_name(f.kind) + "\"");
+          auto in = v.as_integer();
+          if (!in) fail(line, dotted, text, "must be an integer");
+          f.counts = in->get();
+        } else {
+          fail(line, dotted, text, "unknown key (kind, start_s, duration_s" + (value_key ? ", " + std::string(value_key) : std::string()) + ")");
+        }
+      }
+      s.faults.push_back(f);
+    }
+  }
+  static constexpr int kKinds = kFaultKinds;
+
   void set(const Field& f, const toml::node& node, const std::string& key, int line) const {
     const std::string text = node_text(node);
     const std::string wrong = std::string("must be ") + type_name(f.kind);
@@ -378,6 +455,13 @@ std::string quote(const std::string& s) {
   return out + "\"";
 }
 
+// A TOML float in shortest round-trip form.
+std::string real_text(double x) {
+  std::string t = io::format_double(x);
+  if (t.find_first_of(".en") == std::string::npos) t += ".0";
+  return t;
+}
+
 }  // namespace
 
 Scenario load_scenario_string(std::string_view text, const std::string& source_name) {
@@ -410,12 +494,7 @@ std::string scenario_to_toml(const Scenario& s_in) {
     }
     os << f.key << " = ";
     switch (f.kind) {
-      case Kind::real: {
-        std::string t = io::format_double(*f.d);
-        if (t.find_first_of(".en") == std::string::npos) t += ".0";  // a TOML float
-        os << t;
-        break;
-      }
+      case Kind::real: os << real_text(*f.d); break;
       case Kind::integer: os << *f.i; break;
       case Kind::seed: os << static_cast<std::int64_t>(*f.u & 0x7fffffffffffffffull); break;
       case Kind::boolean: os << (*f.b ? "true" : "false"); break;
@@ -423,6 +502,19 @@ std::string scenario_to_toml(const Scenario& s_in) {
       case Kind::choice: os << quote(f.choices.at(static_cast<std::size_t>(f.get_choice()))); break;
     }
     os << "\n";
+  }
+  for (const FaultParams& f : s.faults) {
+    os << "\n[[fault]]\nkind = " << quote(fault_name(f.kind)) << "\nstart_s = " << real_text(f.start_s)
+       << "\nduration_s = " << real_text(f.duration_s) << "\n";
+    switch (f.kind) {
+      case FaultKind::encoder_glitch:
+      case FaultKind::encoder_lost_counts: os << "counts = " << f.counts << "\n"; break;
+      case FaultKind::accel_saturation: os << "range_mps2 = " << real_text(f.range_mps2) << "\n"; break;
+      case FaultKind::accel_bias_step: os << "bias_mps2 = " << real_text(f.bias_mps2) << "\n"; break;
+      case FaultKind::late_sample: os << "delay_s = " << real_text(f.delay_s) << "\n"; break;
+      case FaultKind::jitter: os << "jitter_s = " << real_text(f.jitter_s) << "\n"; break;
+      default: break;
+    }
   }
   return os.str();
 }

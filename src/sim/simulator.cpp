@@ -23,9 +23,27 @@ RunResult Simulator::run(const EstimatorCallback& on_estimator, const Controller
   const double dac = s_.loop.dac_resolution_v;
   const double y_lo = s_.plant.travel_min_m, y_hi = s_.plant.travel_max_m;
 
+  FaultInjector faults(s_);
   RunResult res;
   double u_applied = 0, f_amp = 0, d = 0;
-  std::int64_t next_est = 0, next_ctl = 0;
+  std::int64_t next_ctl = 0, last_est = -1;
+  std::int64_t m = 0;  // index of the next estimator sample (nominally at m * n_est_)
+  std::uint32_t timing_bits = 0;
+  // The step of estimator sample m (timing faults may move it or drop it: then m advances).
+  const auto schedule = [&]() -> std::int64_t {
+    if (faults.empty()) return m * n_est_;
+    for (; m * n_est_ < total_steps_; ++m) {
+      timing_bits = 0;
+      std::int64_t tick = faults.estimator_tick(m, timing_bits);
+      if (tick < 0) {
+        ++res.estimator_samples_dropped;
+        continue;
+      }
+      return tick > last_est ? tick : last_est + 1;
+    }
+    return total_steps_;
+  };
+  std::int64_t next_est = schedule();
   std::int64_t k = 0;
   while (k < total_steps_) {
     const bool est = k == next_est, ctl = k == next_ctl;
@@ -39,6 +57,10 @@ RunResult Simulator::run(const EstimatorCallback& on_estimator, const Controller
       smp.count = encoder.count(smp.y_um);
       smp.y_q_um = encoder.position_um(smp.count);
       smp.a_m_mps2 = accel.output();
+      if (!faults.empty()) {
+        smp.faults = faults.apply_sensors(smp.t_s, smp.count, smp.a_m_mps2) | (est ? timing_bits : 0u);
+        smp.y_q_um = encoder.position_um(smp.count);
+      }
       smp.u_v = u_applied;
       smp.d_n = d;
       smp.ref = reference.at(smp.t_s);
@@ -46,10 +68,13 @@ RunResult Simulator::run(const EstimatorCallback& on_estimator, const Controller
       smp.estimator_tick = est;
       smp.controller_tick = ctl;
       if (est) {
+        smp.h_s = last_est < 0 ? static_cast<double>(n_est_) * h : static_cast<double>(k - last_est) * h;
         if (accel.saturated()) ++res.accel_saturated_samples;
         ++res.estimator_samples;
         if (on_estimator) on_estimator(smp);
-        next_est += n_est_;
+        last_est = k;
+        ++m;
+        next_est = schedule();
       }
       if (ctl) {
         double u = 0;

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace rkse::sim {
 
@@ -167,6 +168,44 @@ struct EstimatorParams {
   double zeta = 0.707;         // zeta of eq. (33)
 };
 
+/// Sensor and timing faults injected by the simulator (docs/simulator.md, "Faults"). Each acts
+/// over the window [start_s, start_s + duration_s); duration_s = 0 means one estimator period
+/// (a single sample) for encoder_glitch and late_sample, and the rest of the run for
+/// encoder_lost_counts and accel_bias_step. Encoder and accelerometer faults change what every
+/// Sample reports (estimator and controller ticks alike); timing faults move or drop estimator
+/// ticks only. The true values of a Sample are never touched.
+enum class FaultKind : std::uint8_t {
+  encoder_glitch,       // count += counts on the samples in the window
+  encoder_lost_counts,  // count += counts from start_s on (a miscount that persists)
+  encoder_stuck,        // count frozen at its value on the first sample in the window
+  accel_saturation,     // a_m clipped to +-range_mps2 in the window
+  accel_stuck,          // a_m frozen at its value on the first sample in the window (dropout)
+  accel_zero,           // a_m = 0 in the window (dropout)
+  accel_nonfinite,      // a_m = NaN, +Inf, -Inf, NaN, ... in the window
+  accel_bias_step,      // a_m += bias_mps2 in the window
+  late_sample,          // estimator samples in the window are taken delay_s late
+  missing_samples,      // estimator samples in the window are not delivered
+  jitter,               // estimator samples in the window moved by a uniform whole number of
+                        // loop.step_s in [-jitter_s, jitter_s] (seeded, Stream::fault_timing)
+};
+inline constexpr int kFaultKinds = 11;
+
+struct FaultParams {
+  FaultKind kind = FaultKind::encoder_glitch;
+  double start_s = 0.0;
+  double duration_s = 0.0;
+  std::int64_t counts = 0;   // encoder_glitch, encoder_lost_counts: counts added (!= 0)
+  double range_mps2 = 0.0;   // accel_saturation: the clipping level (> 0)
+  double bias_mps2 = 0.0;    // accel_bias_step: the step (finite, != 0)
+  double delay_s = 0.0;      // late_sample: 0 < delay < estimator period, multiple of loop.step_s
+  double jitter_s = 0.0;     // jitter: 0 < jitter < estimator period / 2, multiple of loop.step_s
+};
+
+/// The name used in scenario files and reports ("encoder_glitch", ...).
+const char* fault_name(FaultKind k) noexcept;
+/// Bit of `k` in Sample::faults.
+constexpr std::uint32_t fault_bit(FaultKind k) noexcept { return 1u << static_cast<unsigned>(k); }
+
 struct Scenario {
   std::string name = "paper";
   std::uint64_t seed = 1;
@@ -179,6 +218,7 @@ struct Scenario {
   ReferenceParams reference;
   ControllerParams controller;
   EstimatorParams estimator;
+  std::vector<FaultParams> faults;  // [[fault]] tables, in file order
 };
 
 /// Number of simulation steps in `period_s`; throws ConfigError naming `parameter` unless the

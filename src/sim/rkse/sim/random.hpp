@@ -152,6 +152,7 @@ enum class Stream : std::uint32_t {
   accel_white = 0,
   accel_colored = 1,
   disturbance = 2,
+  fault_timing = 3,  // [[fault]] kind = "jitter"
   user0 = 8,  // first id free for callers (studies)
 };
 

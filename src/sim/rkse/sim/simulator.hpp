@@ -14,6 +14,7 @@
 
 #include "rkse/quantizer.hpp"
 #include "rkse/sim/disturbance.hpp"
+#include "rkse/sim/faults.hpp"
 #include "rkse/sim/params.hpp"
 #include "rkse/sim/pid.hpp"
 #include "rkse/sim/plant.hpp"
@@ -38,6 +39,9 @@ struct Sample {
   bool stuck = false;       // plant at rest in the stick band
   bool estimator_tick = false;
   bool controller_tick = false;
+  double h_s = 0;           // estimator ticks: time since the previous estimator sample (the
+                            // nominal T at the first); other ticks: 0
+  std::uint32_t faults = 0; // fault_bit() of every [[fault]] that acted on this sample
 };
 
 struct RunResult {
@@ -48,6 +52,7 @@ struct RunResult {
   double travel_limit_time_s = std::numeric_limits<double>::quiet_NaN();
   bool nonfinite_control = false;         // a controller returned NaN/Inf (0 V applied instead)
   std::int64_t estimator_samples = 0;
+  std::int64_t estimator_samples_dropped = 0;  // [[fault]] kind = "missing_samples"
   std::int64_t controller_updates = 0;
   std::int64_t amplifier_saturations = 0; // controller updates clipped at +-amplifier_limit_v
   std::int64_t accel_saturated_samples = 0;
