@@ -9,13 +9,30 @@
 //  * stuck encoder: no count change while the estimate has travelled stuck_travel_um or more
 //    since the last one (Status::encoder_stuck). Only reported: without the encoder the estimate
 //    drifts, and the saturation reset keeps it within the stuck cell.
-//  * accelerometer saturation: |a_m| >= accel_range_mps2: the value is only a bound on the true
-//    acceleration; it is passed on and Status::accel_saturated is set.
+//  * accelerometer saturation: |a_m| >= accel_range_mps2 (Status::accel_saturated): the value is
+//    only a bound, the true |a| is at least the range.
 //  * accelerometer dropout: a_m repeated bit for bit for accel_stuck_samples samples while the
-//    count moved (an ADC with real noise does not repeat itself): a_m is replaced by 0, so the
-//    estimator runs on the encoder alone, until a_m changes (Status::accel_stuck).
-//  * non-finite a_m and bad periods are the estimator's own (Status::input_rejected,
-//    Status::step_rejected).
+//    count moved (an ADC with real noise does not repeat itself; Status::accel_stuck), until a_m
+//    changes. Saturated samples (which repeat the full-scale value) do not count.
+//  * non-finite a_m (Status::input_rejected) and bad periods (Status::step_rejected).
+//
+// Fallback for the accelerometer (saturated, stuck, non-finite). With encoder_accel_hz > 0 the
+// guard runs an encoder-only acceleration tracker beside the estimator: an alpha-beta-gamma
+// filter on the accepted count with its three closed-loop poles at z = exp(-2 pi f T)
+// (closed-form gains below; tests/core/guard_test.cpp checks the characteristic polynomial).
+// While the accelerometer is faulty the estimator is fed
+//    saturated:        a = sign(a_m) max(range, sign(a_m) a_enc - 2 sigma_enc)  (the tracker's
+//                      value where it lies beyond the bound by more than twice its own
+//                      quantisation noise sigma_enc, computed at init from the tracker's impulse
+//                      response to a uniform +-Delta/2 error; otherwise the bound itself)
+//    stuck / non-finite: a = a_enc                                  (encoder-only)
+// Without the tracker: saturated a_m is passed on (the bound), stuck a_m is replaced by 0 (the
+// estimator then runs on the encoder alone), non-finite a_m is the estimator's own (it holds the
+// last valid input).
+// Bias: with bias_tau_s > 0 (needs the tracker) the guard estimates the accelerometer's bias as
+// the first-order low-pass (time constant bias_tau_s) of a_m - a_enc over healthy samples and
+// subtracts it: a = a_m - b, i.e. a complementary filter that takes the slow part of the
+// acceleration from the encoder and the fast part from the accelerometer.
 // A threshold of 0 switches that check off. No heap, no exceptions, every call noexcept.
 #pragma once
 #include <cmath>
@@ -37,7 +54,24 @@ struct GuardConfig {
   S stuck_travel_um = 0;         // > 0: flag a count that has not moved over this estimated travel
   S accel_range_mps2 = S(39.2);  // sensor range (Section II.B); 0: no check
   int accel_stuck_samples = 0;   // > 0: identical a_m samples (with the count moving) = dropout
+  S encoder_accel_hz = 0;        // > 0: encoder-only acceleration tracker (fallback), pole frequency
+  S bias_tau_s = 0;              // > 0: accelerometer bias estimation time constant (needs the tracker)
 };
+
+/// Gains (alpha, beta, gamma) of the alpha-beta-gamma tracker x = A x^- + K (y - x^-_p) with
+/// K = [alpha, beta / T, gamma / T^2] whose three closed-loop poles are all at lambda:
+/// from det(zI - (I - K C) A) = z^3 + (alpha + beta + gamma/2 - 3) z^2
+///                              + (3 - 2 alpha - beta + gamma/2) z + (alpha - 1) = (z - lambda)^3.
+template <class S>
+struct AbgGains {
+  S alpha, beta, gamma;
+};
+template <class S>
+constexpr AbgGains<S> abg_gains(S lambda) noexcept {
+  const S l3 = lambda * lambda * lambda, m = 1 - lambda;
+  const S gamma = m * m * m;
+  return {1 - l3, 2 - 3 * lambda + l3 - gamma / 2, gamma};
+}
 
 template <class Estimator, class S>
 class SensorGuard {
@@ -47,11 +81,23 @@ class SensorGuard {
 
   Status init(Count count, S a_m, S y_offset_um = 0, S v_mps = 0) noexcept {
     accepted_ = count;
+    track_anchor_ = count;
+    track_p_ = y_offset_um;
+    track_v_ = v_mps * cfg_.ky;
+    track_a_ = 0;
+    bias_ = 0;
+    if (cfg_.encoder_accel_hz > 0 && cfg_.step_s > 0) {
+      const double lam = std::exp(-2 * 3.14159265358979323846 * static_cast<double>(cfg_.encoder_accel_hz) *
+                                  static_cast<double>(cfg_.step_s));
+      gains_ = abg_gains<S>(static_cast<S>(lam));
+      accel_noise_ = tracker_accel_noise();
+    }
     last_change_y_ = 0;
     bad_run_ = 0;
     same_run_ = 0;
     moved_in_run_ = false;
     last_a_ = a_m;
+    encoder_suspect_ = false;
     return est_.init(count, a_m, y_offset_um, v_mps);
   }
   Status step(Count count, S a_m) noexcept { return guarded(count, a_m, cfg_.step_s, false); }
@@ -63,16 +109,35 @@ class SensorGuard {
   Estimator& estimator() noexcept { return est_; }
   /// The count the estimator last used (differs from the sensor's while a glitch is held back).
   Count accepted_count() const noexcept { return accepted_; }
+  /// The encoder-only tracker's acceleration (m/s^2); 0 when the tracker is off.
+  S encoder_accel_mps2() const noexcept { return track_a_ / cfg_.ky; }
+  /// Standard deviation (m/s^2) of the tracker's acceleration due to encoder quantisation alone.
+  S encoder_accel_noise_mps2() const noexcept { return accel_noise_; }
+  /// The estimated accelerometer bias (m/s^2) subtracted from a_m; 0 when off.
+  S accel_bias_mps2() const noexcept { return bias_; }
 
  private:
   Status guarded(Count count, S a_m, S h, bool explicit_h) noexcept {
     Status st = Status::ok;
     if (!(std::isfinite(h) && h > 0)) return Status::step_rejected;
+    const bool tracker = cfg_.encoder_accel_hz > 0;
     // Accelerometer.
     S a = a_m;
+    bool healthy = std::isfinite(a_m);
+    if (!healthy && tracker) {
+      a = track_a_ / cfg_.ky;  // encoder-only while a_m is unusable
+      st |= Status::input_rejected;
+    }
     if (std::isfinite(a_m)) {
-      if (cfg_.accel_range_mps2 > 0 && std::fabs(a_m) >= cfg_.accel_range_mps2 * S(1 - 1e-6)) st |= Status::accel_saturated;
-      if (cfg_.accel_stuck_samples > 0) {
+      if (cfg_.accel_range_mps2 > 0 && std::fabs(a_m) >= cfg_.accel_range_mps2 * S(1 - 1e-6)) {
+        st |= Status::accel_saturated;
+        healthy = false;
+        if (tracker) {
+          const S sg = a_m > 0 ? S(1) : S(-1), ae = track_a_ / cfg_.ky;
+          a = sg * std::fmax(cfg_.accel_range_mps2, sg * ae - 2 * accel_noise_);
+        }
+      }
+      if (cfg_.accel_stuck_samples > 0 && !has(st, Status::accel_saturated)) {  // full scale repeats legitimately
         if (std::memcmp(&a_m, &last_a_, sizeof(S)) == 0) {
           ++same_run_;
           moved_in_run_ = moved_in_run_ || count != accepted_;
@@ -82,9 +147,14 @@ class SensorGuard {
         }
         last_a_ = a_m;
         if (same_run_ >= cfg_.accel_stuck_samples && moved_in_run_) {
-          a = 0;
+          a = tracker ? track_a_ / cfg_.ky : S(0);
           st |= Status::accel_stuck;
+          healthy = false;
         }
+      }
+      if (healthy && tracker && cfg_.bias_tau_s > 0) {
+        if (!encoder_suspect_) bias_ += std::fmin(S(1), h / cfg_.bias_tau_s) * ((a_m - track_a_ / cfg_.ky) - bias_);
+        a = a_m - bias_;
       }
     }
     // Encoder: compare the new cell with the position predicted for this sample.
@@ -103,6 +173,10 @@ class SensorGuard {
           const S v = est_.v_mps();
           accepted_ = count;
           last_change_y_ = 0;
+          if (tracker) {  // the tracker follows the re-anchored reading too
+            track_anchor_ = count;
+            track_p_ = 0;
+          }
           return st | est_.init(count, a, 0, v);
         }
       } else {
@@ -114,6 +188,7 @@ class SensorGuard {
     const Count before = accepted_;
     st |= explicit_h ? est_.step(use, a, h) : est_.step(use, a);
     accepted_ = use;
+    if (tracker) track(use, h);
     // Stuck encoder: travel of the estimate since the last count change.
     if (use != before) {
       last_change_y_ = 0;
@@ -121,15 +196,65 @@ class SensorGuard {
       last_change_y_ += std::fabs(est_.v_mps() * cfg_.ky * h);
       if (last_change_y_ >= cfg_.stuck_travel_um) st |= Status::encoder_stuck;
     }
+    // The bias estimate pauses while a count is held back (the tracker does not see it then).
+    encoder_suspect_ = has(st, Status::encoder_glitch);
     return st;
+  }
+
+  // One alpha-beta-gamma step on the accepted count: position relative to track_anchor_ (um),
+  // velocity um/s, acceleration um/s^2; gains for the nominal period, h used in the prediction.
+  void track(Count count, S h) noexcept {
+    const S p = track_p_ + h * track_v_ + S(0.5) * h * h * track_a_;
+    const S v = track_v_ + h * track_a_;
+    const S r = detail::count_delta<S>(count, track_anchor_) * cfg_.delta_um - p;
+    const S T = cfg_.step_s;
+    track_p_ = p + gains_.alpha * r;
+    track_v_ = v + gains_.beta / T * r;
+    track_a_ = track_a_ + gains_.gamma / (T * T) * r;
+    if (!(std::isfinite(track_p_) && std::isfinite(track_v_) && std::isfinite(track_a_))) {
+      track_p_ = 0;
+      track_v_ = 0;
+      track_a_ = 0;
+      track_anchor_ = count;
+    } else if (std::fabs(track_p_) > S(64) * cfg_.delta_um) {
+      rebase_tracker(count);
+    }
+  }
+  // sigma of the tracker's acceleration for white quantisation error of variance Delta^2 / 12:
+  // sqrt(sum_k a_k^2) Delta / sqrt(12) over its impulse response (a bounded loop, no heap).
+  S tracker_accel_noise() const noexcept {
+    const double T = static_cast<double>(cfg_.step_s);
+    const double k1 = static_cast<double>(gains_.alpha), k2 = static_cast<double>(gains_.beta) / T,
+                 k3 = static_cast<double>(gains_.gamma) / (T * T);
+    double p = k1, v = k2, a = k3, sum = a * a;  // response to a unit measurement at k = 0
+    for (int k = 0; k < 400000; ++k) {
+      const double pp = p + T * v + 0.5 * T * T * a, vp = v + T * a;
+      const double r = -pp;  // later measurements are 0
+      p = pp + k1 * r;
+      v = vp + k2 * r;
+      a = a + k3 * r;
+      sum += a * a;
+      if (a * a < 1e-18 * sum && k > 64) break;
+    }
+    const double sigma = std::sqrt(sum) * static_cast<double>(cfg_.delta_um) / std::sqrt(12.0) / static_cast<double>(cfg_.ky);
+    return std::isfinite(sigma) ? static_cast<S>(sigma) : S(0);
+  }
+  // Moves the tracker's anchor to `count`, keeping its position (float stays exact near zero).
+  void rebase_tracker(Count count) noexcept {
+    track_p_ -= detail::count_delta<S>(count, track_anchor_) * cfg_.delta_um;
+    track_anchor_ = count;
+    if (!std::isfinite(track_p_) || std::fabs(track_p_) > S(1e6) * cfg_.delta_um) track_p_ = 0;
   }
 
   Estimator est_{};
   GuardConfig<S> cfg_{};
+  AbgGains<S> gains_{S(0), S(0), S(0)};
+  Count track_anchor_ = 0;
+  S track_p_ = 0, track_v_ = 0, track_a_ = 0, bias_ = 0, accel_noise_ = 0;
   Count accepted_ = 0;
   S last_change_y_ = 0, last_a_ = 0;
   int bad_run_ = 0, same_run_ = 0;
-  bool moved_in_run_ = false;
+  bool moved_in_run_ = false, encoder_suspect_ = false;
 };
 
 }  // namespace rkse

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <functional>
+#include <memory>
+#include <stdexcept>
 #include <iomanip>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -19,166 +21,206 @@ namespace rkse::studies {
 
 namespace {
 
-struct Stream {
-  std::vector<double> t, y, a;
-  std::vector<Count> c;
-};
-
-// A fault: rewrites the clean stream (samples may be dropped: t increases by more than T).
-struct Fault {
+// One fault of the study: a [[fault]] table and the reference it runs on.
+struct Case {
   std::string name;
-  double duration_s;  // how long the sensor is faulty (0: one sample)
-  std::function<void(Stream&, std::size_t onset, std::size_t end)> apply;
+  sim::FaultParams fault;
+  bool fast_move = false;  // a point-to-point move beyond the accelerometer's range instead of the sinusoid
+  double reading_shift_um = 0;  // lost counts: the shift of the reading the estimate should follow
 };
 
-std::vector<Fault> faults(double T) {
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  return {
-      {"encoder_glitch", 0, [](Stream& s, std::size_t k, std::size_t) { s.c[k] += 6; }},
-      {"encoder_lost_counts", 0, [](Stream& s, std::size_t k, std::size_t) {
-         for (std::size_t i = k; i < s.c.size(); ++i) s.c[i] -= 4;
-       }},
-      {"encoder_stuck", 0.02, [](Stream& s, std::size_t k, std::size_t e) {
-         for (std::size_t i = k; i < e; ++i) s.c[i] = s.c[k];
-       }},
-      {"accel_saturation", 0.02, [](Stream& s, std::size_t k, std::size_t e) {
-         for (std::size_t i = k; i < e; ++i) s.a[i] = std::fabs(s.a[i]) > 0.5 ? std::copysign(0.5, s.a[i]) : s.a[i];
-       }},
-      {"accel_dropout_stuck", 0.02, [](Stream& s, std::size_t k, std::size_t e) {
-         for (std::size_t i = k; i < e; ++i) s.a[i] = s.a[k];
-       }},
-      {"accel_dropout_zero", 0.02, [](Stream& s, std::size_t k, std::size_t e) {
-         for (std::size_t i = k; i < e; ++i) s.a[i] = 0;
-       }},
-      {"accel_nan", 0.005, [nan](Stream& s, std::size_t k, std::size_t e) {
-         for (std::size_t i = k; i < e; ++i) s.a[i] = (i % 2) ? nan : std::numeric_limits<double>::infinity();
-       }},
-      {"accel_bias_step", 0, [](Stream& s, std::size_t k, std::size_t) {
-         for (std::size_t i = k; i < s.a.size(); ++i) s.a[i] += 0.5;
-       }},
-      {"late_sample", 0, [T](Stream& s, std::size_t k, std::size_t) { s.t[k] += 0.6 * T; }},
-      {"missing_samples", 0.001, [](Stream& s, std::size_t k, std::size_t e) {
-         for (std::size_t i = k; i < e; ++i) s.t[i] = -1;  // dropped (removed below)
-       }},
-      {"jitter", 0.02, [T](Stream& s, std::size_t k, std::size_t e) {
-         for (std::size_t i = k; i < e; ++i) s.t[i] += 0.3 * T * std::sin(12.9898 * static_cast<double>(i));
-       }},
+std::vector<Case> cases(const FaultStudyConfig& cfg, double delta_um) {
+  using K = sim::FaultKind;
+  const double t0 = cfg.fault_time_s;
+  auto f = [&](K k, double duration) {
+    sim::FaultParams p;
+    p.kind = k;
+    p.start_s = t0;
+    p.duration_s = duration;
+    return p;
   };
+  std::vector<Case> v;
+  sim::FaultParams p = f(K::encoder_glitch, 0);
+  p.counts = 6;
+  v.push_back({"encoder_glitch", p});
+  p = f(K::encoder_lost_counts, 0);
+  p.counts = -4;
+  v.push_back({"encoder_lost_counts", p, false, -4 * delta_um});
+  v.push_back({"encoder_stuck", f(K::encoder_stuck, 0.02)});
+  p = f(K::accel_saturation, 0.02);
+  p.range_mps2 = 0.2;  // half the sinusoid's 0.39 m/s^2 peak acceleration
+  v.push_back({"accel_saturation", p});
+  v.push_back({"accel_dropout_stuck", f(K::accel_stuck, 0.02)});
+  v.push_back({"accel_dropout_zero", f(K::accel_zero, 0.02)});
+  v.push_back({"accel_nan", f(K::accel_nonfinite, 0.005)});
+  p = f(K::accel_bias_step, 0);
+  p.bias_mps2 = 0.5;
+  v.push_back({"accel_bias_step", p});
+  p = f(K::late_sample, 0);
+  p.delay_s = 30e-6;
+  v.push_back({"late_sample", p});
+  v.push_back({"missing_samples", f(K::missing_samples, 0.001)});
+  p = f(K::jitter, 0.02);
+  p.jitter_s = 15e-6;
+  v.push_back({"jitter", p});
+  // Saturation where it happens in a drive: a fast move (+-60 m/s^2) through the sensor's own
+  // 39.2 m/s^2 range, from t0 on. No [[fault]] table: the simulator's accelerometer clips.
+  Case move{"accel_saturation_fast_move", f(K::accel_saturation, 0.01), true};
+  move.fault.range_mps2 = 39.2;
+  v.push_back(move);
+  return v;
 }
 
-using Runner = std::function<void(const Stream&, std::vector<double>& y_hat, std::uint32_t& bits)>;
+// The estimators of the study, each run over one simulation's samples; all share the callback.
+struct Bank {
+  std::vector<std::string> names;
+  std::vector<std::function<Status(const sim::Sample&, bool first)>> step;
+  std::vector<std::function<double()>> y;
+};
 
 template <class E>
-Runner runner(E proto) {
-  return [proto](const Stream& s, std::vector<double>& y_hat, std::uint32_t& bits) {
-    E e = proto;
-    y_hat.assign(s.t.size(), 0.0);
-    bits = 0;
-    for (std::size_t i = 0; i < s.t.size(); ++i) {
-      const Status st = i == 0 ? e.init(s.c[0], s.a[0], 0, 0) : e.step(s.c[i], s.a[i], s.t[i] - s.t[i - 1]);
-      bits |= rkse::bits(st);
-      y_hat[i] = e.y_um();
-    }
-  };
+void add(Bank& b, const std::string& name, std::shared_ptr<E> e) {
+  b.names.push_back(name);
+  b.step.push_back([e](const sim::Sample& s, bool first) {
+    return first ? e->init(s.count, s.a_m_mps2, 0, 0) : e->step(s.count, s.a_m_mps2, s.h_s);
+  });
+  b.y.push_back([e] { return e->y_um(); });
 }
+
+struct Trace {
+  std::vector<double> t, y;                 // true position
+  std::vector<std::vector<double>> y_hat;   // per estimator
+  std::vector<std::uint32_t> bits;          // per estimator, union of Status
+};
 
 }  // namespace
 
 std::vector<FaultRow> run_fault_study(const FaultStudyConfig& cfg) {
-  sim::Scenario sc = cfg.base;
-  sc.seed = cfg.seed;
-  sc.reference.kind = sim::ReferenceKind::sinusoid;
-  sc.reference.amplitude_um = cfg.r_um;
-  sc.plant.initial_position_um = 0;
-  sc.loop.estimator_period_s = 50e-6;
-  sc.loop.controller_period_s = 50e-6;
-  sc.controller.bandwidth_hz = 100;
-  sc.loop.duration_s = cfg.duration_s;
+  sim::Scenario sine = cfg.base;
+  sine.seed = cfg.seed;
+  sine.reference.kind = sim::ReferenceKind::sinusoid;
+  sine.reference.amplitude_um = cfg.r_um;
+  sine.plant.initial_position_um = 0;
+  sine.loop.estimator_period_s = 50e-6;
+  sine.loop.controller_period_s = 50e-6;
+  sine.controller.bandwidth_hz = 100;
+  sine.loop.duration_s = cfg.duration_s;
   // The calibrated accelerometer density (docs/reproduction.md: 7.3 (m/s^2)^2 per 1 us draw, i.e.
   // 1.46e-5 (m/s^2)^2/Hz one-sided) drawn once per 50 us sample, as an anti-aliased ADC sees it.
-  sc.accelerometer.noise_form = sim::NoiseForm::variance_per_sample;
-  sc.accelerometer.noise_period_s = 50e-6;
-  sc.accelerometer.noise_variance_mps2sq = 7.3 * 1e-6 / 50e-6;
-  sc.accelerometer.filter_order = 0;
-  const double T = sc.loop.estimator_period_s;
-  Stream clean;
-  sim::Simulator(sc).run([&](const sim::Sample& s) {
-    clean.t.push_back(s.t_s);
-    clean.y.push_back(s.y_um);
-    clean.a.push_back(s.a_m_mps2);
-    clean.c.push_back(s.count);
-  });
+  sine.accelerometer.noise_form = sim::NoiseForm::variance_per_sample;
+  sine.accelerometer.noise_period_s = 50e-6;
+  sine.accelerometer.noise_variance_mps2sq = 7.3 * 1e-6 / 50e-6;
+  sine.accelerometer.filter_order = 0;
+  sine.faults.clear();
+  // The fast move: 4 mm at up to 0.5 m/s and 60 m/s^2 (jerk 6e5 m/s^3), starting at the onset.
+  sim::Scenario move = sine;
+  move.reference.kind = sim::ReferenceKind::point_to_point;
+  move.reference.offset_um = 0;
+  move.reference.target_um = 4000;
+  move.reference.start_time_s = cfg.fault_time_s;
+  move.reference.max_velocity_mps = 0.5;
+  move.reference.max_acceleration_mps2 = 60;
+  move.reference.max_jerk_mps3 = 6e5;
+  move.controller.bandwidth_hz = 150;
+  move.accelerometer.range_mps2 = 1000;  // clean: a sensor that does not clip; the case uses 39.2
 
+  const double T = sine.loop.estimator_period_s;
+  const double delta = sine.encoder.resolution_um;
   design::KinematicSpec ks;
   ks.bandwidth_hz = 40;
   ks.step_s = T;
-  ks.resolution_um = sc.encoder.resolution_um;
+  ks.resolution_um = delta;
   const auto kin = design::design_kinematic(ks).coeffs;
   design::KalmanSpec kk;
   kk.step_s = T;
-  kk.resolution_um = sc.encoder.resolution_um;
-  kk.accel_noise_psd_m2ps3 = design::accel_psd_from_sample_std(std::sqrt(sc.accelerometer.noise_variance_mps2sq), T);
+  kk.resolution_um = delta;
+  kk.accel_noise_psd_m2ps3 = design::accel_psd_from_sample_std(std::sqrt(sine.accelerometer.noise_variance_mps2sq), T);
   const auto kal = design::design_kalman(kk).coeffs;
-  GuardConfig<double> g;
-  g.delta_um = sc.encoder.resolution_um;
-  g.step_s = T;
-  g.glitch_threshold_um = sc.encoder.resolution_um;
-  g.reanchor_samples = 3;
-  g.stuck_travel_um = 3 * sc.encoder.resolution_um;
-  g.accel_range_mps2 = 0.5;  // the range the saturation fault clips at
-  g.accel_stuck_samples = 20;
-  const std::vector<std::pair<std::string, Runner>> estimators = {
-      {"sse", runner(KinematicEstimator<double>(kin, ResetMode::none))},
-      {"rkse", runner(KinematicEstimator<double>(kin, ResetMode::reset))},
-      {"rkse_guarded", runner(SensorGuard<KinematicEstimator<double>, double>(KinematicEstimator<double>(kin, ResetMode::reset), g))},
-      {"kkf", runner(Kkf<double>(kal))},
-      {"kkf_guarded", runner(SensorGuard<Kkf<double>, double>(Kkf<double>(kal), g))},
+  const auto bank = [&](double range_mps2) {
+    FaultStudyConfig gc = cfg;
+    gc.accel_range_mps2 = range_mps2;
+    const GuardConfig<double> gb = guard_config(gc, delta, T);
+    GuardConfig<double> g = gb;
+    g.bias_tau_s = 0;
+    Bank b;
+    using KE = KinematicEstimator<double>;
+    add(b, "sse", std::make_shared<KE>(kin, ResetMode::none));
+    add(b, "rkse", std::make_shared<KE>(kin, ResetMode::reset));
+    add(b, "rkse_guarded", std::make_shared<SensorGuard<KE, double>>(KE(kin, ResetMode::reset), g));
+    add(b, "rkse_guarded_bias", std::make_shared<SensorGuard<KE, double>>(KE(kin, ResetMode::reset), gb));
+    add(b, "kkf", std::make_shared<Kkf<double>>(kal));
+    add(b, "kkf_guarded", std::make_shared<SensorGuard<Kkf<double>, double>>(Kkf<double>(kal), g));
+    return b;
   };
-  const std::size_t onset = static_cast<std::size_t>(std::lround(cfg.fault_time_s / T));
+  // The guard knows the sensor's range: the injected clip level where one is injected.
+  const auto simulate = [&](const sim::Scenario& sc, double range_mps2) {
+    Bank b = bank(range_mps2);
+    Trace tr;
+    tr.y_hat.resize(b.names.size());
+    tr.bits.assign(b.names.size(), 0);
+    bool first = true;
+    const sim::RunResult run = sim::Simulator(sc).run([&](const sim::Sample& s) {
+      tr.t.push_back(s.t_s);
+      tr.y.push_back(s.y_um);
+      for (std::size_t e = 0; e < b.names.size(); ++e) {
+        tr.bits[e] |= rkse::bits(b.step[e](s, first));
+        tr.y_hat[e].push_back(b.y[e]());
+      }
+      first = false;
+    });
+    if (!run.ok()) throw std::runtime_error("fault study: the simulation of scenario '" + sc.name + "' did not complete");
+    return std::make_pair(tr, b.names);
+  };
+  const auto clean_sine = simulate(sine, cfg.accel_range_mps2), clean_move = simulate(move, cfg.accel_range_mps2);
+
   std::vector<FaultRow> rows;
-  for (const Fault& f : faults(T)) {
-    Stream s = clean;
-    const std::size_t end = onset + std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(f.duration_s / T)));
-    f.apply(s, onset, end);
-    // Drop removed samples (t = -1), keeping the truth aligned.
-    Stream kept;
-    for (std::size_t i = 0; i < s.t.size(); ++i)
-      if (s.t[i] >= 0) {
-        kept.t.push_back(s.t[i]);
-        kept.y.push_back(s.y[i]);
-        kept.a.push_back(s.a[i]);
-        kept.c.push_back(s.c[i]);
-      }
-    const double t_end = clean.t[std::min(end, clean.t.size() - 1)];
-    for (const auto& [name, run] : estimators) {
-      std::vector<double> yc, yf;
-      std::uint32_t bits_clean = 0, bits = 0;
-      run(clean, yc, bits_clean);
-      run(kept, yf, bits);
+  for (const Case& c : cases(cfg, delta)) {
+    sim::Scenario sc = c.fast_move ? move : sine;
+    if (c.fast_move) sc.accelerometer.range_mps2 = c.fault.range_mps2;
+    else sc.faults.push_back(c.fault);
+    const auto& [clean, names] = c.fast_move ? clean_move : clean_sine;
+    const bool clip = c.fault.kind == sim::FaultKind::accel_saturation;
+    const Trace faulty = simulate(sc, clip ? c.fault.range_mps2 : cfg.accel_range_mps2).first;
+    const double t_on = cfg.fault_time_s - 1e-12;
+    const double t_end = cfg.fault_time_s + (c.fault.duration_s > 0 ? c.fault.duration_s : T);
+    for (std::size_t e = 0; e < names.size(); ++e) {
       FaultRow row;
-      row.fault = f.name;
-      row.estimator = name;
-      row.status_bits = bits;
-      const double t_on = cfg.fault_time_s - 1e-12;
+      row.fault = c.name;
+      row.estimator = names[e];
+      row.status_bits = faulty.bits[e];
       for (std::size_t i = 0; i < clean.t.size(); ++i)
-        if (clean.t[i] >= t_on) row.clean_error_um = std::max(row.clean_error_um, std::fabs(yc[i] - clean.y[i]));
-      // The fault's own shift of the reading (lost counts) is what the estimate should follow.
-      const double shift = f.name == "encoder_lost_counts" ? -4 * sc.encoder.resolution_um : 0.0;
+        if (clean.t[i] >= t_on) row.clean_error_um = std::max(row.clean_error_um, std::fabs(clean.y_hat[e][i] - clean.y[i]));
       double last_out = -1;
-      for (std::size_t i = 0; i < kept.t.size(); ++i) {
-        if (!std::isfinite(yf[i])) row.nan_seen = true;
-        if (kept.t[i] < t_on) continue;
-        const double e = std::fabs(yf[i] - kept.y[i] - (shift != 0 && kept.t[i] > t_on ? shift : 0.0));
-        const double e_raw = std::fabs(yf[i] - kept.y[i]);
-        row.peak_error_um = std::max(row.peak_error_um, shift != 0 ? std::min(e, e_raw) : e);
-        if ((shift != 0 ? std::min(e, e_raw) : e) > row.clean_error_um + 0.1) last_out = kept.t[i];
+      for (std::size_t i = 0; i < faulty.t.size(); ++i) {
+        const double yh = faulty.y_hat[e][i];
+        if (!std::isfinite(yh)) row.nan_seen = true;
+        if (faulty.t[i] < t_on) continue;
+        // Lost counts: following the shifted reading is as right as following the true position.
+        double err = std::fabs(yh - faulty.y[i]);
+        if (c.reading_shift_um != 0) err = std::min(err, std::fabs(yh - faulty.y[i] - c.reading_shift_um));
+        row.peak_error_um = std::max(row.peak_error_um, err);
+        if (err > row.clean_error_um + 0.1) last_out = faulty.t[i];
       }
-      row.recovered = last_out < kept.t.back() - 0.05;
+      row.recovered = last_out < faulty.t.back() - 0.05;
       row.recovery_ms = last_out < 0 ? 0.0 : std::max(0.0, (last_out - t_end) * 1e3);
       rows.push_back(row);
     }
   }
   return rows;
+}
+
+GuardConfig<double> guard_config(const FaultStudyConfig& cfg, double delta_um, double step_s) {
+  GuardConfig<double> g;
+  g.delta_um = delta_um;
+  g.step_s = step_s;
+  g.glitch_threshold_um = 3 * delta_um;  // one cell flags the estimate's own lag in fast moves
+  g.reanchor_samples = 3;
+  g.stuck_travel_um = 3 * delta_um;
+  g.accel_range_mps2 = cfg.accel_range_mps2;
+  g.accel_stuck_samples = 20;
+  g.encoder_accel_hz = cfg.encoder_accel_hz;
+  g.bias_tau_s = cfg.bias_tau_s;
+  return g;
 }
 
 void write_fault_outputs(const std::vector<FaultRow>& rows, const FaultStudyConfig& cfg, const std::string& dir,
@@ -195,18 +237,27 @@ void write_fault_outputs(const std::vector<FaultRow>& rows, const FaultStudyConf
                          {"nan_seen", r.nan_seen},
                          {"status_bits", r.status_bits}});
   j["settings"] = {{"r_um", cfg.r_um}, {"fault_time_s", cfg.fault_time_s}, {"duration_s", cfg.duration_s}, {"seed", cfg.seed},
-                   {"estimator_period_s", 50e-6}, {"bandwidth_hz", 40}};
+                   {"estimator_period_s", 50e-6}, {"bandwidth_hz", 40}, {"guard_encoder_accel_hz", cfg.encoder_accel_hz},
+                   {"guard_bias_tau_s", cfg.bias_tau_s}};
   io::AtomicFile f(dir + "/faults.json");
   f.write(j.dump(2) + "\n");
   f.commit();
-  md << "\n## Sensor faults\n\nOne clean simulation (r = " << cfg.r_um << " um, estimators every 50 us at 40 Hz, seed " << cfg.seed
-     << "); each fault starts at t = " << cfg.fault_time_s << " s. Peak error: max |y_hat - y| from the onset on (for lost counts, "
-     << "relative to the shifted reading the estimate should follow once it re-anchors); clean: the same estimator without the "
-     << "fault over the same span; recovery: from the end of the fault until the error stays within clean + 0.1 um "
-     << "(\"never\": still outside 50 ms before the end). `_guarded` is the estimator behind `rkse::SensorGuard` "
-     << "(glitch threshold one cell, re-anchor after 3 samples, dropout after 20 identical a_m, range 0.5 m/s^2 for the "
-     << "saturation fault). Data: faults.json.\n\n| fault | estimator | peak (um) | clean (um) | recovery (ms) | NaN seen |\n"
-     << "|---|---|---|---|---|---|\n";
+  md << "\n## Sensor faults\n\nEach fault is a `[[fault]]` table injected by the simulator (docs/simulator.md) into the "
+     << "Section V.C setup (r = " << cfg.r_um << " um at 10 Hz, estimators every 50 us at 40 Hz, seed " << cfg.seed
+     << "), starting at t = " << cfg.fault_time_s << " s; every estimator runs in the same simulation and is compared with "
+     << "itself in the fault-free one. Peak error: max |y_hat - y| from the onset on (for lost counts, the smaller of the "
+     << "errors against y and against the shifted reading the estimate should follow once it re-anchors); clean: the same "
+     << "estimator without the fault over the same span; recovery: from the end of the fault until the error stays within "
+     << "clean + 0.1 um (\"never\": still outside 50 ms before the end). Faults: glitch +6 counts for one sample; 4 counts "
+     << "lost for good; encoder stuck 20 ms; accelerometer clipped at 0.2 m/s^2 (half the sinusoid's peak) for 20 ms, "
+     << "stuck or zero for 20 ms, NaN/Inf for 5 ms, bias +0.5 m/s^2 for good; one sample 30 us late; 1 ms of samples "
+     << "missing; +-15 us jitter for 20 ms. `accel_saturation_fast_move`: a 4 mm point-to-point move at 60 m/s^2 "
+     << "(jerk 6e5 m/s^3) through the sensor's own 39.2 m/s^2 range (clean: a sensor that does not clip). `_guarded`: "
+     << "the estimator behind `rkse::SensorGuard` (glitch threshold three cells, re-anchor after 3 samples, dropout after 20 "
+     << "identical a_m, the sensor's range, encoder-only acceleration tracker at " << cfg.encoder_accel_hz
+     << " Hz as the fallback); `rkse_guarded_bias` adds the bias estimate (time constant " << cfg.bias_tau_s
+     << " s). Data: faults.json.\n\n"
+     << "| fault | estimator | peak (um) | clean (um) | recovery (ms) | NaN seen |\n|---|---|---|---|---|---|\n";
   for (const FaultRow& r : rows) {
     std::ostringstream rec;
     if (r.recovered) rec << std::fixed << std::setprecision(1) << r.recovery_ms;

@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <vector>
+
+#include <Eigen/Dense>
 
 #include "alloc_guard.hpp"
 #include "rkse/design/kinematic.hpp"
@@ -50,14 +53,20 @@ rkse::GuardConfig<double> config() {
   return g;
 }
 
+rkse::GuardConfig<double> with_tracker() {
+  rkse::GuardConfig<double> g = config();
+  g.encoder_accel_hz = 60;
+  return g;
+}
+
 // Runs a guarded and a plain estimator over (counts, a); returns the max |y_hat - y| after 0.2 s.
 struct Outcome {
   double max_err_guarded = 0, max_err_plain = 0, max_verr_guarded = 0, max_verr_plain = 0;
   int glitches = 0, reanchors = 0, accel_stuck = 0, encoder_stuck = 0, saturated = 0;
 };
 Outcome run_faulted(const Trajectory& truth, const std::vector<Count>& c, const std::vector<double>& a, double y_shift = 0,
-                    size_t shift_from = 0) {
-  Guard g(rkse_est(), config());
+                    size_t shift_from = 0, const rkse::GuardConfig<double>& cfg = config()) {
+  Guard g(rkse_est(), cfg);
   Est plain = rkse_est();
   const double w = 2 * kPi * 10;
   g.init(c[0], a[0], truth.y[0] - c[0] * 10.0, 100e-6 * w);
@@ -127,6 +136,10 @@ TEST(SensorGuard, AccelerometerDropoutAndSaturationAreFlagged) {
   // bounds it either way), and the velocity is better than integrating the stuck value.
   EXPECT_LT(r.max_err_guarded, 20.0);
   EXPECT_LT(r.max_verr_guarded, r.max_verr_plain);  // measured 0.011 vs 0.015 m/s: a small gain only
+  // With the encoder-only tracker as the fallback the dropout costs less.
+  const Outcome f = run_faulted(t, t.c, a, 0, 0, with_tracker());
+  EXPECT_EQ(f.accel_stuck, r.accel_stuck);
+  EXPECT_LT(f.max_verr_guarded, r.max_verr_guarded);
 }
 
 TEST(SensorGuard, StuckEncoderIsFlagged) {
@@ -135,6 +148,117 @@ TEST(SensorGuard, StuckEncoderIsFlagged) {
   for (size_t k = 10000; k < 11000; ++k) c[k] = c[10000];  // counter frozen while the stage moves
   const Outcome r = run_faulted(t, c, t.a);
   EXPECT_GT(r.encoder_stuck, 100);
+}
+
+// The closed-form gains against the characteristic polynomial of the error dynamics
+// F = (I - K C) A computed from the matrices: c2 = -tr F, c1 = sum of principal 2x2 minors,
+// c0 = -det F must be those of (z - lambda)^3.
+TEST(SensorGuard, TrackerGainsPlaceTheTriplePole) {
+  const double T = 50e-6;
+  for (double lam : {0.0, 0.5, 0.9, 0.98446, 0.9995}) {
+    const auto g = rkse::abg_gains<double>(lam);
+    Eigen::Matrix3d A;
+    A << 1, T, T * T / 2, 0, 1, T, 0, 0, 1;
+    const Eigen::Vector3d K(g.alpha, g.beta / T, g.gamma / (T * T));
+    const Eigen::RowVector3d C(1, 0, 0);
+    const Eigen::Matrix3d F = (Eigen::Matrix3d::Identity() - K * C) * A;
+    const double c2 = -F.trace();
+    const double c1 = F(0, 0) * F(1, 1) - F(0, 1) * F(1, 0) + F(0, 0) * F(2, 2) - F(0, 2) * F(2, 0) + F(1, 1) * F(2, 2) -
+                      F(1, 2) * F(2, 1);
+    const double c0 = -F.determinant();
+    EXPECT_NEAR(c2, -3 * lam, 1e-9) << lam;
+    EXPECT_NEAR(c1, 3 * lam * lam, 1e-9) << lam;
+    EXPECT_NEAR(c0, -lam * lam * lam, 1e-9) << lam;
+  }
+  const auto dead = rkse::abg_gains<double>(0.0);  // deadbeat: (1, 3/2, 1) in this gain convention
+  EXPECT_DOUBLE_EQ(dead.alpha, 1.0);
+  EXPECT_DOUBLE_EQ(dead.beta, 1.5);
+  EXPECT_DOUBLE_EQ(dead.gamma, 1.0);
+}
+
+// A constant acceleration seen through the 10 um encoder only: the tracker's acceleration is
+// unbiased (its mean over the last 50 ms within 2 %) far from the origin.
+TEST(SensorGuard, TrackerRecoversConstantAccelerationFromCounts) {
+  rkse::GuardConfig<double> cfg = with_tracker();
+  cfg.accel_stuck_samples = 0;  // the synthetic a_m is exact, hence constant
+  Guard g(rkse_est(), cfg);
+  const double a = 20, h = 50e-6, y0 = 3.7e8;  // 370 m of travel behind it: counts near 3.7e7
+  g.init(rkse::quantize_count(y0, 10.0), a);
+  double sum = 0;
+  int n = 0;
+  for (int k = 1; k <= 4000; ++k) {
+    const double t = k * h;
+    g.step(rkse::quantize_count(y0 + 0.5 * a * t * t * 1e6, 10.0), a);
+    if (k > 3000) sum += g.encoder_accel_mps2(), ++n;
+  }
+  EXPECT_NEAR(sum / n, a, 0.02 * a);
+}
+
+// A fast move whose acceleration (+-60 m/s^2) exceeds the accelerometer's range (39.2): clipped,
+// the plain RKSE integrates too little acceleration; the guard's fallback feeds the tracker's
+// value wherever it exceeds the bound.
+TEST(SensorGuard, SaturationFallsBackToTheEncoderBeyondTheRange) {
+  Trajectory t;
+  const double h = 50e-6;
+  double y = 0, v = 0;
+  for (int k = 0; k < 6000; ++k) {
+    const double tk = k * h;
+    const double acc = (tk >= 0.1 && tk < 0.104) ? 60.0 : (tk >= 0.104 && tk < 0.108) ? -60.0 : 0.0;
+    t.y.push_back(y);
+    t.a.push_back(acc);
+    t.c.push_back(rkse::quantize_count(y, 10.0));
+    y += (v * h + 0.5 * acc * h * h) * 1e6;
+    v += acc * h;
+  }
+  std::vector<double> clipped = t.a;
+  for (double& x : clipped) x = std::fmax(-39.2, std::fmin(39.2, x));
+  auto verr = [&](const rkse::GuardConfig<double>& cfg, int* saturated) {
+    Guard g(rkse_est(), cfg);
+    g.init(t.c[0], clipped[0]);
+    double worst = 0, vt = 0;
+    for (size_t k = 1; k < t.c.size(); ++k) {
+      *saturated += rkse::has(g.step(t.c[k], clipped[k]), Status::accel_saturated);
+      vt += t.a[k - 1] * h;
+      worst = std::max(worst, std::fabs(g.v_mps() - vt));
+    }
+    return worst;
+  };
+  int sat_plain = 0, sat_fb = 0;
+  rkse::GuardConfig<double> fast = with_tracker();
+  fast.encoder_accel_hz = 500;  // a 4 ms pulse needs a fast tracker; its noise is small next to 40 m/s^2
+  const double plain = verr(config(), &sat_plain), fallback = verr(fast, &sat_fb);
+  EXPECT_EQ(sat_plain, 160);  // flagged either way: 8 ms at 50 us
+  EXPECT_EQ(sat_fb, 160);
+  EXPECT_GT(plain, 0.05);     // 20.8 m/s^2 missing for 4 ms: ~0.08 m/s
+  EXPECT_LT(fallback, 0.8 * plain);  // measured 0.085 -> 0.063 m/s (0.035 without the 2 sigma margin)
+  std::printf("saturation fallback: max velocity error %.4f m/s plain, %.4f with the 500 Hz tracker\n", plain, fallback);
+}
+
+// A bias step of 0.5 m/s^2 at t = 0: the complementary bias estimate converges to it, and the
+// velocity error falls well below the plain estimator's.
+TEST(SensorGuard, BiasEstimateConvergesAndCorrectsTheVelocity) {
+  const Trajectory t = sinusoid(40000);
+  std::vector<double> a = t.a;
+  for (double& x : a) x += 0.5;
+  rkse::GuardConfig<double> cfg = with_tracker();
+  cfg.bias_tau_s = 0.1;
+  Guard g(rkse_est(), cfg);
+  Est plain = rkse_est();
+  const double w = 2 * kPi * 10;
+  g.init(t.c[0], a[0], t.y[0] - t.c[0] * 10.0, 100e-6 * w);
+  plain.init(t.c[0], a[0], t.y[0] - t.c[0] * 10.0, 100e-6 * w);
+  double vg = 0, vp = 0;
+  for (size_t k = 1; k < t.c.size(); ++k) {
+    g.step(t.c[k], a[k]);
+    plain.step(t.c[k], a[k]);
+    if (k > 30000) {  // after 15 time constants
+      const double v = 100e-6 * w * std::cos(w * static_cast<double>(k) * 50e-6);
+      vg = std::max(vg, std::fabs(g.v_mps() - v));
+      vp = std::max(vp, std::fabs(plain.v_mps() - v));
+    }
+  }
+  EXPECT_NEAR(g.accel_bias_mps2(), 0.5, 0.05);
+  EXPECT_LT(vg, 0.5 * vp);
 }
 
 TEST(SensorGuard, NeverAllocates) {

@@ -14,6 +14,7 @@
 #include "rkse/diff_estimator.hpp"
 #include "rkse/kalman_estimator.hpp"
 #include "rkse/kinematic_estimator.hpp"
+#include "rkse/sensor_guard.hpp"
 #include "rkse/pll_estimator.hpp"
 
 namespace {
@@ -89,6 +90,23 @@ TEST(Property, NoEstimatorEverEmitsNaNOrInf) {
   fuzz_estimator(rkse::Kkf<double>(kal_tv), 5, "kkf_tv");
   fuzz_estimator(rkse::PllEstimator<double>(pll), 6, "pll");
   fuzz_estimator(rkse::DiffEstimator<double>(diff), 7, "diff");
+  // The guard with every check, the encoder-only tracker and the bias estimate on, both scalars.
+  rkse::GuardConfig<double> g;
+  g.glitch_threshold_um = 10;
+  g.stuck_travel_um = 30;
+  g.accel_stuck_samples = 3;
+  g.encoder_accel_hz = 250;
+  g.bias_tau_s = 0.05;
+  using KD = rkse::KinematicEstimator<double>;
+  fuzz_estimator(rkse::SensorGuard<KD, double>(KD(kin, rkse::ResetMode::reset), g), 8, "guarded rkse");
+  fuzz_estimator(rkse::SensorGuard<rkse::Kkf<double>, double>(rkse::Kkf<double>(kal), g), 9, "guarded kkf");
+  rkse::GuardConfig<float> gf;
+  gf.glitch_threshold_um = 10;
+  gf.accel_stuck_samples = 3;
+  gf.encoder_accel_hz = 250;
+  gf.bias_tau_s = 0.05f;
+  using KF = rkse::KinematicEstimator<float>;
+  fuzz_estimator(rkse::SensorGuard<KF, float>(KF(d::to_float(kin), rkse::ResetMode::reset), gf), 10, "guarded rkse float");
 }
 
 // Random smooth trajectories (two sinusoids) with bounded accelerometer noise |n_a| <= n_bar.

@@ -46,5 +46,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   g.accel_stuck_samples = 5;
   g.stuck_travel_um = 30;
   feed(rkse::SensorGuard<rkse::KinematicEstimator<double>, double>(rkse::KinematicEstimator<double>(kin, rkse::ResetMode::reset), g), data, size);
+  g.encoder_accel_hz = 250;  // the encoder-only tracker and the bias estimate on the same bytes
+  g.bias_tau_s = 0.05;
+  feed(rkse::SensorGuard<rkse::KinematicEstimator<double>, double>(rkse::KinematicEstimator<double>(kin, rkse::ResetMode::reset), g), data, size);
+  feed(rkse::SensorGuard<rkse::Kkf<double>, double>(rkse::Kkf<double>(kal), g), data, size);
   return 0;
 }

@@ -17,7 +17,7 @@ TEST(FaultStudy, GuardHoldsBackGlitchesAndNothingEverGoesNaN) {
     by[r.fault + "/" + r.estimator] = r;
   }
   auto at = [&](const std::string& f, const std::string& e) { return by.at(f + "/" + e); };
-  ASSERT_EQ(rows.size(), 11u * 5u);
+  ASSERT_EQ(rows.size(), 12u * 6u);
   // A one-sample glitch of 6 counts: the plain RKSE resets onto the wrong boundary, the guarded
   // one is unaffected (its error stays its fault-free error).
   EXPECT_GT(at("encoder_glitch", "rkse").peak_error_um, 40.0);
@@ -29,8 +29,21 @@ TEST(FaultStudy, GuardHoldsBackGlitchesAndNothingEverGoesNaN) {
   for (const char* e : {"sse", "rkse", "kkf"})
     for (const char* f : {"late_sample", "missing_samples", "jitter"})
       EXPECT_LE(at(f, e).peak_error_um, at(f, e).clean_error_um + 0.5) << f << " / " << e;
-  // A bias step is not observable by these estimators: the error stays above the fault-free one.
+  // A bias step is not observable by these estimators: the error stays above the fault-free one;
+  // the RKSE's resets keep it within a cell.
   EXPECT_FALSE(at("accel_bias_step", "rkse").recovered);
+  EXPECT_LE(at("accel_bias_step", "rkse").peak_error_um, 10.0 + 1e-6);
+  // Accelerometer dropout: the encoder-only tracker stands in; the guarded RKSE keeps its
+  // fault-free error (measured 2.56 um against 8.57 / 5.96 um unguarded).
+  for (const char* f : {"accel_dropout_stuck", "accel_dropout_zero"}) {
+    EXPECT_LE(at(f, "rkse_guarded").peak_error_um, at(f, "rkse_guarded").clean_error_um + 0.1) << f;
+    EXPECT_LT(at(f, "rkse_guarded").peak_error_um, 0.6 * at(f, "rkse").peak_error_um) << f;
+  }
+  // A fast move through the sensor's range: the clipped a_m throws the Kalman filter 150 um off,
+  // the guard (fallback beyond the range, glitch hold-back) cuts that; the RKSE's resets bound it.
+  EXPECT_LT(at("accel_saturation_fast_move", "kkf_guarded").peak_error_um,
+            0.5 * at("accel_saturation_fast_move", "kkf").peak_error_um);
+  EXPECT_LE(at("accel_saturation_fast_move", "rkse").peak_error_um, 10.0 + 1e-6);
 }
 
 }  // namespace

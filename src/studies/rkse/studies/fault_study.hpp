@@ -1,13 +1,15 @@
-// Sensor faults and what the estimators do with them (rkse reproduce --only faults): one clean
-// simulation of the Section V.C setup (r = 100 um, estimators at 50 us), its sample stream
-// corrupted by one fault at a time, every estimator run over the corrupted stream, and its error
-// compared with its own error on the clean stream.
+// Sensor faults and what the estimators do with them (rkse reproduce --only faults): the Section
+// V.C setup (r = 100 um, estimators at 50 us) simulated once clean and once per fault, each fault
+// injected by the simulator from a [[fault]] table (sim::FaultParams); every estimator runs in
+// the same simulation, and its error is compared with its own error in the clean one. One more
+// case runs a fast move through the accelerometer's range (saturation as a drive meets it).
 #pragma once
 #include <cstdint>
 #include <ostream>
 #include <string>
 #include <vector>
 
+#include "rkse/sensor_guard.hpp"
 #include "rkse/sim/params.hpp"
 
 namespace rkse::studies {
@@ -28,9 +30,17 @@ struct FaultStudyConfig {
   double duration_s = 0.4;
   double fault_time_s = 0.2;    // onset of every fault
   std::uint64_t seed = 1;
+  // The guard (rkse::SensorGuard) of the *_guarded estimators:
+  double accel_range_mps2 = 39.2;  // the sensor's range (Section II.B); the injected clip is lower
+  double encoder_accel_hz = 250;   // encoder-only acceleration tracker (fallback); 0 = off
+  double bias_tau_s = 0.1;         // bias estimate of the extra rkse_guarded_bias estimator
 };
 
 std::vector<FaultRow> run_fault_study(const FaultStudyConfig& cfg);
+
+/// The guard settings of the study (glitch threshold one cell, re-anchor after 3 samples, stuck
+/// after 3 cells of travel, dropout after 20 identical a_m, and cfg's range, tracker, bias).
+GuardConfig<double> guard_config(const FaultStudyConfig& cfg, double delta_um, double step_s);
 
 /// DIR/faults.json {"rows": [...]} and a markdown section.
 void write_fault_outputs(const std::vector<FaultRow>& rows, const FaultStudyConfig& cfg, const std::string& dir,
