@@ -20,7 +20,11 @@ add_test(NAME consumer_find_package
           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer_work "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 
-# libFuzzer targets (clang): CSV reader, scenario loader, estimator step; a short run each.
-add_test(NAME fuzz_short COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${PROJECT_SOURCE_DIR}
-  ${CMAKE_CURRENT_BINARY_DIR}/fuzz_work 20)
-set_tests_properties(fuzz_short PROPERTIES LABELS "fuzz;slow" SKIP_RETURN_CODE 77 TIMEOUT 600)
+# libFuzzer targets (clang): CSV reader, scenario loader, estimator step; a short run each, one
+# test per target so that their clang builds overlap with the rest of the suite.
+foreach(target sample_csv scenario estimator_step)
+  add_test(NAME fuzz_short_${target} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${PROJECT_SOURCE_DIR}
+    ${CMAKE_CURRENT_BINARY_DIR}/fuzz_work 20 ${target})
+  set_tests_properties(fuzz_short_${target} PROPERTIES LABELS "fuzz;slow" SKIP_RETURN_CODE 77 TIMEOUT 600
+    COST 1000)  # long: start first
+endforeach()
