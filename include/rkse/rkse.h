@@ -38,6 +38,12 @@ typedef uint32_t rkse_status_t;
 #define RKSE_STATUS_NOT_INITIALIZED (1u << 6)  /* first sample initialised the state */
 #define RKSE_STATUS_OUTPUT_CLAMPED (1u << 7)   /* an output hit its limit */
 #define RKSE_STATUS_INVALID_CONFIG (1u << 8)   /* bad coefficients (or unconfigured object): refused */
+/* sensor-fault flags of the guarded estimator (rkse_*_guard_*, sensor_guard.hpp) */
+#define RKSE_STATUS_ENCODER_GLITCH (1u << 9)     /* a count inconsistent with the motion was held back */
+#define RKSE_STATUS_ENCODER_REANCHORED (1u << 10)/* the inconsistency persisted: re-anchored to it */
+#define RKSE_STATUS_ENCODER_STUCK (1u << 11)     /* no count change while the estimate crossed cells */
+#define RKSE_STATUS_ACCEL_SATURATED (1u << 12)   /* |a_m| at the range: fallback value used */
+#define RKSE_STATUS_ACCEL_STUCK (1u << 13)       /* a_m repeated bit for bit while moving: dropout */
 /** Flags that mean the sample was not (fully) used. */
 #define RKSE_STATUS_ERROR_MASK (RKSE_STATUS_INPUT_REJECTED | RKSE_STATUS_STEP_REJECTED | RKSE_STATUS_INVALID_CONFIG)
 
@@ -56,11 +62,13 @@ typedef uint32_t rkse_status_t;
 #define RKSE_F_POSITION_DOB_STORAGE_BYTES 144
 #define RKSE_F_IMP_STORAGE_BYTES 104
 #define RKSE_F_SERVO_STORAGE_BYTES 704
+#define RKSE_F_GUARD_STORAGE_BYTES 256
 #define RKSE_D_ESTIMATOR_STORAGE_BYTES 208
 #define RKSE_D_ACCEL_DOB_STORAGE_BYTES 72
 #define RKSE_D_POSITION_DOB_STORAGE_BYTES 256
 #define RKSE_D_IMP_STORAGE_BYTES 192
 #define RKSE_D_SERVO_STORAGE_BYTES 1344
+#define RKSE_D_GUARD_STORAGE_BYTES 448
 
 /* ---- hardware counter unwrapping ------------------------------------------------------------ */
 /** The 64-bit count whose low 16 bits are `raw` and that is nearest to previous_count: a 16-bit
@@ -156,6 +164,21 @@ typedef struct rkse_f_imp {
   uint32_t magic;
   union { unsigned char bytes[RKSE_F_IMP_STORAGE_BYTES]; int64_t align_i; double align_d; } storage;
 } rkse_f_imp;
+typedef struct rkse_f_guard {
+  uint32_t magic;
+  union { unsigned char bytes[RKSE_F_GUARD_STORAGE_BYTES]; int64_t align_i; double align_d; } storage;
+} rkse_f_guard;
+/** Settings of the sensor guard (GuardConfig, sensor_guard.hpp, docs/estimators.md "Sensor
+ * faults"); 0 switches a check off. k_y, Delta and the nominal period come from the estimator. */
+typedef struct rkse_f_guard_config {
+  float glitch_threshold_um; /* hold back a count this far beyond its cell from the prediction */
+  int32_t reanchor_samples;  /* consecutive inconsistent samples before re-anchoring (e.g. 3) */
+  float stuck_travel_um;     /* flag a count that has not moved over this estimated travel */
+  float accel_range_mps2;    /* the accelerometer's range */
+  int32_t accel_stuck_samples; /* identical a_m samples (with the count moving) = dropout */
+  float encoder_accel_hz;    /* encoder-only acceleration tracker (the fallback), pole frequency */
+  float bias_tau_s;          /* accelerometer bias estimate time constant (needs the tracker) */
+} rkse_f_guard_config;
 typedef struct rkse_f_servo {
   uint32_t magic;
   union { unsigned char bytes[RKSE_F_SERVO_STORAGE_BYTES]; int64_t align_i; double align_d; } storage;
@@ -186,6 +209,23 @@ rkse_status_t rkse_f_estimator_hold_input(rkse_f_estimator* e, float u);
 rkse_status_t rkse_f_estimator_reset(rkse_f_estimator* e);
 /** Copies the estimate to *out (all zero and RKSE_STATUS_INVALID_CONFIG if not configured). */
 rkse_status_t rkse_f_estimator_get(const rkse_f_estimator* e, rkse_f_estimate* out);
+
+/* -- SSE / RKSE behind the sensor guard (SensorGuard<KinematicEstimator>) -- */
+/** Constructs the guarded estimator: c and mode as rkse_f_estimator_configure, g the guard. */
+rkse_status_t rkse_f_guard_configure(rkse_f_guard* e, const rkse_f_estimator_coeffs* c, uint8_t mode,
+                                      const rkse_f_guard_config* g);
+rkse_status_t rkse_f_guard_init(rkse_f_guard* e, int64_t count, float a_m_mps2, float y_offset_um, float v_mps);
+/** One sample (count, a_m) at the nominal period; the result carries the RKSE_STATUS_ENCODER_*,
+ * RKSE_STATUS_ACCEL_* flags of what the guard did. */
+rkse_status_t rkse_f_guard_step(rkse_f_guard* e, int64_t count, float a_m_mps2);
+/** As rkse_f_guard_step over a measured interval h_s (late, missing or jittered samples). */
+rkse_status_t rkse_f_guard_step_h(rkse_f_guard* e, int64_t count, float a_m_mps2, float h_s);
+rkse_status_t rkse_f_guard_get(const rkse_f_guard* e, rkse_f_estimate* out);
+/** The count the estimator last used (the previous one while a glitch is held back). */
+int64_t rkse_f_guard_accepted_count(const rkse_f_guard* e);
+/** The encoder-only tracker's acceleration and the bias estimate, m/s^2 (0 when off). */
+float rkse_f_guard_encoder_accel(const rkse_f_guard* e);
+float rkse_f_guard_accel_bias(const rkse_f_guard* e);
 
 /* -- acceleration DOB, eq. (8) -- */
 rkse_status_t rkse_f_accel_dob_configure(rkse_f_accel_dob* d, const rkse_f_accel_dob_coeffs* c);
@@ -308,6 +348,21 @@ typedef struct rkse_d_imp {
   uint32_t magic;
   union { unsigned char bytes[RKSE_D_IMP_STORAGE_BYTES]; int64_t align_i; double align_d; } storage;
 } rkse_d_imp;
+typedef struct rkse_d_guard {
+  uint32_t magic;
+  union { unsigned char bytes[RKSE_D_GUARD_STORAGE_BYTES]; int64_t align_i; double align_d; } storage;
+} rkse_d_guard;
+/** Settings of the sensor guard (GuardConfig, sensor_guard.hpp, docs/estimators.md "Sensor
+ * faults"); 0 switches a check off. k_y, Delta and the nominal period come from the estimator. */
+typedef struct rkse_d_guard_config {
+  double glitch_threshold_um; /* hold back a count this far beyond its cell from the prediction */
+  int32_t reanchor_samples;  /* consecutive inconsistent samples before re-anchoring (e.g. 3) */
+  double stuck_travel_um;     /* flag a count that has not moved over this estimated travel */
+  double accel_range_mps2;    /* the accelerometer's range */
+  int32_t accel_stuck_samples; /* identical a_m samples (with the count moving) = dropout */
+  double encoder_accel_hz;    /* encoder-only acceleration tracker (the fallback), pole frequency */
+  double bias_tau_s;          /* accelerometer bias estimate time constant (needs the tracker) */
+} rkse_d_guard_config;
 typedef struct rkse_d_servo {
   uint32_t magic;
   union { unsigned char bytes[RKSE_D_SERVO_STORAGE_BYTES]; int64_t align_i; double align_d; } storage;
@@ -338,6 +393,23 @@ rkse_status_t rkse_d_estimator_hold_input(rkse_d_estimator* e, double u);
 rkse_status_t rkse_d_estimator_reset(rkse_d_estimator* e);
 /** Copies the estimate to *out (all zero and RKSE_STATUS_INVALID_CONFIG if not configured). */
 rkse_status_t rkse_d_estimator_get(const rkse_d_estimator* e, rkse_d_estimate* out);
+
+/* -- SSE / RKSE behind the sensor guard (SensorGuard<KinematicEstimator>) -- */
+/** Constructs the guarded estimator: c and mode as rkse_d_estimator_configure, g the guard. */
+rkse_status_t rkse_d_guard_configure(rkse_d_guard* e, const rkse_d_estimator_coeffs* c, uint8_t mode,
+                                      const rkse_d_guard_config* g);
+rkse_status_t rkse_d_guard_init(rkse_d_guard* e, int64_t count, double a_m_mps2, double y_offset_um, double v_mps);
+/** One sample (count, a_m) at the nominal period; the result carries the RKSE_STATUS_ENCODER_*,
+ * RKSE_STATUS_ACCEL_* flags of what the guard did. */
+rkse_status_t rkse_d_guard_step(rkse_d_guard* e, int64_t count, double a_m_mps2);
+/** As rkse_d_guard_step over a measured interval h_s (late, missing or jittered samples). */
+rkse_status_t rkse_d_guard_step_h(rkse_d_guard* e, int64_t count, double a_m_mps2, double h_s);
+rkse_status_t rkse_d_guard_get(const rkse_d_guard* e, rkse_d_estimate* out);
+/** The count the estimator last used (the previous one while a glitch is held back). */
+int64_t rkse_d_guard_accepted_count(const rkse_d_guard* e);
+/** The encoder-only tracker's acceleration and the bias estimate, m/s^2 (0 when off). */
+double rkse_d_guard_encoder_accel(const rkse_d_guard* e);
+double rkse_d_guard_accel_bias(const rkse_d_guard* e);
 
 /* -- acceleration DOB, eq. (8) -- */
 rkse_status_t rkse_d_accel_dob_configure(rkse_d_accel_dob* d, const rkse_d_accel_dob_coeffs* c);

@@ -77,21 +77,18 @@ template <class Estimator, class S>
 class SensorGuard {
  public:
   SensorGuard() noexcept = default;
-  SensorGuard(const Estimator& est, const GuardConfig<S>& cfg) noexcept : est_(est), cfg_(cfg) {}
+  SensorGuard(const Estimator& est, const GuardConfig<S>& cfg) noexcept : est_(est), cfg_(cfg) { set_gains(); }
 
+  /// Sets the state from a sample (as the estimator's init). A step before any init does this
+  /// with the step's sample and reports Status::not_initialized.
   Status init(Count count, S a_m, S y_offset_um = 0, S v_mps = 0) noexcept {
+    initialized_ = true;
     accepted_ = count;
     track_anchor_ = count;
     track_p_ = y_offset_um;
     track_v_ = v_mps * cfg_.ky;
     track_a_ = 0;
     bias_ = 0;
-    if (cfg_.encoder_accel_hz > 0 && cfg_.step_s > 0) {
-      const double lam = std::exp(-2 * 3.14159265358979323846 * static_cast<double>(cfg_.encoder_accel_hz) *
-                                  static_cast<double>(cfg_.step_s));
-      gains_ = abg_gains<S>(static_cast<S>(lam));
-      accel_noise_ = tracker_accel_noise();
-    }
     last_change_y_ = 0;
     bad_run_ = 0;
     same_run_ = 0;
@@ -106,6 +103,7 @@ class SensorGuard {
   double y_um() const noexcept { return est_.y_um(); }
   S v_mps() const noexcept { return est_.v_mps(); }
   const Estimator& estimator() const noexcept { return est_; }
+  const GuardConfig<S>& config() const noexcept { return cfg_; }
   Estimator& estimator() noexcept { return est_; }
   /// The count the estimator last used (differs from the sensor's while a glitch is held back).
   Count accepted_count() const noexcept { return accepted_; }
@@ -117,7 +115,24 @@ class SensorGuard {
   S accel_bias_mps2() const noexcept { return bias_; }
 
  private:
+  // The tracker's gains and noise level from the configuration (a bad one switches it off).
+  void set_gains() noexcept {
+    const double f = static_cast<double>(cfg_.encoder_accel_hz), T = static_cast<double>(cfg_.step_s);
+    const bool usable = std::isfinite(f) && f > 0 && std::isfinite(T) && T > 0 && f * T < 0.5 &&
+                        std::isfinite(static_cast<double>(cfg_.delta_um)) && cfg_.delta_um > 0 &&
+                        std::isfinite(static_cast<double>(cfg_.ky)) && cfg_.ky > 0;
+    if (!usable) {
+      cfg_.encoder_accel_hz = 0;
+      cfg_.bias_tau_s = 0;
+      return;
+    }
+    if (!(std::isfinite(static_cast<double>(cfg_.bias_tau_s)) && cfg_.bias_tau_s > 0)) cfg_.bias_tau_s = 0;
+    gains_ = abg_gains<S>(static_cast<S>(std::exp(-2 * 3.14159265358979323846 * f * T)));
+    accel_noise_ = tracker_accel_noise();
+  }
+
   Status guarded(Count count, S a_m, S h, bool explicit_h) noexcept {
+    if (!initialized_) return init(count, std::isfinite(a_m) ? a_m : S(0)) | Status::not_initialized;
     Status st = Status::ok;
     if (!(std::isfinite(h) && h > 0)) return Status::step_rejected;
     const bool tracker = cfg_.encoder_accel_hz > 0;
@@ -254,7 +269,7 @@ class SensorGuard {
   Count accepted_ = 0;
   S last_change_y_ = 0, last_a_ = 0;
   int bad_run_ = 0, same_run_ = 0;
-  bool moved_in_run_ = false, encoder_suspect_ = false;
+  bool moved_in_run_ = false, encoder_suspect_ = false, initialized_ = false;
 };
 
 }  // namespace rkse

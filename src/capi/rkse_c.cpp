@@ -13,6 +13,7 @@
 #include "rkse/disturbance_observer.hpp"
 #include "rkse/imp_controller.hpp"
 #include "rkse/kinematic_estimator.hpp"
+#include "rkse/sensor_guard.hpp"
 #include "rkse/servo.hpp"
 #include "rkse/status.hpp"
 
@@ -30,6 +31,11 @@ static_assert(RKSE_STATUS_REDISCRETIZED == rkse::bits(Status::rediscretized), "s
 static_assert(RKSE_STATUS_NOT_INITIALIZED == rkse::bits(Status::not_initialized), "status bits");
 static_assert(RKSE_STATUS_OUTPUT_CLAMPED == rkse::bits(Status::output_clamped), "status bits");
 static_assert(RKSE_STATUS_INVALID_CONFIG == rkse::bits(Status::invalid_config), "status bits");
+static_assert(RKSE_STATUS_ENCODER_GLITCH == rkse::bits(Status::encoder_glitch), "status bits");
+static_assert(RKSE_STATUS_ENCODER_REANCHORED == rkse::bits(Status::encoder_reanchored), "status bits");
+static_assert(RKSE_STATUS_ENCODER_STUCK == rkse::bits(Status::encoder_stuck), "status bits");
+static_assert(RKSE_STATUS_ACCEL_SATURATED == rkse::bits(Status::accel_saturated), "status bits");
+static_assert(RKSE_STATUS_ACCEL_STUCK == rkse::bits(Status::accel_stuck), "status bits");
 static_assert(RKSE_RESET_NONE == static_cast<unsigned>(rkse::ResetMode::none) &&
                   RKSE_RESET == static_cast<unsigned>(rkse::ResetMode::reset),
               "reset modes");
@@ -171,6 +177,37 @@ rkse_status_t estimator_reset(H* h) noexcept {
   const rkse::EstimatorCoeffs<S> c = e->coeffs();
   return rkse::bits(e->configure(c, e->mode()));
 }
+template <class S>
+using Guarded = rkse::SensorGuard<rkse::KinematicEstimator<S>, S>;
+template <class S, class H, class C, class G>
+rkse_status_t guard_configure(H* h, const C* c, std::uint8_t mode, const G* g) noexcept {
+  if (h == nullptr) return kInvalid;
+  rkse::KinematicEstimator<S> est;
+  rkse_status_t st = kInvalid;
+  if (c != nullptr && (mode == RKSE_RESET_NONE || mode == RKSE_RESET))
+    st = rkse::bits(est.configure(estimator_coeffs<S>(*c), static_cast<rkse::ResetMode>(mode)));
+  rkse::GuardConfig<S> cfg;
+  if (c != nullptr) {
+    cfg.ky = c->ky;
+    cfg.delta_um = c->delta_um;
+    cfg.step_s = c->step_s;
+  }
+  if (g != nullptr) {
+    cfg.glitch_threshold_um = g->glitch_threshold_um;
+    cfg.reanchor_samples = static_cast<int>(g->reanchor_samples);
+    cfg.stuck_travel_um = g->stuck_travel_um;
+    cfg.accel_range_mps2 = g->accel_range_mps2;
+    cfg.accel_stuck_samples = static_cast<int>(g->accel_stuck_samples);
+    cfg.encoder_accel_hz = g->encoder_accel_hz;
+    cfg.bias_tau_s = g->bias_tau_s;
+  } else {
+    st = kInvalid;
+  }
+  ::new (static_cast<void*>(h->storage.bytes)) Guarded<S>(est, cfg);
+  h->magic = kMagic;
+  return st;
+}
+
 template <class S, class H>
 rkse_status_t position_dob_reset(H* h) noexcept {
   auto* d = object<rkse::PositionDob<S>>(h);
@@ -188,7 +225,43 @@ rkse_status_t position_dob_reset(H* h) noexcept {
   static_assert(fits<rkse::PositionDob<S>, rkse_##P##_position_dob>(), "position DOB storage");            \
   static_assert(fits<rkse::ImpController<S>, rkse_##P##_imp>(), "IMP storage");                            \
   static_assert(fits<rkse::Servo<S>, rkse_##P##_servo>(), "servo storage");                                \
+  static_assert(fits<Guarded<S>, rkse_##P##_guard>(), "guard storage");                                    \
   extern "C" {                                                                                             \
+  rkse_status_t rkse_##P##_guard_configure(rkse_##P##_guard* e, const rkse_##P##_estimator_coeffs* c,      \
+                                           uint8_t mode, const rkse_##P##_guard_config* g) {               \
+    return guard_configure<S>(e, c, mode, g);                                                              \
+  }                                                                                                        \
+  rkse_status_t rkse_##P##_guard_init(rkse_##P##_guard* e, int64_t count, S a_m_mps2, S y_offset_um,       \
+                                      S v_mps) {                                                           \
+    auto* o = object<Guarded<S>>(e);                                                                       \
+    return o && o->estimator().valid() ? rkse::bits(o->init(count, a_m_mps2, y_offset_um, v_mps)) : kInvalid; \
+  }                                                                                                        \
+  rkse_status_t rkse_##P##_guard_step(rkse_##P##_guard* e, int64_t count, S a_m_mps2) {                    \
+    auto* o = object<Guarded<S>>(e);                                                                       \
+    return o && o->estimator().valid() ? rkse::bits(o->step(count, a_m_mps2)) : kInvalid;                  \
+  }                                                                                                        \
+  rkse_status_t rkse_##P##_guard_step_h(rkse_##P##_guard* e, int64_t count, S a_m_mps2, S h_s) {           \
+    auto* o = object<Guarded<S>>(e);                                                                       \
+    return o && o->estimator().valid() ? rkse::bits(o->step(count, a_m_mps2, h_s)) : kInvalid;             \
+  }                                                                                                        \
+  rkse_status_t rkse_##P##_guard_get(const rkse_##P##_guard* e, rkse_##P##_estimate* out) {                \
+    if (out == nullptr) return kInvalid;                                                                   \
+    const auto* o = object<Guarded<S>>(e);                                                                 \
+    fill_estimate<S>(o ? &o->estimator() : nullptr, out);                                                  \
+    return o && o->estimator().valid() ? RKSE_STATUS_OK : kInvalid;                                        \
+  }                                                                                                        \
+  int64_t rkse_##P##_guard_accepted_count(const rkse_##P##_guard* e) {                                     \
+    const auto* o = object<Guarded<S>>(e);                                                                 \
+    return o ? o->accepted_count() : 0;                                                                    \
+  }                                                                                                        \
+  S rkse_##P##_guard_encoder_accel(const rkse_##P##_guard* e) {                                            \
+    const auto* o = object<Guarded<S>>(e);                                                                 \
+    return o ? o->encoder_accel_mps2() : S(0);                                                             \
+  }                                                                                                        \
+  S rkse_##P##_guard_accel_bias(const rkse_##P##_guard* e) {                                               \
+    const auto* o = object<Guarded<S>>(e);                                                                 \
+    return o ? o->accel_bias_mps2() : S(0);                                                                \
+  }                                                                                                        \
   rkse_status_t rkse_##P##_estimator_configure(rkse_##P##_estimator* e, const rkse_##P##_estimator_coeffs* c, \
                                                uint8_t mode) {                                             \
     return estimator_configure<S>(e, c, mode);                                                             \

@@ -1,8 +1,5 @@
 #include "rkse/design/linalg.hpp"
 
-#include <unsupported/Eigen/KroneckerProduct>
-#include <unsupported/Eigen/MatrixFunctions>
-
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -55,7 +52,7 @@ bool is_hurwitz(const MatrixXd& a, double margin) {
   return true;
 }
 
-namespace {
+namespace detail {
 
 // Diagonal similarity T (powers of two) that balances row and column norms of A (Parlett and
 // Reinsch 1969); returns the diagonal of T, A_b = T^-1 A T.
@@ -89,68 +86,7 @@ VectorXd balance_diagonal(const MatrixXd& a) {
   return d;
 }
 
-}  // namespace
-
-double lyapunov_residual(const MatrixXd& a, const MatrixXd& p, const MatrixXd& q) {
-  const MatrixXd r = a.transpose() * p + p * a + q;
-  return r.norm() / (2 * a.norm() * p.norm() + q.norm());
-}
-
-MatrixXd lyapunov(const MatrixXd& a, const MatrixXd& q) {
-  require_matrix("A", a, a.rows(), a.rows());
-  const Eigen::Index n = a.rows();
-  require_matrix("Q", q, n, n);
-  if (!is_hurwitz(a))
-    throw DesignError("A", "is not Hurwitz (an eigenvalue has real part >= 0): the Lyapunov equation has no positive definite solution");
-  // Balance: A = T A_b T^-1, P = T^-T P_b T^-1 with A_b^T P_b + P_b A_b + T^T Q T = 0.
-  const VectorXd t = balance_diagonal(a);
-  const MatrixXd ab = t.cwiseInverse().asDiagonal() * a * t.asDiagonal();
-  const MatrixXd qb = t.asDiagonal() * q * t.asDiagonal();
-  const MatrixXd id = MatrixXd::Identity(n, n);
-  const MatrixXd k = Eigen::kroneckerProduct(id, ab.transpose()) + Eigen::kroneckerProduct(ab.transpose(), id);
-  const VectorXd rhs = -Eigen::Map<const VectorXd>(qb.data(), n * n);
-  const Eigen::FullPivLU<MatrixXd> lu(k);
-  VectorXd x = lu.solve(rhs);
-  // Iterative refinement with the residual in extended precision: small entries of P (such as
-  // p12 = -1/(2 k_y) of the paper's estimator) come out to full relative precision.
-  using MatrixXld = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
-  using VectorXld = Eigen::Matrix<long double, Eigen::Dynamic, 1>;
-  const MatrixXld kl = k.cast<long double>();
-  const VectorXld rl = rhs.cast<long double>();
-  for (int it = 0; it < 3; ++it) {
-    const VectorXld r = rl - kl * x.cast<long double>();
-    x += lu.solve(r.cast<double>());
-  }
-  MatrixXd pb = Eigen::Map<const MatrixXd>(x.data(), n, n);
-  pb = 0.5 * (pb + pb.transpose());
-  MatrixXd p = t.cwiseInverse().asDiagonal() * pb * t.cwiseInverse().asDiagonal();
-  p = 0.5 * (p + p.transpose());
-  const double res = lyapunov_residual(ab, pb, qb);
-  if (!(res < 1e-9)) throw DesignError("A", "Lyapunov solve is inaccurate (relative residual " + format_value(res) + ")");
-  return p;
-}
-
-MatrixXd expm(const MatrixXd& a) {
-  require_matrix("A", a, a.rows(), a.rows());
-  return a.exp();
-}
-
-Zoh zoh(const MatrixXd& a, const MatrixXd& b, double h) {
-  require_matrix("A", a, a.rows(), a.rows());
-  require_matrix("B", b, a.rows(), -1);
-  require_positive("h", h);
-  const Eigen::Index n = a.rows(), m = b.cols();
-  // Balance A so that the augmented exponential is well scaled (see expm_zoh.hpp for why).
-  const VectorXd t = balance_diagonal(a);
-  MatrixXd aug = MatrixXd::Zero(n + m, n + m);
-  aug.topLeftCorner(n, n) = t.cwiseInverse().asDiagonal() * a * t.asDiagonal() * h;
-  aug.topRightCorner(n, m) = t.cwiseInverse().asDiagonal() * b * h;
-  const MatrixXd e = aug.exp();
-  Zoh z;
-  z.phi = t.asDiagonal() * e.topLeftCorner(n, n) * t.cwiseInverse().asDiagonal();
-  z.gamma = t.asDiagonal() * e.topRightCorner(n, m);
-  return z;
-}
+}  // namespace detail
 
 namespace {
 // Real coefficients c_0..c_n (c_n = 1) of prod (s - p_i); throws unless poles are conjugate-closed.
@@ -186,7 +122,7 @@ MatrixXd place(const MatrixXd& a, const MatrixXd& b, const std::vector<Complex>&
     if (!std::isfinite(poles[i].real()) || !std::isfinite(poles[i].imag()))
       throw DesignError("poles[" + std::to_string(i) + "]", "must be finite");
   const std::vector<double> phi_c = real_poly(poles);
-  const VectorXd t = balance_diagonal(a);
+  const VectorXd t = detail::balance_diagonal(a);
   const MatrixXd ab = t.cwiseInverse().asDiagonal() * a * t.asDiagonal();
   const MatrixXd bb = t.cwiseInverse().asDiagonal() * b;
   MatrixXd ctrb(n, n);

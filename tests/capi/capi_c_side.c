@@ -32,6 +32,19 @@ size_t ctest_sizeof_f_servo_coeffs(void) { return sizeof(rkse_f_servo_coeffs); }
       y_um[k] = x.y_um;                                                                                          \
     }                                                                                                            \
   }                                                                                                              \
+  void ctest_run_guard_##P(const rkse_##P##_estimator_coeffs* c, const rkse_##P##_guard_config* g, int n,         \
+                           const int64_t* count, const S* a, double* y_um, S* a_enc, uint32_t* st) {             \
+    rkse_##P##_guard e;                                                                                          \
+    rkse_##P##_estimate x;                                                                                       \
+    int k;                                                                                                       \
+    rkse_##P##_guard_configure(&e, c, RKSE_RESET, g);                                                            \
+    for (k = 0; k < n; ++k) {                                                                                    \
+      st[k] = rkse_##P##_guard_step(&e, count[k], a[k]);                                                         \
+      rkse_##P##_guard_get(&e, &x);                                                                              \
+      y_um[k] = x.y_um;                                                                                          \
+      a_enc[k] = rkse_##P##_guard_encoder_accel(&e);                                                             \
+    }                                                                                                            \
+  }                                                                                                              \
   void ctest_run_accel_dob_##P(const rkse_##P##_accel_dob_coeffs* c, int n, const S* a, const S* u_prev, S* u_d, \
                                uint32_t* st) {                                                                   \
     rkse_##P##_accel_dob d;                                                                                      \

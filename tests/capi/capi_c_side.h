@@ -27,6 +27,10 @@ void ctest_run_estimator_f(const rkse_f_estimator_coeffs* c, uint8_t mode, int n
                            float* y_off, float* v, double* y_um, uint32_t* st);
 void ctest_run_estimator_d(const rkse_d_estimator_coeffs* c, uint8_t mode, int n, const int64_t* count, const double* u,
                            double* y_off, double* v, double* y_um, uint32_t* st);
+void ctest_run_guard_f(const rkse_f_estimator_coeffs* c, const rkse_f_guard_config* g, int n, const int64_t* count,
+                       const float* a, double* y_um, float* a_enc, uint32_t* st);
+void ctest_run_guard_d(const rkse_d_estimator_coeffs* c, const rkse_d_guard_config* g, int n, const int64_t* count,
+                       const double* a, double* y_um, double* a_enc, uint32_t* st);
 void ctest_run_accel_dob_f(const rkse_f_accel_dob_coeffs* c, int n, const float* a, const float* u_prev, float* u_d, uint32_t* st);
 void ctest_run_accel_dob_d(const rkse_d_accel_dob_coeffs* c, int n, const double* a, const double* u_prev, double* u_d, uint32_t* st);
 void ctest_run_position_dob_f(const rkse_f_position_dob_coeffs* c, int n, const int64_t* count, const float* u_prev, float* d_hat,

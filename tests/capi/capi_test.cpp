@@ -13,6 +13,7 @@
 
 #include "capi_c_side.h"
 #include "rkse/io/emit_c.hpp"
+#include "rkse/sensor_guard.hpp"
 #include "rkse/servo.hpp"
 #include "spec.hpp"
 
@@ -160,6 +161,8 @@ struct Api;
 template <>
 struct Api<float> {
   static constexpr auto estimator = ctest_run_estimator_f;
+  static constexpr auto guard = ctest_run_guard_f;
+  using GuardConfig = rkse_f_guard_config;
   static constexpr auto accel_dob = ctest_run_accel_dob_f;
   static constexpr auto position_dob = ctest_run_position_dob_f;
   static constexpr auto imp = ctest_run_imp_f;
@@ -170,6 +173,8 @@ struct Api<float> {
 template <>
 struct Api<double> {
   static constexpr auto estimator = ctest_run_estimator_d;
+  static constexpr auto guard = ctest_run_guard_d;
+  using GuardConfig = rkse_d_guard_config;
   static constexpr auto accel_dob = ctest_run_accel_dob_d;
   static constexpr auto position_dob = ctest_run_position_dob_d;
   static constexpr auto imp = ctest_run_imp_d;
@@ -214,6 +219,54 @@ TYPED_TEST(CApiVsCore, EstimatorSseAndRkseBitForBit) {
       EXPECT_NE(st[300] & RKSE_STATUS_MULTI_LEVEL_JUMP, 0u);
     }
   }
+}
+
+// The guarded RKSE through the C API against SensorGuard in C++, on samples with a glitch, an
+// accelerometer dropout and a NaN: same bits, and the fault flags reach the C caller.
+TYPED_TEST(CApiVsCore, GuardBitForBitWithItsFaultFlags) {
+  using S = TypeParam;
+  const rkse::ServoCoeffs<S> sc = coeffs(da(), S{});
+  Inputs in = make_inputs(kN, static_cast<double>(sc.estimator.step_s), static_cast<double>(sc.estimator.delta_um));
+  in.count[900] += 7;                                        // one-sample glitch
+  for (int k = 1200; k < 1300; ++k) in.a[k] = in.a[1200];    // dropout (stuck value)
+  const std::vector<S> a = as<S>(in.a);
+  typename Api<S>::GuardConfig g{};
+  g.glitch_threshold_um = S(30);
+  g.reanchor_samples = 3;
+  g.stuck_travel_um = S(30);
+  g.accel_range_mps2 = S(39.2);
+  g.accel_stuck_samples = 20;
+  g.encoder_accel_hz = S(100);
+  g.bias_tau_s = S(0.2);
+  std::vector<double> y_um(kN);
+  std::vector<S> a_enc(kN);
+  std::vector<std::uint32_t> st(kN);
+  Api<S>::guard(&Api<S>::a()->estimator, &g, kN, in.count.data(), a.data(), y_um.data(), a_enc.data(), st.data());
+  rkse::GuardConfig<S> cfg;
+  cfg.ky = sc.estimator.ky;
+  cfg.delta_um = sc.estimator.delta_um;
+  cfg.step_s = sc.estimator.step_s;
+  cfg.glitch_threshold_um = g.glitch_threshold_um;
+  cfg.reanchor_samples = 3;
+  cfg.stuck_travel_um = g.stuck_travel_um;
+  cfg.accel_range_mps2 = g.accel_range_mps2;
+  cfg.accel_stuck_samples = 20;
+  cfg.encoder_accel_hz = g.encoder_accel_hz;
+  cfg.bias_tau_s = g.bias_tau_s;
+  rkse::SensorGuard<rkse::KinematicEstimator<S>, S> ref(rkse::KinematicEstimator<S>(sc.estimator, rkse::ResetMode::reset), cfg);
+  std::uint32_t all = 0;
+  for (int k = 0; k < kN; ++k) {
+    const std::uint32_t rs = rkse::bits(ref.step(in.count[k], a[k]));
+    ASSERT_EQ(st[k], rs) << "k = " << k;
+    EXPECT_BITEQ(y_um[k], ref.y_um());
+    EXPECT_BITEQ(a_enc[k], ref.encoder_accel_mps2());
+    all |= rs;
+  }
+  EXPECT_EQ(st[0], RKSE_STATUS_NOT_INITIALIZED);
+  EXPECT_NE(st[900] & RKSE_STATUS_ENCODER_GLITCH, 0u);
+  EXPECT_NE(st[1250] & RKSE_STATUS_ACCEL_STUCK, 0u);
+  EXPECT_NE(st[100] & RKSE_STATUS_INPUT_REJECTED, 0u);
+  EXPECT_EQ(all & RKSE_STATUS_INVALID_CONFIG, 0u);
 }
 
 TYPED_TEST(CApiVsCore, AccelDobBitForBit) {

@@ -53,4 +53,10 @@ MatrixXd place(const MatrixXd& a, const MatrixXd& b, const std::vector<Complex>&
 MatrixXd dare(const MatrixXd& a, const MatrixXd& b, const MatrixXd& q, const MatrixXd& r);
 double dare_residual(const MatrixXd& a, const MatrixXd& b, const MatrixXd& q, const MatrixXd& r, const MatrixXd& p);
 
+namespace detail {
+/// Diagonal similarity T (powers of two) that balances the row and column norms of A (shared by
+/// lyapunov, zoh and place, which solve in balanced coordinates).
+VectorXd balance_diagonal(const MatrixXd& a);
+}  // namespace detail
+
 }  // namespace rkse::design
