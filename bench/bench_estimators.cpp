@@ -17,6 +17,7 @@
 #include "rkse/kalman_estimator.hpp"
 #include "rkse/kinematic_estimator.hpp"
 #include "rkse/pll_estimator.hpp"
+#include "rkse/sensor_guard.hpp"
 
 namespace {
 
@@ -119,6 +120,22 @@ void BM_Rkse(benchmark::State& state) {
   rkse::KinematicEstimator<S> e(coeffs<S>(kinematic_coeffs()), rkse::ResetMode::reset);
   run<S>(state, e);
 }
+// RKSE behind the sensor guard (the fault study's checks); Tracker: plus the 250 Hz encoder-only
+// acceleration tracker and the bias estimate.
+template <class S, bool Tracker>
+void BM_RkseGuarded(benchmark::State& state) {
+  rkse::GuardConfig<S> g;
+  g.glitch_threshold_um = 30;
+  g.stuck_travel_um = 30;
+  g.accel_stuck_samples = 20;
+  if (Tracker) {
+    g.encoder_accel_hz = 250;
+    g.bias_tau_s = S(0.1);
+  }
+  using KE = rkse::KinematicEstimator<S>;
+  rkse::SensorGuard<KE, S> e(KE(coeffs<S>(kinematic_coeffs()), rkse::ResetMode::reset), g);
+  run<S>(state, e);
+}
 template <class S, int N, rkse::KalmanGainMode M>
 void BM_Kkf(benchmark::State& state) {
   rkse::KalmanEstimator<S, N> e(coeffs<S>(kalman(N == 3, M).coeffs));
@@ -154,6 +171,10 @@ using rkse::KalmanGainMode;
   benchmark::RegisterBenchmark("BM_Step/sse/double", BM_Sse<double>);
   benchmark::RegisterBenchmark("BM_Step/rkse/float", BM_Rkse<float>);
   benchmark::RegisterBenchmark("BM_Step/rkse/double", BM_Rkse<double>);
+  benchmark::RegisterBenchmark("BM_Step/rkse_guarded/float", BM_RkseGuarded<float, false>);
+  benchmark::RegisterBenchmark("BM_Step/rkse_guarded/double", BM_RkseGuarded<double, false>);
+  benchmark::RegisterBenchmark("BM_Step/rkse_guarded_tracker/float", BM_RkseGuarded<float, true>);
+  benchmark::RegisterBenchmark("BM_Step/rkse_guarded_tracker/double", BM_RkseGuarded<double, true>);
   benchmark::RegisterBenchmark("BM_Step/kkf/float", BM_Kkf<float, 2, KalmanGainMode::steady_state>);
   benchmark::RegisterBenchmark("BM_Step/kkf/double", BM_Kkf<double, 2, KalmanGainMode::steady_state>);
   benchmark::RegisterBenchmark("BM_Step/kkf_tv/float", BM_Kkf<float, 2, KalmanGainMode::time_varying>);

@@ -8,12 +8,15 @@
 #include <type_traits>
 #include <vector>
 
+#include <memory>
+
 #include "rkse/design/baselines.hpp"
 #include "rkse/design/kinematic.hpp"
 #include "rkse/diff_estimator.hpp"
 #include "rkse/kalman_estimator.hpp"
 #include "rkse/kinematic_estimator.hpp"
 #include "rkse/pll_estimator.hpp"
+#include "rkse/sensor_guard.hpp"
 #include "rkse/design/control.hpp"
 #include "rkse/servo.hpp"
 #include "rkse/sim/random.hpp"
@@ -69,9 +72,9 @@ void run_servo(rkse::design::Experiment exp, int n) {
   rkse::design::ServoSpec spec;
   spec.experiment = exp;
   const auto d = rkse::design::design_servo(spec);
-  static ServoLoop<S>* loop = nullptr;
-  if constexpr (std::is_same<S, float>::value) loop = new ServoLoop<S>(rkse::design::to_float(d.coeffs));
-  else loop = new ServoLoop<S>(d.coeffs);
+  std::unique_ptr<ServoLoop<S>> loop;  // on the heap: the loop holds a 4096-sample reference
+  if constexpr (std::is_same<S, float>::value) loop = std::make_unique<ServoLoop<S>>(rkse::design::to_float(d.coeffs));
+  else loop = std::make_unique<ServoLoop<S>>(d.coeffs);
   for (int i = 0; i < 4096; ++i) loop->yr[i] = static_cast<S>(50 * std::sin(2 * 3.14159265358979323846 * 10 * i * 2e-4));
   run_steps(*loop, n);
 }
@@ -98,6 +101,20 @@ int main(int argc, char** argv) {
     run_steps(e, n);
   } else if (!std::strcmp(which, "rkse")) {
     rkse::KinematicEstimator<double> e(design::design_kinematic(ks).coeffs, rkse::ResetMode::reset);
+    run_steps(e, n);
+  } else if (!std::strcmp(which, "rkse_guarded") || !std::strcmp(which, "rkse_guarded_tracker")) {
+    // The fault study's guard: glitch, re-anchor, stuck and dropout checks; "_tracker" adds the
+    // 250 Hz encoder-only acceleration tracker and the bias estimate.
+    rkse::GuardConfig<double> g;
+    g.glitch_threshold_um = 30;
+    g.stuck_travel_um = 30;
+    g.accel_stuck_samples = 20;
+    if (!std::strcmp(which, "rkse_guarded_tracker")) {
+      g.encoder_accel_hz = 250;
+      g.bias_tau_s = 0.1;
+    }
+    using KE = rkse::KinematicEstimator<double>;
+    rkse::SensorGuard<KE, double> e(KE(design::design_kinematic(ks).coeffs, rkse::ResetMode::reset), g);
     run_steps(e, n);
   } else if (!std::strcmp(which, "kkf")) {
     rkse::Kkf<double> e(design::design_kalman(kk).coeffs);

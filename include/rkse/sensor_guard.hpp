@@ -108,7 +108,7 @@ class SensorGuard {
   /// The count the estimator last used (differs from the sensor's while a glitch is held back).
   Count accepted_count() const noexcept { return accepted_; }
   /// The encoder-only tracker's acceleration (m/s^2); 0 when the tracker is off.
-  S encoder_accel_mps2() const noexcept { return track_a_ / cfg_.ky; }
+  S encoder_accel_mps2() const noexcept { return track_a_ * inv_ky_; }
   /// Standard deviation (m/s^2) of the tracker's acceleration due to encoder quantisation alone.
   S encoder_accel_noise_mps2() const noexcept { return accel_noise_; }
   /// The estimated accelerometer bias (m/s^2) subtracted from a_m; 0 when off.
@@ -127,7 +127,12 @@ class SensorGuard {
       return;
     }
     if (!(std::isfinite(static_cast<double>(cfg_.bias_tau_s)) && cfg_.bias_tau_s > 0)) cfg_.bias_tau_s = 0;
-    gains_ = abg_gains<S>(static_cast<S>(std::exp(-2 * 3.14159265358979323846 * f * T)));
+    const AbgGains<S> g = abg_gains<S>(static_cast<S>(std::exp(-2 * 3.14159265358979323846 * f * T)));
+    k1_ = g.alpha;
+    k2_ = static_cast<S>(static_cast<double>(g.beta) / T);
+    k3_ = static_cast<S>(static_cast<double>(g.gamma) / (T * T));
+    inv_ky_ = static_cast<S>(1 / static_cast<double>(cfg_.ky));
+    inv_tau_ = cfg_.bias_tau_s > 0 ? static_cast<S>(1 / static_cast<double>(cfg_.bias_tau_s)) : S(0);
     accel_noise_ = tracker_accel_noise();
   }
 
@@ -140,7 +145,7 @@ class SensorGuard {
     S a = a_m;
     bool healthy = std::isfinite(a_m);
     if (!healthy && tracker) {
-      a = track_a_ / cfg_.ky;  // encoder-only while a_m is unusable
+      a = track_a_ * inv_ky_;  // encoder-only while a_m is unusable
       st |= Status::input_rejected;
     }
     if (std::isfinite(a_m)) {
@@ -148,7 +153,7 @@ class SensorGuard {
         st |= Status::accel_saturated;
         healthy = false;
         if (tracker) {
-          const S sg = a_m > 0 ? S(1) : S(-1), ae = track_a_ / cfg_.ky;
+          const S sg = a_m > 0 ? S(1) : S(-1), ae = track_a_ * inv_ky_;
           a = sg * std::fmax(cfg_.accel_range_mps2, sg * ae - 2 * accel_noise_);
         }
       }
@@ -162,13 +167,13 @@ class SensorGuard {
         }
         last_a_ = a_m;
         if (same_run_ >= cfg_.accel_stuck_samples && moved_in_run_) {
-          a = tracker ? track_a_ / cfg_.ky : S(0);
+          a = tracker ? track_a_ * inv_ky_ : S(0);
           st |= Status::accel_stuck;
           healthy = false;
         }
       }
       if (healthy && tracker && cfg_.bias_tau_s > 0) {
-        if (!encoder_suspect_) bias_ += std::fmin(S(1), h / cfg_.bias_tau_s) * ((a_m - track_a_ / cfg_.ky) - bias_);
+        if (!encoder_suspect_) bias_ += std::fmin(S(1), h * inv_tau_) * ((a_m - track_a_ * inv_ky_) - bias_);
         a = a_m - bias_;
       }
     }
@@ -222,11 +227,10 @@ class SensorGuard {
     const S p = track_p_ + h * track_v_ + S(0.5) * h * h * track_a_;
     const S v = track_v_ + h * track_a_;
     const S r = detail::count_delta<S>(count, track_anchor_) * cfg_.delta_um - p;
-    const S T = cfg_.step_s;
-    track_p_ = p + gains_.alpha * r;
-    track_v_ = v + gains_.beta / T * r;
-    track_a_ = track_a_ + gains_.gamma / (T * T) * r;
-    if (!(std::isfinite(track_p_) && std::isfinite(track_v_) && std::isfinite(track_a_))) {
+    track_p_ = p + k1_ * r;
+    track_v_ = v + k2_ * r;
+    track_a_ = track_a_ + k3_ * r;
+    if (!std::isfinite(track_p_ + track_v_ + track_a_)) {  // also catches an overflowing sum: reset
       track_p_ = 0;
       track_v_ = 0;
       track_a_ = 0;
@@ -239,8 +243,7 @@ class SensorGuard {
   // sqrt(sum_k a_k^2) Delta / sqrt(12) over its impulse response (a bounded loop, no heap).
   S tracker_accel_noise() const noexcept {
     const double T = static_cast<double>(cfg_.step_s);
-    const double k1 = static_cast<double>(gains_.alpha), k2 = static_cast<double>(gains_.beta) / T,
-                 k3 = static_cast<double>(gains_.gamma) / (T * T);
+    const double k1 = static_cast<double>(k1_), k2 = static_cast<double>(k2_), k3 = static_cast<double>(k3_);
     double p = k1, v = k2, a = k3, sum = a * a;  // response to a unit measurement at k = 0
     for (int k = 0; k < 400000; ++k) {
       const double pp = p + T * v + 0.5 * T * T * a, vp = v + T * a;
@@ -263,7 +266,7 @@ class SensorGuard {
 
   Estimator est_{};
   GuardConfig<S> cfg_{};
-  AbgGains<S> gains_{S(0), S(0), S(0)};
+  S k1_ = 0, k2_ = 0, k3_ = 0, inv_ky_ = 0, inv_tau_ = 0;  // tracker gains K, 1 / k_y, 1 / tau
   Count track_anchor_ = 0;
   S track_p_ = 0, track_v_ = 0, track_a_ = 0, bias_ = 0, accel_noise_ = 0;
   Count accepted_ = 0;

@@ -136,10 +136,10 @@ std::vector<FaultRow> run_fault_study(const FaultStudyConfig& cfg) {
   kk.resolution_um = delta;
   kk.accel_noise_psd_m2ps3 = design::accel_psd_from_sample_std(std::sqrt(sine.accelerometer.noise_variance_mps2sq), T);
   const auto kal = design::design_kalman(kk).coeffs;
+  // The guard knows the range of the simulated sensor (accelerometer.range_mps2), not an
+  // injected lower clip level.
   const auto bank = [&](double range_mps2) {
-    FaultStudyConfig gc = cfg;
-    gc.accel_range_mps2 = range_mps2;
-    const GuardConfig<double> gb = guard_config(gc, delta, T);
+    const GuardConfig<double> gb = guard_config(cfg, delta, T, range_mps2);
     GuardConfig<double> g = gb;
     g.bias_tau_s = 0;
     Bank b;
@@ -152,9 +152,8 @@ std::vector<FaultRow> run_fault_study(const FaultStudyConfig& cfg) {
     add(b, "kkf_guarded", std::make_shared<SensorGuard<Kkf<double>, double>>(Kkf<double>(kal), g));
     return b;
   };
-  // The guard knows the sensor's range: the injected clip level where one is injected.
-  const auto simulate = [&](const sim::Scenario& sc, double range_mps2) {
-    Bank b = bank(range_mps2);
+  const auto simulate = [&](const sim::Scenario& sc) {
+    Bank b = bank(sc.accelerometer.range_mps2);
     Trace tr;
     tr.y_hat.resize(b.names.size());
     tr.bits.assign(b.names.size(), 0);
@@ -171,7 +170,7 @@ std::vector<FaultRow> run_fault_study(const FaultStudyConfig& cfg) {
     if (!run.ok()) throw std::runtime_error("fault study: the simulation of scenario '" + sc.name + "' did not complete");
     return std::make_pair(tr, b.names);
   };
-  const auto clean_sine = simulate(sine, cfg.accel_range_mps2), clean_move = simulate(move, cfg.accel_range_mps2);
+  const auto clean_sine = simulate(sine), clean_move = simulate(move);
 
   std::vector<FaultRow> rows;
   for (const Case& c : cases(cfg, delta)) {
@@ -179,8 +178,7 @@ std::vector<FaultRow> run_fault_study(const FaultStudyConfig& cfg) {
     if (c.fast_move) sc.accelerometer.range_mps2 = c.fault.range_mps2;
     else sc.faults.push_back(c.fault);
     const auto& [clean, names] = c.fast_move ? clean_move : clean_sine;
-    const bool clip = c.fault.kind == sim::FaultKind::accel_saturation;
-    const Trace faulty = simulate(sc, clip ? c.fault.range_mps2 : cfg.accel_range_mps2).first;
+    const Trace faulty = simulate(sc).first;
     const double t_on = cfg.fault_time_s - 1e-12;
     const double t_end = cfg.fault_time_s + (c.fault.duration_s > 0 ? c.fault.duration_s : T);
     for (std::size_t e = 0; e < names.size(); ++e) {
@@ -209,14 +207,14 @@ std::vector<FaultRow> run_fault_study(const FaultStudyConfig& cfg) {
   return rows;
 }
 
-GuardConfig<double> guard_config(const FaultStudyConfig& cfg, double delta_um, double step_s) {
+GuardConfig<double> guard_config(const FaultStudyConfig& cfg, double delta_um, double step_s, double range_mps2) {
   GuardConfig<double> g;
   g.delta_um = delta_um;
   g.step_s = step_s;
   g.glitch_threshold_um = 3 * delta_um;  // one cell flags the estimate's own lag in fast moves
   g.reanchor_samples = 3;
   g.stuck_travel_um = 3 * delta_um;
-  g.accel_range_mps2 = cfg.accel_range_mps2;
+  g.accel_range_mps2 = range_mps2;
   g.accel_stuck_samples = 20;
   g.encoder_accel_hz = cfg.encoder_accel_hz;
   g.bias_tau_s = cfg.bias_tau_s;
@@ -249,7 +247,8 @@ void write_fault_outputs(const std::vector<FaultRow>& rows, const FaultStudyConf
      << "errors against y and against the shifted reading the estimate should follow once it re-anchors); clean: the same "
      << "estimator without the fault over the same span; recovery: from the end of the fault until the error stays within "
      << "clean + 0.1 um (\"never\": still outside 50 ms before the end). Faults: glitch +6 counts for one sample; 4 counts "
-     << "lost for good; encoder stuck 20 ms; accelerometer clipped at 0.2 m/s^2 (half the sinusoid's peak) for 20 ms, "
+     << "lost for good; encoder stuck 20 ms; accelerometer clipped at 0.2 m/s^2 (half the sinusoid's peak; a drop of "
+     << "the range the guard does not know of) for 20 ms, "
      << "stuck or zero for 20 ms, NaN/Inf for 5 ms, bias +0.5 m/s^2 for good; one sample 30 us late; 1 ms of samples "
      << "missing; +-15 us jitter for 20 ms. `accel_saturation_fast_move`: a 4 mm point-to-point move at 60 m/s^2 "
      << "(jerk 6e5 m/s^3) through the sensor's own 39.2 m/s^2 range (clean: a sensor that does not clip). `_guarded`: "

@@ -31,7 +31,6 @@ struct FaultStudyConfig {
   double fault_time_s = 0.2;    // onset of every fault
   std::uint64_t seed = 1;
   // The guard (rkse::SensorGuard) of the *_guarded estimators:
-  double accel_range_mps2 = 39.2;  // the sensor's range (Section II.B); the injected clip is lower
   double encoder_accel_hz = 250;   // encoder-only acceleration tracker (fallback); 0 = off
   double bias_tau_s = 0.1;         // bias estimate of the extra rkse_guarded_bias estimator
 };
@@ -39,8 +38,8 @@ struct FaultStudyConfig {
 std::vector<FaultRow> run_fault_study(const FaultStudyConfig& cfg);
 
 /// The guard settings of the study (glitch threshold one cell, re-anchor after 3 samples, stuck
-/// after 3 cells of travel, dropout after 20 identical a_m, and cfg's range, tracker, bias).
-GuardConfig<double> guard_config(const FaultStudyConfig& cfg, double delta_um, double step_s);
+/// after 3 cells of travel, dropout after 20 identical a_m, the sensor's range, cfg's tracker and bias).
+GuardConfig<double> guard_config(const FaultStudyConfig& cfg, double delta_um, double step_s, double range_mps2);
 
 /// DIR/faults.json {"rows": [...]} and a markdown section.
 void write_fault_outputs(const std::vector<FaultRow>& rows, const FaultStudyConfig& cfg, const std::string& dir,
