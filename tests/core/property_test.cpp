@@ -107,6 +107,25 @@ TEST(Property, NoEstimatorEverEmitsNaNOrInf) {
   gf.bias_tau_s = 0.05f;
   using KF = rkse::KinematicEstimator<float>;
   fuzz_estimator(rkse::SensorGuard<KF, float>(KF(d::to_float(kin), rkse::ResetMode::reset), gf), 10, "guarded rkse float");
+  // Hostile guard settings (NaN, Inf, negative, zero, huge) must not make the guard emit NaN either.
+  const double bad[] = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(), -1.0, 0.0, 1e300, 1e-300};
+  Rng pick(11);
+  for (int c = 0; c < 12; ++c) {
+    rkse::GuardConfig<double> h;
+    auto any = [&] { return bad[pick.below(6)]; };
+    h.ky = pick.below(2) ? 1e6 : any();
+    h.delta_um = pick.below(2) ? 10.0 : any();
+    h.step_s = pick.below(2) ? 50e-6 : any();
+    h.glitch_threshold_um = any();
+    h.reanchor_samples = static_cast<int>(pick.below(5)) - 2;
+    h.stuck_travel_um = any();
+    h.accel_range_mps2 = any();
+    h.accel_stuck_samples = static_cast<int>(pick.below(5)) - 2;
+    h.encoder_accel_hz = pick.below(2) ? 250.0 : any();
+    h.bias_tau_s = any();
+    fuzz_estimator(rkse::SensorGuard<KD, double>(KD(kin, rkse::ResetMode::reset), h), 20 + static_cast<std::uint64_t>(c),
+                   "guard with hostile settings");
+  }
 }
 
 // Random smooth trajectories (two sinusoids) with bounded accelerometer noise |n_a| <= n_bar.
