@@ -160,8 +160,29 @@ void add_replay_command(CLI::App& app) {
   auto* oy = cmd->add_option("--initial-y-um", *init_y, "Initial position estimate, um (default y_q(0))")->check(Finite);
   auto* ov = cmd->add_option("--initial-v-mps", *init_v, "Initial velocity estimate, m/s (default 0)")->check(Finite);
   cmd->add_flag("--skip-bad-rows", opt->skip_bad_rows, "Skip, count and report bad rows instead of stopping");
+  auto guard = std::make_shared<bool>(false);
+  auto guard_cfg = std::make_shared<GuardConfig<double>>();
+  guard_cfg->glitch_threshold_um = 30;
+  guard_cfg->reanchor_samples = 3;
+  guard_cfg->stuck_travel_um = 30;
+  guard_cfg->accel_range_mps2 = 39.2;
+  guard_cfg->accel_stuck_samples = 20;
+  guard_cfg->encoder_accel_hz = 250;
+  guard_cfg->bias_tau_s = 0;
+  cmd->add_flag("--guard", *guard, "Run the estimator behind the sensor guard (docs/estimators.md, sensor faults)");
+  cmd->add_option("--guard-glitch-um", guard_cfg->glitch_threshold_um,
+                  "guard: hold back a count this far beyond its cell from the prediction, um (0: off)")
+      ->check(NonNegativeFinite)->capture_default_str();
+  cmd->add_option("--guard-accel-range-mps2", guard_cfg->accel_range_mps2, "guard: the accelerometer's range, m/s^2 (0: off)")
+      ->check(NonNegativeFinite)->capture_default_str();
+  cmd->add_option("--guard-tracker-hz", guard_cfg->encoder_accel_hz,
+                  "guard: encoder-only acceleration tracker, Hz (the accelerometer fallback; 0: off)")
+      ->check(NonNegativeFinite)->capture_default_str();
+  cmd->add_option("--guard-bias-tau-s", guard_cfg->bias_tau_s, "guard: accelerometer bias estimate time constant, s (0: off)")
+      ->check(NonNegativeFinite)->capture_default_str();
   cmd->callback([=] {
     studies::ReplayOptions o = *opt;
+    if (*guard) o.guard = *guard_cfg;
     o.kalman.mode = *kalman_mode == "time-varying" ? KalmanGainMode::time_varying : KalmanGainMode::steady_state;
     o.spec = spec_from(*flags, *step_s);
     if (oy->count()) o.initial_y_um = *init_y;
@@ -179,6 +200,10 @@ void add_replay_command(CLI::App& app) {
     std::cerr << "rkse replay: " << s.rows << " rows, " << s.transition_resets << " transition resets, "
               << s.saturation_resets << " saturation resets, " << s.rediscretized << " off-nominal periods";
     if (s.bad_rows) std::cerr << ", " << s.bad_rows << " bad rows skipped (first: " << s.first_bad << ")";
+    if (o.guard)
+      std::cerr << "; guard: " << s.encoder_glitches << " glitches held back, " << s.encoder_reanchors << " re-anchors, "
+                << s.encoder_stuck << " stuck-encoder samples, " << s.accel_saturated << " saturated and " << s.accel_stuck
+                << " dropout samples";
     std::cerr << '\n';
   });
 }

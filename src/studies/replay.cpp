@@ -37,6 +37,10 @@ pf::AnyEstimator<double> make_estimator(const ReplayOptions& o, const design::Ki
   throw io::InputError("--estimator: '" + o.estimator + "' is not supported");
 }
 
+template <class E>
+void run(E& est, const ReplayOptions& options, const design::KinematicSpec& spec, std::deque<io::Sample>& ahead,
+         io::SampleReader& reader, std::ostream& out, ReplaySummary& sum);
+
 }  // namespace
 
 ReplaySummary replay(const ReplayOptions& options, std::istream& in, const std::string& in_name, std::ostream& out) {
@@ -57,9 +61,28 @@ ReplaySummary replay(const ReplayOptions& options, std::istream& in, const std::
     return sum;
   }
   if (!(spec.step_s > 0)) spec.step_s = ahead.size() > 1 ? ahead[1].t_s - ahead[0].t_s : 1e-3;
-  pf::AnyEstimator<double> est = make_estimator(options, spec);
   sum.step_s = spec.step_s;
+  if (!options.guard) {
+    pf::AnyEstimator<double> est = make_estimator(options, spec);
+    run(est, options, spec, ahead, reader, out, sum);
+  } else {
+    GuardConfig<double> g = *options.guard;
+    g.ky = spec.ky;
+    g.delta_um = spec.resolution_um;
+    g.step_s = spec.step_s;
+    SensorGuard<pf::AnyEstimator<double>, double> est(make_estimator(options, spec), g);
+    run(est, options, spec, ahead, reader, out, sum);
+  }
+  sum.bad_rows = reader.bad_rows();
+  sum.first_bad = reader.first_bad();
+  return sum;
+}
 
+namespace {
+
+template <class E>
+void run(E& est, const ReplayOptions& options, const design::KinematicSpec& spec, std::deque<io::Sample>& ahead,
+         io::SampleReader& reader, std::ostream& out, ReplaySummary& sum) {
   bool first = true;
   double t_prev = 0;
   std::string line;
@@ -77,6 +100,11 @@ ReplaySummary replay(const ReplayOptions& options, std::istream& in, const std::
     sum.saturation_resets += has(st, Status::saturation_reset);
     sum.rediscretized += has(st, Status::rediscretized);
     sum.rejected_inputs += has(st, Status::input_rejected);
+    sum.encoder_glitches += has(st, Status::encoder_glitch);
+    sum.encoder_reanchors += has(st, Status::encoder_reanchored);
+    sum.encoder_stuck += has(st, Status::encoder_stuck);
+    sum.accel_saturated += has(st, Status::accel_saturated);
+    sum.accel_stuck += has(st, Status::accel_stuck);
     ++sum.rows;
     line.clear();
     io::append_double(line, s.t_s);
@@ -89,9 +117,8 @@ ReplaySummary replay(const ReplayOptions& options, std::istream& in, const std::
   };
   for (const io::Sample& s : ahead) emit(s);
   while (auto s = reader.next()) emit(*s);
-  sum.bad_rows = reader.bad_rows();
-  sum.first_bad = reader.first_bad();
-  return sum;
 }
+
+}  // namespace
 
 }  // namespace rkse::studies

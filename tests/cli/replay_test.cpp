@@ -110,6 +110,46 @@ TEST(Replay, EstimatorsWithExactAccelerationBeatTheQuantizer) {
   }
 }
 
+// --guard: a log with a 6-count glitch and 20 ms of stuck accelerometer; behind the guard the
+// glitch is held back (the estimate never leaves the truth by more than a cell), without it the
+// RKSE resets onto the wrong boundary; the guard's counts reach the summary.
+TEST(Replay, GuardHoldsBackAGlitchInALog) {
+  auto rows = sinusoid_log(8000, 50e-6);  // 0.4 s
+  rows[3000].yq += 60;
+  for (int k = 5000; k < 5400; ++k) rows[k].a = rows[5000].a;
+  rkse::studies::ReplayOptions o;
+  o.estimator = "rkse";
+  o.spec.bandwidth_hz = 10;
+  o.initial_v_mps = 50e-6 * 2 * kPi * 10;
+  auto worst = [&](const rkse::studies::ReplaySummary* want_guard) {
+    std::istringstream in(to_csv(rows));
+    std::ostringstream out;
+    const auto sum = rkse::studies::replay(o, in, "mem", out);
+    if (want_guard) {
+      EXPECT_EQ(sum.encoder_glitches, 1u);
+      EXPECT_EQ(sum.encoder_reanchors, 0u);
+      EXPECT_GT(sum.accel_stuck, 300u);  // from the 20th identical sample on
+    } else {
+      EXPECT_EQ(sum.encoder_glitches + sum.accel_stuck, 0u);
+    }
+    const auto est = parse_output(out.str());
+    double w = 0;
+    for (size_t k = 100; k < rows.size(); ++k) w = std::max(w, std::fabs(est[k][1] - rows[k].y));
+    return w;
+  };
+  const double plain = worst(nullptr);
+  rkse::GuardConfig<double> g;
+  g.glitch_threshold_um = 30;
+  g.reanchor_samples = 3;
+  g.accel_stuck_samples = 20;
+  g.encoder_accel_hz = 250;
+  o.guard = g;
+  const rkse::studies::ReplaySummary marker;
+  const double guarded = worst(&marker);
+  EXPECT_GT(plain, 40.0);
+  EXPECT_LT(guarded, 10.0);
+}
+
 TEST(Replay, NonUniformTimesAreRediscretised) {
   auto rows = sinusoid_log(100, 50e-6);
   for (size_t k = 10; k < rows.size(); ++k) rows[k].t += 20e-6;  // one late sample at k = 10

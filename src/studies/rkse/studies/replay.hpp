@@ -9,6 +9,7 @@
 
 #include "rkse/design/baselines.hpp"
 #include "rkse/design/kinematic.hpp"
+#include "rkse/sensor_guard.hpp"
 
 namespace rkse::studies {
 
@@ -23,11 +24,16 @@ struct ReplayOptions {
   std::uint64_t seed = 1;           // pf
   std::optional<double> initial_y_um, initial_v_mps;
   bool skip_bad_rows = false;
+  // Set: the estimator runs behind rkse::SensorGuard with these settings (k_y, Delta and the
+  // nominal period are filled in from spec).
+  std::optional<GuardConfig<double>> guard;
 };
 
 struct ReplaySummary {
   std::uint64_t rows = 0, bad_rows = 0, transition_resets = 0, saturation_resets = 0, rediscretized = 0,
                 rejected_inputs = 0;
+  // Samples on which the guard acted (0 without --guard).
+  std::uint64_t encoder_glitches = 0, encoder_reanchors = 0, encoder_stuck = 0, accel_saturated = 0, accel_stuck = 0;
   std::string first_bad;
   double step_s = 0;
 };
