@@ -172,7 +172,7 @@ typedef struct rkse_f_guard {
  * faults"); 0 switches a check off. k_y, Delta and the nominal period come from the estimator. */
 typedef struct rkse_f_guard_config {
   float glitch_threshold_um; /* hold back a count this far beyond its cell from the prediction */
-  int32_t reanchor_samples;  /* consecutive inconsistent samples before re-anchoring (e.g. 3) */
+  int32_t reanchor_samples;  /* consecutive inconsistent samples before re-anchoring (e.g. 3; < 1 acts as 1) */
   float stuck_travel_um;     /* flag a count that has not moved over this estimated travel */
   float accel_range_mps2;    /* the accelerometer's range */
   int32_t accel_stuck_samples; /* identical a_m samples (with the count moving) = dropout */
@@ -356,7 +356,7 @@ typedef struct rkse_d_guard {
  * faults"); 0 switches a check off. k_y, Delta and the nominal period come from the estimator. */
 typedef struct rkse_d_guard_config {
   double glitch_threshold_um; /* hold back a count this far beyond its cell from the prediction */
-  int32_t reanchor_samples;  /* consecutive inconsistent samples before re-anchoring (e.g. 3) */
+  int32_t reanchor_samples;  /* consecutive inconsistent samples before re-anchoring (e.g. 3; < 1 acts as 1) */
   double stuck_travel_um;     /* flag a count that has not moved over this estimated travel */
   double accel_range_mps2;    /* the accelerometer's range */
   int32_t accel_stuck_samples; /* identical a_m samples (with the count moving) = dropout */

@@ -50,7 +50,8 @@ struct GuardConfig {
   S delta_um = 10;               // encoder resolution
   S step_s = S(50e-6);           // nominal sample period
   S glitch_threshold_um = 0;     // > 0: hold back counts this far (beyond their cell) from the prediction
-  int reanchor_samples = 3;      // consecutive inconsistent samples before re-anchoring
+  int reanchor_samples = 3;      // consecutive inconsistent samples before re-anchoring; values
+                                 // below 1 act as 1 (re-anchor at once: no glitch is held back)
   S stuck_travel_um = 0;         // > 0: flag a count that has not moved over this estimated travel
   S accel_range_mps2 = S(39.2);  // sensor range (Section II.B); 0: no check
   int accel_stuck_samples = 0;   // > 0: identical a_m samples (with the count moving) = dropout
@@ -132,6 +133,12 @@ class SensorGuard {
     k2_ = static_cast<S>(static_cast<double>(g.beta) / T);
     k3_ = static_cast<S>(static_cast<double>(g.gamma) / (T * T));
     inv_ky_ = static_cast<S>(1 / static_cast<double>(cfg_.ky));
+    if (!std::isfinite(inv_ky_)) {  // a k_y too small for S: no tracker
+      cfg_.encoder_accel_hz = 0;
+      cfg_.bias_tau_s = 0;
+      inv_ky_ = 0;
+      return;
+    }
     inv_tau_ = cfg_.bias_tau_s > 0 ? static_cast<S>(1 / static_cast<double>(cfg_.bias_tau_s)) : S(0);
     accel_noise_ = tracker_accel_noise();
   }
@@ -159,7 +166,7 @@ class SensorGuard {
       }
       if (cfg_.accel_stuck_samples > 0 && !has(st, Status::accel_saturated)) {  // full scale repeats legitimately
         if (std::memcmp(&a_m, &last_a_, sizeof(S)) == 0) {
-          ++same_run_;
+          if (same_run_ < cfg_.accel_stuck_samples) ++same_run_;  // capped: no overflow in months
           moved_in_run_ = moved_in_run_ || count != accepted_;
         } else {
           same_run_ = 0;
@@ -173,8 +180,13 @@ class SensorGuard {
         }
       }
       if (healthy && tracker && cfg_.bias_tau_s > 0) {
-        if (!encoder_suspect_) bias_ += std::fmin(S(1), h * inv_tau_) * ((a_m - track_a_ * inv_ky_) - bias_);
+        // Paused while a count is held back (the tracker does not see it then).
+        if (!encoder_suspect_) {
+          bias_ += std::fmin(S(1), h * inv_tau_) * ((a_m - track_a_ * inv_ky_) - bias_);
+          if (!std::isfinite(bias_)) bias_ = 0;  // an overflowing a_m must not poison the estimate
+        }
         a = a_m - bias_;
+        if (!std::isfinite(a)) a = a_m;
       }
     }
     // Encoder: compare the new cell with the position predicted for this sample.
@@ -224,9 +236,13 @@ class SensorGuard {
   // One alpha-beta-gamma step on the accepted count: position relative to track_anchor_ (um),
   // velocity um/s, acceleration um/s^2; gains for the nominal period, h used in the prediction.
   void track(Count count, S h) noexcept {
+    // An off-nominal h (late, missing samples) is used in the prediction; the gains stay those
+    // of the nominal period. (Taking the position from the count after a gap instead was tried:
+    // worse in the fault study's 1 ms gap, 2.70 against 2.62 um.)
+    const S meas = detail::count_delta<S>(count, track_anchor_) * cfg_.delta_um;
     const S p = track_p_ + h * track_v_ + S(0.5) * h * h * track_a_;
     const S v = track_v_ + h * track_a_;
-    const S r = detail::count_delta<S>(count, track_anchor_) * cfg_.delta_um - p;
+    const S r = meas - p;
     track_p_ = p + k1_ * r;
     track_v_ = v + k2_ * r;
     track_a_ = track_a_ + k3_ * r;

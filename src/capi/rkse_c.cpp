@@ -202,6 +202,7 @@ rkse_status_t guard_configure(H* h, const C* c, std::uint8_t mode, const G* g) n
     cfg.bias_tau_s = g->bias_tau_s;
   } else {
     st = kInvalid;
+    est = rkse::KinematicEstimator<S>();  // constructed but invalid: every step refuses
   }
   ::new (static_cast<void*>(h->storage.bytes)) Guarded<S>(est, cfg);
   h->magic = kMagic;

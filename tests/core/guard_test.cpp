@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <vector>
 
@@ -259,6 +260,21 @@ TEST(SensorGuard, BiasEstimateConvergesAndCorrectsTheVelocity) {
   }
   EXPECT_NEAR(g.accel_bias_mps2(), 0.5, 0.05);
   EXPECT_LT(vg, 0.5 * vp);
+}
+
+// An a_m that overflows the bias update must not poison the bias estimate (found in review: the
+// bias became NaN for good and every later sample was rejected).
+TEST(SensorGuard, BiasSurvivesOverflowingSamples) {
+  rkse::GuardConfig<double> cfg = with_tracker();
+  cfg.accel_range_mps2 = 0;  // no range check: the extreme values reach the bias update
+  cfg.accel_stuck_samples = 0;
+  cfg.bias_tau_s = 0.1;
+  Guard g(rkse_est(), cfg);
+  g.init(0, 0.0);
+  g.step(0, std::numeric_limits<double>::max());
+  g.step(0, -std::numeric_limits<double>::max());
+  EXPECT_TRUE(std::isfinite(g.accel_bias_mps2()));
+  EXPECT_FALSE(rkse::has(g.step(0, 0.1), Status::input_rejected));  // the accelerometer is used again
 }
 
 TEST(SensorGuard, NeverAllocates) {
