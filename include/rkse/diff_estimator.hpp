@@ -67,6 +67,9 @@ class DiffEstimator {
     return advance(count, a_m, alpha, (1 - alpha) * c_.delta_um / (c_.ky * h_s), Status::rediscretized);
   }
 
+  /// Moves the anchor count by dc, the rest of the state untouched: the estimate shifts by
+  /// dc * Delta (a miscount recognised by the caller, e.g. the sensor guard's re-anchor).
+  Status shift_count(Count dc) noexcept { return detail::shift_anchor(count_, dc); }
   Count count() const noexcept { return count_; }
   S y_offset_um() const noexcept { return S(0); }
   double y_um() const noexcept { return count_to_position(count_, static_cast<double>(c_.delta_um)); }

@@ -137,6 +137,9 @@ class KalmanEstimator {
     return advance(count, a_m, phi, gamma, q, Status::rediscretized);
   }
 
+  /// Moves the anchor count by dc, the rest of the state untouched: the estimate shifts by
+  /// dc * Delta (a miscount recognised by the caller, e.g. the sensor guard's re-anchor).
+  Status shift_count(Count dc) noexcept { return detail::shift_anchor(count_, dc); }
   Count count() const noexcept { return count_; }
   S y_offset_um() const noexcept { return x_[0]; }
   double y_um() const noexcept { return absolute_position(count_, x_[0], static_cast<double>(c_.delta_um)); }

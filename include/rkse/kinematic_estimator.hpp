@@ -107,6 +107,9 @@ class KinematicEstimator {
     return Status::ok;
   }
 
+  /// Moves the anchor count by dc, the rest of the state untouched: the estimate shifts by
+  /// dc * Delta (a miscount recognised by the caller, e.g. the sensor guard's re-anchor).
+  Status shift_count(Count dc) noexcept { return detail::shift_anchor(count_, dc); }
   Count count() const noexcept { return count_; }
   /// y_hat - count*Delta, um: the part of the estimate inside (or near) the current cell.
   S y_offset_um() const noexcept { return y_; }

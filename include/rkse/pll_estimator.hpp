@@ -78,6 +78,9 @@ class PllEstimator {
     return advance(count, a_m, h_s * c_.ky, c_.kp_per_s * h_s, c_.ki_per_s2 * h_s / c_.ky, Status::rediscretized);
   }
 
+  /// Moves the anchor count by dc, the rest of the state untouched: the estimate shifts by
+  /// dc * Delta (a miscount recognised by the caller, e.g. the sensor guard's re-anchor).
+  Status shift_count(Count dc) noexcept { return detail::shift_anchor(count_, dc); }
   Count count() const noexcept { return count_; }
   S y_offset_um() const noexcept { return y_; }
   double y_um() const noexcept { return absolute_position(count_, y_, static_cast<double>(c_.delta_um)); }

@@ -4,8 +4,10 @@
 //  * encoder glitch / lost counts: a count whose cell lies farther than glitch_threshold_um from
 //    the position the estimator predicts for this sample is held back (the previous count is
 //    used, Status::encoder_glitch). If the disagreement persists for reanchor_samples samples it
-//    is taken as real (a miscount, or a stage that really moved): the estimator is re-anchored to
-//    the new count with its velocity kept (Status::encoder_reanchored).
+//    is taken as real (a miscount, or a stage that really moved): the estimator's anchor count is
+//    moved by the miscount (Estimator::shift_count), its other state kept, and the sample is then
+//    used as an ordinary one (Status::encoder_reanchored). Every core estimator, the particle
+//    filter and pf::AnyEstimator have shift_count.
 //  * stuck encoder: no count change while the estimate has travelled stuck_travel_um or more
 //    since the last one (Status::encoder_stuck). Only reported: without the encoder the estimate
 //    drifts, and the saturation reset keeps it within the stuck cell.
@@ -191,6 +193,7 @@ class SensorGuard {
     }
     // Encoder: compare the new cell with the position predicted for this sample.
     Count use = count;
+    bool tracked = false;  // the tracker has already taken this sample (re-anchor)
     if (cfg_.glitch_threshold_um > 0 && count != accepted_) {
       const double pred = est_.y_um() + static_cast<double>(est_.v_mps() * cfg_.ky * h);
       const double centre = count_to_position(count, static_cast<double>(cfg_.delta_um));
@@ -202,14 +205,29 @@ class SensorGuard {
         } else {
           bad_run_ = 0;
           st |= Status::encoder_reanchored;
-          const S v = est_.v_mps();
-          accepted_ = count;
           last_change_y_ = 0;
-          if (tracker) {  // the tracker follows the re-anchored reading too
+          // The miscount: the new count against the count of the predicted position. The
+          // estimator's anchor moves by it, all other state kept (velocity,
+          // a Kalman filter's bias and covariance, the reset clock); this sample is then an
+          // ordinary one. If the shift cannot be formed (corrupt counts) the estimator restarts
+          // at the count with its velocity.
+          Count dc = 0;
+          const Count expected = quantize_count(pred, static_cast<double>(cfg_.delta_um));
+          if (__builtin_sub_overflow(count, expected, &dc) || is_error(est_.shift_count(dc))) {
+            const S v = est_.v_mps();
+            accepted_ = count;
+            if (tracker) {
+              track_anchor_ = count;
+              track_p_ = 0;
+            }
+            return st | est_.init(count, a, 0, v);
+          }
+          if (tracker) {  // the tracker jumps to the reading (this sample), keeping v and a
             track_anchor_ = count;
             track_p_ = 0;
+            track_v_ += h * track_a_;
+            tracked = true;
           }
-          return st | est_.init(count, a, 0, v);
         }
       } else {
         bad_run_ = 0;
@@ -220,7 +238,7 @@ class SensorGuard {
     const Count before = accepted_;
     st |= explicit_h ? est_.step(use, a, h) : est_.step(use, a);
     accepted_ = use;
-    if (tracker) track(use, h);
+    if (tracker && !tracked) track(use, h);
     // Stuck encoder: travel of the estimate since the last count change.
     if (use != before) {
       last_change_y_ = 0;

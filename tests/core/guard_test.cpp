@@ -10,7 +10,9 @@
 #include <Eigen/Dense>
 
 #include "alloc_guard.hpp"
+#include "rkse/design/baselines.hpp"
 #include "rkse/design/kinematic.hpp"
+#include "rkse/kalman_estimator.hpp"
 #include "rkse/kinematic_estimator.hpp"
 #include "rkse/sensor_guard.hpp"
 
@@ -275,6 +277,37 @@ TEST(SensorGuard, BiasSurvivesOverflowingSamples) {
   g.step(0, -std::numeric_limits<double>::max());
   EXPECT_TRUE(std::isfinite(g.accel_bias_mps2()));
   EXPECT_FALSE(rkse::has(g.step(0, 0.1), Status::input_rejected));  // the accelerometer is used again
+}
+
+// Re-anchoring moves the estimator's anchor by the miscount and keeps the rest of its state: a
+// Kalman filter's learned accelerometer bias survives 4 lost counts (init() would zero it), and
+// right after the re-anchor the estimate follows the shifted reading within a cell.
+TEST(SensorGuard, ReanchorKeepsTheEstimatorsStateAndShiftsByTheMiscount) {
+  const Trajectory t = sinusoid(20000);
+  rkse::design::KalmanSpec ks;
+  ks.bias_state = true;
+  ks.accel_noise_psd_m2ps3 = 1e-8;
+  ks.bias_walk_psd_m2ps5 = 1e-4;
+  using Kb = rkse::KkfBias<double>;
+  rkse::GuardConfig<double> cfg = config();
+  cfg.glitch_threshold_um = 30;  // the fault study's: the filter's own transient while it learns stays below
+  rkse::SensorGuard<Kb, double> g(Kb(rkse::design::design_kalman(ks).coeffs), cfg);
+  const double w = 2 * kPi * 10;
+  g.init(t.c[0], t.a[0] + 0.3, t.y[0] - t.c[0] * 10.0, 100e-6 * w);
+  double bias_before = 0;
+  int reanchors = 0;
+  for (size_t k = 1; k < t.c.size(); ++k) {
+    const Count c = t.c[k] - (k >= 15000 ? 4 : 0);  // 4 counts lost for good at k = 15000
+    const Status st = g.step(c, t.a[k] + 0.3);       // a biased accelerometer
+    if (k == 14999) bias_before = g.estimator().bias_mps2();
+    if (rkse::has(st, Status::encoder_reanchored)) {
+      ++reanchors;
+      EXPECT_NEAR(g.estimator().bias_mps2(), bias_before, 0.02) << "k = " << k;
+      EXPECT_LT(std::fabs(g.y_um() - (t.y[k] - 40.0)), 10.0) << "k = " << k;
+    }
+  }
+  EXPECT_EQ(reanchors, 1);
+  EXPECT_NEAR(bias_before, 0.3, 0.1);  // learned before the fault
 }
 
 TEST(SensorGuard, NeverAllocates) {

@@ -128,6 +128,32 @@ TEST(Property, NoEstimatorEverEmitsNaNOrInf) {
   }
 }
 
+// shift_count(dc) moves the estimate by exactly dc * Delta and leaves the velocity alone, for every
+// core estimator; an overflowing shift is refused and changes nothing.
+template <class E>
+void check_shift(E e, const char* name) {
+  e.init(1000, 0.0, 2.5, 0.01);
+  for (int k = 1; k < 50; ++k) e.step(1000 + k / 10, 0.1);
+  const double y = e.y_um(), v = static_cast<double>(e.v_mps());
+  EXPECT_EQ(rkse::bits(e.shift_count(-4)), 0u) << name;
+  EXPECT_DOUBLE_EQ(e.y_um(), y - 40.0) << name;
+  EXPECT_EQ(static_cast<double>(e.v_mps()), v) << name;
+  EXPECT_EQ(e.count(), 1000 + 49 / 10 - 4) << name;
+  EXPECT_TRUE(rkse::has(e.shift_count(std::numeric_limits<Count>::max()), rkse::Status::step_rejected)) << name;
+  EXPECT_DOUBLE_EQ(e.y_um(), y - 40.0) << name;
+}
+
+TEST(Property, ShiftCountMovesTheEstimateByWholeCells) {
+  namespace d = rkse::design;
+  const auto kin = d::design_kinematic({}).coeffs;
+  d::KalmanSpec ks;
+  check_shift(rkse::KinematicEstimator<double>(kin, rkse::ResetMode::reset), "rkse");
+  check_shift(rkse::KinematicEstimator<double>(kin, rkse::ResetMode::none), "sse");
+  check_shift(rkse::Kkf<double>(d::design_kalman(ks).coeffs), "kkf");
+  check_shift(rkse::PllEstimator<double>(d::design_pll({}).coeffs), "pll");
+  check_shift(rkse::DiffEstimator<double>(d::design_diff({}).coeffs), "diff");
+}
+
 // Random smooth trajectories (two sinusoids) with bounded accelerometer noise |n_a| <= n_bar.
 TEST(Property, RkseErrorIsBoundedAndResetsLandWithinOneSampleTravel) {
   Rng r(11);

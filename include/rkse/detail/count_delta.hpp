@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "rkse/quantizer.hpp"
+#include "rkse/status.hpp"
 
 namespace rkse::detail {
 
@@ -12,6 +13,15 @@ template <class S>
 constexpr S count_delta(Count a, Count b) noexcept {
   const bool overflow = b < 0 ? a > std::numeric_limits<Count>::max() + b : a < std::numeric_limits<Count>::min() + b;
   return overflow ? static_cast<S>(a) - static_cast<S>(b) : static_cast<S>(a - b);
+}
+
+/// count += dc unless that overflows (then step_rejected and count unchanged): the estimators'
+/// shift_count, which moves their anchor count and with it the estimate by dc * Delta.
+constexpr Status shift_anchor(Count& count, Count dc) noexcept {
+  Count out = 0;
+  if (__builtin_add_overflow(count, dc, &out)) return Status::step_rejected;
+  count = out;
+  return Status::ok;
 }
 
 }  // namespace rkse::detail

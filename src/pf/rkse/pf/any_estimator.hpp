@@ -87,6 +87,9 @@ class AnyEstimator {
   Status step(Count count, S a_m, S h_s) {
     return std::visit([&](auto& e) { return e.step(count, a_m, h_s); }, v_);
   }
+  Status shift_count(Count dc) noexcept {
+    return std::visit([&](auto& e) { return e.shift_count(dc); }, v_);
+  }
   double y_um() const noexcept {
     return std::visit([](const auto& e) { return e.y_um(); }, v_);
   }

@@ -103,6 +103,9 @@ class ParticleFilter {
     return advance(count, a_m, m, Status::rediscretized);
   }
 
+  /// Moves the anchor count by dc, the rest of the state untouched: the estimate shifts by
+  /// dc * Delta (a miscount recognised by the caller, e.g. the sensor guard's re-anchor).
+  Status shift_count(Count dc) noexcept { return detail::shift_anchor(count_, dc); }
   Count count() const noexcept { return count_; }
   S y_offset_um() const noexcept { return static_cast<S>(y_est_); }
   double y_um() const noexcept { return absolute_position(count_, y_est_, static_cast<double>(c_.delta_um)); }
