@@ -8,6 +8,7 @@
 #include <map>
 #include <sstream>
 #include <toml++/toml.h>
+#include <utility>
 #include <vector>
 
 #include "rkse/io/format.hpp"
@@ -173,6 +174,29 @@ const char* type_name(Kind k) {
   return "a value";
 }
 
+// The [[fault]] keys: the one value key of each kind (nullptr: none), and the field of every
+// number-valued key ("counts" is the integer one).
+const char* fault_value_key(FaultKind k) {
+  switch (k) {
+    case FaultKind::encoder_glitch:
+    case FaultKind::encoder_lost_counts: return "counts";
+    case FaultKind::accel_saturation: return "range_mps2";
+    case FaultKind::accel_bias_step: return "bias_mps2";
+    case FaultKind::late_sample: return "delay_s";
+    case FaultKind::jitter: return "jitter_s";
+    default: return nullptr;
+  }
+}
+double FaultParams::*fault_real_field(const std::string& key) {
+  static const std::pair<const char*, double FaultParams::*> fields[] = {
+      {"start_s", &FaultParams::start_s},       {"duration_s", &FaultParams::duration_s},
+      {"range_mps2", &FaultParams::range_mps2}, {"bias_mps2", &FaultParams::bias_mps2},
+      {"delay_s", &FaultParams::delay_s},       {"jitter_s", &FaultParams::jitter_s}};
+  for (const auto& [name, field] : fields)
+    if (key == name) return field;
+  return nullptr;
+}
+
 class Loader {
  public:
   explicit Loader(std::string source) : src_(std::move(source)) {}
@@ -332,16 +356,7 @@ class Loader {
             known = true;
           }
       if (!known) fail(kline, name + ".kind", node_text(*kind), "must be one of " + list);
-      const char* value_key = nullptr;
-      switch (f.kind) {
-        case FaultKind::encoder_glitch:
-        case FaultKind::encoder_lost_counts: value_key = "counts"; break;
-        case FaultKind::accel_saturation: value_key = "range_mps2"; break;
-        case FaultKind::accel_bias_step: value_key = "bias_mps2"; break;
-        case FaultKind::late_sample: value_key = "delay_s"; break;
-        case FaultKind::jitter: value_key = "jitter_s"; break;
-        default: break;
-      }
+      const char* value_key = fault_value_key(f.kind);
       for (auto&& [k, v] : t) {
         const std::string key(k.str());
         const std::string dotted = name + "." + key;
@@ -353,14 +368,12 @@ class Loader {
         const bool is_number = v.is_floating_point() || v.is_integer();
         if (auto fp = v.as_floating_point()) x = fp->get();
         else if (auto in = v.as_integer()) x = static_cast<double>(in->get());
-        if (key == "start_s" || key == "duration_s" || key == "range_mps2" || key == "bias_mps2" || key == "delay_s" ||
-            key == "jitter_s") {
+        if (double FaultParams::*field = fault_real_field(key)) {
           if (key != "start_s" && key != "duration_s" && (!value_key || key != value_key))
             fail(line, dotted, text, std::string("does not apply to kind \"") + fault_name(f.kind) + "\"");
           if (!is_number) fail(line, dotted, text, "must be a number");
           if (!std::isfinite(x)) fail(line, dotted, text, "must be finite");
-          (key == "start_s" ? f.start_s : key == "duration_s" ? f.duration_s : key == "range_mps2" ? f.range_mps2
-           : key == "bias_mps2" ? f.bias_mps2 : key == "delay_s" ? f.delay_s : f.jitter_s) = x;
+          f.*field = x;
         } else if (key == "counts") {
           if (!value_key || key != value_key)
             fail(line, dotted, text, std::string("does not apply to kind \"") + fault_name(f.kind) + "\"");
@@ -506,14 +519,10 @@ std::string scenario_to_toml(const Scenario& s_in) {
   for (const FaultParams& f : s.faults) {
     os << "\n[[fault]]\nkind = " << quote(fault_name(f.kind)) << "\nstart_s = " << real_text(f.start_s)
        << "\nduration_s = " << real_text(f.duration_s) << "\n";
-    switch (f.kind) {
-      case FaultKind::encoder_glitch:
-      case FaultKind::encoder_lost_counts: os << "counts = " << f.counts << "\n"; break;
-      case FaultKind::accel_saturation: os << "range_mps2 = " << real_text(f.range_mps2) << "\n"; break;
-      case FaultKind::accel_bias_step: os << "bias_mps2 = " << real_text(f.bias_mps2) << "\n"; break;
-      case FaultKind::late_sample: os << "delay_s = " << real_text(f.delay_s) << "\n"; break;
-      case FaultKind::jitter: os << "jitter_s = " << real_text(f.jitter_s) << "\n"; break;
-      default: break;
+    if (const char* key = fault_value_key(f.kind)) {
+      os << key << " = ";
+      if (double FaultParams::*field = fault_real_field(key)) os << real_text(f.*field) << "\n";
+      else os << f.counts << "\n";
     }
   }
   return os.str();

@@ -26,10 +26,9 @@ struct Case {
   std::string name;
   sim::FaultParams fault;
   bool fast_move = false;  // a point-to-point move beyond the accelerometer's range instead of the sinusoid
-  double reading_shift_um = 0;  // lost counts: the shift of the reading the estimate should follow
 };
 
-std::vector<Case> cases(const FaultStudyConfig& cfg, double delta_um) {
+std::vector<Case> cases(const FaultStudyConfig& cfg) {
   using K = sim::FaultKind;
   const double t0 = cfg.fault_time_s;
   auto f = [&](K k, double duration) {
@@ -45,7 +44,7 @@ std::vector<Case> cases(const FaultStudyConfig& cfg, double delta_um) {
   v.push_back({"encoder_glitch", p});
   p = f(K::encoder_lost_counts, 0);
   p.counts = -4;
-  v.push_back({"encoder_lost_counts", p, false, -4 * delta_um});
+  v.push_back({"encoder_lost_counts", p});
   v.push_back({"encoder_stuck", f(K::encoder_stuck, 0.02)});
   p = f(K::accel_saturation, 0.02);
   p.range_mps2 = 0.2;  // half the sinusoid's 0.39 m/s^2 peak acceleration
@@ -173,7 +172,7 @@ std::vector<FaultRow> run_fault_study(const FaultStudyConfig& cfg) {
   const auto clean_sine = simulate(sine), clean_move = simulate(move);
 
   std::vector<FaultRow> rows;
-  for (const Case& c : cases(cfg, delta)) {
+  for (const Case& c : cases(cfg)) {
     sim::Scenario sc = c.fast_move ? move : sine;
     if (c.fast_move) sc.accelerometer.range_mps2 = c.fault.range_mps2;
     else sc.faults.push_back(c.fault);
@@ -181,6 +180,9 @@ std::vector<FaultRow> run_fault_study(const FaultStudyConfig& cfg) {
     const Trace faulty = simulate(sc).first;
     const double t_on = cfg.fault_time_s - 1e-12;
     const double t_end = cfg.fault_time_s + (c.fault.duration_s > 0 ? c.fault.duration_s : T);
+    // Lost counts shift the reading the estimate should follow.
+    const double shift_um =
+        c.fault.kind == sim::FaultKind::encoder_lost_counts ? static_cast<double>(c.fault.counts) * delta : 0.0;
     for (std::size_t e = 0; e < names.size(); ++e) {
       FaultRow row;
       row.fault = c.name;
@@ -195,7 +197,7 @@ std::vector<FaultRow> run_fault_study(const FaultStudyConfig& cfg) {
         if (faulty.t[i] < t_on) continue;
         // Lost counts: following the shifted reading is as right as following the true position.
         double err = std::fabs(yh - faulty.y[i]);
-        if (c.reading_shift_um != 0) err = std::min(err, std::fabs(yh - faulty.y[i] - c.reading_shift_um));
+        if (shift_um != 0) err = std::min(err, std::fabs(yh - faulty.y[i] - shift_um));
         row.peak_error_um = std::max(row.peak_error_um, err);
         if (err > row.clean_error_um + 0.1) last_out = faulty.t[i];
       }

@@ -39,49 +39,6 @@ pf::AnyEstimator<double> make_estimator(const ReplayOptions& o, const design::Ki
 
 template <class E>
 void run(E& est, const ReplayOptions& options, const design::KinematicSpec& spec, std::deque<io::Sample>& ahead,
-         io::SampleReader& reader, std::ostream& out, ReplaySummary& sum);
-
-}  // namespace
-
-ReplaySummary replay(const ReplayOptions& options, std::istream& in, const std::string& in_name, std::ostream& out) {
-  if (!pf::parse_estimator(options.estimator))
-    throw io::InputError("--estimator: '" + options.estimator + "' is not one of sse, rkse, kkf, pll, diff, pf");
-  design::KinematicSpec spec = options.spec;
-  design::require_positive("resolution_um", spec.resolution_um);
-  io::SampleReader reader(in, in_name, spec.resolution_um, options.skip_bad_rows);
-  // The nominal period: given, or the first interval of the log. Two samples are read ahead.
-  std::deque<io::Sample> ahead;
-  for (int i = 0; i < 2; ++i)
-    if (auto s = reader.next()) ahead.push_back(*s);
-  ReplaySummary sum;
-  out << kEstimateHeader << '\n';
-  if (ahead.empty()) {
-    sum.bad_rows = reader.bad_rows();
-    sum.first_bad = reader.first_bad();
-    return sum;
-  }
-  if (!(spec.step_s > 0)) spec.step_s = ahead.size() > 1 ? ahead[1].t_s - ahead[0].t_s : 1e-3;
-  sum.step_s = spec.step_s;
-  if (!options.guard) {
-    pf::AnyEstimator<double> est = make_estimator(options, spec);
-    run(est, options, spec, ahead, reader, out, sum);
-  } else {
-    GuardConfig<double> g = *options.guard;
-    g.ky = spec.ky;
-    g.delta_um = spec.resolution_um;
-    g.step_s = spec.step_s;
-    SensorGuard<pf::AnyEstimator<double>, double> est(make_estimator(options, spec), g);
-    run(est, options, spec, ahead, reader, out, sum);
-  }
-  sum.bad_rows = reader.bad_rows();
-  sum.first_bad = reader.first_bad();
-  return sum;
-}
-
-namespace {
-
-template <class E>
-void run(E& est, const ReplayOptions& options, const design::KinematicSpec& spec, std::deque<io::Sample>& ahead,
          io::SampleReader& reader, std::ostream& out, ReplaySummary& sum) {
   bool first = true;
   double t_prev = 0;
@@ -120,5 +77,40 @@ void run(E& est, const ReplayOptions& options, const design::KinematicSpec& spec
 }
 
 }  // namespace
+
+ReplaySummary replay(const ReplayOptions& options, std::istream& in, const std::string& in_name, std::ostream& out) {
+  if (!pf::parse_estimator(options.estimator))
+    throw io::InputError("--estimator: '" + options.estimator + "' is not one of sse, rkse, kkf, pll, diff, pf");
+  design::KinematicSpec spec = options.spec;
+  design::require_positive("resolution_um", spec.resolution_um);
+  io::SampleReader reader(in, in_name, spec.resolution_um, options.skip_bad_rows);
+  // The nominal period: given, or the first interval of the log. Two samples are read ahead.
+  std::deque<io::Sample> ahead;
+  for (int i = 0; i < 2; ++i)
+    if (auto s = reader.next()) ahead.push_back(*s);
+  ReplaySummary sum;
+  out << kEstimateHeader << '\n';
+  if (ahead.empty()) {
+    sum.bad_rows = reader.bad_rows();
+    sum.first_bad = reader.first_bad();
+    return sum;
+  }
+  if (!(spec.step_s > 0)) spec.step_s = ahead.size() > 1 ? ahead[1].t_s - ahead[0].t_s : 1e-3;
+  sum.step_s = spec.step_s;
+  if (!options.guard) {
+    pf::AnyEstimator<double> est = make_estimator(options, spec);
+    run(est, options, spec, ahead, reader, out, sum);
+  } else {
+    GuardConfig<double> g = *options.guard;
+    g.ky = spec.ky;
+    g.delta_um = spec.resolution_um;
+    g.step_s = spec.step_s;
+    SensorGuard<pf::AnyEstimator<double>, double> est(make_estimator(options, spec), g);
+    run(est, options, spec, ahead, reader, out, sum);
+  }
+  sum.bad_rows = reader.bad_rows();
+  sum.first_bad = reader.first_bad();
+  return sum;
+}
 
 }  // namespace rkse::studies
