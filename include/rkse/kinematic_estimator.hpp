@@ -6,42 +6,110 @@
 // For the kinematic model u = a_m (m/s^2) and b = 1. The same object serves the model-based SSE of
 // Exp B (u = u_c in V, b = k_f/M), which is why the input scale b is a coefficient.
 //
-// Discrete-time semantics (docs/estimators.md): between t_{k-1} and t_k the continuous estimator is
-// propagated exactly with u(k-1) and y_q(k-1) held (zero-order hold):
-//   x(t_k-) = Phi x(t_{k-1}) + Gamma [u(k-1); y_q(k-1)],  Phi = expm(A_e h), A_e = A_r - L C_r,
-// then the resets of sample k are applied (transition first, then saturation), and the result is
-// the estimate at t_k.
+// Two discrete-time forms (docs/estimators.md, "Discrete-time forms"), one step: sample k at t_k
+//   x(k) = Phi x(k-1) + Gamma u(k-1) + (correction by the newest count y_q(k)), then the resets.
+//   paper:   Phi = expm(A_e h), A_e = A_r - L C_r, Gamma the ZOH of B_r: the continuous estimator
+//            (15) integrated exactly with y_q(k-1) and u(k-1) held; y_q(k) is not used until the
+//            next period (K = 0).
+//   current: x-(k) = Phi_r x(k-1) + Gamma_r u(k-1) (the kinematic model, exact for a held u),
+//            x(k) = x-(k) + K (y_q(k) - y-(k)); Phi = (I - K C) Phi_r, Gamma = (I - K C) Gamma_r,
+//            K such that the eigenvalues of (I - K C) Phi_r are exp(lambda_i h), lambda_i those of A_e.
+// The RKSE's resets of sample k follow (transition first, then saturation); the result is the
+// estimate at t_k.
 //
 // Anchoring: the position is stored as an int64 count c plus an offset y_off = y - c*Delta, with c
-// the latest count. Because A_e [c Delta; 0] = -L c Delta, the offset obeys the same dynamics with
-// y_q replaced by (q - c) Delta, which is zero over each hold interval: the y_q column of Gamma is
-// never needed and a stage far from the origin loses no precision, even in float.
+// the latest count. Because A_e [c Delta; 0] = -L c Delta (paper form) and (I - K C) Phi_r [c Delta;
+// 0] = [c Delta; 0] - K c Delta (current form), the offset obeys the same dynamics with y_q replaced
+// by (q - c) Delta: zero for the previous count, and the jump j = c' - c of a new count enters as
+// y_off -= (1 - k1) j Delta, v += k2 j Delta (k = 0 in paper form). A stage far from the origin
+// loses no precision, even in float.
 #pragma once
 #include <cmath>
 #include <cstdint>
 #include <type_traits>
 
 #include "rkse/detail/count_delta.hpp"
+#include "rkse/detail/current_form.hpp"
 #include "rkse/detail/expm_zoh.hpp"
+#include "rkse/estimator_fields.h"
 #include "rkse/quantizer.hpp"
 #include "rkse/status.hpp"
 
 namespace rkse {
 
+/// How the estimator is discretised (docs/estimators.md, "Discrete-time forms").
+enum class DiscreteForm : std::uint8_t {
+  /// The paper's continuous estimator (15) integrated exactly over each period with y_q(k-1) and
+  /// u(k-1) held: Phi = expm(A_e h). The newest count enters only over the next period, so at a
+  /// drive's sample rate the estimate lags the encoder by about h/2.
+  paper = RKSE_FORM_PAPER,
+  /// Predict with the kinematic model (exact ZOH of u), correct with the newest count:
+  /// x-(k) = Phi_r x(k-1) + Gamma_r u(k-1), x(k) = x-(k) + K (y_q(k) - y-(k)), K placing the poles
+  /// of (I - K C) Phi_r at exp(lambda_i h) of the continuous design.
+  current = RKSE_FORM_CURRENT,
+};
+
+/// What the RKSE's transition reset (26) does when the count changes.
+enum class TransitionRule : std::uint8_t {
+  /// eq. (26): set y_hat to the boundary crossed (exact when the crossing is at the sample instant).
+  boundary = RKSE_TRANSITION_BOUNDARY,
+  /// Move y_hat to the crossed boundary only if it still lies on the old side of it; an estimate
+  /// already inside the new cell is kept (the crossing happened somewhere in the last period).
+  if_outside = RKSE_TRANSITION_IF_OUTSIDE,
+};
+
 /// Plain coefficients computed at design time (rkse::design::design_kinematic) or read from a
-/// header emitted for a target. Units: um, m/s, s.
+/// header emitted for a target. The fields, their defaults and meanings are the one list of
+/// rkse/estimator_fields.h. Units: um, m/s, s.
 template <class S>
 struct EstimatorCoeffs {
-  S ky = S(1e6);         // position scale k_y, um per m, eq. (12)
-  S b = S(1);            // input scale of B_r = [0; b]: 1 for a_m, k_f/M for u_c
-  S l1 = 0, l2 = 0;      // L = [l1; l2], eq. (15), (33)
-  S h1 = 1, h2 = 0;      // H = [h1; h2] of eq. (17); C_r H = h1 = 1
-  S delta_um = 10;       // encoder resolution Delta, eq. (3)
-  S step_s = S(50e-6);   // nominal sample period h
-  S phi[2][2] = {{1, 0}, {0, 1}};  // expm(A_e h) for the nominal h
-  S gamma_u[2] = {0, 0};           // ZOH input column for u over the nominal h
-  S reset_interval_s = 0;          // saturation reset interval T of eq. (22); 0 = every sample
+#define RKSE_FIELD_SCALAR(name, def, doc) S name = S(def);
+#define RKSE_FIELD_VECTOR(name, n, doc) S name[n] = {};
+#define RKSE_FIELD_MATRIX(name, n, doc) S name[n][n] = {{1, 0}, {0, 1}};
+#define RKSE_FIELD_CHOICE(name, type, def, doc) type name = type::def;
+  RKSE_ESTIMATOR_COEFF_FIELDS(RKSE_FIELD_SCALAR, RKSE_FIELD_VECTOR, RKSE_FIELD_MATRIX, RKSE_FIELD_CHOICE)
+#undef RKSE_FIELD_SCALAR
+#undef RKSE_FIELD_VECTOR
+#undef RKSE_FIELD_MATRIX
+#undef RKSE_FIELD_CHOICE
+  static_assert(sizeof(phi) == 4 * sizeof(S), "the MATRIX default above is written for 2 x 2");
 };
+
+/// Calls f(name, value) for every scalar of c (arrays element by element) and
+/// g(name, choice_value_as_unsigned) for every enumeration, in the order of the field list.
+template <class S, class F, class G>
+void for_each_coeff(const EstimatorCoeffs<S>& c, F&& f, G&& g) {
+#define RKSE_FIELD_SCALAR(name, def, doc) f(#name, c.name);
+#define RKSE_FIELD_VECTOR(name, n, doc) \
+  for (int i = 0; i < n; ++i) f(#name, c.name[i]);
+#define RKSE_FIELD_MATRIX(name, n, doc) \
+  for (int i = 0; i < n; ++i)           \
+    for (int j = 0; j < n; ++j) f(#name, c.name[i][j]);
+#define RKSE_FIELD_CHOICE(name, type, def, doc) g(#name, static_cast<unsigned>(c.name));
+  RKSE_ESTIMATOR_COEFF_FIELDS(RKSE_FIELD_SCALAR, RKSE_FIELD_VECTOR, RKSE_FIELD_MATRIX, RKSE_FIELD_CHOICE)
+#undef RKSE_FIELD_SCALAR
+#undef RKSE_FIELD_VECTOR
+#undef RKSE_FIELD_MATRIX
+#undef RKSE_FIELD_CHOICE
+}
+
+/// Copies every field of `from` into `to` (any two structs with the field list's names, e.g. the
+/// C and C++ coefficients, or double and float), converting scalars and enumerations.
+template <class To, class From, class ToScalar>
+void copy_coeff_fields(To& to, const From& from) noexcept {
+#define RKSE_FIELD_SCALAR(name, def, doc) to.name = static_cast<ToScalar>(from.name);
+#define RKSE_FIELD_VECTOR(name, n, doc) \
+  for (int i = 0; i < n; ++i) to.name[i] = static_cast<ToScalar>(from.name[i]);
+#define RKSE_FIELD_MATRIX(name, n, doc) \
+  for (int i = 0; i < n; ++i)           \
+    for (int j = 0; j < n; ++j) to.name[i][j] = static_cast<ToScalar>(from.name[i][j]);
+#define RKSE_FIELD_CHOICE(name, type, def, doc) to.name = static_cast<decltype(to.name)>(from.name);
+  RKSE_ESTIMATOR_COEFF_FIELDS(RKSE_FIELD_SCALAR, RKSE_FIELD_VECTOR, RKSE_FIELD_MATRIX, RKSE_FIELD_CHOICE)
+#undef RKSE_FIELD_SCALAR
+#undef RKSE_FIELD_VECTOR
+#undef RKSE_FIELD_MATRIX
+#undef RKSE_FIELD_CHOICE
+}
 
 /// Which estimator: SSE (no resets) or RKSE (resets (26) and (27)).
 enum class ResetMode : std::uint8_t { none = 0, reset = 1 };
@@ -55,18 +123,23 @@ class KinematicEstimator {
   KinematicEstimator(const EstimatorCoeffs<S>& c, ResetMode mode) noexcept { configure(c, mode); }
 
   /// Install coefficients; returns invalid_config (and refuses to run) if any is non-finite,
-  /// h <= 0, Delta <= 0, k_y <= 0 or h1 != 1.
+  /// h <= 0, Delta <= 0, k_y <= 0, h1 != 1, or an enumeration is out of range.
   Status configure(const EstimatorCoeffs<S>& c, ResetMode mode) noexcept {
     c_ = c;
     mode_ = mode;
     initialized_ = false;
-    const S all[] = {c.ky, c.b, c.l1, c.l2, c.h1, c.h2, c.delta_um, c.step_s, c.phi[0][0], c.phi[0][1],
-                     c.phi[1][0], c.phi[1][1], c.gamma_u[0], c.gamma_u[1], c.reset_interval_s};
     valid_ = true;
-    for (S x : all) valid_ = valid_ && std::isfinite(x);
+    for_each_coeff(c, [this](const char*, S x) { valid_ = valid_ && std::isfinite(x); }, [](const char*, unsigned) {});
+    valid_ = valid_ && (c.form == DiscreteForm::paper || c.form == DiscreteForm::current);
+    valid_ = valid_ && (c.transition == TransitionRule::boundary || c.transition == TransitionRule::if_outside);
     valid_ = valid_ && c.step_s > 0 && c.delta_um > 0 && c.ky > 0 && c.reset_interval_s >= 0 && c.h1 == S(1);
+    valid_ = valid_ && (c.form == DiscreteForm::current || (c.k1 == 0 && c.k2 == 0));
     half_ = S(0.5) * c.delta_um;
     reset_due_s_ = c.reset_interval_s * S(1 - 1e-6);
+    nominal_ = {{{c.phi[0][0], c.phi[0][1]}, {c.phi[1][0], c.phi[1][1]}},
+                {c.gamma_u[0], c.gamma_u[1]},
+                (S(1) - c.k1) * c.delta_um,
+                c.k2 * c.delta_um};
     return valid_ ? Status::ok : Status::invalid_config;
   }
 
@@ -87,15 +160,24 @@ class KinematicEstimator {
   }
 
   /// One sample at the nominal period.
-  Status step(Count count, S u) noexcept { return advance(count, u, c_.step_s, c_.phi, c_.gamma_u, Status::ok); }
+  Status step(Count count, S u) noexcept { return advance(count, u, c_.step_s, nominal_, Status::ok); }
 
-  /// One sample after an arbitrary period h (s); Phi and Gamma are recomputed when h differs.
+  /// One sample after an arbitrary period h (s); Phi, Gamma (and K) are recomputed when h differs.
   Status step(Count count, S u, S h_s) noexcept {
     if (!(std::isfinite(h_s) && h_s > 0)) return Status::step_rejected;
     if (std::fabs(h_s - c_.step_s) <= S(1e-6) * c_.step_s) return step(count, u);
-    S phi[2][2], gamma[2];
-    detail::zoh_kinematic(c_.l1, c_.l2, c_.ky, c_.b, h_s, phi, gamma);
-    return advance(count, u, h_s, phi, gamma, Status::rediscretized);
+    Transition t;
+    if (c_.form == DiscreteForm::current) {
+      S k[2];
+      detail::current_form_kinematic(c_.l1, c_.l2, c_.ky, c_.b, h_s, t.phi, t.gamma, k);
+      t.jump_y = (S(1) - k[0]) * c_.delta_um;
+      t.jump_v = k[1] * c_.delta_um;
+    } else {
+      detail::zoh_kinematic(c_.l1, c_.l2, c_.ky, c_.b, h_s, t.phi, t.gamma);
+      t.jump_y = c_.delta_um;
+      t.jump_v = 0;
+    }
+    return advance(count, u, h_s, t, Status::rediscretized);
   }
 
   /// Replace the held input u(k) of the current sample (for an input known only after the step,
@@ -122,12 +204,22 @@ class KinematicEstimator {
   ResetMode mode() const noexcept { return mode_; }
 
  private:
-  Status advance(Count count, S u, S h, const S (&phi)[2][2], const S (&gamma)[2], Status st) noexcept {
+  // One period's transition: x(k) = phi x(k-1) + gamma u(k-1) relative to the previous count, and
+  // what a count jump of one level does to the offset (jump_y = (1 - k1) Delta) and to the
+  // velocity (jump_v = k2 Delta).
+  struct Transition {
+    S phi[2][2];
+    S gamma[2];
+    S jump_y, jump_v;
+  };
+
+  Status advance(Count count, S u, S h, const Transition& t, Status st) noexcept {
     if (!valid_) return Status::invalid_config;
     if (!initialized_) return init(count, u) | Status::not_initialized;
-    // Propagation over [t_{k-1}, t_k] with u(k-1), y_q(k-1) held; y_q(k-1) - c*Delta = 0 (anchoring).
-    const S y = phi[0][0] * y_ + phi[0][1] * v_ + gamma[0] * u_held_;
-    const S v = phi[1][0] * y_ + phi[1][1] * v_ + gamma[1] * u_held_;
+    // Propagation over [t_{k-1}, t_k] with u(k-1) held and y_q relative to the previous count
+    // (zero by the anchoring); in the current form this includes the correction by that count.
+    const S y = t.phi[0][0] * y_ + t.phi[0][1] * v_ + t.gamma[0] * u_held_;
+    const S v = t.phi[1][0] * y_ + t.phi[1][1] * v_ + t.gamma[1] * u_held_;
     y_ = y;
     v_ = v;
     if (std::isfinite(u)) u_held_ = u;
@@ -136,18 +228,24 @@ class KinematicEstimator {
     if (count != prev) {
       // Re-anchor: y_off relative to the new count (the difference is exact in int64 and rounded
       // once; count_delta avoids signed overflow for corrupt readings across the int64 range).
+      // Current form: the correction's share of the jump (k1 j Delta, k2 j Delta) comes with it.
       const S jump = detail::count_delta<S>(count, prev);
-      y_ -= jump * c_.delta_um;
+      y_ -= jump * t.jump_y;
+      if (c_.form == DiscreteForm::current) v_ += jump * t.jump_v;
       count_ = count;
       if (mode_ == ResetMode::reset) {
         // eq. (26): reset to the boundary crossed last. For a one-level change this is the
         // midpoint (y_q(t) + y_q(t-))/2 of eq. (20)-(21); for a jump of several levels the
         // boundary next to the new level. Relative to the new count it is -Delta/2 going up and
         // +Delta/2 going down. y_hat is set to the boundary exactly (h1 = 1), v moves along H.
-        const S boundary = count > prev ? -half_ : half_;
-        v_ -= c_.h2 * (y_ - boundary);
-        y_ = boundary;
-        st |= Status::transition_reset;
+        // TransitionRule::if_outside moves only an estimate still on the old side of it.
+        const bool up = count > prev;
+        const S boundary = up ? -half_ : half_;
+        if (c_.transition == TransitionRule::boundary || (up ? y_ < boundary : y_ > boundary)) {
+          v_ -= c_.h2 * (y_ - boundary);
+          y_ = boundary;
+          st |= Status::transition_reset;
+        }
         if (jump > S(1.5) || jump < S(-1.5)) st |= Status::multi_level_jump;
       }
     }
@@ -183,6 +281,7 @@ class KinematicEstimator {
   }
 
   EstimatorCoeffs<S> c_{};
+  Transition nominal_{};  // the nominal period's, from configure()
   ResetMode mode_ = ResetMode::none;
   bool valid_ = false;
   bool initialized_ = false;

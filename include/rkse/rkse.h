@@ -22,6 +22,8 @@
 
 #include <stdint.h>
 
+#include "rkse/estimator_fields.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -57,18 +59,18 @@ typedef uint32_t rkse_status_t;
 #define RKSE_INPUT_CONTROL 1u       /* model-based SSE driven by u_c (b = k_f/M) */
 
 /* ---- storage sizes of the objects (bytes; 8-byte aligned). Same on 32- and 64-bit targets. ---- */
-#define RKSE_F_ESTIMATOR_STORAGE_BYTES 112
+#define RKSE_F_ESTIMATOR_STORAGE_BYTES 144
 #define RKSE_F_ACCEL_DOB_STORAGE_BYTES 40
 #define RKSE_F_POSITION_DOB_STORAGE_BYTES 144
 #define RKSE_F_IMP_STORAGE_BYTES 104
 #define RKSE_F_SERVO_STORAGE_BYTES 704
-#define RKSE_F_GUARD_STORAGE_BYTES 256
-#define RKSE_D_ESTIMATOR_STORAGE_BYTES 208
+#define RKSE_F_GUARD_STORAGE_BYTES 272
+#define RKSE_D_ESTIMATOR_STORAGE_BYTES 272
 #define RKSE_D_ACCEL_DOB_STORAGE_BYTES 72
 #define RKSE_D_POSITION_DOB_STORAGE_BYTES 256
 #define RKSE_D_IMP_STORAGE_BYTES 192
 #define RKSE_D_SERVO_STORAGE_BYTES 1344
-#define RKSE_D_GUARD_STORAGE_BYTES 448
+#define RKSE_D_GUARD_STORAGE_BYTES 480
 
 /* ---- hardware counter unwrapping ------------------------------------------------------------ */
 /** The 64-bit count whose low 16 bits are `raw` and that is nearest to previous_count: a 16-bit
@@ -87,19 +89,23 @@ static inline int64_t rkse_unwrap_counter32(int64_t previous_count, uint32_t raw
   return previous_count + delta;
 }
 
+/* Declarators for the field list of rkse/estimator_fields.h. */
+#define RKSE_C_F_SCALAR(name, def, doc) float name;
+#define RKSE_C_F_VECTOR(name, n, doc) float name[n];
+#define RKSE_C_F_MATRIX(name, n, doc) float name[n][n];
+#define RKSE_C_D_SCALAR(name, def, doc) double name;
+#define RKSE_C_D_VECTOR(name, n, doc) double name[n];
+#define RKSE_C_D_MATRIX(name, n, doc) double name[n][n];
+#define RKSE_C_CHOICE(name, type, def, doc) uint8_t name;
+
 /* ---- float (rkse_f_*) --------------------------------------------------------------------- */
 
-/** Coefficients of the kinematic estimator (EstimatorCoeffs<float>, kinematic_estimator.hpp). */
+/** Coefficients of the kinematic estimator (EstimatorCoeffs<float>, kinematic_estimator.hpp): the
+ * fields of rkse/estimator_fields.h, in its order, as float (enumerations as uint8_t):
+ * ky, b, l1, l2, h1, h2, delta_um, step_s, phi[2][2], gamma_u[2], k1, k2, reset_interval_s, form,
+ * transition. */
 typedef struct rkse_f_estimator_coeffs {
-  float ky;               /* position scale k_y, um per m, eq. (12) */
-  float b;                /* input scale of B_r = [0; b]: 1 for a_m, k_f/M for u_c */
-  float l1, l2;           /* L = [l1; l2], eq. (15), (33) */
-  float h1, h2;           /* reset direction H = [h1; h2], eq. (17); h1 must be 1 */
-  float delta_um;         /* encoder resolution Delta, eq. (3), um per count */
-  float step_s;           /* nominal sample period h, s */
-  float phi[2][2];        /* expm(A_e h), row major */
-  float gamma_u[2];       /* ZOH input column for u over h */
-  float reset_interval_s; /* saturation reset interval T of eq. (22); 0 = every sample */
+  RKSE_ESTIMATOR_COEFF_FIELDS(RKSE_C_F_SCALAR, RKSE_C_F_VECTOR, RKSE_C_F_MATRIX, RKSE_C_CHOICE)
 } rkse_f_estimator_coeffs;
 
 /** Coefficients of the acceleration DOB, eq. (8) (AccelDobCoeffs<float>). */
@@ -273,17 +279,12 @@ rkse_status_t rkse_f_servo_estimate(const rkse_f_servo* s, rkse_f_estimate* out)
 
 /* ---- double (rkse_d_*) --------------------------------------------------------------------- */
 
-/** Coefficients of the kinematic estimator (EstimatorCoeffs<double>, kinematic_estimator.hpp). */
+/** Coefficients of the kinematic estimator (EstimatorCoeffs<double>, kinematic_estimator.hpp): the
+ * fields of rkse/estimator_fields.h, in its order, as double (enumerations as uint8_t):
+ * ky, b, l1, l2, h1, h2, delta_um, step_s, phi[2][2], gamma_u[2], k1, k2, reset_interval_s, form,
+ * transition. */
 typedef struct rkse_d_estimator_coeffs {
-  double ky;               /* position scale k_y, um per m, eq. (12) */
-  double b;                /* input scale of B_r = [0; b]: 1 for a_m, k_f/M for u_c */
-  double l1, l2;           /* L = [l1; l2], eq. (15), (33) */
-  double h1, h2;           /* reset direction H = [h1; h2], eq. (17); h1 must be 1 */
-  double delta_um;         /* encoder resolution Delta, eq. (3), um per count */
-  double step_s;           /* nominal sample period h, s */
-  double phi[2][2];        /* expm(A_e h), row major */
-  double gamma_u[2];       /* ZOH input column for u over h */
-  double reset_interval_s; /* saturation reset interval T of eq. (22); 0 = every sample */
+  RKSE_ESTIMATOR_COEFF_FIELDS(RKSE_C_D_SCALAR, RKSE_C_D_VECTOR, RKSE_C_D_MATRIX, RKSE_C_CHOICE)
 } rkse_d_estimator_coeffs;
 
 /** Coefficients of the acceleration DOB, eq. (8) (AccelDobCoeffs<double>). */

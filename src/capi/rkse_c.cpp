@@ -76,19 +76,7 @@ T* construct(H* h) noexcept {
 template <class S, class C>
 rkse::EstimatorCoeffs<S> estimator_coeffs(const C& c) noexcept {
   rkse::EstimatorCoeffs<S> r;
-  r.ky = c.ky;
-  r.b = c.b;
-  r.l1 = c.l1;
-  r.l2 = c.l2;
-  r.h1 = c.h1;
-  r.h2 = c.h2;
-  r.delta_um = c.delta_um;
-  r.step_s = c.step_s;
-  for (int i = 0; i < 2; ++i) {
-    for (int j = 0; j < 2; ++j) r.phi[i][j] = c.phi[i][j];
-    r.gamma_u[i] = c.gamma_u[i];
-  }
-  r.reset_interval_s = c.reset_interval_s;
+  rkse::copy_coeff_fields<rkse::EstimatorCoeffs<S>, C, S>(r, c);  // the field list of estimator_fields.h
   return r;
 }
 template <class S, class C>

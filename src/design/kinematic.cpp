@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "rkse/detail/current_form.hpp"
+
 namespace rkse::design {
 
 namespace {
@@ -25,6 +27,19 @@ Eigen::Matrix2d error_matrix(const Eigen::Vector2d& l, double ky) {
   Eigen::Matrix2d a = kinematic_a(ky);
   a.col(0) -= l;  // A_e = A_r - L C_r, C_r = [1 0]
   return a;
+}
+
+const char* form_name(DiscreteForm f) { return f == DiscreteForm::current ? "current" : "paper"; }
+DiscreteForm parse_form(const std::string& parameter, const std::string& name) {
+  if (name == "current") return DiscreteForm::current;
+  if (name == "paper") return DiscreteForm::paper;
+  throw DesignError(parameter, "= '" + name + "': must be current or paper");
+}
+const char* transition_name(TransitionRule t) { return t == TransitionRule::if_outside ? "if_outside" : "boundary"; }
+TransitionRule parse_transition(const std::string& parameter, const std::string& name) {
+  if (name == "boundary") return TransitionRule::boundary;
+  if (name == "if_outside") return TransitionRule::if_outside;
+  throw DesignError(parameter, "= '" + name + "': must be boundary or if_outside");
 }
 
 KinematicDesign design_kinematic(const KinematicSpec& spec) {
@@ -56,22 +71,46 @@ KinematicDesign design_kinematic(const KinematicSpec& spec) {
                                "]: A_r - L C_r is not Hurwitz (needs l1 > 0 and l2 > 0)");
   }
   d.ae_eigenvalues = eigenvalues(d.a_e);
+  if (spec.form != DiscreteForm::paper && spec.form != DiscreteForm::current)
+    throw DesignError("discrete_form", "is not paper or current");
+  if (spec.transition != TransitionRule::boundary && spec.transition != TransitionRule::if_outside)
+    throw DesignError("transition_reset", "is not boundary or if_outside");
+  // The discrete error dynamics d.phi and the inputs of the chosen form.
+  if (spec.form == DiscreteForm::paper) {
+    Eigen::Matrix2d bin;
+    bin << 0, d.l(0), spec.b, d.l(1);  // inputs [u; y_q]: [B_r, L]
+    const Zoh z = zoh(d.a_e, bin, spec.step_s);
+    d.phi = z.phi;
+    d.gamma = z.gamma;
+  } else {
+    double phi[2][2], gamma[2], k[2];
+    rkse::detail::current_form_kinematic(d.l(0), d.l(1), spec.ky, spec.b, spec.step_s, phi, gamma, k);
+    d.phi << phi[0][0], phi[0][1], phi[1][0], phi[1][1];
+    d.k = Eigen::Vector2d(k[0], k[1]);
+    d.gamma << gamma[0], k[0], gamma[1], k[1];
+  }
+  d.phi_eigenvalues = eigenvalues(d.phi);
+  // The Lyapunov equation of the error dynamics: (18) in continuous time for the paper form, its
+  // discrete analogue Phi^T P Phi - P + I = 0 for the current form (docs/estimators.md). Either
+  // way V = e^T P e decreases along the error dynamics and does not increase at a reset along H.
+  const auto solve = [&](const Eigen::Matrix2d& a) -> Eigen::Matrix2d {
+    return spec.form == DiscreteForm::paper ? lyapunov(a, Eigen::Matrix2d::Identity())
+                                            : dlyapunov(a, Eigen::Matrix2d::Identity());
+  };
+  const Eigen::Matrix2d err = spec.form == DiscreteForm::paper ? d.a_e : d.phi;
   const Eigen::RowVector2d c(1, 0);
   switch (spec.direction) {
     case ResetDirection::paper_lyapunov:
-      // eq. (18) with the identity weight in the state's units, and eq. (17).
-      d.p = lyapunov(d.a_e, Eigen::Matrix2d::Identity());
+    case ResetDirection::position_only:
+      // The identity weight in the state's units (eq. (18) for the paper form).
+      d.p = solve(err);
       break;
     case ResetDirection::balanced_lyapunov: {
       // Identity weight on (y [um], w = k_y v [um/s]): P = T^T P_w T with T = diag(1, k_y).
       const Eigen::Matrix2d t = Eigen::Vector2d(1, spec.ky).asDiagonal();
-      const Eigen::Matrix2d aw = t * d.a_e * t.inverse();
-      d.p = t.transpose() * lyapunov(aw, Eigen::Matrix2d::Identity()) * t;
+      d.p = t.transpose() * solve(t * err * t.inverse()) * t;
       break;
     }
-    case ResetDirection::position_only:
-      d.p = lyapunov(d.a_e, Eigen::Matrix2d::Identity());
-      break;
   }
   if (spec.direction == ResetDirection::position_only) {
     d.h = Eigen::Vector2d(1, 0);
@@ -80,11 +119,6 @@ KinematicDesign design_kinematic(const KinematicSpec& spec) {
     d.h = pic / (c * pic)(0);                                      // eq. (17)
     d.h(0) = 1;  // C_r H = 1 by construction; make it exact so the reset lands on the boundary
   }
-  Eigen::Matrix2d bin;
-  bin << 0, d.l(0), spec.b, d.l(1);  // inputs [u; y_q]: [B_r, L]
-  const Zoh z = zoh(d.a_e, bin, spec.step_s);
-  d.phi = z.phi;
-  d.gamma = z.gamma;
 
   EstimatorCoeffs<double>& k = d.coeffs;
   k.ky = spec.ky;
@@ -100,24 +134,16 @@ KinematicDesign design_kinematic(const KinematicSpec& spec) {
     k.gamma_u[i] = d.gamma(i, 0);
   }
   k.reset_interval_s = spec.reset_interval_s;
+  k.form = spec.form;
+  k.k1 = d.k(0);
+  k.k2 = d.k(1);
+  k.transition = spec.transition;
   return d;
 }
 
 EstimatorCoeffs<float> to_float(const EstimatorCoeffs<double>& c) {
   EstimatorCoeffs<float> f;
-  f.ky = static_cast<float>(c.ky);
-  f.b = static_cast<float>(c.b);
-  f.l1 = static_cast<float>(c.l1);
-  f.l2 = static_cast<float>(c.l2);
-  f.h1 = static_cast<float>(c.h1);
-  f.h2 = static_cast<float>(c.h2);
-  f.delta_um = static_cast<float>(c.delta_um);
-  f.step_s = static_cast<float>(c.step_s);
-  for (int i = 0; i < 2; ++i) {
-    for (int j = 0; j < 2; ++j) f.phi[i][j] = static_cast<float>(c.phi[i][j]);
-    f.gamma_u[i] = static_cast<float>(c.gamma_u[i]);
-  }
-  f.reset_interval_s = static_cast<float>(c.reset_interval_s);
+  copy_coeff_fields<EstimatorCoeffs<float>, EstimatorCoeffs<double>, float>(f, c);
   return f;
 }
 

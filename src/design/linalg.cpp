@@ -52,6 +52,12 @@ bool is_hurwitz(const MatrixXd& a, double margin) {
   return true;
 }
 
+bool is_schur(const MatrixXd& a, double margin) {
+  for (const Complex& l : eigenvalues(a))
+    if (!(std::abs(l) < 1 - margin)) return false;
+  return true;
+}
+
 namespace detail {
 
 // Diagonal similarity T (powers of two) that balances row and column norms of A (Parlett and

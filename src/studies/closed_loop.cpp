@@ -237,6 +237,7 @@ design::ServoSpec closed_loop_servo_spec(const ClosedLoopConfig& cfg, const Prob
   sp.estimator.zeta = cfg.base.estimator.zeta;
   sp.estimator.resolution_um = p.resolution_um;
   sp.estimator.reset_interval_s = 0;                  // saturation reset every estimator sample
+  sp.estimator.form = DiscreteForm::paper;            // the paper's continuous-time estimator
   sp.accel_dob.bandwidth_hz = cfg.accel_dob_bandwidth_hz;
   sp.position_dob.tau_s = p.variant.position_dob_tau_s;  // eq. (51)
   sp.imp.w0_rad_s = sim::kTwoPi * cfg.base.reference.frequency_hz;

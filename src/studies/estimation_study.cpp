@@ -57,6 +57,7 @@ Bank make_bank(const sim::Scenario& s, const std::vector<double>& grid) {
     spec.resolution_um = s.encoder.resolution_um;
     spec.step_s = s.loop.estimator_period_s;
     spec.reset_interval_s = kResetIntervalS;  // the paper's 50 us reset interval
+    spec.form = DiscreteForm::paper;          // the paper's continuous-time estimator
     b.coeffs.push_back(design::design_kinematic(spec).coeffs);
   }
   return b;

@@ -113,6 +113,7 @@ Bank make_bank(const ComparisonConfig& cfg, const sim::Scenario& s) {
       spec.step_s = h;
       spec.reset_interval_s = kResetIntervalS;
       spec.direction = k.dir;
+      spec.form = DiscreteForm::paper;
       b.kin_c.push_back(design::design_kinematic(spec).coeffs);
       b.kin_mode.push_back(k.mode);
       json t = {{"bandwidth_hz", bw}, {"zeta", s.estimator.zeta}, {"grid_hz", grid_json(cfg.bandwidths_hz)}};

@@ -129,6 +129,7 @@ std::vector<FaultRow> run_fault_study(const FaultStudyConfig& cfg) {
   ks.bandwidth_hz = 40;
   ks.step_s = T;
   ks.resolution_um = delta;
+  ks.form = DiscreteForm::paper;
   const auto kin = design::design_kinematic(ks).coeffs;
   design::KalmanSpec kk;
   kk.step_s = T;

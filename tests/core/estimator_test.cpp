@@ -26,6 +26,7 @@ design::KinematicDesign paper_design(double f_n = 30, double step_s = 50e-6, dou
   s.bandwidth_hz = f_n;
   s.step_s = step_s;
   s.resolution_um = delta;
+  s.form = rkse::DiscreteForm::paper;  // this file tests the paper's form; current_form_test.cpp the other
   return design::design_kinematic(s);
 }
 
@@ -99,6 +100,7 @@ TEST(Rkse, SaturationResetOnlyEveryResetInterval) {
   design::KinematicSpec s;
   s.step_s = 50e-6;
   s.reset_interval_s = 200e-6;  // every 4th sample
+  s.form = rkse::DiscreteForm::paper;
   const auto d = design::design_kinematic(s);
   KinematicEstimator<double> e(reset_only(d), ResetMode::reset);
   e.init(0, 0.0, 9.0, 0.0);

@@ -28,6 +28,7 @@ TEST(KinematicDesign, PSolvesEq18AndHSatisfiesCH1) {
   for (double f_n : {5.0, 30.0, 300.0}) {
     KinematicSpec s;
     s.bandwidth_hz = f_n;
+    s.form = rkse::DiscreteForm::paper;
     const KinematicDesign d = design_kinematic(s);
     EXPECT_LT(lyapunov_residual(d.a_e, d.p, Eigen::Matrix2d::Identity()), 1e-9);
     EXPECT_EQ(d.h(0), 1.0);  // C_r H = 1
@@ -41,15 +42,25 @@ TEST(KinematicDesign, PSolvesEq18AndHSatisfiesCH1) {
 }
 
 TEST(KinematicDesign, ResetDirectionsDiffer) {
+  for (rkse::DiscreteForm form : {rkse::DiscreteForm::paper, rkse::DiscreteForm::current}) {
   KinematicSpec s;
+  s.form = form;
   const double h2_paper = design_kinematic(s).h(1);
   s.direction = ResetDirection::balanced_lyapunov;
   const double h2_bal = design_kinematic(s).h(1);
   s.direction = ResetDirection::position_only;
   EXPECT_EQ(design_kinematic(s).h(1), 0.0);
-  // In um and m/s the paper's weight makes h2 ~1e-11 (m/s per um); balanced is far larger.
-  EXPECT_LT(std::fabs(h2_paper), 1e-9);
-  EXPECT_GT(std::fabs(h2_bal), 1e3 * std::fabs(h2_paper));
+  if (form == rkse::DiscreteForm::paper) {
+    // In um and m/s the paper's weight makes h2 ~1e-11 (m/s per um); balanced is far larger.
+    EXPECT_LT(std::fabs(h2_paper), 1e-9);
+    EXPECT_GT(std::fabs(h2_bal), 1e3 * std::fabs(h2_paper));
+  } else {
+    // The discrete Lyapunov equation weighs the error per sample, not per second: at h = 50 us
+    // the paper-unit weight gives h2 ~ 1e-6 and the balanced one ~ 1e-4 (m/s per um).
+    EXPECT_GT(std::fabs(h2_paper), 1e-7);
+    EXPECT_GT(std::fabs(h2_bal), 10 * std::fabs(h2_paper));
+  }
+  }
 }
 
 TEST(KinematicDesign, RejectsBadParametersNamingThem) {

@@ -21,9 +21,11 @@ using rkse::Status;
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kKf = 50, kM = 3.31, kKy = 1e6, kTs = 2e-4, kW0 = 2 * kPi * 10;
 
-design::ServoDesign make(design::Experiment e, double delta_um = 10, int ratio = 1, double f_n = 40) {
+design::ServoDesign make(design::Experiment e, double delta_um = 10, int ratio = 1, double f_n = 40,
+                         rkse::DiscreteForm form = rkse::DiscreteForm::current) {
   design::ServoSpec s;
   s.experiment = e;
+  s.estimator.form = form;
   s.estimator_ratio = ratio;
   s.estimator.bandwidth_hz = f_n;
   s.estimator.resolution_um = delta_um;
@@ -102,7 +104,7 @@ TEST(Servo, OneStepIsTheDocumentedCompositionOfTheParts) {
 TEST(Servo, ExpBHoldsTheNewControlAsTheEstimatorInput) {
   // The model-based SSE (15) with B = [0; k_f/M]: u_c(k) and y_q(k) held over [t_k, t_{k+1}),
   // integrated by RK4 in absolute coordinates.
-  const auto d = make(design::Experiment::b, 10, 1, 120);
+  const auto d = make(design::Experiment::b, 10, 1, 120, rkse::DiscreteForm::paper);
   rkse::Servo<double> servo(d.coeffs);
   const rkse::test::SseContinuous ref{kKy, d.coeffs.estimator.l1, d.coeffs.estimator.l2, kKf / kM};
   Plant p;
@@ -118,6 +120,39 @@ TEST(Servo, ExpBHoldsTheNewControlAsTheEstimatorInput) {
     ASSERT_NEAR(servo.v_hat_mps(), x[1], 1e-9 * (1e-3 + std::fabs(x[1]))) << k;
     uc_prev = servo.u_c();
     yq_prev = count * 10.0;
+    p.advance(servo.u());
+  }
+}
+
+TEST(Servo, ExpBCurrentFormPredictsWithTheHeldControlAndCorrectsWithTheNewCount) {
+  // The same servo in the current form, against a predict-correct loop written out here in
+  // absolute coordinates: x- = Phi_r x + Gamma_r (k_f/M) u_c(k-1), x = x- + K (y_q(k) - y-), with K
+  // from the pole equations 1 - k1 = exp(-l1 T), k_y T k2 = 1 - 2 exp(-l1 T / 2) cos(w_d T) + exp(-l1 T).
+  const auto d = make(design::Experiment::b, 10, 1, 120, rkse::DiscreteForm::current);
+  rkse::Servo<double> servo(d.coeffs);
+  const double l1 = d.coeffs.estimator.l1, l2 = d.coeffs.estimator.l2;
+  const double wd = std::sqrt(4 * kKy * l2 - l1 * l1) / 2;
+  const double k1 = 1 - std::exp(-l1 * kTs);
+  const double k2 = (1 - 2 * std::exp(-l1 * kTs / 2) * std::cos(wd * kTs) + std::exp(-l1 * kTs)) / (kKy * kTs);
+  Plant p;
+  p.y_um = 3;
+  double y = 0, v = 0, uc_prev = 0;
+  for (int k = 0; k < 3000; ++k) {
+    const Count count = rkse::quantize_count(p.y_um, 10.0);
+    servo.step(count, 0.0, 100 * std::sin(kW0 * k * kTs));
+    if (k == 0) {
+      y = count * 10.0;
+      v = 0;
+    } else {
+      const double b = kKf / kM * uc_prev;
+      const double ym = y + kKy * (v * kTs + b * kTs * kTs / 2), vm = v + b * kTs;
+      const double r = count * 10.0 - ym;
+      y = ym + k1 * r;
+      v = vm + k2 * r;
+    }
+    ASSERT_NEAR(servo.y_hat_um(), y, 1e-9 * (1 + std::fabs(y))) << k;
+    ASSERT_NEAR(servo.v_hat_mps(), v, 1e-8 * (1e-3 + std::fabs(v))) << k;
+    uc_prev = servo.u_c();
     p.advance(servo.u());
   }
 }

@@ -138,6 +138,7 @@ TEST(EstimatorComparisonSingle, RowsMatchAnIndependentRunOfEachEstimator) {
   ks.resolution_um = s.encoder.resolution_um;
   ks.step_s = s.loop.estimator_period_s;
   ks.reset_interval_s = 50e-6;
+  ks.form = rkse::DiscreteForm::paper;  // the comparison runs the paper form here
   const auto paper = design::design_kinematic(ks).coeffs;
   ks.direction = design::ResetDirection::balanced_lyapunov;
   const auto balanced = design::design_kinematic(ks).coeffs;

@@ -1,6 +1,7 @@
 // Design of the kinematic estimators (SSE/RKSE) of Zheng & Fu (2009), Section V.
 #pragma once
 #include <complex>
+#include <string>
 #include <vector>
 
 #include "rkse/design/linalg.hpp"
@@ -29,6 +30,14 @@ enum class ResetDirection {
   position_only,
 };
 
+/// rkse::DiscreteForm and rkse::TransitionRule (kinematic_estimator.hpp) by name, for the CLI,
+/// scenario files and JSON: "paper" | "current", "boundary" | "if_outside". parse_* throw
+/// DesignError(parameter, ...) listing the accepted names.
+const char* form_name(DiscreteForm f);
+DiscreteForm parse_form(const std::string& parameter, const std::string& name);
+const char* transition_name(TransitionRule t);
+TransitionRule parse_transition(const std::string& parameter, const std::string& name);
+
 struct KinematicSpec {
   double bandwidth_hz = 30;     // f_n of eq. (33)
   double zeta = 0.707;          // eq. (33)
@@ -40,6 +49,11 @@ struct KinematicSpec {
   double step_s = 50e-6;        // nominal sample period
   double reset_interval_s = 0;  // saturation reset interval T; 0 = every sample
   ResetDirection direction = ResetDirection::paper_lyapunov;
+  /// current: predict with the kinematic model, correct with the newest count, poles at
+  /// exp(lambda h) (the default for users); paper: the continuous estimator integrated exactly
+  /// with the count held (the paper's, kept for the reproduction). docs/estimators.md.
+  DiscreteForm form = DiscreteForm::current;
+  TransitionRule transition = TransitionRule::boundary;  // the RKSE's transition reset (26)
 };
 
 struct KinematicDesign {
@@ -49,14 +63,18 @@ struct KinematicDesign {
   Eigen::Matrix2d p;     // eq. (18) (for paper_lyapunov; the balanced P mapped back otherwise)
   Eigen::Vector2d h;     // eq. (17)
   std::vector<std::complex<double>> ae_eigenvalues;
-  Eigen::Matrix2d phi;   // expm(A_e h)
-  Eigen::Matrix2d gamma; // ZOH input matrix for [u; y_q]
+  Eigen::Matrix2d phi;   // error dynamics over h: expm(A_e h) (paper) or (I - K C) Phi_r (current)
+  Eigen::Matrix2d gamma; // input matrix for [u(k-1); y_q]: y_q(k-1) in the paper form, y_q(k) (= K) in the current form
+  Eigen::Vector2d k{0, 0};  // current form: the correction gain K; zero in the paper form
+  std::vector<std::complex<double>> phi_eigenvalues;  // of phi: exp(lambda_i h) in both forms
   EstimatorCoeffs<double> coeffs;  // what the real-time core consumes
 };
 
 /// Validates the spec (bandwidth > 0, 0 < zeta, finite positive k_y, Delta, step, T >= 0, and
-/// T a whole multiple of the step), computes L, checks A_e is Hurwitz, solves (18), forms H (17)
-/// and the ZOH matrices. Throws DesignError naming the offending parameter.
+/// T a whole multiple of the step), computes L, checks A_e is Hurwitz, forms the discrete
+/// matrices of the chosen form, solves the Lyapunov equation ((18) for the paper form, its
+/// discrete analogue Phi^T P Phi - P + I = 0 for the current form), forms H (17). Throws
+/// DesignError naming the offending parameter.
 KinematicDesign design_kinematic(const KinematicSpec& spec);
 
 /// The coefficients converted to float for a float core.

@@ -32,6 +32,19 @@ MatrixXd lyapunov(const MatrixXd& a, const MatrixXd& q);
 /// ||A^T P + P A + Q||_F / (2 ||A||_F ||P||_F + ||Q||_F).
 double lyapunov_residual(const MatrixXd& a, const MatrixXd& p, const MatrixXd& q);
 
+/// All eigenvalues with modulus < 1 - margin.
+bool is_schur(const MatrixXd& a, double margin = 0.0);
+
+/// Discrete Lyapunov equation A^T P A - P + Q = 0 (the analogue of eq. (18) for the error dynamics
+/// of a discrete-time estimator), solved like lyapunov() as the balanced Kronecker system
+/// (A^T (x) A^T - I) vec(P) = -vec(Q); unique when no two eigenvalues multiply to 1, which holds
+/// for a Schur-stable A (then P > 0 for Q > 0); otherwise DesignError naming "A". Symmetrised;
+/// the relative residual is checked against 1e-9.
+MatrixXd dlyapunov(const MatrixXd& a, const MatrixXd& q);
+
+/// ||A^T P A - P + Q||_F / (||A||_F^2 ||P||_F + ||P||_F + ||Q||_F).
+double dlyapunov_residual(const MatrixXd& a, const MatrixXd& p, const MatrixXd& q);
+
 /// Matrix exponential (Eigen's scaling and squaring Pade, unsupported/MatrixFunctions).
 MatrixXd expm(const MatrixXd& a);
 

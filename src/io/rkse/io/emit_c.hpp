@@ -78,6 +78,14 @@ class CWriter {
   int depth_ = 1;
 };
 
+// The C spelling (rkse/estimator_fields.h) of an enumeration field's value.
+inline const char* choice_symbol(DiscreteForm f) {
+  return f == DiscreteForm::current ? "RKSE_FORM_CURRENT" : "RKSE_FORM_PAPER";
+}
+inline const char* choice_symbol(TransitionRule t) {
+  return t == TransitionRule::if_outside ? "RKSE_TRANSITION_IF_OUTSIDE" : "RKSE_TRANSITION_BOUNDARY";
+}
+
 inline bool is_identifier(const std::string& s) {
   if (s.empty() || (s[0] >= '0' && s[0] <= '9')) return false;
   for (char c : s)
@@ -140,18 +148,20 @@ inline void emit_c_header(const design::ServoDesign& d, bool use_float, std::ost
   w.scalar("delta_um", c.position_dob.delta_um);
   w.scalar("step_s", c.position_dob.step_s);
   w.close();
-  w.open("estimator: L eq. (33), H eq. (17), Phi = expm(A_e h), Gamma = ZOH input column");
-  w.scalar("ky", c.estimator.ky);
-  w.scalar("b", c.estimator.b);
-  w.scalar("l1", c.estimator.l1);
-  w.scalar("l2", c.estimator.l2);
-  w.scalar("h1", c.estimator.h1);
-  w.scalar("h2", c.estimator.h2);
-  w.scalar("delta_um", c.estimator.delta_um);
-  w.scalar("step_s", c.estimator.step_s);
-  w.matrix("phi", c.estimator.phi);
-  w.vector("gamma_u", c.estimator.gamma_u);
-  w.scalar("reset_interval_s", c.estimator.reset_interval_s);
+  w.open(c.estimator.form == DiscreteForm::current
+             ? "estimator (current form): L eq. (33), H eq. (17), Phi = (I - K C) Phi_r, Gamma = (I - K C) Gamma_r, K"
+             : "estimator (paper form): L eq. (33), H eq. (17), Phi = expm(A_e h), Gamma = ZOH input column");
+  // The field list of rkse/estimator_fields.h, in its order.
+  const EstimatorCoeffs<double>& e = c.estimator;
+#define RKSE_EMIT_SCALAR(field, def, doc) w.scalar(#field, e.field);
+#define RKSE_EMIT_VECTOR(field, n, doc) w.vector(#field, e.field);
+#define RKSE_EMIT_MATRIX(field, n, doc) w.matrix(#field, e.field);
+#define RKSE_EMIT_CHOICE(field, type, def, doc) w.integer(#field, 0, detail_emit::choice_symbol(e.field));
+  RKSE_ESTIMATOR_COEFF_FIELDS(RKSE_EMIT_SCALAR, RKSE_EMIT_VECTOR, RKSE_EMIT_MATRIX, RKSE_EMIT_CHOICE)
+#undef RKSE_EMIT_SCALAR
+#undef RKSE_EMIT_VECTOR
+#undef RKSE_EMIT_MATRIX
+#undef RKSE_EMIT_CHOICE
   w.close();
   w.integer("reset_mode", 0, c.reset_mode == ResetMode::reset ? "RKSE_RESET" : "RKSE_RESET_NONE");
   w.integer("estimator_input", 0,
