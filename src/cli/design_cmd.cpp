@@ -22,6 +22,7 @@ namespace {
 struct EstimatorFlags {
   double bandwidth_hz = 30, zeta = 0.707, resolution_um = 10, ky = 1e6, reset_interval_s = 0;
   std::string direction = "paper";
+  std::string form = "current", transition = "boundary";
 };
 
 void add_estimator_flags(CLI::App* cmd, EstimatorFlags& f) {
@@ -33,6 +34,13 @@ void add_estimator_flags(CLI::App* cmd, EstimatorFlags& f) {
       ->check(NonNegativeFinite)->capture_default_str();
   cmd->add_option("--reset-direction", f.direction, "RKSE reset direction H: paper (eq. 17-18), balanced, position")
       ->check(CLI::IsMember({"paper", "balanced", "position"}))->capture_default_str();
+  cmd->add_option("--discrete-form", f.form,
+                  "current: predict with a_m, correct with the newest count (poles exp(lambda h)); paper: the "
+                  "continuous estimator (15) over each period with the count held (docs/estimators.md)")
+      ->check(CLI::IsMember({"current", "paper"}))->capture_default_str();
+  cmd->add_option("--transition-reset", f.transition,
+                  "RKSE transition reset (26): boundary (the paper's) or if_outside (only an estimate not yet in the new cell)")
+      ->check(CLI::IsMember({"boundary", "if_outside"}))->capture_default_str();
 }
 
 design::KinematicSpec spec_from(const EstimatorFlags& f, double step_s) {
@@ -46,6 +54,8 @@ design::KinematicSpec spec_from(const EstimatorFlags& f, double step_s) {
   s.direction = f.direction == "balanced"   ? design::ResetDirection::balanced_lyapunov
                 : f.direction == "position" ? design::ResetDirection::position_only
                                             : design::ResetDirection::paper_lyapunov;
+  s.form = design::parse_form("discrete_form", f.form);
+  s.transition = design::parse_transition("transition_reset", f.transition);
   return s;
 }
 
@@ -59,10 +69,21 @@ nlohmann::json matrix_json(const Eigen::MatrixXd& m) {
   return rows;
 }
 
+// The paper form prints what it printed before the current form existed (byte for byte, tested);
+// the current form adds its keys (discrete_form, K, eig(Phi), the transition rule).
 void print_design(const design::KinematicDesign& d, bool json) {
+  const bool current = d.spec.form == DiscreteForm::current;
+  const bool extra = current || d.spec.transition != TransitionRule::boundary;
   if (json) {
     nlohmann::json j;
-    j["equations"] = "Zheng & Fu 2009: L eq. (33), P eq. (18), H eq. (17), Phi/Gamma ZOH of eq. (15)";
+    j["equations"] = current ? "Zheng & Fu 2009: L eq. (33), H eq. (17) with P from Phi^T P Phi - P + I = 0 (discrete (18)); "
+                               "current form: x-(k) = Phi_r x(k-1) + Gamma_r a_m(k-1), x(k) = x-(k) + K (y_q(k) - y-(k)), "
+                               "eig((I - K C) Phi_r) = exp(lambda(A_e) h)"
+                             : "Zheng & Fu 2009: L eq. (33), P eq. (18), H eq. (17), Phi/Gamma ZOH of eq. (15)";
+    if (extra) {
+      j["discrete_form"] = design::form_name(d.spec.form);
+      j["transition_reset"] = design::transition_name(d.spec.transition);
+    }
     j["units"] = {{"y", "um"}, {"v", "m/s"}, {"a_m", "m/s^2"}, {"t", "s"}};
     j["bandwidth_hz"] = d.spec.bandwidth_hz;
     j["zeta"] = d.spec.zeta;
@@ -79,7 +100,15 @@ void print_design(const design::KinematicDesign& d, bool json) {
     j["Ae_eigenvalues"] = ev;
     j["Phi"] = matrix_json(d.phi);
     j["Gamma"] = matrix_json(d.gamma);
-    j["Gamma_inputs"] = {"a_m", "y_q"};
+    if (current) {
+      j["Gamma_inputs"] = {"a_m(k-1)", "y_q(k)"};
+      j["K"] = {d.k(0), d.k(1)};
+      nlohmann::json pe = nlohmann::json::array();
+      for (const auto& l : d.phi_eigenvalues) pe.push_back({l.real(), l.imag()});
+      j["Phi_eigenvalues"] = pe;
+    } else {
+      j["Gamma_inputs"] = {"a_m", "y_q"};
+    }
     std::cout << std::setw(2) << j << '\n';
     return;
   }
@@ -91,11 +120,20 @@ void print_design(const design::KinematicDesign& d, bool json) {
             << "  L (33)      = [" << d.l(0) << ", " << d.l(1) << "]\n"
             << "  eig(A_e)    = ";
   for (const auto& l : d.ae_eigenvalues) std::cout << l.real() << (l.imag() < 0 ? " - " : " + ") << std::fabs(l.imag()) << "i  ";
-  std::cout << "\n  P (18)      = [[" << d.p(0, 0) << ", " << d.p(0, 1) << "], [" << d.p(1, 0) << ", " << d.p(1, 1) << "]]\n"
+  if (extra)
+    std::cout << "\n  form        = " << design::form_name(d.spec.form) << ", transition reset "
+              << design::transition_name(d.spec.transition);
+  std::cout << (current ? "\n  P (dlyap)   = [[" : "\n  P (18)      = [[") << d.p(0, 0) << ", " << d.p(0, 1) << "], [" << d.p(1, 0)
+            << ", " << d.p(1, 1) << "]]\n"
             << "  H (17)      = [" << d.h(0) << ", " << d.h(1) << "]\n"
             << "  Phi         = [[" << d.phi(0, 0) << ", " << d.phi(0, 1) << "], [" << d.phi(1, 0) << ", " << d.phi(1, 1) << "]]\n"
             << "  Gamma       = [[" << d.gamma(0, 0) << ", " << d.gamma(0, 1) << "], [" << d.gamma(1, 0) << ", " << d.gamma(1, 1)
-            << "]]  (columns: a_m, y_q)\n";
+            << (current ? "]]  (columns: a_m(k-1), y_q(k))\n" : "]]  (columns: a_m, y_q)\n");
+  if (current) {
+    std::cout << "  K           = [" << d.k(0) << ", " << d.k(1) << "]\n  eig(Phi)    = ";
+    for (const auto& l : d.phi_eigenvalues) std::cout << l.real() << (l.imag() < 0 ? " - " : " + ") << std::fabs(l.imag()) << "i  ";
+    std::cout << "(= exp(eig(A_e) h))\n";
+  }
 }
 
 }  // namespace

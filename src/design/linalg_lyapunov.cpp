@@ -33,7 +33,7 @@ MatrixXd solve_kronecker(const MatrixXd& k, const MatrixXd& qb) {
     x += lu.solve(r.cast<double>());
   }
   MatrixXd pb = Eigen::Map<const MatrixXd>(x.data(), n, n);
-  pb = 0.5 * (pb + pb.transpose());
+  pb = (0.5 * (pb + pb.transpose())).eval();  // eval: the transpose must not read half-written entries
   return pb;
 }
 

@@ -144,6 +144,9 @@ std::vector<Field> fields(Scenario& s) {
   }
   v.push_back(real("estimator", "bandwidth_hz", &s.estimator.bandwidth_hz, C::positive));
   v.push_back(real("estimator", "zeta", &s.estimator.zeta, C::positive));
+  // The names in the order of the enumerators (rkse::DiscreteForm, rkse::TransitionRule).
+  v.push_back(choice("estimator", "discrete_form", &s.estimator.form, {"paper", "current"}));
+  v.push_back(choice("estimator", "transition_reset", &s.estimator.transition, {"boundary", "if_outside"}));
   return v;
 }
 

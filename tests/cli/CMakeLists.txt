@@ -4,3 +4,5 @@ add_test(NAME cli_bad_inputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_table.
 add_executable(rkse_io_tests replay_test.cpp)
 target_link_libraries(rkse_io_tests PRIVATE rkse_studies GTest::gtest_main rkse_warnings)
 gtest_discover_tests(rkse_io_tests DISCOVERY_TIMEOUT 60)
+add_test(NAME cli_paper_form_golden COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/paper_form_golden.sh $<TARGET_FILE:rkse>
+  ${CMAKE_CURRENT_SOURCE_DIR}/golden ${CMAKE_CURRENT_BINARY_DIR}/paper_form_work)

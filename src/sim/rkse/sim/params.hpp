@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "rkse/kinematic_estimator.hpp"  // DiscreteForm, TransitionRule
+
 namespace rkse::sim {
 
 inline constexpr double kPi = 3.141592653589793238462643383279;
@@ -166,6 +168,10 @@ struct ControllerParams {
 struct EstimatorParams {
   double bandwidth_hz = 30.0;  // f_n of eq. (33)
   double zeta = 0.707;         // zeta of eq. (33)
+  /// How the studies discretise the SSE/RKSE (docs/estimators.md, "Discrete-time forms"). The
+  /// paper setup keeps the paper's form; rkse::design's own default (for users) is current.
+  DiscreteForm form = DiscreteForm::paper;
+  TransitionRule transition = TransitionRule::boundary;  // the RKSE's transition reset (26)
 };
 
 /// Sensor and timing faults injected by the simulator (docs/simulator.md, "Faults"). Each acts
