@@ -71,8 +71,11 @@ void run(benchmark::State& state, E& e) {
   state.SetItemsProcessed(state.iterations());
 }
 
-rkse::EstimatorCoeffs<double> kinematic_coeffs() {
+// sse / rkse: the paper's discrete form (as measured before the current form existed);
+// sse_current / rkse_current: the current form, rkse's default.
+rkse::EstimatorCoeffs<double> kinematic_coeffs(rkse::DiscreteForm form = rkse::DiscreteForm::paper) {
   design::KinematicSpec s;
+  s.form = form;
   s.bandwidth_hz = 30;
   s.resolution_um = kDelta;
   s.step_s = kStep;
@@ -110,14 +113,14 @@ auto coeffs(const rkse::DiffCoeffs<double>& c) {
   else return c;
 }
 
-template <class S>
+template <class S, rkse::DiscreteForm F = rkse::DiscreteForm::paper>
 void BM_Sse(benchmark::State& state) {
-  rkse::KinematicEstimator<S> e(coeffs<S>(kinematic_coeffs()), rkse::ResetMode::none);
+  rkse::KinematicEstimator<S> e(coeffs<S>(kinematic_coeffs(F)), rkse::ResetMode::none);
   run<S>(state, e);
 }
-template <class S>
+template <class S, rkse::DiscreteForm F = rkse::DiscreteForm::paper>
 void BM_Rkse(benchmark::State& state) {
-  rkse::KinematicEstimator<S> e(coeffs<S>(kinematic_coeffs()), rkse::ResetMode::reset);
+  rkse::KinematicEstimator<S> e(coeffs<S>(kinematic_coeffs(F)), rkse::ResetMode::reset);
   run<S>(state, e);
 }
 // RKSE behind the sensor guard (the fault study's checks); Tracker: plus the 250 Hz encoder-only
@@ -171,6 +174,11 @@ using rkse::KalmanGainMode;
   benchmark::RegisterBenchmark("BM_Step/sse/double", BM_Sse<double>);
   benchmark::RegisterBenchmark("BM_Step/rkse/float", BM_Rkse<float>);
   benchmark::RegisterBenchmark("BM_Step/rkse/double", BM_Rkse<double>);
+  constexpr auto kCurrent = rkse::DiscreteForm::current;
+  benchmark::RegisterBenchmark("BM_Step/sse_current/float", BM_Sse<float, kCurrent>);
+  benchmark::RegisterBenchmark("BM_Step/sse_current/double", BM_Sse<double, kCurrent>);
+  benchmark::RegisterBenchmark("BM_Step/rkse_current/float", BM_Rkse<float, kCurrent>);
+  benchmark::RegisterBenchmark("BM_Step/rkse_current/double", BM_Rkse<double, kCurrent>);
   benchmark::RegisterBenchmark("BM_Step/rkse_guarded/float", BM_RkseGuarded<float, false>);
   benchmark::RegisterBenchmark("BM_Step/rkse_guarded/double", BM_RkseGuarded<double, false>);
   benchmark::RegisterBenchmark("BM_Step/rkse_guarded_tracker/float", BM_RkseGuarded<float, true>);

@@ -68,9 +68,10 @@ struct ServoLoop {
 };
 
 template <class S>
-void run_servo(rkse::design::Experiment exp, int n) {
+void run_servo(rkse::design::Experiment exp, int n, rkse::DiscreteForm form = rkse::DiscreteForm::current) {
   rkse::design::ServoSpec spec;
   spec.experiment = exp;
+  spec.estimator.form = form;
   const auto d = rkse::design::design_servo(spec);
   std::unique_ptr<ServoLoop<S>> loop;  // on the heap: the loop holds a 4096-sample reference
   if constexpr (std::is_same<S, float>::value) loop = std::make_unique<ServoLoop<S>>(rkse::design::to_float(d.coeffs));
@@ -89,8 +90,13 @@ int main(int argc, char** argv) {
   }
   const int n = 1000000;
   const char* which = argc > 1 ? argv[1] : "none";
+  // sse, rkse, rkse_guarded*: the paper's discrete form (the figures of docs/performance.md before
+  // the current form existed); sse_current, rkse_current: the current form (rkse's default).
   design::KinematicSpec ks;
   ks.bandwidth_hz = 30;
+  ks.form = rkse::DiscreteForm::paper;
+  design::KinematicSpec kc = ks;
+  kc.form = rkse::DiscreteForm::current;
   design::KalmanSpec kk;
   kk.accel_noise_psd_m2ps3 = design::accel_psd_from_sample_std(0.5, 50e-6);
   if (!std::strcmp(which, "none")) {
@@ -101,6 +107,12 @@ int main(int argc, char** argv) {
     run_steps(e, n);
   } else if (!std::strcmp(which, "rkse")) {
     rkse::KinematicEstimator<double> e(design::design_kinematic(ks).coeffs, rkse::ResetMode::reset);
+    run_steps(e, n);
+  } else if (!std::strcmp(which, "sse_current")) {
+    rkse::KinematicEstimator<double> e(design::design_kinematic(kc).coeffs, rkse::ResetMode::none);
+    run_steps(e, n);
+  } else if (!std::strcmp(which, "rkse_current")) {
+    rkse::KinematicEstimator<double> e(design::design_kinematic(kc).coeffs, rkse::ResetMode::reset);
     run_steps(e, n);
   } else if (!std::strcmp(which, "rkse_guarded") || !std::strcmp(which, "rkse_guarded_tracker")) {
     // The fault study's guard: glitch, re-anchor, stuck and dropout checks; "_tracker" adds the
@@ -133,6 +145,8 @@ int main(int argc, char** argv) {
     run_servo<double>(rkse::design::Experiment::a, n);
   } else if (!std::strcmp(which, "servo_a_float")) {
     run_servo<float>(rkse::design::Experiment::a, n);
+  } else if (!std::strcmp(which, "servo_a_paper")) {
+    run_servo<double>(rkse::design::Experiment::a, n, rkse::DiscreteForm::paper);
   } else if (!std::strcmp(which, "servo_b")) {
     run_servo<double>(rkse::design::Experiment::b, n);
   } else if (!std::strcmp(which, "servo_b_float")) {

@@ -138,8 +138,35 @@ def fig12(out):
     save(fig, os.path.join(out, "fig12.png"))
 
 
+def fig_rates(out):
+    """RMS(e_y) / Delta against the cells moved per estimator sample (|v| h / Delta) over every
+    scenario of the estimator comparison (rates.csv)."""
+    with open(os.path.join(out, "rates.csv"), newline="") as f:
+        rows = list(csv.DictReader(f))
+    fig, ax = plt.subplots(figsize=(7.5, 4.6))
+    styles = (("quantizer_rms_um", "raw encoder", "k", "x"), ("sse_rms_um", "sse (paper form)", "r", "v"),
+              ("rkse_rms_um", "rkse (paper form)", "m", "s"), ("kkf_rms_um", "kkf", "g", "^"),
+              ("sse_current_rms_um", "sse (current form)", "orange", "D"),
+              ("rkse_current_rms_um", "rkse (current form)", "b", "o"))
+    floor = 1e-3  # the 1 us scenarios move < 0.01 cells per sample: drawn at this abscissa
+    for key, label, color, marker in styles:
+        pts = sorted((max(float(r["cells_per_sample"]), floor), float(r[key]) / float(r["resolution_um"]))
+                     for r in rows if r[key])
+        ax.loglog([p[0] for p in pts], [p[1] for p in pts], linestyle="none", marker=marker, color=color,
+                  label=label, alpha=0.8, markersize=5, markerfacecolor="none" if marker in "sDo" else color)
+    ax.set_xlabel("|v| h / Delta: encoder cells moved per estimator sample (max over the window)")
+    ax.set_ylabel("RMS(e_y) / Delta")
+    ax.set_title("Estimators against speed and sample rate (estimators.json, every scenario)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    save(fig, os.path.join(out, "fig_rates.png"))
+
+
 if __name__ == "__main__":
     out_dir = sys.argv[1]
     for name, draw in (("fig8", fig8), ("fig9", fig9), ("fig10", fig10), ("fig11", fig11), ("fig12", fig12)):
         if os.path.exists(os.path.join(out_dir, name + ".csv")):
             draw(out_dir)
+    if os.path.exists(os.path.join(out_dir, "rates.csv")):
+        fig_rates(out_dir)

@@ -22,7 +22,7 @@ namespace {
 struct EstimatorFlags {
   double bandwidth_hz = 30, zeta = 0.707, resolution_um = 10, ky = 1e6, reset_interval_s = 0;
   std::string direction = "paper";
-  std::string form = "current", transition = "boundary";
+  std::string form = "current", transition;  // transition empty: the form's default
 };
 
 void add_estimator_flags(CLI::App* cmd, EstimatorFlags& f) {
@@ -39,8 +39,9 @@ void add_estimator_flags(CLI::App* cmd, EstimatorFlags& f) {
                   "continuous estimator (15) over each period with the count held (docs/estimators.md)")
       ->check(CLI::IsMember({"current", "paper"}))->capture_default_str();
   cmd->add_option("--transition-reset", f.transition,
-                  "RKSE transition reset (26): boundary (the paper's) or if_outside (only an estimate not yet in the new cell)")
-      ->check(CLI::IsMember({"boundary", "if_outside"}))->capture_default_str();
+                  "RKSE transition reset (26): boundary (the paper's; default of the paper form) or if_outside (only an "
+                  "estimate not yet in the new cell is moved; default of the current form)")
+      ->check(CLI::IsMember({"boundary", "if_outside"}));
 }
 
 design::KinematicSpec spec_from(const EstimatorFlags& f, double step_s) {
@@ -55,7 +56,7 @@ design::KinematicSpec spec_from(const EstimatorFlags& f, double step_s) {
                 : f.direction == "position" ? design::ResetDirection::position_only
                                             : design::ResetDirection::paper_lyapunov;
   s.form = design::parse_form("discrete_form", f.form);
-  s.transition = design::parse_transition("transition_reset", f.transition);
+  if (!f.transition.empty()) s.transition = design::parse_transition("transition_reset", f.transition);
   return s;
 }
 
@@ -73,7 +74,7 @@ nlohmann::json matrix_json(const Eigen::MatrixXd& m) {
 // the current form adds its keys (discrete_form, K, eig(Phi), the transition rule).
 void print_design(const design::KinematicDesign& d, bool json) {
   const bool current = d.spec.form == DiscreteForm::current;
-  const bool extra = current || d.spec.transition != TransitionRule::boundary;
+  const bool extra = current || d.spec.transition != TransitionRule::boundary;  // (set by the design)
   if (json) {
     nlohmann::json j;
     j["equations"] = current ? "Zheng & Fu 2009: L eq. (33), H eq. (17) with P from Phi^T P Phi - P + I = 0 (discrete (18)); "
@@ -82,7 +83,7 @@ void print_design(const design::KinematicDesign& d, bool json) {
                              : "Zheng & Fu 2009: L eq. (33), P eq. (18), H eq. (17), Phi/Gamma ZOH of eq. (15)";
     if (extra) {
       j["discrete_form"] = design::form_name(d.spec.form);
-      j["transition_reset"] = design::transition_name(d.spec.transition);
+      j["transition_reset"] = design::transition_name(*d.spec.transition);
     }
     j["units"] = {{"y", "um"}, {"v", "m/s"}, {"a_m", "m/s^2"}, {"t", "s"}};
     j["bandwidth_hz"] = d.spec.bandwidth_hz;
@@ -122,7 +123,7 @@ void print_design(const design::KinematicDesign& d, bool json) {
   for (const auto& l : d.ae_eigenvalues) std::cout << l.real() << (l.imag() < 0 ? " - " : " + ") << std::fabs(l.imag()) << "i  ";
   if (extra)
     std::cout << "\n  form        = " << design::form_name(d.spec.form) << ", transition reset "
-              << design::transition_name(d.spec.transition);
+              << design::transition_name(*d.spec.transition);
   std::cout << (current ? "\n  P (dlyap)   = [[" : "\n  P (18)      = [[") << d.p(0, 0) << ", " << d.p(0, 1) << "], [" << d.p(1, 0)
             << ", " << d.p(1, 1) << "]]\n"
             << "  H (17)      = [" << d.h(0) << ", " << d.h(1) << "]\n"

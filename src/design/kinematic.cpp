@@ -42,7 +42,13 @@ TransitionRule parse_transition(const std::string& parameter, const std::string&
   throw DesignError(parameter, "= '" + name + "': must be boundary or if_outside");
 }
 
-KinematicDesign design_kinematic(const KinematicSpec& spec) {
+TransitionRule default_transition(DiscreteForm form) {
+  return form == DiscreteForm::current ? TransitionRule::if_outside : TransitionRule::boundary;
+}
+
+KinematicDesign design_kinematic(const KinematicSpec& spec_in) {
+  KinematicSpec spec = spec_in;
+  spec.transition = spec_in.transition.value_or(default_transition(spec_in.form));
   require_positive("ky", spec.ky);
   require_finite("b", spec.b);
   require_positive("resolution_um", spec.resolution_um);
@@ -73,7 +79,7 @@ KinematicDesign design_kinematic(const KinematicSpec& spec) {
   d.ae_eigenvalues = eigenvalues(d.a_e);
   if (spec.form != DiscreteForm::paper && spec.form != DiscreteForm::current)
     throw DesignError("discrete_form", "is not paper or current");
-  if (spec.transition != TransitionRule::boundary && spec.transition != TransitionRule::if_outside)
+  if (*spec.transition != TransitionRule::boundary && *spec.transition != TransitionRule::if_outside)
     throw DesignError("transition_reset", "is not boundary or if_outside");
   // The discrete error dynamics d.phi and the inputs of the chosen form.
   if (spec.form == DiscreteForm::paper) {
@@ -137,7 +143,7 @@ KinematicDesign design_kinematic(const KinematicSpec& spec) {
   k.form = spec.form;
   k.k1 = d.k(0);
   k.k2 = d.k(1);
-  k.transition = spec.transition;
+  k.transition = *spec.transition;
   return d;
 }
 

@@ -83,16 +83,36 @@ ReferenceSample Reference::at(double t) const noexcept {
       r.y_um += p_.amplitude_um * s;
       r.v_mps = p_.amplitude_um * 1e-6 * w * c;
       r.a_mps2 = -p_.amplitude_um * 1e-6 * w * w * s;
+      if (p_.amplitude2_um != 0) {
+        const double w2 = kTwoPi * p_.frequency2_hz;
+        const double ph2 = w2 * t + p_.phase2_rad;
+        const double s2 = std::sin(ph2);
+        r.y_um += p_.amplitude2_um * s2;
+        r.v_mps += p_.amplitude2_um * 1e-6 * w2 * std::cos(ph2);
+        r.a_mps2 -= p_.amplitude2_um * 1e-6 * w2 * w2 * s2;
+      }
       break;
     }
     case ReferenceKind::step:
       if (t >= p_.start_time_s) r.y_um += p_.step_um;
       break;
     case ReferenceKind::point_to_point: {
-      const SCurve::State s = move_.at(t - p_.start_time_s);
-      r.y_um += s.p_m * 1e6;
-      r.v_mps = s.v_mps;
-      r.a_mps2 = s.a_mps2;
+      double tau = t - p_.start_time_s;
+      double sign = 1, base_m = 0;
+      if (p_.reciprocate && tau > 0) {
+        // Legs of duration + dwell: even legs go out, odd legs come back from the target.
+        const double leg = move_.duration_s() + p_.dwell_s;
+        const double n = std::floor(tau / leg);
+        tau -= n * leg;
+        if (std::fmod(n, 2.0) != 0) {
+          sign = -1;
+          base_m = (p_.target_um - p_.offset_um) * 1e-6;
+        }
+      }
+      const SCurve::State s = move_.at(tau);
+      r.y_um += (base_m + sign * s.p_m) * 1e6;
+      r.v_mps = sign * s.v_mps;
+      r.a_mps2 = sign * s.a_mps2;
       break;
     }
     case ReferenceKind::none: break;

@@ -133,6 +133,15 @@ std::vector<Field> fields(Scenario& s) {
   v.push_back(real("reference", "max_velocity_mps", &r.max_velocity_mps, C::positive));
   v.push_back(real("reference", "max_acceleration_mps2", &r.max_acceleration_mps2, C::positive));
   v.push_back(real("reference", "max_jerk_mps3", &r.max_jerk_mps3, C::positive));
+  v.push_back(real("reference", "amplitude2_um", &r.amplitude2_um, C::finite));
+  v.push_back(real("reference", "frequency2_hz", &r.frequency2_hz, C::non_negative));
+  v.push_back(real("reference", "phase2_rad", &r.phase2_rad, C::finite));
+  {
+    Field f{"reference", "reciprocate", Kind::boolean};
+    f.b = &r.reciprocate;
+    v.push_back(f);
+  }
+  v.push_back(real("reference", "dwell_s", &r.dwell_s, C::non_negative));
   auto& c = s.controller;
   v.push_back(choice("controller", "kind", &c.kind, {"none", "pid"}));
   v.push_back(real("controller", "bandwidth_hz", &c.bandwidth_hz, C::positive));
@@ -146,7 +155,14 @@ std::vector<Field> fields(Scenario& s) {
   v.push_back(real("estimator", "zeta", &s.estimator.zeta, C::positive));
   // The names in the order of the enumerators (rkse::DiscreteForm, rkse::TransitionRule).
   v.push_back(choice("estimator", "discrete_form", &s.estimator.form, {"paper", "current"}));
-  v.push_back(choice("estimator", "transition_reset", &s.estimator.transition, {"boundary", "if_outside"}));
+  {
+    Field f{"estimator", "transition_reset", Kind::choice};
+    f.choices = {"form_default", "boundary", "if_outside"};  // 1 + the enumerator
+    auto* t = &s.estimator.transition;
+    f.set_choice = [t](int k) { *t = k == 0 ? std::nullopt : std::optional<TransitionRule>(static_cast<TransitionRule>(k - 1)); };
+    f.get_choice = [t]() { return t->has_value() ? 1 + static_cast<int>(**t) : 0; };
+    v.push_back(f);
+  }
   return v;
 }
 

@@ -237,7 +237,8 @@ design::ServoSpec closed_loop_servo_spec(const ClosedLoopConfig& cfg, const Prob
   sp.estimator.zeta = cfg.base.estimator.zeta;
   sp.estimator.resolution_um = p.resolution_um;
   sp.estimator.reset_interval_s = 0;                  // saturation reset every estimator sample
-  sp.estimator.form = DiscreteForm::paper;            // the paper's continuous-time estimator
+  sp.estimator.form = cfg.base.estimator.form;        // the scenario's ([estimator] discrete_form)
+  sp.estimator.transition = cfg.base.estimator.transition;
   sp.accel_dob.bandwidth_hz = cfg.accel_dob_bandwidth_hz;
   sp.position_dob.tau_s = p.variant.position_dob_tau_s;  // eq. (51)
   sp.imp.w0_rad_s = sim::kTwoPi * cfg.base.reference.frequency_hz;

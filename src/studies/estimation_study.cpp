@@ -48,7 +48,8 @@ struct Bank {
   std::vector<EstimatorCoeffs<double>> coeffs;  // one per bandwidth
 };
 
-Bank make_bank(const sim::Scenario& s, const std::vector<double>& grid) {
+// other: the other discrete form than the scenario's (its transition rule the form's default).
+Bank make_bank(const sim::Scenario& s, const std::vector<double>& grid, bool other = false) {
   Bank b;
   for (double bw : grid) {
     design::KinematicSpec spec;
@@ -57,14 +58,20 @@ Bank make_bank(const sim::Scenario& s, const std::vector<double>& grid) {
     spec.resolution_um = s.encoder.resolution_um;
     spec.step_s = s.loop.estimator_period_s;
     spec.reset_interval_s = kResetIntervalS;  // the paper's 50 us reset interval
-    spec.form = DiscreteForm::paper;          // the paper's continuous-time estimator
+    spec.form = s.estimator.form;             // the scenario's ([estimator] discrete_form; paper.toml: paper)
+    spec.transition = s.estimator.transition;
+    if (other) {
+      spec.form = s.estimator.form == DiscreteForm::paper ? DiscreteForm::current : DiscreteForm::paper;
+      spec.transition.reset();
+    }
     b.coeffs.push_back(design::design_kinematic(spec).coeffs);
   }
   return b;
 }
 
 struct JobResult {
-  std::vector<sim::ErrorStats> rkse_rms, sse_rms, rkse_max, sse_max;  // per bandwidth
+  std::vector<sim::ErrorStats> rkse_rms, sse_rms, rkse_max, sse_max;  // per bandwidth (and the
+                                                                     // other form's after them)
   sim::ErrorStats q_rms, q_max;
   bool ok = true;
 };
@@ -75,6 +82,7 @@ std::vector<sim::ErrorStats> stats_of(const std::vector<sim::ErrorAccumulator>& 
   return out;
 }
 
+// Every coefficient set of `bank` as RKSE and as SSE on one simulation of s.
 JobResult run_job(const sim::Scenario& s, const Bank& bank, const Reading& reading) {
   const std::size_t n = bank.coeffs.size();
   std::vector<KinematicEstimator<double>> rk, ss;
@@ -149,7 +157,12 @@ void fill_curve(Curve& c, const std::vector<const std::vector<sim::ErrorStats>*>
 std::vector<RowResult> run_estimation_sweep(const SweepConfig& cfg, const Reading& reading) {
   if (cfg.bandwidths_hz.empty() || cfg.seeds < 1 || cfg.r_um.empty())
     throw std::invalid_argument("estimation sweep: empty bandwidth grid, seeds or amplitudes");
-  const Bank bank = make_bank(job_scenario(cfg, reading, cfg.r_um[0], cfg.first_seed), cfg.bandwidths_hz);
+  Bank bank = make_bank(job_scenario(cfg, reading, cfg.r_um[0], cfg.first_seed), cfg.bandwidths_hz);
+  const std::size_t n_bw = bank.coeffs.size();
+  if (cfg.other_form) {  // one bank: the other form's coefficients after the scenario form's
+    const Bank other = make_bank(job_scenario(cfg, reading, cfg.r_um[0], cfg.first_seed), cfg.bandwidths_hz, true);
+    bank.coeffs.insert(bank.coeffs.end(), other.coeffs.begin(), other.coeffs.end());
+  }
   const std::size_t n_jobs = cfg.r_um.size() * static_cast<std::size_t>(cfg.seeds);
   std::vector<JobResult> results(n_jobs);
   std::vector<std::string> errors(n_jobs);
@@ -192,8 +205,25 @@ std::vector<RowResult> run_estimation_sweep(const SweepConfig& cfg, const Readin
       q_max = std::max(q_max, j.q_max.max_abs);
       row.runs_ok = row.runs_ok && j.ok;
     }
-    fill_curve(row.rkse, rr, rm, cfg.bandwidths_hz);
-    fill_curve(row.sse, sr, sm, cfg.bandwidths_hz);
+    // Split each job's stats into the scenario form's bandwidths and the other form's.
+    std::vector<std::vector<sim::ErrorStats>> parts[4][2];  // rr, rm, sr, sm x (form, other)
+    const std::vector<const std::vector<sim::ErrorStats>*>* all[4] = {&rr, &rm, &sr, &sm};
+    for (int q = 0; q < 4; ++q)
+      for (const auto* v : *all[q]) {
+        parts[q][0].emplace_back(v->begin(), v->begin() + static_cast<std::ptrdiff_t>(n_bw));
+        if (cfg.other_form) parts[q][1].emplace_back(v->begin() + static_cast<std::ptrdiff_t>(n_bw), v->end());
+      }
+    auto ptrs = [](const std::vector<std::vector<sim::ErrorStats>>& v) {
+      std::vector<const std::vector<sim::ErrorStats>*> p;
+      for (const auto& x : v) p.push_back(&x);
+      return p;
+    };
+    fill_curve(row.rkse, ptrs(parts[0][0]), ptrs(parts[1][0]), cfg.bandwidths_hz);
+    fill_curve(row.sse, ptrs(parts[2][0]), ptrs(parts[3][0]), cfg.bandwidths_hz);
+    if (cfg.other_form) {
+      fill_curve(row.rkse_other, ptrs(parts[0][1]), ptrs(parts[1][1]), cfg.bandwidths_hz);
+      fill_curve(row.sse_other, ptrs(parts[2][1]), ptrs(parts[3][1]), cfg.bandwidths_hz);
+    }
     row.quantizer_rms_um = std::sqrt(q_ms / cfg.seeds);
     row.quantizer_max_um = q_max;
     rows.push_back(std::move(row));

@@ -13,6 +13,7 @@
 #include "rkse/design/kinematic.hpp"
 #include "rkse/diff_estimator.hpp"
 #include "rkse/io/atomic_file.hpp"
+#include "rkse/io/format.hpp"
 #include "rkse/kalman_estimator.hpp"
 #include "rkse/kinematic_estimator.hpp"
 #include "rkse/pf/design.hpp"
@@ -55,11 +56,35 @@ bool parse_r(const std::string& name, const std::string& prefix, double& r_um) {
   return true;
 }
 
-// The estimator names of the comparison, in the order of the rows.
+// The estimator names of the comparison, in the order of the rows. sse, rkse, rkse_balanced: the
+// paper's discrete form; *_current: the current form (its default transition rule, if_outside);
+// rkse_current_boundary: the current form with the paper's transition rule (26).
 const std::vector<std::string>& estimator_order() {
-  static const std::vector<std::string> names{"sse", "rkse", "rkse_balanced", "kkf", "kkf_tv", "pll", "diff", "pf"};
+  static const std::vector<std::string> names{"sse",           "sse_current",           "rkse",
+                                              "rkse_current",  "rkse_current_boundary", "rkse_balanced",
+                                              "rkse_balanced_current", "kkf", "kkf_tv", "pll", "diff", "pf"};
   return names;
 }
+
+bool is_kinematic(const std::string& name) { return name.rfind("sse", 0) == 0 || name.rfind("rkse", 0) == 0; }
+
+// "<base>@<k>k" -> (base, rate in Hz); no suffix: rate 0 (the paper's reading, 1 us).
+std::pair<std::string, double> split_rate(const std::string& name) {
+  const auto at = name.find('@');
+  if (at == std::string::npos) return {name, 0.0};
+  const std::string r = name.substr(at + 1);
+  if (r.size() < 2 || r.back() != 'k' || r.find_first_not_of("0123456789") != r.size() - 1 || r[0] == '0')
+    throw std::invalid_argument("estimator comparison: rate '" + r + "' of scenario '" + name + "' is not <kHz>k (e.g. 4k)");
+  return {name.substr(0, at), 1e3 * std::stod(r.substr(0, r.size() - 1))};
+}
+
+// The scenarios that exist only at a drive's rate (fast motion, where the rate matters).
+bool real_rate_only(const std::string& base) {
+  return base == "move20mm" || base == "vib150hz_res1um" || base == "stroke2mm_40hz";
+}
+
+// The saturation reset interval T: the paper's 50 us where the estimator runs faster, else every sample.
+double reset_interval(double h) { return h < kResetIntervalS * (1 - 1e-9) ? kResetIntervalS : 0.0; }
 
 struct Candidate {
   std::string estimator;
@@ -101,25 +126,41 @@ Bank make_bank(const ComparisonConfig& cfg, const sim::Scenario& s) {
     ResetMode mode;
     design::ResetDirection dir;
     const char* dir_name;
+    DiscreteForm form;
+    std::optional<TransitionRule> transition;
   };
-  for (const Kin& k : {Kin{"sse", ResetMode::none, design::ResetDirection::paper_lyapunov, "none"},
-                       Kin{"rkse", ResetMode::reset, design::ResetDirection::paper_lyapunov, "paper_lyapunov"},
-                       Kin{"rkse_balanced", ResetMode::reset, design::ResetDirection::balanced_lyapunov, "balanced_lyapunov"}}) {
+  using DF = DiscreteForm;
+  const std::optional<TransitionRule> by_form;  // the form's default
+  const double T = reset_interval(h);
+  for (const Kin& k :
+       {Kin{"sse", ResetMode::none, design::ResetDirection::paper_lyapunov, "none", DF::paper, by_form},
+        Kin{"sse_current", ResetMode::none, design::ResetDirection::paper_lyapunov, "none", DF::current, by_form},
+        Kin{"rkse", ResetMode::reset, design::ResetDirection::paper_lyapunov, "paper_lyapunov", DF::paper, by_form},
+        Kin{"rkse_current", ResetMode::reset, design::ResetDirection::paper_lyapunov, "paper_lyapunov", DF::current, by_form},
+        Kin{"rkse_current_boundary", ResetMode::reset, design::ResetDirection::paper_lyapunov, "paper_lyapunov", DF::current,
+            TransitionRule::boundary},
+        Kin{"rkse_balanced", ResetMode::reset, design::ResetDirection::balanced_lyapunov, "balanced_lyapunov", DF::paper, by_form},
+        Kin{"rkse_balanced_current", ResetMode::reset, design::ResetDirection::balanced_lyapunov, "balanced_lyapunov",
+            DF::current, by_form}}) {
     for (double bw : cfg.bandwidths_hz) {
       design::KinematicSpec spec;
       spec.bandwidth_hz = bw;
       spec.zeta = s.estimator.zeta;
       spec.resolution_um = delta;
       spec.step_s = h;
-      spec.reset_interval_s = kResetIntervalS;
+      spec.reset_interval_s = T;
       spec.direction = k.dir;
-      spec.form = DiscreteForm::paper;
-      b.kin_c.push_back(design::design_kinematic(spec).coeffs);
+      spec.form = k.form;
+      spec.transition = k.transition;
+      const design::KinematicDesign d = design::design_kinematic(spec);
+      b.kin_c.push_back(d.coeffs);
       b.kin_mode.push_back(k.mode);
       json t = {{"bandwidth_hz", bw}, {"zeta", s.estimator.zeta}, {"grid_hz", grid_json(cfg.bandwidths_hz)}};
+      if (k.form == DF::current) t["discrete_form"] = "current";  // (absent: the paper's form)
       if (k.mode == ResetMode::reset) {
         t["reset_direction"] = k.dir_name;
-        t["reset_interval_s"] = kResetIntervalS;
+        t["reset_interval_s"] = T;
+        if (k.form == DF::current) t["transition_reset"] = design::transition_name(*d.spec.transition);
       }
       b.cand.push_back({k.name, bw, t});
     }
@@ -148,7 +189,10 @@ Bank make_bank(const ComparisonConfig& cfg, const sim::Scenario& s) {
                          {"gain", mode == KalmanGainMode::steady_state ? "steady_state" : "time_varying"},
                          {"ratio_grid", grid_json(cfg.kkf_noise_ratios)}}});
     }
+  // The pll and diff grids stop where their designs do at this rate: k_p h = 4 pi f h < 1
+  // (the firmware's rule, design_pll) and a corner below Nyquist (design_diff).
   for (double bw : cfg.pll_bandwidths_hz) {
+    if (!(4 * sim::kPi * bw * h < 1)) continue;
     design::PllSpec ps;
     ps.bandwidth_hz = bw;
     ps.resolution_um = delta;
@@ -158,6 +202,7 @@ Bank make_bank(const ComparisonConfig& cfg, const sim::Scenario& s) {
     b.cand.push_back({"pll", bw, {{"bandwidth_hz", bw}, {"minus3db_hz", d.minus3db_hz}, {"grid_hz", grid_json(cfg.pll_bandwidths_hz)}}});
   }
   for (double fc : cfg.diff_cutoffs_hz) {
+    if (!(fc < 0.5 / h)) continue;
     design::DiffSpec ds;
     ds.cutoff_hz = fc;
     ds.resolution_um = delta;
@@ -176,6 +221,7 @@ struct Stats {
 struct JobOut {
   std::vector<Stats> est;     // per candidate (bank jobs) or one (pf jobs)
   Stats quantizer;
+  double max_speed_mps = 0;   // max |v| over the window
   bool ok = true;
 };
 
@@ -211,6 +257,7 @@ JobOut run_bank_job(const sim::Scenario& s, const Bank& b, const sim::TimeWindow
   const std::size_t n = b.cand.size();
   std::vector<sim::ErrorAccumulator> ay(n, sim::ErrorAccumulator(w)), av = ay;
   sim::ErrorAccumulator qy(w), qv(w);
+  double max_v = 0;
   bool first = true;
   const sim::Simulator simulator(s);
   const sim::RunResult run = simulator.run([&](const sim::Sample& smp) {
@@ -224,9 +271,13 @@ JobOut run_bank_job(const sim::Scenario& s, const Bank& b, const sim::TimeWindow
     off += pll.size();
     drive(diff, smp, first, in, ay, av, off);
     first = false;
-    if (in) qy.add(smp.t_s, smp.y_um - smp.y_q_um);
+    if (in) {
+      qy.add(smp.t_s, smp.y_um - smp.y_q_um);
+      max_v = std::max(max_v, std::fabs(smp.v_mps));
+    }
   });
   JobOut out;
+  out.max_speed_mps = max_v;
   for (std::size_t i = 0; i < n; ++i) out.est.push_back(to_stats(ay[i], av[i]));
   out.quantizer = to_stats(qy, qv);
   out.ok = run.ok();
@@ -322,37 +373,100 @@ ComparisonConfig default_comparison_config() {
   c.bandwidths_hz = log_grid(3, 1000, 8);
   c.pll_bandwidths_hz = log_grid(3, 3000, 8);
   c.diff_cutoffs_hz = log_grid(3, 3000, 8);
-  c.kkf_noise_ratios = log_grid(1e-6, 1e2, 3);
+  c.kkf_noise_ratios = log_grid(1e-6, 1e4, 3);  // up to 1e4: a fast vibration at 4 kHz wants > 1e2
   return c;
+}
+
+std::vector<std::string> default_scenarios() {
+  const std::vector<std::string> paper{"table3_r50",     "table3_r100", "table3_r150",  "table3_r200",
+                                       "table3_r250",    "point_to_point", "res1um_r100", "res20um_r100"};
+  const std::vector<std::string> rates{"4k", "8k", "20k"};
+  std::vector<std::string> v = paper;
+  for (const std::string& r : rates)
+    for (const std::string& p : paper) v.push_back(p + "@" + r);
+  for (const char* b : {"move20mm", "vib150hz_res1um", "stroke2mm_40hz"})
+    for (const std::string& r : rates) v.push_back(std::string(b) + "@" + r);
+  return v;
+}
+
+sim::TimeWindow scenario_window(const ComparisonConfig& cfg, const std::string& name) {
+  return real_rate_only(split_rate(name).first) ? sim::TimeWindow{0.1, 0.5} : cfg.window;
 }
 
 sim::Scenario comparison_scenario(const ComparisonConfig& cfg, const std::string& name, std::uint64_t seed) {
   const Reading reading = comparison_reading(cfg);
   SweepConfig sc;
   sc.base = cfg.base;
-  double r_um = 0;
-  if (parse_r(name, "table3_r", r_um)) return job_scenario(sc, reading, r_um, seed);
-  if (name == "res1um_r100" || name == "res20um_r100") {
-    sim::Scenario s = job_scenario(sc, reading, 100, seed);
-    s.encoder.resolution_um = name == "res1um_r100" ? 1.0 : 20.0;
-    return s;
+  const auto [base, rate_hz] = split_rate(name);
+  auto build = [&]() -> sim::Scenario {
+    double r_um = 0;
+    if (real_rate_only(base) && rate_hz == 0)
+      throw std::invalid_argument("estimator comparison: scenario '" + base + "' exists only at a drive's rate (" + base + "@4k, ...)");
+    if (parse_r(base, "table3_r", r_um)) return job_scenario(sc, reading, r_um, seed);
+    if (base == "res1um_r100" || base == "res20um_r100") {
+      sim::Scenario s = job_scenario(sc, reading, 100, seed);
+      s.encoder.resolution_um = base == "res1um_r100" ? 1.0 : 20.0;
+      return s;
+    }
+    if (base == "point_to_point" || base == "move20mm") {
+      // point_to_point: a 2 mm rest-to-rest S-curve (|v| <= 0.1 m/s, |a| <= 1 m/s^2, |jerk| <= 100
+      // m/s^3: peak velocity 0.04 m/s, 0.1 s long) from the start of the window, after the stage
+      // has settled from y(0) = 23 um onto y_r = 0. move20mm: 20 mm strokes back and forth at up to
+      // 0.2 m/s, 5 m/s^2, 500 m/s^3 with 10 ms at each end, from t = 0.02 s (|v| h / Delta up to 5
+      // at 4 kHz).
+      sim::Scenario s = job_scenario(sc, reading, 0, seed);
+      s.reference.kind = sim::ReferenceKind::point_to_point;
+      s.reference.offset_um = 0;
+      if (base == "point_to_point") {
+        s.reference.target_um = 2000;
+        s.reference.start_time_s = cfg.window.begin_s;
+        s.reference.max_velocity_mps = 0.1;
+        s.reference.max_acceleration_mps2 = 1.0;
+        s.reference.max_jerk_mps3 = 100.0;
+      } else {
+        s.reference.target_um = 20000;
+        s.reference.start_time_s = 0.02;
+        s.reference.max_velocity_mps = 0.2;
+        s.reference.max_acceleration_mps2 = 5.0;
+        s.reference.max_jerk_mps3 = 500.0;
+        s.reference.reciprocate = true;
+        s.reference.dwell_s = 0.01;
+      }
+      return s;
+    }
+    if (base == "vib150hz_res1um") {  // a 150 Hz 30 um vibration seen by a 1 um encoder
+      sim::Scenario s = job_scenario(sc, reading, 30, seed);
+      s.reference.frequency_hz = 150;
+      s.encoder.resolution_um = 1.0;
+      return s;
+    }
+    if (base == "stroke2mm_40hz") {  // a slow 2 mm stroke at 3 Hz with a 40 Hz 100 um component
+      sim::Scenario s = job_scenario(sc, reading, 2000, seed);
+      s.reference.frequency_hz = 3;
+      s.reference.amplitude2_um = 100;
+      s.reference.frequency2_hz = 40;
+      return s;
+    }
+    throw std::invalid_argument("estimator comparison: unknown scenario '" + name +
+                                "' (table3_r<um>, point_to_point, res1um_r100, res20um_r100, each optionally @<kHz>k; "
+                                "move20mm@<kHz>k, vib150hz_res1um@<kHz>k, stroke2mm_40hz@<kHz>k)");
+  };
+  sim::Scenario s = build();
+  const sim::TimeWindow w = scenario_window(cfg, name);
+  if (rate_hz > 0) {
+    // A drive's rate: the estimators and the accelerometer samples every 1/rate (a whole number of
+    // plant steps), the accelerometer's noise density that of the paper's reading (7.3 (m/s^2)^2
+    // per 1 us draw: variance 7.3 * 1 us / h per sample, what an anti-aliased ADC sees).
+    const double h = 1.0 / rate_hz;
+    if (std::fabs(std::round(h / s.loop.step_s) * s.loop.step_s * rate_hz - 1) > 1e-9)
+      throw std::invalid_argument("estimator comparison: rate " + name + " is not a whole number of 1 us plant steps");
+    const double density = s.accelerometer.noise_variance_mps2sq * s.accelerometer.noise_period_s;
+    s.loop.estimator_period_s = h;
+    s.accelerometer.noise_period_s = h;
+    s.accelerometer.noise_variance_mps2sq = density / h;
   }
-  if (name == "point_to_point") {
-    // A 2 mm rest-to-rest S-curve (|v| <= 0.1 m/s, |a| <= 1 m/s^2, |jerk| <= 100 m/s^3: peak
-    // velocity 0.04 m/s, 0.1 s long) from the start of the window, after the stage has settled
-    // from y(0) = 23 um onto y_r = 0.
-    sim::Scenario s = job_scenario(sc, reading, 0, seed);
-    s.reference.kind = sim::ReferenceKind::point_to_point;
-    s.reference.offset_um = 0;
-    s.reference.target_um = 2000;
-    s.reference.start_time_s = cfg.window.begin_s;
-    s.reference.max_velocity_mps = 0.1;
-    s.reference.max_acceleration_mps2 = 1.0;
-    s.reference.max_jerk_mps3 = 100.0;
-    return s;
-  }
-  throw std::invalid_argument("estimator comparison: unknown scenario '" + name +
-                              "' (table3_r<um>, point_to_point, res1um_r100, res20um_r100)");
+  s.loop.duration_s = w.end_s + s.loop.estimator_period_s;  // its last sample is simulated
+  return s;
 }
 
 ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
@@ -401,8 +515,9 @@ ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
       const Job& job = jobs[j];
       try {
         const sim::Scenario s = comparison_scenario(cfg, cfg.scenarios[job.sc], cfg.first_seed + job.seed);
-        out[j] = job.pf == n_pf ? run_bank_job(s, banks[job.sc], cfg.window)
-                                : run_pf_job(s, banks[job.sc], cfg.pf_particles[job.pf], cfg.window, cfg.pf_warm_up_s);
+        const sim::TimeWindow w = scenario_window(cfg, cfg.scenarios[job.sc]);
+        out[j] = job.pf == n_pf ? run_bank_job(s, banks[job.sc], w)
+                                : run_pf_job(s, banks[job.sc], cfg.pf_particles[job.pf], w, cfg.pf_warm_up_s);
       } catch (const std::exception& e) {
         errors[j] = e.what();
       }
@@ -438,9 +553,12 @@ ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
       bank_jobs.push_back(&find_job(sc, k, n_pf));
       q_ms += bank_jobs.back()->quantizer.ms_y;
       sum.quantizer_max_um = std::max(sum.quantizer_max_um, bank_jobs.back()->quantizer.max_y);
+      sum.max_speed_mps = std::max(sum.max_speed_mps, bank_jobs.back()->max_speed_mps);
       sum.runs_ok = sum.runs_ok && bank_jobs.back()->ok;
     }
     sum.quantizer_rms_um = std::sqrt(q_ms / static_cast<double>(n_seed));
+    sum.max_counts_per_sample = sum.max_speed_mps * 1e6 /* um per m */ * s0.loop.estimator_period_s / s0.encoder.resolution_um;
+    const sim::TimeWindow win = scenario_window(cfg, sum.name);
     sum.description = {{"resolution_um", s0.encoder.resolution_um},
                        {"reference", s0.reference.kind == sim::ReferenceKind::point_to_point ? "point_to_point" : "sinusoid"},
                        {"amplitude_um", s0.reference.amplitude_um},
@@ -449,6 +567,9 @@ ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
                        {"move_start_s", s0.reference.start_time_s},
                        {"duration_s", s0.loop.duration_s},
                        {"estimator_period_s", s0.loop.estimator_period_s},
+                       {"window_s", {win.begin_s, win.end_s}},
+                       {"reference_2", {{"amplitude_um", s0.reference.amplitude2_um}, {"frequency_hz", s0.reference.frequency2_hz}}},
+                       {"reciprocate", s0.reference.reciprocate},
                        {"accel_noise_variance_mps2sq", s0.accelerometer.white_variance_mps2sq()},
                        {"accel_noise_period_s", s0.accelerometer.noise_period_s},
                        {"true_accel_noise_psd_m2ps3", b.q_true}};
@@ -504,7 +625,7 @@ ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
                     {"accel_noise_psd_m2ps3", b.q_true},
                     {"soft_fraction", 0.01},
                     {"resample_fraction", 0.5},
-                    {"start_s", std::max(0.0, cfg.window.begin_s - cfg.pf_warm_up_s)},
+                    {"start_s", std::max(0.0, win.begin_s - cfg.pf_warm_up_s)},
                     {"started_from", "state of a steady-state kkf with the true noise model"},
                     {"seed", "noise seed + " + std::to_string(kPfSeedOffset)},
                     {"by_particles", by_n}};
@@ -528,9 +649,15 @@ StepCost step_cost(const std::string& estimator, std::int64_t pf_particles) {
     const char* name;
     double ns, ir;
   };
-  static constexpr C kCosts[] = {{"sse", 8.4, 51.6},    {"rkse", 8.8, 67.5},   {"rkse_balanced", 8.8, 67.5},
-                                 {"kkf", 7.8, 64.5},    {"kkf_tv", 17.7, 162.5}, {"pll", 4.8, 31.5},
-                                 {"diff", 3.2, 19.0}};
+  // The current forms: `rkse_bench --benchmark_filter='BM_Step/(sse|rkse)_current/double'
+  // --benchmark_min_time=0.3` (2026-12-15, load 4.4: an upper bound) and `scripts/callgrind-steps.sh
+  // build sse_current rkse_current` (49.9, 65.8; the paper forms counted 49.8, 65.6 in the same run).
+  static constexpr C kCosts[] = {{"sse", 8.4, 51.6},          {"rkse", 8.8, 67.5},
+                                 {"rkse_balanced", 8.8, 67.5}, {"sse_current", 6.0, 49.9},
+                                 {"rkse_current", 6.0, 65.8},  {"rkse_current_boundary", 6.0, 65.8},
+                                 {"rkse_balanced_current", 6.0, 65.8},
+                                 {"kkf", 7.8, 64.5},          {"kkf_tv", 17.7, 162.5},
+                                 {"pll", 4.8, 31.5},          {"diff", 3.2, 19.0}};
   for (const C& c : kCosts)
     if (estimator == c.name) return {estimator, c.ns, c.ir};
   if (estimator == "pf") {
@@ -564,6 +691,8 @@ json to_json(const ComparisonResult& r) {
     sc.push_back({{"name", s.name},
                   {"quantizer_rms_um", s.quantizer_rms_um},
                   {"quantizer_max_um", s.quantizer_max_um},
+                  {"max_speed_mps", s.max_speed_mps},
+                  {"max_counts_per_sample", s.max_counts_per_sample},
                   {"simulation_ok", s.runs_ok},
                   {"setup", s.description}});
   const ComparisonConfig& c = r.config;
@@ -579,7 +708,9 @@ json to_json(const ComparisonResult& r) {
           {"estimator_initial_state", "y_q(0), v = 0"},
           {"selection", "per estimator the grid point with the smallest RMS(e_y) pooled over seeds (diff: smallest velocity RMS)"},
           {"reading", "estimators every 1 us, saturation resets every 50 us, a_m noise 7.3 (m/s^2)^2 per 1 us draw, "
-                      "no sensor filter, PID 100 Hz every 50 us on the true position"}};
+                      "no sensor filter, PID 100 Hz every 50 us on the true position; <name>@<k>k: estimators and a_m "
+                      "samples at k kHz, the same noise density (variance 7.3e-6 / h per sample), saturation resets "
+                      "every sample"}};
 }
 
 void write_comparison_markdown(const ComparisonResult& r, std::ostream& md) {
@@ -611,40 +742,56 @@ void write_comparison_markdown(const ComparisonResult& r, std::ostream& md) {
      << "and the trajectory does not depend on the accelerometer noise (the PID acts on the true position), so every "
      << "seed gives them the same data and their spread is zero.\n\n";
 
-  // Summary: RMS(e_y) per scenario.
-  md << "### RMS(e_y) in um, every scenario\n\n| estimator |";
-  for (const ScenarioSummary& s : r.scenarios) md << " " << s.name << " |";
-  md << " ns/step (double) | instructions/step |\n|---|";
-  for (std::size_t i = 0; i < r.scenarios.size(); ++i) md << "---:|";
-  md << "---:|---:|\n";
-  for (const std::string& name : estimator_order()) {
-    bool any = false;
-    std::ostringstream line;
-    line << "| " << name << " |";
-    std::int64_t pf_n = 0;
-    for (const ScenarioSummary& s : r.scenarios) {
-      const ComparisonRow* row = nullptr;
-      for (const ComparisonRow& x : r.rows)
-        if (x.scenario == s.name && x.estimator == name) row = &x;
-      if (row) {
-        any = true;
-        line << " " << fmt(row->rms_um, 3) << (row->at_grid_edge ? "*" : "") << " |";
-        if (name == "pf") pf_n = std::max(pf_n, row->tuning.value("particles", std::int64_t{0}));
-      } else {
-        line << " |";
+  // Summary: RMS(e_y) per scenario (rows) and estimator (columns).
+  auto find_row = [&](const std::string& sc, const std::string& est) -> const ComparisonRow* {
+    for (const ComparisonRow& x : r.rows)
+      if (x.scenario == sc && x.estimator == est) return &x;
+    return nullptr;
+  };
+  std::vector<std::string> cols;
+  for (const std::string& name : estimator_order())
+    for (const ComparisonRow& x : r.rows)
+      if (x.estimator == name) {
+        cols.push_back(name);
+        break;
       }
+  md << "### RMS(e_y) in um, every scenario\n\n"
+     << "Scenario names: the paper's reading (estimators every 1 us), or `@<k>k`: estimators and accelerometer at k kHz "
+     << "(the same noise density). \"cells/sample\" is the largest |v| h / Delta in the window: how many encoder cells "
+     << "the stage moves between two estimator samples. `*_current`: the current discrete form (predict with a_m, "
+     << "correct with the newest count; docs/estimators.md); without the suffix: the paper's form. Best of each row "
+     << "in bold.\n\n| scenario | cells/sample |";
+  for (const std::string& c : cols) md << " " << c << " |";
+  md << " quantizer |\n|---|---:|";
+  for (std::size_t i = 0; i < cols.size(); ++i) md << "---:|";
+  md << "---:|\n";
+  for (const ScenarioSummary& s : r.scenarios) {
+    double best = 1e300;
+    for (const std::string& c : cols)
+      if (const ComparisonRow* x = find_row(s.name, c)) best = std::min(best, x->rms_um);
+    md << "| " << s.name << " | " << fmt(s.max_counts_per_sample, 2) << " |";
+    for (const std::string& c : cols) {
+      const ComparisonRow* x = find_row(s.name, c);
+      if (!x) {
+        md << " |";
+        continue;
+      }
+      const std::string v = fmt(x->rms_um, 3) + (x->at_grid_edge ? "*" : "");
+      md << " " << (x->rms_um == best ? "**" + v + "**" : v) << " |";
     }
-    if (!any) continue;
-    const StepCost cost = step_cost(name, pf_n);
-    if (name == "pf")
-      line << " " << fmt(cost.ns_double / 1e3, 1) << " us at N = " << pf_n << " |  |\n";
-    else
-      line << " " << fmt(cost.ns_double, 1) << " | " << fmt(cost.instructions, 1) << " |\n";
-    md << line.str();
+    md << " " << fmt(s.quantizer_rms_um, 3) << " |\n";
   }
-  md << "| quantizer (y_q) |";
-  for (const ScenarioSummary& s : r.scenarios) md << " " << fmt(s.quantizer_rms_um, 3) << " |";
-  md << " | |\n\n";
+  md << "\nCost per step (double): ";
+  for (const std::string& c : cols) {
+    std::int64_t pf_n = 0;
+    if (c == "pf")
+      for (const ComparisonRow& x : r.rows)
+        if (x.estimator == "pf") pf_n = std::max(pf_n, x.tuning.value("particles", std::int64_t{0}));
+    const StepCost cost = step_cost(c, pf_n);
+    md << c << " " << (c == "pf" ? fmt(cost.ns_double / 1e3, 1) + " us at N = " + std::to_string(pf_n) : fmt(cost.ns_double, 1) + " ns");
+    if (cost.instructions > 0) md << " / " << fmt(cost.instructions, 1) << " instructions";
+    md << (c == cols.back() ? ".\n\n" : "; ");
+  }
   md << "Cost per sample: ns/step is the CPU time of `BM_Step/<estimator>/double` from docs/baselines.md (\"Measured\", "
      << "`rkse_bench --benchmark_filter=BM_Step --benchmark_repetitions=5 --benchmark_report_aggregates_only=true "
      << "--benchmark_min_time=0.2`, medians, 2 shared cores at 2.1 GHz; measured before the RKSE step was shortened, "
@@ -654,6 +801,7 @@ void write_comparison_markdown(const ComparisonResult& r, std::ostream& md) {
      << "1000 / 10000, linear in N; other N are scaled at 50 ns per particle.\n";
 
   for (const ScenarioSummary& s : r.scenarios) {
+    if (s.name.find('@') != std::string::npos) continue;  // real rates: the table above and estimators.json
     md << "\n### " << s.name << "\n\n" << "Delta = " << fmt_g(s.description.value("resolution_um", 0.0)) << " um; ";
     if (s.description.value("reference", std::string()) == "point_to_point")
       md << "2 mm S-curve move (|v| <= 0.1 m/s, |a| <= 1 m/s^2, |jerk| <= 100 m/s^3) from t = "
@@ -668,7 +816,7 @@ void write_comparison_markdown(const ComparisonResult& r, std::ostream& md) {
       if (row.scenario != s.name) continue;
       std::string tuning;
       const json& t = row.tuning;
-      if (row.estimator == "sse" || row.estimator == "rkse" || row.estimator == "rkse_balanced")
+      if (is_kinematic(row.estimator))
         tuning = "f_n " + fmt_g(t.value("bandwidth_hz", 0.0)) + " Hz";
       else if (row.estimator == "kkf" || row.estimator == "kkf_tv")
         tuning = "q_a " + fmt_g(t.value("accel_noise_psd_m2ps3", 0.0)) + " m^2/s^3 (" + fmt_g(t.value("ratio_to_true", 0.0)) +
@@ -698,6 +846,31 @@ void write_comparison_outputs(const ComparisonResult& r, const std::string& dir,
   io::AtomicFile f((std::filesystem::path(dir) / "estimators.json").string());
   f.stream() << to_json(r).dump(2) << "\n";
   f.commit();
+  // rates.csv (the figure fig_rates.png of scripts/plot_reproduction.py): per scenario the cells
+  // moved per sample, Delta and the RMS of the estimators compared there.
+  {
+    const std::vector<std::string> est{"sse", "sse_current", "rkse", "rkse_current", "kkf"};
+    io::AtomicFile c((std::filesystem::path(dir) / "rates.csv").string());
+    c.stream() << "scenario,cells_per_sample,resolution_um";
+    for (const std::string& e : est) c.stream() << "," << e << "_rms_um";
+    c.stream() << ",quantizer_rms_um\n";
+    std::string line;
+    for (const ScenarioSummary& s : r.scenarios) {
+      line = s.name + ",";
+      io::append_double(line, s.max_counts_per_sample);
+      line += ",";
+      io::append_double(line, s.description.value("resolution_um", 0.0));
+      for (const std::string& e : est) {
+        line += ",";
+        for (const ComparisonRow& x : r.rows)
+          if (x.scenario == s.name && x.estimator == e) io::append_double(line, x.rms_um);
+      }
+      line += ",";
+      io::append_double(line, s.quantizer_rms_um);
+      c.stream() << line << "\n";
+    }
+    c.commit();
+  }
   write_comparison_markdown(r, md);
 }
 

@@ -129,7 +129,8 @@ std::vector<FaultRow> run_fault_study(const FaultStudyConfig& cfg) {
   ks.bandwidth_hz = 40;
   ks.step_s = T;
   ks.resolution_um = delta;
-  ks.form = DiscreteForm::paper;
+  ks.form = sine.estimator.form;  // the scenario's ([estimator] discrete_form)
+  ks.transition = sine.estimator.transition;
   const auto kin = design::design_kinematic(ks).coeffs;
   design::KalmanSpec kk;
   kk.step_s = T;

@@ -14,6 +14,7 @@
 #include "rkse/sim/scenario.hpp"
 #include "rkse/studies/closed_loop.hpp"
 #include "rkse/studies/estimation_study.hpp"
+#include "rkse/design/kinematic.hpp"
 #include "rkse/studies/estimator_comparison.hpp"
 #include "rkse/studies/fault_study.hpp"
 #include "rkse/studies/progress.hpp"
@@ -250,6 +251,7 @@ int reproduce(const ReproduceOptions& o) {
   SweepConfig full = cfg;
   full.seeds = seeds;
   full.bandwidths_hz = log_grid(5, 800, o.quick ? 16 : 40);
+  full.other_form = true;  // the other discrete form on the same data (at 1 us the two agree)
   const std::vector<RowResult> rows = run_estimation_sweep(full, reading);
   const std::vector<double>& g = full.bandwidths_hz;
 
@@ -273,7 +275,12 @@ int reproduce(const ReproduceOptions& o) {
                      {"rkse", est(r.rkse)},
                      {"sse", est(r.sse)},
                      {"quantizer", {{"rms_um", r.quantizer_rms_um}, {"max_um", r.quantizer_max_um}}},
-                     {"simulation_ok", r.runs_ok}});
+                     {"simulation_ok", r.runs_ok},
+                     {"other_form",
+                      {{"discrete_form", design::form_name(full.base.estimator.form == DiscreteForm::paper ? DiscreteForm::current
+                                                                                                           : DiscreteForm::paper)},
+                       {"rkse", est(r.rkse_other)},
+                       {"sse", est(r.sse_other)}}}});
   }
   json table3 = {{"rows", jrows}, {"paper", paper_json()}, {"reading", reading_json(reading)},
                  {"bandwidth_grid_hz", {{"min", g.front()}, {"max", g.back()}, {"points", g.size()}}},
@@ -380,6 +387,24 @@ int reproduce(const ReproduceOptions& o) {
     };
     md << "| " << fmt(r.r_um, 0) << " | " << bw(r.rkse) << " | " << bw(r.sse) << " | " << fmt(stdev(r.rkse.best_rms_per_seed))
        << " | " << fmt(stdev(r.sse.best_rms_per_seed)) << " |\n";
+  }
+  {
+    const DiscreteForm form = full.base.estimator.form;
+    const char* other = design::form_name(form == DiscreteForm::paper ? DiscreteForm::current : DiscreteForm::paper);
+    md << "\n### The other discrete form on the same data\n\nTable III uses the **" << design::form_name(form)
+       << "** form (docs/estimators.md, \"Discrete-time forms\"). The **" << other << "** form run on the same "
+       << "simulations (estimators every " << fmt(reading.estimator_period_s * 1e6, 0) << " us); at the paper's 1 us the "
+       << "two forms differ by O(h) and must agree within the seed spread (std of the per-seed RMS / sqrt(seeds)):\n\n"
+       << "| r (um) | RKSE " << design::form_name(form) << " | RKSE " << other << " | SSE " << design::form_name(form) << " | SSE "
+       << other << " | seed spread RKSE / SSE |\n|---|---|---|---|---|---|\n";
+    for (const RowResult& r : rows) {
+      const double n = std::sqrt(static_cast<double>(seeds));
+      md << "| " << fmt(r.r_um, 0) << " | " << fmt(r.rkse.rms_um[r.rkse.best]) << "@" << fmt(g[r.rkse.best], 0) << " | "
+         << fmt(r.rkse_other.rms_um[r.rkse_other.best]) << "@" << fmt(g[r.rkse_other.best], 0) << " | "
+         << fmt(r.sse.rms_um[r.sse.best]) << "@" << fmt(g[r.sse.best], 0) << " | " << fmt(r.sse_other.rms_um[r.sse_other.best])
+         << "@" << fmt(g[r.sse_other.best], 0) << " | " << fmt(stdev(r.rkse.best_rms_per_seed) / n) << " / "
+         << fmt(stdev(r.sse.best_rms_per_seed) / n) << " |\n";
+    }
   }
   md << "\n## The paper's claims\n\n| claim | holds | where not |\n|---|---|---|\n";
   for (const Claim& c : claims) md << "| " << c.text << " | " << (c.holds ? "yes" : "**no**") << " | " << c.detail << " |\n";

@@ -104,3 +104,50 @@ TEST(Reference, PointToPointReferenceInMicrometres) {
   EXPECT_EQ(r.at(0.005).y_um, 100.0);
   EXPECT_NEAR(r.at(0.01 + r.move().duration_s()).y_um, 20100.0, 1e-9);
 }
+
+TEST(Reference, SecondSinusoidIsAdded) {
+  ReferenceParams p;  // 50 um at 10 Hz, plus 7 um at 140 Hz with a phase
+  p.amplitude2_um = 7;
+  p.frequency2_hz = 140;
+  p.phase2_rad = 0.4;
+  const Reference r(p);
+  const double w = kTwoPi * 10, w2 = kTwoPi * 140;
+  for (double t : {0.0, 0.0031, 0.025, 0.07}) {
+    const auto s = r.at(t);
+    EXPECT_NEAR(s.y_um, 50 * std::sin(w * t) + 7 * std::sin(w2 * t + 0.4), 1e-12);
+    EXPECT_NEAR(s.v_mps, 50e-6 * w * std::cos(w * t) + 7e-6 * w2 * std::cos(w2 * t + 0.4), 1e-15);
+    EXPECT_NEAR(s.a_mps2, -50e-6 * w * w * std::sin(w * t) - 7e-6 * w2 * w2 * std::sin(w2 * t + 0.4), 1e-12);
+  }
+}
+
+TEST(Reference, ReciprocatingMoveGoesBackAndForthContinuously) {
+  ReferenceParams p;
+  p.kind = ReferenceKind::point_to_point;
+  p.offset_um = -500;
+  p.target_um = 1500;
+  p.start_time_s = 0.01;
+  p.max_velocity_mps = 0.1;
+  p.max_acceleration_mps2 = 5;
+  p.max_jerk_mps3 = 2000;
+  p.reciprocate = true;
+  p.dwell_s = 0.004;
+  const Reference r(p);
+  const double leg = r.move().duration_s() + p.dwell_s;
+  // At rest on each end after every leg, alternately.
+  for (int n = 1; n <= 5; ++n) {
+    const auto s = r.at(0.01 + n * leg - p.dwell_s / 2);
+    EXPECT_NEAR(s.y_um, n % 2 ? 1500.0 : -500.0, 1e-9) << n;
+    EXPECT_EQ(s.v_mps, 0.0);
+  }
+  // Continuous position and velocity (no jumps across leg boundaries); the integral of v is y.
+  double y = r.at(0.0).y_um, max_dy = 0;
+  const double dt = 1e-6;
+  for (double t = dt; t < 0.01 + 6 * leg; t += dt) {
+    const auto a = r.at(t - dt), b = r.at(t);
+    y += 0.5 * (a.v_mps + b.v_mps) * dt * 1e6;
+    max_dy = std::max(max_dy, std::fabs(b.y_um - a.y_um));
+    ASSERT_LE(std::fabs(b.v_mps - a.v_mps), p.max_acceleration_mps2 * dt * 1.01) << t;
+  }
+  EXPECT_LE(max_dy, p.max_velocity_mps * dt * 1e6 * 1.01);
+  EXPECT_NEAR(y, r.at(0.01 + 6 * leg - dt).y_um, 1e-3);
+}

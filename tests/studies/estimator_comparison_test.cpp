@@ -57,7 +57,8 @@ ComparisonResult* EstimatorComparison::result_ = nullptr;
 
 TEST_F(EstimatorComparison, EveryEstimatorHasOneRowWithFiniteMetrics) {
   const auto m = by_name(*result_);
-  for (const char* name : {"sse", "rkse", "rkse_balanced", "kkf", "kkf_tv", "pll", "diff", "pf"}) {
+  for (const char* name : {"sse", "sse_current", "rkse", "rkse_current", "rkse_current_boundary", "rkse_balanced",
+                           "rkse_balanced_current", "kkf", "kkf_tv", "pll", "diff", "pf"}) {
     ASSERT_EQ(m.count(name), 1u) << name;
     const ComparisonRow& r = m.at(name);
     EXPECT_EQ(r.scenario, "table3_r50");
@@ -67,7 +68,7 @@ TEST_F(EstimatorComparison, EveryEstimatorHasOneRowWithFiniteMetrics) {
     EXPECT_LE(r.rms_seeds.min, r.rms_um + 1e-12) << name;
     EXPECT_GE(r.rms_seeds.max, r.rms_um - 1e-12) << name;
   }
-  EXPECT_EQ(result_->rows.size(), 8u);
+  EXPECT_EQ(result_->rows.size(), 12u);
   ASSERT_EQ(result_->scenarios.size(), 1u);
   EXPECT_TRUE(result_->scenarios[0].runs_ok);
 }
@@ -190,6 +191,70 @@ TEST(EstimatorComparisonScenarios, NamesMapToTheirSetups) {
   EXPECT_GE(p.loop.duration_s, c.window.end_s);
   EXPECT_THROW(comparison_scenario(c, "table3_rx", 1), std::invalid_argument);
   EXPECT_THROW(comparison_scenario(c, "nope", 1), std::invalid_argument);
+}
+
+TEST(EstimatorComparisonScenarios, RatesKeepTheNoiseDensity) {
+  const ComparisonConfig c = default_comparison_config();
+  const sim::Scenario paper = comparison_scenario(c, "table3_r50", 1);
+  const sim::Scenario fast = comparison_scenario(c, "table3_r50@4k", 1);
+  EXPECT_EQ(fast.loop.estimator_period_s, 250e-6);
+  EXPECT_EQ(fast.accelerometer.noise_period_s, 250e-6);
+  // sigma^2 T_n, the two-sided density, is the paper reading's 7.3 (m/s^2)^2 x 1 us.
+  EXPECT_NEAR(fast.accelerometer.noise_variance_mps2sq * fast.accelerometer.noise_period_s,
+              paper.accelerometer.noise_variance_mps2sq * paper.accelerometer.noise_period_s, 1e-18);
+  EXPECT_NEAR(paper.accelerometer.noise_variance_mps2sq * paper.accelerometer.noise_period_s, 7.3e-6, 1e-18);
+  EXPECT_EQ(fast.reference.amplitude_um, 50);
+  EXPECT_GE(fast.loop.duration_s, c.window.end_s);
+  const sim::Scenario m = comparison_scenario(c, "move20mm@20k", 2);
+  EXPECT_EQ(m.loop.estimator_period_s, 50e-6);
+  EXPECT_TRUE(m.reference.reciprocate);
+  EXPECT_EQ(m.reference.target_um, 20000);
+  EXPECT_EQ(scenario_window(c, "move20mm@20k").end_s, 0.5);
+  EXPECT_GE(m.loop.duration_s, 0.5);
+  EXPECT_EQ(comparison_scenario(c, "vib150hz_res1um@8k", 1).encoder.resolution_um, 1.0);
+  EXPECT_EQ(comparison_scenario(c, "stroke2mm_40hz@8k", 1).reference.amplitude2_um, 100);
+  EXPECT_THROW(comparison_scenario(c, "move20mm", 1), std::invalid_argument);        // real rates only
+  EXPECT_THROW(comparison_scenario(c, "table3_r50@4", 1), std::invalid_argument);    // no unit
+  EXPECT_THROW(comparison_scenario(c, "table3_r50@3k", 1), std::invalid_argument);   // not whole 1 us steps
+  for (const std::string& name : default_scenarios()) EXPECT_NO_THROW(comparison_scenario(c, name, 1)) << name;
+}
+
+TEST(EstimatorComparisonSingle, CurrentFormRowsMatchAnIndependentRunAtADriveRate) {
+  ComparisonConfig c = reduced();
+  c.scenarios = {"point_to_point@8k"};
+  c.seeds = 1;
+  c.pf_seeds = 0;
+  c.bandwidths_hz = {60};
+  c.pll_bandwidths_hz = {200};
+  c.diff_cutoffs_hz = {100};
+  c.kkf_noise_ratios = {1};
+  const ComparisonResult res = run_estimator_comparison(c);
+  const auto m = by_name(res);
+  const sim::Scenario s = comparison_scenario(c, "point_to_point@8k", c.first_seed);
+  const sim::TimeWindow w = scenario_window(c, "point_to_point@8k");
+  design::KinematicSpec ks;
+  ks.bandwidth_hz = 60;
+  ks.zeta = s.estimator.zeta;
+  ks.resolution_um = s.encoder.resolution_um;
+  ks.step_s = s.loop.estimator_period_s;  // 125 us: saturation resets every sample
+  ks.form = rkse::DiscreteForm::current;  // the form's default transition rule, if_outside
+  KinematicEstimator<double> est(design::design_kinematic(ks).coeffs, ResetMode::reset);
+  std::vector<double> t, ey;
+  double vmax = 0;
+  bool first = true;
+  sim::Simulator(s).run([&](const sim::Sample& smp) {
+    if (first) est.init(smp.count, smp.a_m_mps2);
+    else est.step(smp.count, smp.a_m_mps2);
+    first = false;
+    t.push_back(smp.t_s);
+    ey.push_back(smp.y_um - est.y_um());
+    if (w.contains(smp.t_s)) vmax = std::max(vmax, std::fabs(smp.v_mps));
+  });
+  const sim::ErrorStats sy = sim::error_stats(t, ey, w);
+  EXPECT_NEAR(m.at("rkse_current").rms_um, sy.rms, 1e-12 * sy.rms);
+  EXPECT_EQ(m.at("rkse_current").tuning.value("transition_reset", std::string()), "if_outside");
+  ASSERT_EQ(res.scenarios.size(), 1u);
+  EXPECT_NEAR(res.scenarios[0].max_counts_per_sample, vmax * 1e6 * 125e-6 / s.encoder.resolution_um, 1e-12);
 }
 
 }  // namespace

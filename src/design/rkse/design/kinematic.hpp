@@ -1,6 +1,7 @@
 // Design of the kinematic estimators (SSE/RKSE) of Zheng & Fu (2009), Section V.
 #pragma once
 #include <complex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -53,11 +54,17 @@ struct KinematicSpec {
   /// exp(lambda h) (the default for users); paper: the continuous estimator integrated exactly
   /// with the count held (the paper's, kept for the reproduction). docs/estimators.md.
   DiscreteForm form = DiscreteForm::current;
-  TransitionRule transition = TransitionRule::boundary;  // the RKSE's transition reset (26)
+  /// The RKSE's transition reset (26); empty: the form's default (default_transition).
+  std::optional<TransitionRule> transition;
 };
 
+/// boundary (eq. (26)) for the paper form, if_outside for the current form: at a drive's rate the
+/// crossing lies anywhere in the last period and an estimate already inside the new cell is better
+/// than the boundary (docs/estimators.md, "Discrete-time forms", measured there).
+TransitionRule default_transition(DiscreteForm form);
+
 struct KinematicDesign {
-  KinematicSpec spec;
+  KinematicSpec spec;     // as used: transition is set (the form's default when it was empty)
   Eigen::Vector2d l;
   Eigen::Matrix2d a_e;
   Eigen::Matrix2d p;     // eq. (18) (for paper_lyapunov; the balanced P mapped back otherwise)

@@ -10,6 +10,7 @@
 //  - accelerometer a_m = a - n_a (eq. (13)).
 #pragma once
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -150,6 +151,14 @@ struct ReferenceParams {
   double max_velocity_mps = 0.1;
   double max_acceleration_mps2 = 1.0;
   double max_jerk_mps3 = 100.0;
+  // sinusoid: a second component amplitude2 sin(2 pi frequency2 t + phase2) added (0: none).
+  double amplitude2_um = 0.0;
+  double frequency2_hz = 0.0;
+  double phase2_rad = 0.0;
+  // point_to_point: with reciprocate, the move goes back and forth between offset_um and
+  // target_um for ever, resting dwell_s at each end.
+  bool reciprocate = false;
+  double dwell_s = 0.0;
 };
 
 enum class ControllerKind : std::uint8_t { none, pid };
@@ -171,7 +180,9 @@ struct EstimatorParams {
   /// How the studies discretise the SSE/RKSE (docs/estimators.md, "Discrete-time forms"). The
   /// paper setup keeps the paper's form; rkse::design's own default (for users) is current.
   DiscreteForm form = DiscreteForm::paper;
-  TransitionRule transition = TransitionRule::boundary;  // the RKSE's transition reset (26)
+  /// The RKSE's transition reset (26); empty ("form_default" in a scenario file): the form's
+  /// default (rkse::design::default_transition: boundary for paper, if_outside for current).
+  std::optional<TransitionRule> transition;
 };
 
 /// Sensor and timing faults injected by the simulator (docs/simulator.md, "Faults"). Each acts

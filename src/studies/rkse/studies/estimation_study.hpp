@@ -38,6 +38,9 @@ struct SweepConfig {
   std::uint64_t first_seed = 1;
   unsigned threads = 0;               // 0 = hardware concurrency
   bool quiet = false;
+  /// Also run both estimators in the other discrete form (docs/estimators.md) on the same data:
+  /// RowResult::rkse_other / sse_other. At the paper's 1 us the two forms must agree.
+  bool other_form = false;
 };
 
 /// Metrics of one estimator over the bandwidth grid, pooled over the seeds.
@@ -53,6 +56,7 @@ struct Curve {
 struct RowResult {
   double r_um = 0;
   Curve rkse, sse;
+  Curve rkse_other, sse_other;        // SweepConfig::other_form: the other discrete form (else empty)
   double quantizer_rms_um = 0, quantizer_max_um = 0;
   bool runs_ok = true;                // no travel-limit or other simulation error
 };

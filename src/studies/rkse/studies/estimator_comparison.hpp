@@ -34,12 +34,20 @@
 
 namespace rkse::studies {
 
+/// Every scenario of the comparison, in the report's order.
+std::vector<std::string> default_scenarios();
+
 struct ComparisonConfig {
   sim::Scenario base;                       // the paper's scenario (sim::Scenario{} = scenarios/paper.toml)
   /// table3_r50 .. table3_r250, point_to_point, res1um_r100, res20um_r100 (any subset, any order).
-  std::vector<std::string> scenarios{"table3_r50", "table3_r100",    "table3_r150", "table3_r200",
-                                     "table3_r250", "point_to_point", "res1um_r100", "res20um_r100"};
-  sim::TimeWindow window{0.1, 0.2};         // RMS and max over this window (steady state)
+  /// Names: table3_r<um>, point_to_point, res1um_r100, res20um_r100 (the paper's reading: the
+  /// estimators every 1 us), each also as <name>@<k>k (the estimators and the accelerometer at
+  /// k kHz, the noise density unchanged), and the real-rate-only move20mm@<k>k (reciprocating
+  /// 20 mm S-curves at 0.2 m/s), vib150hz_res1um@<k>k (a 150 Hz 30 um vibration on a 1 um
+  /// encoder) and stroke2mm_40hz@<k>k (3 Hz 2 mm with 40 Hz 100 um on top). default_scenarios().
+  std::vector<std::string> scenarios = default_scenarios();
+  sim::TimeWindow window{0.1, 0.2};         // RMS and max over this window (steady state); the
+                                            // real-rate-only scenarios use [0.1, 0.5) (scenario_window)
   int seeds = 4;                            // noise seeds first_seed.. for the real-time estimators
   int pf_seeds = 2;                         // the first pf_seeds of them for pf
   std::uint64_t first_seed = 1;
@@ -75,6 +83,8 @@ struct ComparisonRow {
 struct ScenarioSummary {
   std::string name;
   double quantizer_rms_um = 0, quantizer_max_um = 0;  // e = y - y_q over the window
+  double max_speed_mps = 0;                           // max |v| over the window (all seeds)
+  double max_counts_per_sample = 0;                   // max |v| h / Delta: cells moved per estimator sample
   bool runs_ok = true;                                // no travel-limit or other simulation error
   nlohmann::json description;
 };
@@ -87,6 +97,8 @@ struct ComparisonResult {
 
 /// The scenario `name` with noise seed `seed` (std::invalid_argument for an unknown name).
 sim::Scenario comparison_scenario(const ComparisonConfig& cfg, const std::string& name, std::uint64_t seed);
+/// The window over which `name` is scored.
+sim::TimeWindow scenario_window(const ComparisonConfig& cfg, const std::string& name);
 
 ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg);
 
