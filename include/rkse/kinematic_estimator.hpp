@@ -135,6 +135,7 @@ class KinematicEstimator {
     valid_ = valid_ && c.step_s > 0 && c.delta_um > 0 && c.ky > 0 && c.reset_interval_s >= 0 && c.h1 == S(1);
     valid_ = valid_ && (c.form == DiscreteForm::current || (c.k1 == 0 && c.k2 == 0));
     half_ = S(0.5) * c.delta_um;
+    to_boundary_ = c.transition == TransitionRule::boundary;
     reset_due_s_ = c.reset_interval_s * S(1 - 1e-6);
     nominal_ = {{{c.phi[0][0], c.phi[0][1]}, {c.phi[1][0], c.phi[1][1]}},
                 {c.gamma_u[0], c.gamma_u[1]},
@@ -231,7 +232,7 @@ class KinematicEstimator {
       // Current form: the correction's share of the jump (k1 j Delta, k2 j Delta) comes with it.
       const S jump = detail::count_delta<S>(count, prev);
       y_ -= jump * t.jump_y;
-      if (c_.form == DiscreteForm::current) v_ += jump * t.jump_v;
+      v_ += jump * t.jump_v;  // jump_v = 0 in the paper form
       count_ = count;
       if (mode_ == ResetMode::reset) {
         // eq. (26): reset to the boundary crossed last. For a one-level change this is the
@@ -241,12 +242,13 @@ class KinematicEstimator {
         // TransitionRule::if_outside moves only an estimate still on the old side of it.
         const bool up = count > prev;
         const S boundary = up ? -half_ : half_;
-        if (c_.transition == TransitionRule::boundary || (up ? y_ < boundary : y_ > boundary)) {
-          v_ -= c_.h2 * (y_ - boundary);
+        const S r = y_ - boundary;
+        if (to_boundary_ || (up ? r < 0 : r > 0)) {
+          v_ -= c_.h2 * r;
           y_ = boundary;
           st |= Status::transition_reset;
         }
-        if (jump > S(1.5) || jump < S(-1.5)) st |= Status::multi_level_jump;
+        if (std::fabs(jump) > S(1.5)) st |= Status::multi_level_jump;
       }
     }
     if (mode_ == ResetMode::reset) {
@@ -285,6 +287,7 @@ class KinematicEstimator {
   ResetMode mode_ = ResetMode::none;
   bool valid_ = false;
   bool initialized_ = false;
+  bool to_boundary_ = true;  // TransitionRule::boundary, from configure()
   Count count_ = 0;
   S y_ = 0, v_ = 0, u_held_ = 0;
   S since_sat_s_ = 0;
