@@ -68,14 +68,51 @@ class PllEstimator {
 
   Status step(Count count, S a_m) noexcept { return advance(count, a_m, h_ky_, kp_h_, ki_h_, Status::ok); }
 
-  /// Arbitrary period h; the gains are scaled by h (refused with step_rejected if the loop would
-  /// be unstable at this h).
+  /// Arbitrary period h (rediscretized): the gains are scaled by h. A period longer than the
+  /// firmware's rule allows (k_p h >= 1, e.g. a gap of missed samples) is propagated as 2^m equal
+  /// sub-steps of h / 2^m with k_p h / 2^m < 1, the reading of sample k held over the whole gap
+  /// (the count in between is unknown): the loop stays stable for any h, and m <= 1100 for any
+  /// finite h (the sub-steps are applied by repeated squaring of the loop's 2x2 matrix).
   Status step(Count count, S a_m, S h_s) noexcept {
     if (!(std::isfinite(h_s) && h_s > 0)) return Status::step_rejected;
     if (std::fabs(h_s - c_.step_s) <= S(1e-6) * c_.step_s) return step(count, a_m);
     if (!valid_) return Status::invalid_config;
-    if (!stable(h_s)) return Status::step_rejected;
-    return advance(count, a_m, h_s * c_.ky, c_.kp_per_s * h_s, c_.ki_per_s2 * h_s / c_.ky, Status::rediscretized);
+    if (c_.kp_per_s * h_s < 1)
+      return advance(count, a_m, h_s * c_.ky, c_.kp_per_s * h_s, c_.ki_per_s2 * h_s / c_.ky, Status::rediscretized);
+    if (!initialized_) return init(count, S(0)) | Status::not_initialized;
+    S hs = h_s;
+    int m = 0;
+    while (!(c_.kp_per_s * hs < 1) && m < 2048) {
+      hs *= S(0.5);
+      ++m;
+    }
+    // One sub-step with the count held (offset y relative to the new count, velocity v):
+    //   y' = y + h k_y v, e = -y', y'' = (1 - k_p h) y', v'' = v - (k_i h / k_y) y'.
+    const S hk = hs * c_.ky, a = c_.kp_per_s * hs, b = c_.ki_per_s2 * hs / c_.ky;
+    S m00 = 1 - a, m01 = (1 - a) * hk, m10 = -b, m11 = 1 - b * hk;
+    for (int i = 0; i < m; ++i) {  // M <- M^2
+      const S n00 = m00 * m00 + m01 * m10, n01 = m00 * m01 + m01 * m11;
+      const S n10 = m10 * m00 + m11 * m10, n11 = m10 * m01 + m11 * m11;
+      m00 = n00;
+      m01 = n01;
+      m10 = n10;
+      m11 = n11;
+    }
+    S y = y_;
+    if (count != count_) {
+      y -= detail::count_delta<S>(count, count_) * c_.delta_um;
+      count_ = count;
+    }
+    const S v = v_;
+    y_ = m00 * y + m01 * v;
+    v_ = m10 * y + m11 * v;
+    Status st = Status::rediscretized;
+    if (!std::isfinite(y_) || !std::isfinite(v_)) {
+      y_ = 0;
+      v_ = 0;
+      st |= Status::input_rejected;
+    }
+    return st;
   }
 
   /// Moves the anchor count by dc, the rest of the state untouched: the estimate shifts by

@@ -125,4 +125,44 @@ TEST(PllDesign, ValidationNamesTheParameter) {
   for (const auto& z : d.eigenvalues) EXPECT_LT(std::abs(z), 1.0);
 }
 
+// A gap longer than the firmware's rule allows (k_p h >= 1; e.g. 5 ms at 300 Hz, k_p h = 18.8) is
+// propagated in 2^m sub-steps with the reading held (by squaring the loop's matrix): the same as
+// 2^m ordinary steps of h / 2^m with that reading, stable for any gap, never refused.
+TEST(Pll, LongGapIsPropagatedInStableSubSteps) {
+  design::PllSpec spec;
+  spec.bandwidth_hz = 300;
+  const auto c = design::design_pll(spec).coeffs;
+  for (const double gap : {5e-3, 1.0}) {
+    rkse::PllEstimator<double> a(c), b(c);
+    a.init(0, 0.0, 2.0, 0.05);
+    b.init(0, 0.0, 2.0, 0.05);
+    for (int k = 1; k <= 50; ++k) {  // some history: a ramp of 50 mm/s through 10 um counts
+      const rkse::Count q = rkse::quantize_count(50e3 * k * c.step_s, 10.0);
+      a.step(q, 0.0);
+      b.step(q, 0.0);
+    }
+    const rkse::Count q = a.count() + 37;  // the reading after the gap
+    const rkse::Status st = a.step(q, 0.0, gap);
+    EXPECT_EQ(st, rkse::Status::rediscretized) << gap;
+    int m = 0;
+    while (!(c.kp_per_s * gap / std::ldexp(1.0, m) < 1)) ++m;
+    for (int i = 0; i < (1 << m); ++i) b.step(q, 0.0, gap / std::ldexp(1.0, m));
+    EXPECT_NEAR(a.y_um(), b.y_um(), 1e-9 * std::fabs(b.y_um())) << gap;
+    EXPECT_NEAR(a.v_mps(), b.v_mps(), 1e-9 + 1e-9 * std::fabs(b.v_mps())) << gap;
+  }
+  // Far longer than the loop's time constant 1/w: the estimate sits on the reading, at rest.
+  for (const double gap : {10.0, 1e6, 1e300}) {
+    rkse::PllEstimator<double> a(c);
+    a.init(0, 0.0, 3.0, 0.2);
+    EXPECT_EQ(a.step(12, 0.0, gap), rkse::Status::rediscretized) << gap;
+    EXPECT_NEAR(a.y_um(), 120.0, 1e-9) << gap;
+    EXPECT_NEAR(a.v_mps(), 0.0, 1e-12) << gap;
+  }
+  rkse::PllEstimator<float> f(design::to_float(c));
+  f.init(0, 0.0f, 3.0f, 0.2f);
+  EXPECT_EQ(f.step(12, 0.0f, 1e30f), rkse::Status::rediscretized);
+  EXPECT_NEAR(f.y_um(), 120.0, 1e-3);
+  EXPECT_NEAR(f.v_mps(), 0.0f, 1e-6f);
+}
+
 }  // namespace
