@@ -6,3 +6,7 @@ target_link_libraries(rkse PRIVATE rkse_io rkse_sim rkse::design nlohmann_json::
 if(TARGET rkse_studies)
   target_link_libraries(rkse PRIVATE rkse_studies)
 endif()
+# Data files the command finds at <prefix>/share/rkse beside <prefix>/bin (the same layout in the
+# build tree and an installation): the replay's plotting script.
+configure_file(${PROJECT_SOURCE_DIR}/scripts/plot_replay.py ${CMAKE_BINARY_DIR}/share/rkse/plot_replay.py COPYONLY)
+install(FILES ${PROJECT_SOURCE_DIR}/scripts/plot_replay.py DESTINATION ${CMAKE_INSTALL_DATADIR}/rkse)

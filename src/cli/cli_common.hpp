@@ -1,12 +1,19 @@
 // Shared pieces of the rkse subcommands: error reporting and flag validation.
 #pragma once
 #include <CLI/CLI.hpp>
+#include <stdexcept>
 #include <string>
 
 namespace rkse::cli {
 
 /// Exit code for bad input (flag, scenario key, CSV field).
 inline constexpr int kBadInput = 2;
+
+/// An external tool the command needs failed (not bad input): exit code 1, one line.
+class ToolError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 /// The flag name a design-layer parameter comes from: "bandwidth_hz" -> "--bandwidth-hz".
 std::string flag_for(const std::string& parameter);

@@ -2,6 +2,7 @@
 
 #include <fstream>
 #include <iomanip>
+#include <iterator>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -17,14 +18,6 @@
 
 namespace rkse::cli {
 
-namespace {
-
-struct EstimatorFlags {
-  double bandwidth_hz = 30, zeta = 0.707, resolution_um = 10, ky = 1e6, reset_interval_s = 0;
-  std::string direction = "paper";
-  std::string form = "current", transition = "boundary";
-};
-
 void add_estimator_flags(CLI::App* cmd, EstimatorFlags& f) {
   cmd->add_option("--bandwidth-hz", f.bandwidth_hz, "Estimator bandwidth f_n of eq. (33), Hz")->check(PositiveFinite)->capture_default_str();
   cmd->add_option("--zeta", f.zeta, "Damping zeta of eq. (33)")->check(PositiveFinite)->capture_default_str();
@@ -33,7 +26,8 @@ void add_estimator_flags(CLI::App* cmd, EstimatorFlags& f) {
   cmd->add_option("--reset-interval-s", f.reset_interval_s, "RKSE saturation reset interval T, s (0: every sample)")
       ->check(NonNegativeFinite)->capture_default_str();
   cmd->add_option("--reset-direction", f.direction, "RKSE reset direction H: paper (eq. 17-18), balanced, position")
-      ->check(CLI::IsMember({"paper", "balanced", "position"}))->capture_default_str();
+      ->check(CLI::IsMember(std::vector<std::string>(std::begin(studies::kResetDirectionNames), std::end(studies::kResetDirectionNames))))
+      ->capture_default_str();
   cmd->add_option("--discrete-form", f.form,
                   "current: predict with a_m, correct with the newest count (poles exp(lambda h)); paper: the "
                   "continuous estimator (15) over each period with the count held (docs/estimators.md)")
@@ -51,13 +45,13 @@ design::KinematicSpec spec_from(const EstimatorFlags& f, double step_s) {
   s.ky = f.ky;
   s.step_s = step_s;
   s.reset_interval_s = f.reset_interval_s;
-  s.direction = f.direction == "balanced"   ? design::ResetDirection::balanced_lyapunov
-                : f.direction == "position" ? design::ResetDirection::position_only
-                                            : design::ResetDirection::paper_lyapunov;
+  s.direction = studies::parse_reset_direction(f.direction).value_or(design::ResetDirection::paper_lyapunov);
   s.form = design::parse_form("discrete_form", f.form);
   s.transition = design::parse_transition("transition_reset", f.transition);
   return s;
 }
+
+namespace {
 
 nlohmann::json matrix_json(const Eigen::MatrixXd& m) {
   nlohmann::json rows = nlohmann::json::array();
@@ -169,80 +163,6 @@ void add_design_command(CLI::App& app) {
                       "rkse design --emit-c: experiment " + *experiment + ", --step-s " + io::format_double(*step_s) +
                           ", --estimator-ratio " + std::to_string(*ratio));
     out.commit();
-  });
-}
-
-void add_replay_command(CLI::App& app) {
-  auto flags = std::make_shared<EstimatorFlags>();
-  auto opt = std::make_shared<studies::ReplayOptions>();
-  auto input = std::make_shared<std::string>();
-  auto output = std::make_shared<std::string>("-");
-  auto step_s = std::make_shared<double>(0);
-  auto init_y = std::make_shared<double>(0);
-  auto init_v = std::make_shared<double>(0);
-  CLI::App* cmd = app.add_subcommand("replay", "Run an estimator over a CSV log (t_s,y_q_um,a_m_mps2)");
-  add_estimator_flags(cmd, *flags);
-  cmd->add_option("--estimator", opt->estimator, "Estimator: sse, rkse, kkf, pll, diff, pf")
-      ->check(CLI::IsMember({"sse", "rkse", "kkf", "pll", "diff", "pf"}))->capture_default_str();
-  auto kalman_mode = std::make_shared<std::string>("steady");
-  cmd->add_option("--accel-noise-psd", opt->kalman.accel_noise_psd_m2ps3,
-                  "kkf/pf: accelerometer white-noise density q_a, (m/s^2)^2/Hz")->check(PositiveFinite)->capture_default_str();
-  cmd->add_option("--kalman-mode", *kalman_mode, "kkf: steady (DARE gain) or time-varying")
-      ->check(CLI::IsMember({"steady", "time-varying"}))->capture_default_str();
-  cmd->add_flag("--bias-state", opt->kalman.bias_state, "kkf: estimate an accelerometer bias (3 states)");
-  cmd->add_option("--particles", opt->particles, "pf: number of particles")->check(CLI::Range(1, 10000000))->capture_default_str();
-  cmd->add_option("--seed", opt->seed, "pf: random seed")->capture_default_str();
-  cmd->add_option("--input", *input, "Input CSV (- for stdin)")->required();
-  cmd->add_option("--output", *output, "Output CSV t_s,y_hat_um,v_hat_mps (- for stdout)")->capture_default_str();
-  cmd->add_option("--step-s", *step_s, "Nominal sample period, s (default: the log's first interval)")->check(PositiveFinite);
-  auto* oy = cmd->add_option("--initial-y-um", *init_y, "Initial position estimate, um (default y_q(0))")->check(Finite);
-  auto* ov = cmd->add_option("--initial-v-mps", *init_v, "Initial velocity estimate, m/s (default 0)")->check(Finite);
-  cmd->add_flag("--skip-bad-rows", opt->skip_bad_rows, "Skip, count and report bad rows instead of stopping");
-  auto guard = std::make_shared<bool>(false);
-  auto guard_cfg = std::make_shared<GuardConfig<double>>();
-  guard_cfg->glitch_threshold_um = 30;
-  guard_cfg->reanchor_samples = 3;
-  guard_cfg->stuck_travel_um = 30;
-  guard_cfg->accel_range_mps2 = 39.2;
-  guard_cfg->accel_stuck_samples = 20;
-  guard_cfg->encoder_accel_hz = 250;
-  guard_cfg->bias_tau_s = 0;
-  cmd->add_flag("--guard", *guard, "Run the estimator behind the sensor guard (docs/estimators.md, sensor faults)");
-  cmd->add_option("--guard-glitch-um", guard_cfg->glitch_threshold_um,
-                  "guard: hold back a count this far beyond its cell from the prediction, um (0: off)")
-      ->check(NonNegativeFinite)->capture_default_str();
-  cmd->add_option("--guard-accel-range-mps2", guard_cfg->accel_range_mps2, "guard: the accelerometer's range, m/s^2 (0: off)")
-      ->check(NonNegativeFinite)->capture_default_str();
-  cmd->add_option("--guard-tracker-hz", guard_cfg->encoder_accel_hz,
-                  "guard: encoder-only acceleration tracker, Hz (the accelerometer fallback; 0: off)")
-      ->check(NonNegativeFinite)->capture_default_str();
-  cmd->add_option("--guard-bias-tau-s", guard_cfg->bias_tau_s, "guard: accelerometer bias estimate time constant, s (0: off)")
-      ->check(NonNegativeFinite)->capture_default_str();
-  cmd->callback([=] {
-    studies::ReplayOptions o = *opt;
-    if (*guard) o.guard = *guard_cfg;
-    o.kalman.mode = *kalman_mode == "time-varying" ? KalmanGainMode::time_varying : KalmanGainMode::steady_state;
-    o.spec = spec_from(*flags, *step_s);
-    if (oy->count()) o.initial_y_um = *init_y;
-    if (ov->count()) o.initial_v_mps = *init_v;
-    std::ifstream file;
-    std::istream* in = &std::cin;
-    if (*input != "-") {
-      file.open(*input, std::ios::binary);
-      if (!file) throw io::InputError("--input: cannot open '" + *input + "'");
-      in = &file;
-    }
-    io::AtomicFile out(*output);
-    const studies::ReplaySummary s = studies::replay(o, *in, *input == "-" ? "<stdin>" : *input, out.stream());
-    out.commit();
-    std::cerr << "rkse replay: " << s.rows << " rows, " << s.transition_resets << " transition resets, "
-              << s.saturation_resets << " saturation resets, " << s.rediscretized << " off-nominal periods";
-    if (s.bad_rows) std::cerr << ", " << s.bad_rows << " bad rows skipped (first: " << s.first_bad << ")";
-    if (o.guard)
-      std::cerr << "; guard: " << s.encoder_glitches << " glitches held back, " << s.encoder_reanchors << " re-anchors, "
-                << s.encoder_stuck << " stuck-encoder samples, " << s.accel_saturated << " saturated and " << s.accel_stuck
-                << " dropout samples";
-    std::cerr << '\n';
   });
 }
 

@@ -81,6 +81,9 @@ int main(int argc, char** argv) {
   } catch (const rkse::sim::ConfigError& e) {
     std::cerr << "rkse: error: scenario " << e.what() << '\n';
     return rkse::cli::kBadInput;
+  } catch (const rkse::cli::ToolError& e) {
+    std::cerr << "rkse: error: " << e.what() << '\n';
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "rkse: internal error: " << e.what() << '\n';
     return 1;

@@ -5,8 +5,122 @@
 #include <cstdlib>
 
 #include "rkse/io/errors.hpp"
+#include "rkse/io/format.hpp"
 
 namespace rkse::io {
+
+namespace {
+
+constexpr std::string_view kBom = "\xEF\xBB\xBF";
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+  return s;
+}
+
+// Splits a line at commas into trimmed fields (reusing `out`'s strings).
+void split(const std::string& line, std::vector<std::string>& out) {
+  std::size_t n = 0, start = 0;
+  while (true) {
+    const std::size_t comma = line.find(',', start);
+    const std::string_view f =
+        trim(std::string_view(line).substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    if (n < out.size()) out[n].assign(f.data(), f.size());
+    else out.emplace_back(f);
+    ++n;
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  out.resize(n);
+}
+
+bool blank(const std::string& line) { return trim(line).empty(); }
+
+std::string quoted(std::string_view s) { return "'" + escape_text(s) + "'"; }
+
+template <class Unit, std::size_t N>
+std::string choices(const std::array<Unit, N>& units) {
+  std::string s;
+  for (Unit u : units) s += (s.empty() ? "" : "|") + std::string(unit_name(u));
+  return s;
+}
+
+template <class Unit, std::size_t N>
+std::optional<Unit> parse_unit(const std::array<Unit, N>& units, std::string_view name) {
+  for (Unit u : units)
+    if (unit_name(u) == name) return u;
+  return std::nullopt;
+}
+
+int find_column(const std::vector<std::string>& names, const std::string& want) {
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (names[i] == want) return static_cast<int>(i);
+  return -1;
+}
+
+// The column of one kind (time, position, truth): the one for `given`, or else the only one of
+// the candidates present. Returns -1 when absent and not required.
+template <class Unit, std::size_t N>
+int unit_column(const std::vector<std::string>& names, const std::array<Unit, N>& units, std::string (*column)(Unit),
+                std::optional<Unit> given, const char* what, const char* flag, bool required, Unit& unit,
+                const std::string& where) {
+  std::string all;
+  for (Unit u : units) all += (all.empty() ? "" : ", ") + column(u);
+  if (given) {
+    unit = *given;
+    const int c = find_column(names, column(*given));
+    if (c < 0 && required) {
+      std::string others;
+      for (Unit u : units)
+        if (find_column(names, column(u)) >= 0) others = "; the header has '" + column(u) + "' (" + flag + " " + std::string(unit_name(u)) + ")";
+      throw InputError(where + "no column '" + column(*given) + "' (" + flag + " " + std::string(unit_name(*given)) +
+                       ")" + others);
+    }
+    return c;
+  }
+  int found = -1;
+  for (Unit u : units) {
+    const int c = find_column(names, column(u));
+    if (c < 0) continue;
+    if (found >= 0)
+      throw InputError(where + "two " + what + " columns, '" + names[static_cast<std::size_t>(found)] + "' and '" +
+                       column(u) + "'; " + (flag ? std::string("choose one with ") + flag : std::string("keep one")));
+    found = c;
+    unit = u;
+  }
+  if (found < 0 && required) throw InputError(where + "no " + what + " column (" + all + ")");
+  return found;
+}
+
+}  // namespace
+
+std::optional<TimeUnit> parse_time_unit(std::string_view name) noexcept { return parse_unit(kTimeUnits, name); }
+std::optional<PositionUnit> parse_position_unit(std::string_view name) noexcept { return parse_unit(kPositionUnits, name); }
+std::string time_unit_choices() { return choices(kTimeUnits); }
+std::string position_unit_choices() { return choices(kPositionUnits); }
+std::string time_column(TimeUnit u) { return "t_" + std::string(unit_name(u)); }
+std::string position_column(PositionUnit u) { return "y_q_" + std::string(unit_name(u)); }
+std::string truth_column(PositionUnit u) { return "y_true_" + std::string(unit_name(u)); }
+
+std::string escape_text(std::string_view text) {
+  static const char* const hex = "0123456789ABCDEF";
+  std::string out;
+  for (const char ch : text) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c == '\\') out += "\\\\";
+    else if (c == '\r') out += "\\r";
+    else if (c == '\t') out += "\\t";
+    else if (c == '\n') out += "\\n";
+    else if (c >= 0x20 && c < 0x7F) out += ch;
+    else {
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    }
+  }
+  return out;
+}
 
 std::optional<double> parse_finite(const std::string& text) {
   if (text.empty()) return std::nullopt;
@@ -20,75 +134,121 @@ std::optional<double> parse_finite(const std::string& text) {
   return v;
 }
 
-SampleReader::SampleReader(std::istream& in, std::string name, double resolution_um, bool skip_bad_rows)
-    : in_(in), name_(std::move(name)), resolution_um_(resolution_um), skip_(skip_bad_rows) {
+SampleReader::SampleReader(std::istream& in, std::string name, const SampleFormat& format)
+    : in_(in), name_(std::move(name)), f_(format) {
+  const std::string where = name_ + ":1: ";
+  const std::string expected = std::string("; expected the columns ") + time_column(f_.time_unit.value_or(TimeUnit::s)) +
+                               ", " + position_column(f_.position_unit.value_or(PositionUnit::um)) + ", " +
+                               kAccelColumn + " in any order";
   std::string header;
-  if (!std::getline(in_, header)) throw InputError(name_ + ":1: empty input; expected the header '" + kSampleHeader + "'");
+  if (!std::getline(in_, header)) throw InputError(where + "empty input" + expected);
   ++line_;
+  if (header.compare(0, kBom.size(), kBom) == 0) header.erase(0, kBom.size());
   if (!header.empty() && header.back() == '\r') header.pop_back();
-  if (header != kSampleHeader)
-    throw InputError(name_ + ":1: header is '" + header + "'; expected '" + kSampleHeader + "'");
+  split(header, names_);
+  const std::string in_header = " in the header " + quoted(header) + expected;
+  for (std::size_t i = 0; i < names_.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (names_[i] == names_[j] && !names_[i].empty())
+        throw InputError(where + "column " + quoted(names_[i]) + " appears twice (fields " + std::to_string(j + 1) +
+                         " and " + std::to_string(i + 1) + ")");
+  try {
+    col_t_ = unit_column(names_, kTimeUnits, time_column, f_.time_unit, "time", "--time-unit", true, time_unit_, where);
+    col_y_ = unit_column(names_, kPositionUnits, position_column, f_.position_unit, "position", "--position-unit", true,
+                         position_unit_, where);
+    col_y_true_ = unit_column(names_, kPositionUnits, truth_column, std::optional<PositionUnit>(), "truth",
+                              nullptr, false, truth_unit_, where);
+  } catch (const InputError& e) {
+    throw InputError(e.what() + in_header);
+  }
+  col_a_ = find_column(names_, kAccelColumn);
+  if (col_a_ < 0) throw InputError(where + "no column '" + kAccelColumn + "'" + in_header);
+  col_v_true_ = find_column(names_, kTrueVelocityColumn);
+  const bool counts = position_unit_ == PositionUnit::counts || (has_y_true() && truth_unit_ == PositionUnit::counts);
+  if (counts && !f_.resolution_given)
+    throw InputError(where + "positions in counts need the encoder resolution: give --resolution-um");
 }
 
-void SampleReader::bad(const std::string& message) {
-  const std::string full = name_ + ":" + std::to_string(line_) + ": " + message;
-  if (!skip_) throw InputError(full);
+void SampleReader::bad(std::uint64_t line, const std::string& message) {
+  const std::string full = name_ + ":" + std::to_string(line) + ": " + message;
+  if (!f_.skip_bad_rows) throw InputError(full);
   if (bad_rows_ == 0) first_bad_ = full;
   ++bad_rows_;
 }
 
 std::optional<Sample> SampleReader::next() {
-  static const char* const names[3] = {"t_s", "y_q_um", "a_m_mps2"};
   while (std::getline(in_, buf_)) {
     ++line_;
     if (!buf_.empty() && buf_.back() == '\r') buf_.pop_back();
-    std::string fields[3];
-    int n = 0;
-    size_t start = 0;
-    while (true) {
-      const size_t comma = buf_.find(',', start);
-      const std::string f = buf_.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-      if (n < 3) fields[n] = f;
-      ++n;
-      if (comma == std::string::npos) break;
-      start = comma + 1;
-    }
-    if (n != 3) {
-      bad(std::string("expected 3 fields (") + kSampleHeader + "), found " + std::to_string(n));
+    if (blank(buf_)) {  // allowed at the end only: judged when a row follows
+      if (blank_count_++ == 0) blank_first_ = line_;
       continue;
     }
-    double v[3];
-    bool ok = true;
-    for (int i = 0; i < 3 && ok; ++i) {
-      const auto p = parse_finite(fields[i]);
+    if (blank_count_ > 0) {
+      const std::uint64_t n = blank_count_;
+      blank_count_ = 0;
+      bad(blank_first_, "blank line inside the data (blank lines are allowed only at the end)");
+      bad_rows_ += n - 1;
+    }
+    split(buf_, fields_);
+    if (fields_.size() != names_.size()) {
+      bad(line_, "expected " + std::to_string(names_.size()) + " fields (as the header), found " +
+                     std::to_string(fields_.size()));
+      continue;
+    }
+    auto number = [&](int col, double& v) {
+      const std::string& text = fields_[static_cast<std::size_t>(col)];
+      const auto p = parse_finite(text);
       if (!p) {
-        bad(std::string("field '") + names[i] + "' = '" + fields[i] + "': not a finite number");
-        ok = false;
-      } else {
-        v[i] = *p;
+        bad(line_, "field '" + names_[static_cast<std::size_t>(col)] + "' = " + quoted(text) + ": not a finite number");
+        return false;
       }
-    }
-    if (!ok) continue;
-    if (last_t_ && !(v[0] > *last_t_)) {
-      bad("field 't_s' = '" + fields[0] + "': time does not increase (previous row has " + std::to_string(*last_t_) + ")");
+      v = *p;
+      return true;
+    };
+    double t = 0, y = 0, a = 0, yt = 0, vt = 0;
+    if (!number(col_t_, t) || !number(col_y_, y) || !number(col_a_, a)) continue;
+    if (has_y_true() && !number(col_y_true_, yt)) continue;
+    if (has_v_true() && !number(col_v_true_, vt)) continue;
+    const std::string& t_text = fields_[static_cast<std::size_t>(col_t_)];
+    const std::string& y_text = fields_[static_cast<std::size_t>(col_y_)];
+    const std::string& y_name = names_[static_cast<std::size_t>(col_y_)];
+    const double t_s = t / per_second(time_unit_);
+    if (last_t_ && !(t_s > *last_t_)) {
+      bad(line_, "field '" + time_column_name() + "' = " + quoted(t_text) +
+                     ": time does not increase (previous row has " + format_double(last_t_raw_) + ")");
       continue;
     }
-    if (!is_on_grid(v[1], resolution_um_)) {
-      bad("field 'y_q_um' = '" + fields[1] + "': not a whole number of resolution steps (" +
-          std::to_string(resolution_um_) + " um); does --resolution-um match the data?");
-      continue;
+    const double res = f_.resolution_um;
+    double c = 0;
+    if (position_unit_ == PositionUnit::counts) {
+      if (!is_on_grid(y, 1.0)) {
+        bad(line_, "field '" + y_name + "' = " + quoted(y_text) + ": not a whole number of counts");
+        continue;
+      }
+      c = std::round(y);
+    } else {
+      const double y_um = position_unit_ == PositionUnit::mm ? y * 1e3 : y;
+      if (!is_on_grid(y_um, res)) {
+        bad(line_, "field '" + y_name + "' = " + quoted(y_text) + ": not a whole number of resolution steps (" +
+                       std::to_string(res) + " um); does --resolution-um match the data?");
+        continue;
+      }
+      c = std::round(y_um / res);
     }
-    const double c = std::round(v[1] / resolution_um_);
     if (!(std::fabs(c) < 9.0e18)) {
-      bad("field 'y_q_um' = '" + fields[1] + "': count out of range");
+      bad(line_, "field '" + y_name + "' = " + quoted(y_text) + ": count out of range");
       continue;
     }
-    last_t_ = v[0];
+    last_t_ = t_s;
+    last_t_raw_ = t;
     Sample s;
-    s.t_s = v[0];
-    s.y_q_um = v[1];
+    s.t_s = t_s;
     s.count = static_cast<Count>(c);
-    s.a_m_mps2 = v[2];
+    s.y_q_um = count_to_position(s.count, res);
+    s.a_m_mps2 = a;
+    s.y_true_um = truth_unit_ == PositionUnit::um ? yt : truth_unit_ == PositionUnit::mm ? yt * 1e3 : yt * res;
+    s.v_true_mps = vt;
     s.line = line_;
     return s;
   }

@@ -1,11 +1,16 @@
 #include "rkse/studies/replay.hpp"
 
+#include <algorithm>
 #include <cmath>
-#include <deque>
+#include <cstdio>
+#include <cstdlib>
+#include <iterator>
+#include <vector>
 
+#include "rkse/design/errors.hpp"
+#include "rkse/detail/count_delta.hpp"
 #include "rkse/io/errors.hpp"
 #include "rkse/io/format.hpp"
-#include "rkse/io/sample_csv.hpp"
 #include "rkse/pf/any_estimator.hpp"
 #include "rkse/pf/design.hpp"
 
@@ -13,41 +18,243 @@ namespace rkse::studies {
 
 namespace {
 
-pf::AnyEstimator<double> make_estimator(const ReplayOptions& o, const design::KinematicSpec& spec) {
-  const auto kind = pf::parse_estimator(o.estimator);
-  if (!kind) throw io::InputError("--estimator: '" + o.estimator + "' is not one of sse, rkse, kkf, pll, diff, pf");
+using pf::EstimatorKind;
+using Json = nlohmann::json;
+
+constexpr unsigned bit(EstimatorKind k) { return 1u << static_cast<unsigned>(k); }
+constexpr unsigned kKinematic = bit(EstimatorKind::sse) | bit(EstimatorKind::rkse);
+constexpr unsigned kAll = kKinematic | bit(EstimatorKind::kkf) | bit(EstimatorKind::pll) | bit(EstimatorKind::diff) |
+                          bit(EstimatorKind::pf);
+
+// The one list of the replay's settings: which estimators use each, and its value for the
+// summary (nullptr: not an estimator setting, e.g. the initial state, reported on its own).
+struct Setting {
+  const char* name;
+  unsigned used_by;
+  Json (*value)(const ReplayOptions&);
+};
+const Setting kSettings[] = {
+    {"bandwidth_hz", kKinematic, [](const ReplayOptions& o) { return Json(o.spec.bandwidth_hz); }},
+    {"zeta", kKinematic, [](const ReplayOptions& o) { return Json(o.spec.zeta); }},
+    {"reset_interval_s", bit(EstimatorKind::rkse), [](const ReplayOptions& o) { return Json(o.spec.reset_interval_s); }},
+    {"reset_direction", bit(EstimatorKind::rkse), [](const ReplayOptions& o) { return Json(reset_direction_name(o.spec.direction)); }},
+    {"discrete_form", kKinematic, [](const ReplayOptions& o) { return Json(design::form_name(o.spec.form)); }},
+    {"transition_reset", bit(EstimatorKind::rkse), [](const ReplayOptions& o) { return Json(design::transition_name(o.spec.transition)); }},
+    {"pll_bandwidth_hz", bit(EstimatorKind::pll), [](const ReplayOptions& o) { return Json(o.pll.bandwidth_hz); }},
+    {"diff_cutoff_hz", bit(EstimatorKind::diff), [](const ReplayOptions& o) { return Json(o.diff.cutoff_hz); }},
+    {"accel_noise_psd", bit(EstimatorKind::kkf) | bit(EstimatorKind::pf),
+     [](const ReplayOptions& o) { return Json(o.kalman.accel_noise_psd_m2ps3); }},
+    {"kalman_mode", bit(EstimatorKind::kkf),
+     [](const ReplayOptions& o) { return Json(o.kalman.mode == KalmanGainMode::time_varying ? "time-varying" : "steady"); }},
+    {"bias_state", bit(EstimatorKind::kkf), [](const ReplayOptions& o) { return Json(o.kalman.bias_state); }},
+    {"particles", bit(EstimatorKind::pf), [](const ReplayOptions& o) { return Json(o.particles); }},
+    {"seed", bit(EstimatorKind::pf), [](const ReplayOptions& o) { return Json(o.seed); }},
+    {"resolution_um", kAll, [](const ReplayOptions& o) { return Json(o.spec.resolution_um); }},
+    {"ky", kAll, [](const ReplayOptions& o) { return Json(o.spec.ky); }},
+    {"initial_y_um", kAll & ~bit(EstimatorKind::diff), nullptr},  // diff's position is the reading
+    {"initial_v_mps", kAll, nullptr},
+};
+
+const Setting* find_setting(std::string_view name) {
+  for (const Setting& s : kSettings)
+    if (name == s.name) return &s;
+  return nullptr;
+}
+
+EstimatorKind kind_of(const std::string& name) {
+  const auto kind = pf::parse_estimator(name);
+  if (!kind) throw io::InputError("--estimator: '" + name + "' is not one of sse, rkse, kkf, pll, diff, pf");
+  return *kind;
+}
+
+// A design error under the name of the replay's setting (pll's "bandwidth_hz" is the flag
+// --pll-bandwidth-hz).
+template <class F>
+auto renamed(F&& design, const char* from, const char* to) {
+  try {
+    return design();
+  } catch (const design::DesignError& e) {
+    if (e.parameter() != from) throw;
+    throw design::DesignError(to, std::string(e.what()).substr(e.parameter().size() + 2));
+  }
+}
+
+pf::AnyEstimator<double> make_estimator(const ReplayOptions& o, const design::KinematicSpec& spec, EstimatorKind kind,
+                                        double pf_v_std_mps) {
   design::KalmanSpec ks = o.kalman;
   ks.resolution_um = spec.resolution_um;
   ks.step_s = spec.step_s;
   ks.ky = spec.ky;
-  switch (*kind) {
-    case pf::EstimatorKind::sse: return pf::AnyEstimator<double>::sse(design::design_kinematic(spec).coeffs);
-    case pf::EstimatorKind::rkse: return pf::AnyEstimator<double>::rkse(design::design_kinematic(spec).coeffs);
-    case pf::EstimatorKind::kkf:
-    case pf::EstimatorKind::kkf_bias: return pf::AnyEstimator<double>::kkf(design::design_kalman(ks).coeffs, ks.bias_state);
-    case pf::EstimatorKind::pll:
-      return pf::AnyEstimator<double>::pll(design::design_pll({spec.bandwidth_hz, spec.resolution_um, spec.step_s, spec.ky}).coeffs);
-    case pf::EstimatorKind::diff:
-      return pf::AnyEstimator<double>::diff(design::design_diff({spec.bandwidth_hz, spec.resolution_um, spec.step_s, spec.ky}).coeffs);
-    case pf::EstimatorKind::pf: {
+  design::PllSpec ps = o.pll;
+  ps.resolution_um = spec.resolution_um;
+  ps.step_s = spec.step_s;
+  ps.ky = spec.ky;
+  design::DiffSpec ds = o.diff;
+  ds.resolution_um = spec.resolution_um;
+  ds.step_s = spec.step_s;
+  ds.ky = spec.ky;
+  auto kalman = [&] { return renamed([&] { return design::design_kalman(ks); }, "accel_noise_psd_m2ps3", "accel_noise_psd"); };
+  switch (kind) {
+    case EstimatorKind::sse: return pf::AnyEstimator<double>::sse(design::design_kinematic(spec).coeffs);
+    case EstimatorKind::rkse: return pf::AnyEstimator<double>::rkse(design::design_kinematic(spec).coeffs);
+    case EstimatorKind::kkf:
+    case EstimatorKind::kkf_bias: return pf::AnyEstimator<double>::kkf(kalman().coeffs, ks.bias_state);
+    case EstimatorKind::pll:
+      return pf::AnyEstimator<double>::pll(renamed([&] { return design::design_pll(ps); }, "bandwidth_hz", "pll_bandwidth_hz").coeffs);
+    case EstimatorKind::diff:
+      return pf::AnyEstimator<double>::diff(renamed([&] { return design::design_diff(ds); }, "cutoff_hz", "diff_cutoff_hz").coeffs);
+    case EstimatorKind::pf: {
       ks.bias_state = false;
-      return pf::AnyEstimator<double>::pf(pf::pf_coeffs(design::design_kalman(ks), o.particles, o.seed));
+      pf::PfCoeffs<double> c = pf::pf_coeffs(kalman(), o.particles, o.seed);
+      c.initial_v_std_mps = std::max(c.initial_v_std_mps, pf_v_std_mps);
+      return pf::AnyEstimator<double>::pf(c);
     }
   }
   throw io::InputError("--estimator: '" + o.estimator + "' is not supported");
 }
 
+// Six significant digits: a period of 0.050000000000000044 s reads 0.05 s in a message.
+std::string seconds(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g s", s);
+  return buf;
+}
+
+// The nominal period: --step-s or the median of the log's first intervals, checked against each
+// other and against a servo log's range.
+void choose_period(const std::vector<io::Sample>& ahead, const io::SampleReader& reader, double given_s,
+                   ReplaySummary& sum) {
+  const std::string where = reader.name() + ":" + std::to_string(ahead.empty() ? 1 : ahead.front().line) +
+                            ": field '" + reader.time_column_name() + "': ";
+  const std::string unit_hint = "; are the times in another unit? (--time-unit " + io::time_unit_choices() + ", now " +
+                                std::string(io::unit_name(reader.time_unit())) + ")";
+  const std::string range = "outside " + seconds(kMinPeriodS) + " - " + seconds(kMaxPeriodS) + " for a servo log";
+  if (ahead.size() >= 2) {
+    std::vector<double> d;
+    for (std::size_t k = 1; k < ahead.size() && d.size() < static_cast<std::size_t>(kPeriodIntervals); ++k)
+      d.push_back(ahead[k].t_s - ahead[k - 1].t_s);
+    std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
+    double median = d[d.size() / 2];
+    if (d.size() % 2 == 0) median = 0.5 * (median + *std::max_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2)));
+    // To 12 significant digits: a difference of two decimal time stamps carries rounding noise of
+    // ~1e-16 relative (0.00015 - 0.0001 = 4.9999999999999996e-05); the logger's period is the
+    // decimal. The change (< 5e-13 relative) is far inside the 1 ppm of an off-nominal period.
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.12g", median);
+    median = std::strtod(buf, nullptr);
+    sum.log_step_s = median;
+    const std::string log_period = "the log's sample period is " + seconds(median) + " (median of its first " +
+                                   (d.size() == 1 ? std::string("interval)") : std::to_string(d.size()) + " intervals)");
+    if (given_s > 0 && std::fabs(median - given_s) > kPeriodTolerance * given_s)
+      throw io::InputError(where + log_period + " but --step-s is " + seconds(given_s) + ": they differ by more than " +
+                           io::format_double(kPeriodTolerance * 100) + " %" + unit_hint);
+    if (!(median >= kMinPeriodS && median <= kMaxPeriodS)) throw io::InputError(where + log_period + ", " + range + unit_hint);
+  }
+  if (given_s > 0) {
+    if (!(given_s >= kMinPeriodS && given_s <= kMaxPeriodS))
+      throw io::InputError("--step-s: " + seconds(given_s) + " is " + range);
+    sum.step_s = given_s;
+    sum.step_source = "--step-s";
+  } else if (sum.log_step_s) {
+    sum.step_s = *sum.log_step_s;
+    sum.step_source = "log";
+  } else {
+    sum.step_s = 1e-3;  // fewer than two rows: no step is taken, any valid period will do
+    sum.step_source = "default";
+  }
+}
+
+struct VelocityFit {
+  double v_mps = 0, std_mps = 0;
+  std::uint64_t transitions = 0;
+};
+
+// Velocity at t_0 from the count transitions of the first rows (docs/estimators.md "Replay"): a
+// transition between samples k-1 and k puts the stage on the boundary between the two cells at
+// about (t_{k-1} + t_k) / 2; the accelerometer's double integral (a_m held per sample) is taken
+// out, and a least-squares line through the points gives y(t_0) and v(t_0).
+VelocityFit fit_initial_velocity(const std::vector<io::Sample>& rows, double delta_um, double ky) {
+  VelocityFit f;
+  if (rows.size() < 2) return f;
+  const double t0 = rows.front().t_s;
+  std::size_t m = rows.size() - 1;  // the window: the first kInitWindowS, at least kInitMinIntervals intervals
+  while (m > static_cast<std::size_t>(kInitMinIntervals) && rows[m].t_s - t0 > kInitWindowS) --m;
+  double vel = 0, dis = 0;  // integral and double integral of a_m, m/s and m
+  double sx = 0, sz = 0, sxx = 0, sxz = 0, szz = 0;
+  std::uint64_t n = 0;
+  for (std::size_t k = 1; k <= m; ++k) {
+    const double dt = rows[k].t_s - rows[k - 1].t_s, a = rows[k - 1].a_m_mps2;
+    if (rows[k].count != rows[k - 1].count) {
+      const double half = 0.5 * dt;
+      const double x = rows[k - 1].t_s + half - t0;
+      const double boundary = 0.5 * (detail::count_delta<double>(rows[k - 1].count, rows[0].count) +
+                                     detail::count_delta<double>(rows[k].count, rows[0].count)) * delta_um;
+      const double z = boundary - ky * (dis + vel * half + 0.5 * a * half * half);
+      sx += x;
+      sz += z;
+      sxx += x * x;
+      sxz += x * z;
+      szz += z * z;
+      ++n;
+    }
+    dis += vel * dt + 0.5 * a * dt * dt;
+    vel += a * dt;
+  }
+  f.transitions = n;
+  const double span = rows[m].t_s - t0;
+  const double floor_mps = delta_um / (ky * span);  // the velocity a window of one cell resolves
+  f.std_mps = floor_mps;
+  if (n < 2) return f;
+  const double nn = static_cast<double>(n);
+  const double cxx = sxx - sx * sx / nn, cxz = sxz - sx * sz / nn, czz = szz - sz * sz / nn;
+  if (!(cxx > 0)) return f;
+  const double slope = cxz / cxx;  // um/s
+  f.v_mps = slope / ky;
+  if (n > 2) {
+    const double s2 = std::max(0.0, czz - slope * cxz) / (nn - 2);
+    f.std_mps = std::max(floor_mps, std::sqrt(s2 / cxx) / ky);
+  }
+  return f;
+}
+
+// Ring of the last samples' cell exits (constant memory): the convergence check.
+class ExitWindow {
+ public:
+  explicit ExitWindow(std::size_t capacity) : bits_(std::max<std::size_t>(capacity, 1), 0) {}
+  void push(bool exit) {
+    bits_[next_] = exit ? 1 : 0;
+    next_ = (next_ + 1) % bits_.size();
+  }
+  /// Exits among the last n pushed (n <= capacity and <= pushed).
+  std::uint64_t last(std::size_t n) const {
+    std::uint64_t c = 0;
+    for (std::size_t i = 0; i < n; ++i) c += bits_[(next_ + bits_.size() - 1 - i) % bits_.size()];
+    return c;
+  }
+  std::size_t capacity() const { return bits_.size(); }
+
+ private:
+  std::vector<std::uint8_t> bits_;
+  std::size_t next_ = 0;
+};
+
+struct Truth {
+  double se = 0, sq = 0, sv = 0, max = 0;
+};
+
 template <class E>
-void run(E& est, const ReplayOptions& options, const design::KinematicSpec& spec, std::deque<io::Sample>& ahead,
-         io::SampleReader& reader, std::ostream& out, ReplaySummary& sum) {
+void run(E& est, const ReplayOptions& o, const design::KinematicSpec& spec, const std::vector<io::Sample>& ahead,
+         io::SampleReader& reader, std::ostream& out, std::ostream* trace, ReplaySummary& sum) {
   bool first = true;
   double t_prev = 0;
   std::string line;
+  ExitWindow exits(static_cast<std::size_t>(std::ceil(kConvergenceWindowS / spec.step_s)));
+  Truth truth;
+  const double half_cell = 0.5 * spec.resolution_um * (1 + 1e-6);
   auto emit = [&](const io::Sample& s) {
     Status st;
     if (first) {
-      const double y0 = options.initial_y_um.value_or(count_to_position(s.count, spec.resolution_um));
-      st = est.init(s.count, s.a_m_mps2, y0 - count_to_position(s.count, spec.resolution_um), options.initial_v_mps.value_or(0.0));
+      st = est.init(s.count, s.a_m_mps2, sum.initial_y_um - s.y_q_um, sum.initial_v_mps);
       first = false;
     } else {
       st = est.step(s.count, s.a_m_mps2, s.t_s - t_prev);
@@ -56,6 +263,7 @@ void run(E& est, const ReplayOptions& options, const design::KinematicSpec& spec
     sum.transition_resets += has(st, Status::transition_reset);
     sum.saturation_resets += has(st, Status::saturation_reset);
     sum.rediscretized += has(st, Status::rediscretized);
+    sum.refused_steps += has(st, Status::step_rejected);
     sum.rejected_inputs += has(st, Status::input_rejected);
     sum.encoder_glitches += has(st, Status::encoder_glitch);
     sum.encoder_reanchors += has(st, Status::encoder_reanchored);
@@ -63,54 +271,228 @@ void run(E& est, const ReplayOptions& options, const design::KinematicSpec& spec
     sum.accel_saturated += has(st, Status::accel_saturated);
     sum.accel_stuck += has(st, Status::accel_stuck);
     ++sum.rows;
+    const double y = est.y_um(), v = est.v_mps();
+    exits.push(has(st, Status::saturation_reset) || std::fabs(y - s.y_q_um) > half_cell);
+    if (sum.has_truth) {
+      const double e = y - s.y_true_um, q = s.y_q_um - s.y_true_um;
+      truth.se += e * e;
+      truth.sq += q * q;
+      truth.max = std::max(truth.max, std::fabs(e));
+      if (sum.has_v_truth) truth.sv += (v - s.v_true_mps) * (v - s.v_true_mps);
+    }
     line.clear();
     io::append_double(line, s.t_s);
     line += ',';
-    io::append_double(line, est.y_um());
+    io::append_double(line, y);
     line += ',';
-    io::append_double(line, est.v_mps());
+    io::append_double(line, v);
     line += '\n';
     out << line;
+    if (o.flush_rows) out.flush();
+    if (trace) {
+      line.clear();
+      for (double x : {s.t_s, s.y_q_um, y, v}) {
+        io::append_double(line, x);
+        line += ',';
+      }
+      if (sum.has_truth) {
+        io::append_double(line, s.y_true_um);
+        line += ',';
+      }
+      if (sum.has_v_truth) {
+        io::append_double(line, s.v_true_mps);
+        line += ',';
+      }
+      line.back() = '\n';
+      *trace << line;
+    }
   };
   for (const io::Sample& s : ahead) emit(s);
   while (auto s = reader.next()) emit(*s);
+  if (sum.rows > 0 && sum.has_truth) {
+    const double n = static_cast<double>(sum.rows);
+    sum.truth_rms_um = std::sqrt(truth.se / n);
+    sum.truth_max_um = truth.max;
+    sum.quantizer_rms_um = std::sqrt(truth.sq / n);
+    if (sum.has_v_truth) sum.truth_rms_v_mps = std::sqrt(truth.sv / n);
+  }
+  sum.convergence_window_rows = std::min<std::uint64_t>(exits.capacity(), sum.rows / 4);
+  if (sum.convergence_window_rows >= kConvergenceMinRows) {
+    sum.convergence_checked = true;
+    sum.convergence_cell_exits = exits.last(static_cast<std::size_t>(sum.convergence_window_rows));
+    const double fraction = static_cast<double>(sum.convergence_cell_exits) / static_cast<double>(sum.convergence_window_rows);
+    const double limit = 1 / std::sqrt(12.0);
+    if (fraction > limit) {
+      sum.converged = false;
+      sum.warnings.push_back(
+          "estimator '" + o.estimator + "' has not converged: its estimate left the encoder's cell on " +
+          io::format_double(std::round(fraction * 1000) / 10) + " % of the last " +
+          std::to_string(sum.convergence_window_rows) + " samples, more than 1/sqrt(12) = 28.9 %, so its error there is " +
+          "larger than the encoder's own (Delta/sqrt(12)); check the initial state (--initial-v-mps) and the settings");
+    }
+  }
 }
+
+constexpr design::ResetDirection kResetDirections[] = {design::ResetDirection::paper_lyapunov,
+                                                      design::ResetDirection::balanced_lyapunov,
+                                                      design::ResetDirection::position_only};
+static_assert(std::size(kResetDirections) == std::size(kResetDirectionNames));
 
 }  // namespace
 
-ReplaySummary replay(const ReplayOptions& options, std::istream& in, const std::string& in_name, std::ostream& out) {
-  if (!pf::parse_estimator(options.estimator))
-    throw io::InputError("--estimator: '" + options.estimator + "' is not one of sse, rkse, kkf, pll, diff, pf");
-  design::KinematicSpec spec = options.spec;
+const char* reset_direction_name(design::ResetDirection d) {
+  for (std::size_t i = 0; i < std::size(kResetDirections); ++i)
+    if (kResetDirections[i] == d) return kResetDirectionNames[i];
+  return "?";
+}
+
+std::optional<design::ResetDirection> parse_reset_direction(std::string_view name) {
+  for (std::size_t i = 0; i < std::size(kResetDirections); ++i)
+    if (name == kResetDirectionNames[i]) return kResetDirections[i];
+  return std::nullopt;
+}
+
+const std::vector<std::string>& replay_setting_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const Setting& s : kSettings) n.emplace_back(s.name);
+    return n;
+  }();
+  return names;
+}
+
+bool replay_setting_used(std::string_view name, std::string_view estimator) {
+  const Setting* s = find_setting(name);
+  const auto kind = pf::parse_estimator(estimator);
+  return s && kind && (s->used_by & bit(*kind)) != 0;
+}
+
+std::string replay_setting_users(std::string_view name) {
+  std::string users;
+  if (const Setting* s = find_setting(name))
+    for (EstimatorKind k : {EstimatorKind::sse, EstimatorKind::rkse, EstimatorKind::kkf, EstimatorKind::pll,
+                            EstimatorKind::diff, EstimatorKind::pf})
+      if (s->used_by & bit(k)) users += (users.empty() ? "" : ", ") + std::string(pf::estimator_name(k));
+  return users;
+}
+
+ReplaySummary replay(const ReplayOptions& o, std::istream& in, const std::string& in_name, std::ostream& out,
+                     std::ostream* trace) {
+  const EstimatorKind kind = kind_of(o.estimator);
+  design::KinematicSpec spec = o.spec;
   design::require_positive("resolution_um", spec.resolution_um);
-  io::SampleReader reader(in, in_name, spec.resolution_um, options.skip_bad_rows);
-  // The nominal period: given, or the first interval of the log. Two samples are read ahead.
-  std::deque<io::Sample> ahead;
-  for (int i = 0; i < 2; ++i)
-    if (auto s = reader.next()) ahead.push_back(*s);
+  if (o.step_s) design::require_positive("step_s", *o.step_s);
+  io::SampleFormat format;
+  format.time_unit = o.time_unit;
+  format.position_unit = o.position_unit;
+  format.resolution_um = spec.resolution_um;
+  format.resolution_given = o.resolution_given;
+  format.skip_bad_rows = o.skip_bad_rows;
+  io::SampleReader reader(in, in_name, format);
   ReplaySummary sum;
-  out << kEstimateHeader << '\n';
-  if (ahead.empty()) {
-    sum.bad_rows = reader.bad_rows();
-    sum.first_bad = reader.first_bad();
-    return sum;
+  sum.time_unit = reader.time_unit();
+  sum.position_unit = reader.position_unit();
+  sum.has_truth = reader.has_y_true();
+  sum.has_v_truth = reader.has_v_true();
+  // Read-ahead (bounded): the period from the first intervals, then the initial-velocity window.
+  std::vector<io::Sample> ahead;
+  auto read_ahead = [&] {
+    auto s = reader.next();
+    if (s) ahead.push_back(*s);
+    return s.has_value();
+  };
+  while (ahead.size() <= static_cast<std::size_t>(kPeriodIntervals) && read_ahead()) {
   }
-  if (!(spec.step_s > 0)) spec.step_s = ahead.size() > 1 ? ahead[1].t_s - ahead[0].t_s : 1e-3;
-  sum.step_s = spec.step_s;
-  if (!options.guard) {
-    pf::AnyEstimator<double> est = make_estimator(options, spec);
-    run(est, options, spec, ahead, reader, out, sum);
-  } else {
-    GuardConfig<double> g = *options.guard;
-    g.ky = spec.ky;
-    g.delta_um = spec.resolution_um;
-    g.step_s = spec.step_s;
-    SensorGuard<pf::AnyEstimator<double>, double> est(make_estimator(options, spec), g);
-    run(est, options, spec, ahead, reader, out, sum);
+  choose_period(ahead, reader, o.step_s.value_or(0.0), sum);
+  spec.step_s = sum.step_s;
+  if (ahead.size() > static_cast<std::size_t>(kPeriodIntervals)) {
+    while (ahead.size() < kReadAheadRows && ahead.back().t_s - ahead.front().t_s < kInitWindowS && read_ahead()) {
+    }
+  }
+  const VelocityFit fit = fit_initial_velocity(ahead, spec.resolution_um, spec.ky);
+  sum.initial_transitions = fit.transitions;
+  sum.log_v_mps = fit.v_mps;
+  sum.log_v_std_mps = fit.std_mps;
+  sum.initial_v_mps = o.initial_v_mps.value_or(fit.v_mps);
+  sum.initial_v_source = o.initial_v_mps ? "option" : "log";
+  // pf: the particles' velocity spread covers the log's evidence: the distance from a given
+  // initial velocity to the fitted one plus 3 standard deviations of the fit.
+  const double pf_v_std = std::fabs(sum.initial_v_mps - fit.v_mps) + 3 * fit.std_mps;
+  out << kEstimateHeader << '\n';
+  if (trace) {
+    *trace << "t_s,y_q_um,y_hat_um,v_hat_mps" << (sum.has_truth ? ",y_true_um" : "") << (sum.has_v_truth ? ",v_true_mps" : "")
+           << '\n';
+  }
+  if (!ahead.empty()) {
+    sum.initial_y_um = o.initial_y_um.value_or(ahead.front().y_q_um);
+    pf::AnyEstimator<double> base = make_estimator(o, spec, kind, pf_v_std);
+    if (const auto* p = std::get_if<pf::ParticleFilter<double>>(&base.variant()))
+      sum.pf_initial_v_std_mps = p->coeffs().initial_v_std_mps;
+    if (!o.guard) {
+      run(base, o, spec, ahead, reader, out, trace, sum);
+    } else {
+      GuardConfig<double> g = *o.guard;
+      g.ky = spec.ky;
+      g.delta_um = spec.resolution_um;
+      g.step_s = spec.step_s;
+      SensorGuard<pf::AnyEstimator<double>, double> est(std::move(base), g);
+      run(est, o, spec, ahead, reader, out, trace, sum);
+    }
   }
   sum.bad_rows = reader.bad_rows();
   sum.first_bad = reader.first_bad();
+  if (sum.refused_steps > 0)
+    sum.warnings.push_back(std::to_string(sum.refused_steps) + " samples refused by the estimator (unusable period): " +
+                           "it kept its state over them");
+  if (sum.bad_rows > 0)
+    sum.warnings.push_back(std::to_string(sum.bad_rows) + " bad rows skipped (first: " + sum.first_bad + ")");
   return sum;
+}
+
+Json summary_json(const ReplaySummary& s, const ReplayOptions& o) {
+  Json j;
+  j["rows"] = s.rows;
+  j["bad_rows"] = s.bad_rows;
+  j["step_s"] = s.step_s;
+  j["step_source"] = s.step_source;
+  j["log_step_s"] = s.log_step_s ? Json(*s.log_step_s) : Json(nullptr);
+  j["time_unit"] = std::string(io::unit_name(s.time_unit));
+  j["position_unit"] = std::string(io::unit_name(s.position_unit));
+  j["estimator"] = o.estimator;
+  Json settings = Json::object();
+  for (const Setting& st : kSettings)
+    if (st.value && replay_setting_used(st.name, o.estimator)) settings[st.name] = st.value(o);
+  j["settings"] = settings;
+  j["initial"] = {{"y_um", s.initial_y_um},
+                  {"v_mps", s.initial_v_mps},
+                  {"v_source", s.initial_v_source},
+                  {"log_v_mps", s.log_v_mps},
+                  {"log_v_std_mps", s.log_v_std_mps},
+                  {"transitions", s.initial_transitions}};
+  if (o.estimator == "pf") j["initial"]["pf_v_std_mps"] = s.pf_initial_v_std_mps;
+  j["transition_resets"] = s.transition_resets;
+  j["saturation_resets"] = s.saturation_resets;
+  j["off_nominal_periods"] = s.rediscretized;
+  j["refused_steps"] = s.refused_steps;
+  j["rejected_inputs"] = s.rejected_inputs;
+  j["convergence"] = {{"checked", s.convergence_checked},
+                      {"converged", s.converged},
+                      {"window_rows", s.convergence_window_rows},
+                      {"cell_exits", s.convergence_cell_exits},
+                      {"limit_fraction", 1 / std::sqrt(12.0)}};
+  j["warnings"] = s.warnings;
+  j["guard"] = {{"enabled", o.guard.has_value()},
+                {"glitches", s.encoder_glitches},
+                {"reanchors", s.encoder_reanchors},
+                {"stuck_samples", s.encoder_stuck},
+                {"dropout_samples", s.accel_stuck},
+                {"accel_saturated_samples", s.accel_saturated}};
+  if (s.has_truth)
+    j["truth"] = {{"rms_um", s.truth_rms_um},
+                  {"max_um", s.truth_max_um},
+                  {"rms_v_mps", s.has_v_truth ? Json(s.truth_rms_v_mps) : Json(nullptr)},
+                  {"quantizer_rms_um", s.quantizer_rms_um}};
+  return j;
 }
 
 }  // namespace rkse::studies

@@ -13,7 +13,10 @@ R="--initial-v-mps 0"  # the old start (the replay may estimate the initial velo
 "$rkse" design $P --json > design.json
 "$rkse" design $P --json --bandwidth-hz 120 --step-s 1e-4 --reset-direction balanced > design_bal.json
 for e in sse rkse; do "$rkse" replay $P $R --estimator $e --input "$golden/log20k.csv" --output replay_$e.csv 2>/dev/null; done
-for e in kkf pll diff; do "$rkse" replay $R --estimator $e --input "$golden/log20k.csv" --output replay_$e.csv 2>/dev/null; done
+# pll and diff have their own flags now; 30 Hz was their old default (the shared --bandwidth-hz).
+"$rkse" replay $R --estimator kkf --input "$golden/log20k.csv" --output replay_kkf.csv 2>/dev/null
+"$rkse" replay $R --estimator pll --pll-bandwidth-hz 30 --input "$golden/log20k.csv" --output replay_pll.csv 2>/dev/null
+"$rkse" replay $R --estimator diff --diff-cutoff-hz 30 --input "$golden/log20k.csv" --output replay_diff.csv 2>/dev/null
 "$rkse" replay $P $R --estimator rkse --bandwidth-hz 80 --reset-interval-s 2e-4 --input "$golden/log20k.csv" --output replay_rkse_t.csv 2>/dev/null
 "$rkse" replay $P $R --estimator sse --guard --input "$golden/log20k.csv" --output replay_sse_guard.csv 2>/dev/null
 status=0

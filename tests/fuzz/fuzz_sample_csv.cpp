@@ -1,5 +1,6 @@
 // libFuzzer target: the sample CSV reader (rkse replay's input) on arbitrary bytes. Every input
-// must either parse or raise io::InputError with a one-line message; nothing else may escape.
+// must either parse or raise io::InputError with a one-line, printable message; nothing else may
+// escape.
 #include <cstddef>
 #include <cstdint>
 #include <sstream>
@@ -13,14 +14,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (bool skip : {false, true}) {
     std::istringstream in(text);
     try {
-      rkse::io::SampleReader r(in, "fuzz", 10.0, skip);
+      rkse::io::SampleFormat f;
+      f.skip_bad_rows = skip;
+      rkse::io::SampleReader r(in, "fuzz", f);
       double last_t = -1e300;
       while (auto s = r.next()) {
         if (!(s->t_s > last_t)) __builtin_trap();  // times must increase strictly
         last_t = s->t_s;
       }
     } catch (const rkse::io::InputError& e) {
-      if (std::string(e.what()).find('\n') != std::string::npos) __builtin_trap();  // one line
+      // One line, printable: texts from the input are quoted with invisible bytes escaped.
+      for (const char c : std::string(e.what()))
+        if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7E) __builtin_trap();
     }
   }
   return 0;

@@ -1,29 +1,57 @@
-// Run any estimator of the project over a log of samples (rkse replay). Streams: constant memory
-// for any log size.
+// Run any estimator of the project over a log of samples (rkse replay; docs/estimators.md
+// "Replay"). Streams: constant memory for any log size (a bounded read-ahead at the start infers
+// the sample period and the initial velocity).
 #pragma once
 #include <cstdint>
 #include <istream>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <ostream>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "rkse/design/baselines.hpp"
 #include "rkse/design/kinematic.hpp"
+#include "rkse/io/sample_csv.hpp"
 #include "rkse/sensor_guard.hpp"
 
 namespace rkse::studies {
 
 inline constexpr const char* kEstimateHeader = "t_s,y_hat_um,v_hat_mps";
 
+// The read-ahead at the start of a log (docs/estimators.md "Replay").
+inline constexpr int kPeriodIntervals = 64;           // the period is the median of the first 64 intervals
+inline constexpr double kPeriodTolerance = 0.01;      // --step-s and the log's period agree within 1 %
+inline constexpr double kMinPeriodS = 1e-6, kMaxPeriodS = 1e-2;  // a plausible servo log
+inline constexpr double kInitWindowS = 5e-3;          // initial velocity: transitions in the first 5 ms
+inline constexpr int kInitMinIntervals = 16;          //   (at least 16 intervals)
+inline constexpr std::size_t kReadAheadRows = 10000;  // bound of the read-ahead
+// Convergence check: the last quarter of the log, at most 0.1 s, at least 16 samples.
+inline constexpr double kConvergenceWindowS = 0.1;
+inline constexpr std::uint64_t kConvergenceMinRows = 16;
+
+/// RKSE reset directions by name (the flag --reset-direction): paper (eq. 17-18), balanced, position.
+inline constexpr const char* kResetDirectionNames[] = {"paper", "balanced", "position"};
+const char* reset_direction_name(design::ResetDirection d);
+std::optional<design::ResetDirection> parse_reset_direction(std::string_view name);
+
 struct ReplayOptions {
   std::string estimator = "rkse";   // sse | rkse | kkf | pll | diff | pf
-  design::KinematicSpec spec;       // sse/rkse; bandwidth_hz is also the pll bandwidth and the
-                                    // diff cutoff; spec.step_s <= 0: the log's first interval
-  design::KalmanSpec kalman;        // kkf and pf (process noise); step and resolution from spec
+  design::KinematicSpec spec;       // sse/rkse; resolution_um and ky for every estimator
+                                    // (spec.step_s is not read: see step_s)
+  std::optional<double> step_s;     // nominal period, s; default: the log's (checked against it)
+  design::KalmanSpec kalman;        // kkf and pf (noise densities); step, resolution, k_y from spec
+  design::PllSpec pll;              // pll: bandwidth_hz; step, resolution, k_y from spec
+  design::DiffSpec diff;            // diff: cutoff_hz; step, resolution, k_y from spec
   std::int64_t particles = 1000;    // pf
   std::uint64_t seed = 1;           // pf
-  std::optional<double> initial_y_um, initial_v_mps;
+  std::optional<double> initial_y_um, initial_v_mps;  // default: y_q(0), the log's first transitions
+  std::optional<io::TimeUnit> time_unit;              // default: the header's time column
+  std::optional<io::PositionUnit> position_unit;      // default: the header's position column
+  bool resolution_given = true;     // false: spec.resolution_um is a default (refused with counts)
   bool skip_bad_rows = false;
+  bool flush_rows = false;          // flush `out` after every row (live data through a pipe)
   // Set: the estimator runs behind rkse::SensorGuard with these settings (k_y, Delta and the
   // nominal period are filled in from spec).
   std::optional<GuardConfig<double>> guard;
@@ -31,15 +59,44 @@ struct ReplayOptions {
 
 struct ReplaySummary {
   std::uint64_t rows = 0, bad_rows = 0, transition_resets = 0, saturation_resets = 0, rediscretized = 0,
-                rejected_inputs = 0;
+                refused_steps = 0, rejected_inputs = 0;
   // Samples on which the guard acted (0 without --guard).
   std::uint64_t encoder_glitches = 0, encoder_reanchors = 0, encoder_stuck = 0, accel_saturated = 0, accel_stuck = 0;
   std::string first_bad;
-  double step_s = 0;
+  io::TimeUnit time_unit = io::TimeUnit::s;
+  io::PositionUnit position_unit = io::PositionUnit::um;
+  double step_s = 0;                    // the nominal period used
+  std::string step_source;              // "log" (inferred), "--step-s", or "default" (fewer than 2 rows)
+  std::optional<double> log_step_s;     // the log's period (median of its first intervals)
+  // Initial state and where it came from ("log": fitted to the first transitions; "option").
+  double initial_y_um = 0, initial_v_mps = 0, log_v_mps = 0, log_v_std_mps = 0;
+  std::string initial_v_source;
+  std::uint64_t initial_transitions = 0;  // count transitions the log's velocity was fitted to
+  double pf_initial_v_std_mps = 0;        // pf: the particles' initial velocity spread
+  // Convergence (docs/estimators.md "Replay"): cell exits in the last part of the log.
+  std::uint64_t convergence_window_rows = 0, convergence_cell_exits = 0;
+  bool convergence_checked = false, converged = true;
+  // Against the truth column(s), over every row.
+  bool has_truth = false, has_v_truth = false;
+  double truth_rms_um = 0, truth_max_um = 0, truth_rms_v_mps = 0, quantizer_rms_um = 0;
+  std::vector<std::string> warnings;
 };
 
-/// Reads samples from `in` (named `in_name` in messages), writes one estimate row per sample.
-/// Throws io::InputError (bad data or estimator name) or design::DesignError (bad parameters).
-ReplaySummary replay(const ReplayOptions& options, std::istream& in, const std::string& in_name, std::ostream& out);
+/// Reads samples from `in` (named `in_name` in messages), writes one estimate row per sample to
+/// `out`; `trace`, when given, gets t_s,y_q_um,y_hat_um,v_hat_mps[,y_true_um][,v_true_mps] per
+/// row (the data of a plot). Throws io::InputError (bad data, flags or estimator name) or
+/// design::DesignError (bad parameters, named as the replay's settings).
+ReplaySummary replay(const ReplayOptions& options, std::istream& in, const std::string& in_name, std::ostream& out,
+                     std::ostream* trace = nullptr);
+
+/// The settings of the replay's estimators, by name ("bandwidth_hz"; the flag is --bandwidth-hz).
+const std::vector<std::string>& replay_setting_names();
+/// Whether `estimator` uses setting `name` (false for unknown names).
+bool replay_setting_used(std::string_view name, std::string_view estimator);
+/// The estimators that use setting `name`, for messages: "sse, rkse".
+std::string replay_setting_users(std::string_view name);
+
+/// The summary file of `rkse replay --summary` (docs/estimators.md "Replay": the schema).
+nlohmann::json summary_json(const ReplaySummary& summary, const ReplayOptions& options);
 
 }  // namespace rkse::studies

@@ -1,0 +1,288 @@
+// rkse replay: any estimator over a CSV log (docs/estimators.md "Replay").
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <vector>
+
+#include "cli_common.hpp"
+#include "design_cmd.hpp"
+#include "rkse/io/atomic_file.hpp"
+#include "rkse/io/errors.hpp"
+#include "rkse/io/format.hpp"
+#include "rkse/studies/replay.hpp"
+
+extern char** environ;
+
+namespace rkse::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kPython = "/usr/bin/python3";  // Debian's, which sees python3-matplotlib
+constexpr const char* kPlotScript = "plot_replay.py";
+
+// Where rkse finds its data files: $RKSE_DATA_DIR, else <prefix>/share/rkse beside the executable's
+// <prefix>/bin (the build tree and an installation have the same layout).
+fs::path data_dir() {
+  if (const char* d = std::getenv("RKSE_DATA_DIR"); d && *d) return d;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) return {};
+  return exe.parent_path().parent_path() / "share" / "rkse";
+}
+
+// Runs argv[0] with the arguments, standard output discarded and standard error to `log` (or
+// discarded); returns its exit status (-1 when it could not be started or did not exit).
+int run_program(const std::vector<std::string>& args, const std::string& log) {
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, log.empty() ? "/dev/null" : log.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) return -1;
+  int status = 0;
+  if (waitpid(pid, &status, 0) != pid || !WIFEXITED(status)) return -1;
+  return WEXITSTATUS(status);
+}
+
+std::string last_line(const std::string& path) {
+  std::ifstream f(path);
+  std::string line, last;
+  while (std::getline(f, line))
+    if (!line.empty()) last = line;
+  return last;
+}
+
+// Checked before any work: the interpreter, matplotlib and the script are there.
+std::string plot_script() {
+  const fs::path script = data_dir() / kPlotScript;
+  std::error_code ec;
+  if (!fs::is_regular_file(script, ec))
+    throw io::InputError("--plot: the plotting script '" + script.string() +
+                         "' is missing (set RKSE_DATA_DIR to the folder holding " + kPlotScript + ")");
+  if (run_program({kPython, "-c", "import matplotlib, numpy"}, "") != 0)
+    throw io::InputError(std::string("--plot: needs ") + kPython + " with matplotlib and numpy (Debian: apt-get install " +
+                         "python3-matplotlib python3-numpy)");
+  return script.string();
+}
+
+bool is_png(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  char sig[8] = {};
+  f.read(sig, 8);
+  return f && std::string(sig, 8) == std::string("\x89PNG\r\n\x1a\n", 8);
+}
+
+// The PNG appears only when the script succeeded and wrote a PNG.
+void plot(const std::string& script, const std::string& trace, const std::string& png, const std::string& title) {
+  io::AtomicFile out(png, true);
+  const std::string log = out.temp_path() + ".log";
+  const int rc = run_program({kPython, script, trace, out.temp_path(), title}, log);
+  const std::string why = last_line(log);
+  std::remove(log.c_str());
+  if (rc != 0) throw ToolError("--plot: " + std::string(kPlotScript) + " failed (exit " + std::to_string(rc) + ")" +
+                               (why.empty() ? "" : ": " + why) + "; no plot written");
+  if (!is_png(out.temp_path())) throw ToolError("--plot: " + std::string(kPlotScript) + " wrote no PNG; no plot written");
+  out.commit();
+}
+
+bool regular_input(const std::string& input) {
+  struct stat st {};
+  const int rc = input == "-" ? fstat(STDIN_FILENO, &st) : stat(input.c_str(), &st);
+  return rc == 0 && S_ISREG(st.st_mode);
+}
+
+// "--pll-bandwidth-hz" -> "pll_bandwidth_hz"
+std::string setting_of(const CLI::Option* opt) {
+  const auto names = opt->get_lnames();
+  if (names.empty()) return {};
+  std::string s = names.front();
+  for (char& c : s)
+    if (c == '-') c = '_';
+  return s;
+}
+
+void print_summary(const studies::ReplaySummary& s, const studies::ReplayOptions& o) {
+  std::cerr << "rkse replay: " << o.estimator << ", " << s.rows << " rows, period " << io::format_double(s.step_s) << " s ("
+            << s.step_source << "), initial v " << io::format_double(s.initial_v_mps) << " m/s (" << s.initial_v_source
+            << "), " << s.transition_resets << " transition resets, " << s.saturation_resets << " saturation resets, "
+            << s.rediscretized << " off-nominal periods, " << s.refused_steps << " refused steps";
+  if (s.has_truth) {
+    std::cerr << "; against the truth: RMS " << io::format_double(s.truth_rms_um) << " um, max "
+              << io::format_double(s.truth_max_um) << " um";
+    if (s.has_v_truth) std::cerr << ", velocity RMS " << io::format_double(s.truth_rms_v_mps) << " m/s";
+  }
+  if (o.guard)
+    std::cerr << "; guard: " << s.encoder_glitches << " glitches held back, " << s.encoder_reanchors << " re-anchors, "
+              << s.encoder_stuck << " stuck-encoder samples, " << s.accel_saturated << " saturated and " << s.accel_stuck
+              << " dropout samples";
+  std::cerr << '\n';
+  for (const std::string& w : s.warnings) std::cerr << "rkse replay: warning: " << w << '\n';
+}
+
+std::vector<std::string> names_of(std::string (*choices)()) {
+  std::vector<std::string> v;
+  std::string s = choices();
+  for (std::size_t start = 0;;) {
+    const std::size_t bar = s.find('|', start);
+    v.push_back(s.substr(start, bar == std::string::npos ? std::string::npos : bar - start));
+    if (bar == std::string::npos) break;
+    start = bar + 1;
+  }
+  return v;
+}
+
+}  // namespace
+
+void add_replay_command(CLI::App& app) {
+  auto flags = std::make_shared<EstimatorFlags>();
+  auto opt = std::make_shared<studies::ReplayOptions>();
+  auto input = std::make_shared<std::string>();
+  auto output = std::make_shared<std::string>("-");
+  auto summary = std::make_shared<std::string>();
+  auto png = std::make_shared<std::string>();
+  auto step_s = std::make_shared<double>(0);
+  auto init_y = std::make_shared<double>(0);
+  auto init_v = std::make_shared<double>(0);
+  auto time_unit = std::make_shared<std::string>();
+  auto position_unit = std::make_shared<std::string>();
+  CLI::App* cmd = app.add_subcommand("replay", "Run an estimator over a CSV log (t_s,y_q_um,a_m_mps2; docs/estimators.md)");
+  add_estimator_flags(cmd, *flags);
+  cmd->add_option("--estimator", opt->estimator, "Estimator: sse, rkse, kkf, pll, diff, pf")
+      ->check(CLI::IsMember({"sse", "rkse", "kkf", "pll", "diff", "pf"}))->capture_default_str();
+  cmd->add_option("--pll-bandwidth-hz", opt->pll.bandwidth_hz, "pll: loop bandwidth w/(2 pi), Hz (its -3 dB point is 2.48 times this)")
+      ->check(PositiveFinite)->capture_default_str();
+  cmd->add_option("--diff-cutoff-hz", opt->diff.cutoff_hz, "diff: corner of the velocity low-pass, Hz")
+      ->check(PositiveFinite)->capture_default_str();
+  auto kalman_mode = std::make_shared<std::string>("steady");
+  cmd->add_option("--accel-noise-psd", opt->kalman.accel_noise_psd_m2ps3,
+                  "kkf/pf: accelerometer white-noise density q_a (two-sided), (m/s^2)^2/Hz; from a datasheet's n ug/sqrt(Hz): "
+                  "(n * 9.80665e-6)^2 / 2")->check(PositiveFinite)->capture_default_str();
+  cmd->add_option("--kalman-mode", *kalman_mode, "kkf: steady (DARE gain) or time-varying")
+      ->check(CLI::IsMember({"steady", "time-varying"}))->capture_default_str();
+  cmd->add_flag("--bias-state", opt->kalman.bias_state, "kkf: estimate an accelerometer bias (3 states)");
+  cmd->add_option("--particles", opt->particles, "pf: number of particles")->check(CLI::Range(1, 10000000))->capture_default_str();
+  cmd->add_option("--seed", opt->seed, "pf: random seed")->capture_default_str();
+  cmd->add_option("--input", *input, "Input CSV (- for standard input)")->required();
+  cmd->add_option("--output", *output,
+                  "Output CSV t_s,y_hat_um,v_hat_mps (- for standard output: rows as they come in, for live data)")
+      ->capture_default_str();
+  cmd->add_option("--summary", *summary, "Write the run's summary as JSON to this file (- for standard output)");
+  cmd->add_option("--plot", *png, "Write a PNG: counts, estimate (and truth) against time, a zoom on a reversal, the velocity");
+  cmd->add_option("--step-s", *step_s, "Nominal sample period, s (default: the log's, the median of its first intervals)")
+      ->check(PositiveFinite);
+  cmd->add_option("--time-unit", *time_unit, "Unit of the time column t_<unit> (default: the header's): " + io::time_unit_choices())
+      ->check(CLI::IsMember(names_of(io::time_unit_choices)));
+  cmd->add_option("--position-unit", *position_unit,
+                  "Unit of the position column y_q_<unit> (default: the header's; counts need --resolution-um): " +
+                      io::position_unit_choices())
+      ->check(CLI::IsMember(names_of(io::position_unit_choices)));
+  cmd->add_option("--initial-y-um", *init_y, "Initial position estimate, um (default y_q(0); not for diff)")->check(Finite);
+  cmd->add_option("--initial-v-mps", *init_v, "Initial velocity estimate, m/s (default: fitted to the log's first transitions)")
+      ->check(Finite);
+  cmd->add_flag("--skip-bad-rows", opt->skip_bad_rows, "Skip, count and report bad rows instead of stopping");
+  auto guard = std::make_shared<bool>(false);
+  auto guard_cfg = std::make_shared<GuardConfig<double>>();
+  guard_cfg->glitch_threshold_um = 30;
+  guard_cfg->reanchor_samples = 3;
+  guard_cfg->stuck_travel_um = 30;
+  guard_cfg->accel_range_mps2 = 39.2;
+  guard_cfg->accel_stuck_samples = 20;
+  guard_cfg->encoder_accel_hz = 250;
+  guard_cfg->bias_tau_s = 0;
+  auto* guard_opt = cmd->add_flag("--guard", *guard, "Run the estimator behind the sensor guard (docs/estimators.md, sensor faults)");
+  cmd->add_option("--guard-glitch-um", guard_cfg->glitch_threshold_um,
+                  "guard: hold back a count this far beyond its cell from the prediction, um (0: off)")
+      ->check(NonNegativeFinite)->capture_default_str()->needs(guard_opt);
+  cmd->add_option("--guard-accel-range-mps2", guard_cfg->accel_range_mps2, "guard: the accelerometer's range, m/s^2 (0: off)")
+      ->check(NonNegativeFinite)->capture_default_str()->needs(guard_opt);
+  cmd->add_option("--guard-tracker-hz", guard_cfg->encoder_accel_hz,
+                  "guard: encoder-only acceleration tracker, Hz (the accelerometer fallback; 0: off)")
+      ->check(NonNegativeFinite)->capture_default_str()->needs(guard_opt);
+  cmd->add_option("--guard-bias-tau-s", guard_cfg->bias_tau_s, "guard: accelerometer bias estimate time constant, s (0: off)")
+      ->check(NonNegativeFinite)->capture_default_str()->needs(guard_opt);
+  cmd->callback([=] {
+    studies::ReplayOptions o = *opt;
+    // A setting the chosen estimator does not use is an error, not silence.
+    for (const CLI::Option* op : cmd->get_options()) {
+      const std::string s = setting_of(op);
+      if (op->count() > 0 && !studies::replay_setting_users(s).empty() && !studies::replay_setting_used(s, o.estimator))
+        throw io::InputError("--" + op->get_lnames().front() + ": --estimator " + o.estimator +
+                             " does not use it (a setting of " + studies::replay_setting_users(s) + ")");
+    }
+    if (*guard) o.guard = *guard_cfg;
+    o.kalman.mode = *kalman_mode == "time-varying" ? KalmanGainMode::time_varying : KalmanGainMode::steady_state;
+    o.spec = spec_from(*flags, 0);
+    if (cmd->get_option("--step-s")->count()) o.step_s = *step_s;
+    o.resolution_given = cmd->get_option("--resolution-um")->count() > 0;
+    if (cmd->get_option("--initial-y-um")->count()) o.initial_y_um = *init_y;
+    if (cmd->get_option("--initial-v-mps")->count()) o.initial_v_mps = *init_v;
+    if (!time_unit->empty()) o.time_unit = io::parse_time_unit(*time_unit);
+    if (!position_unit->empty()) o.position_unit = io::parse_position_unit(*position_unit);
+    // Never destroy data: every output is checked against the input and the other outputs first.
+    io::require_output_path("--output", *output);
+    io::require_not_input("--output", *output, "--input", *input);
+    if (!summary->empty()) {
+      if (*summary == "-" && *output == "-") throw io::InputError("--summary: - (standard output) is taken by --output -");
+      io::require_output_path("--summary", *summary);
+      io::require_not_input("--summary", *summary, "--input", *input);
+      if (*summary != "-") io::require_not_input("--summary", *summary, "--output", *output);
+    }
+    std::string script;
+    if (!png->empty()) {
+      if (*png == "-") throw io::InputError("--plot: needs a file name");
+      io::require_output_path("--plot", *png);
+      io::require_not_input("--plot", *png, "--input", *input);
+      io::require_not_input("--plot", *png, "--output", *output);
+      if (!summary->empty()) io::require_not_input("--plot", *png, "--summary", *summary);
+      script = plot_script();
+    }
+    std::ifstream file;
+    std::istream* in = &std::cin;
+    if (*input != "-") {
+      std::error_code ec;
+      if (fs::is_directory(*input, ec)) throw io::InputError("--input: '" + *input + "' is a folder");
+      file.open(*input, std::ios::binary);
+      if (!file) throw io::InputError("--input: cannot open '" + *input + "'");
+      in = &file;
+    }
+    // Live data (a pipe, a FIFO, a device) to standard output: every row as soon as it is made.
+    o.flush_rows = *output == "-" && !regular_input(*input);
+    io::AtomicFile out(*output);
+    std::unique_ptr<io::AtomicFile> trace;
+    if (!png->empty()) trace = std::make_unique<io::AtomicFile>(*png + ".data.csv");  // never committed: removed
+    const studies::ReplaySummary s =
+        studies::replay(o, *in, *input == "-" ? "<stdin>" : *input, out.stream(), trace ? &trace->stream() : nullptr);
+    out.commit();
+    if (!summary->empty()) {
+      io::AtomicFile js(*summary);
+      js.stream() << studies::summary_json(s, o).dump(2) << '\n';
+      js.commit();
+    }
+    print_summary(s, o);
+    if (trace) {
+      trace->stream().flush();
+      if (!trace->stream()) throw io::InputError(*png + ".data.csv.partial: write failed");
+      plot(script, trace->temp_path(), *png, "rkse replay --estimator " + o.estimator + ": " + *input);
+    }
+  });
+}
+
+}  // namespace rkse::cli
