@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "rkse/io/atomic_file.hpp"
+#include "rkse/io/errors.hpp"
 #include "rkse/sim/scenario.hpp"
 #include "rkse/studies/closed_loop.hpp"
 #include "rkse/studies/estimation_study.hpp"
@@ -134,13 +135,17 @@ int reproduce(const ReproduceOptions& o) {
   if (o.only != "all" && o.only != "table3" && o.only != "closed_loop" && o.only != "estimators" && o.only != "faults")
     throw std::invalid_argument("--only: '" + o.only + "' is not one of all, table3, closed_loop, estimators, faults");
   const std::filesystem::path dir(o.out_dir);
+  std::error_code ec;
+  if (std::filesystem::exists(dir, ec) && !std::filesystem::is_directory(dir, ec))
+    throw io::InputError("--out: '" + o.out_dir + "' exists and is not a folder");
   // Default: the built-in paper setup (rkse::sim::Scenario{}, the same values as scenarios/paper.toml).
   const std::string scen_path = o.scenario_path.empty() ? std::string("built-in paper scenario") : o.scenario_path;
 
   SweepConfig cfg;
   cfg.base = o.scenario_path.empty() ? sim::Scenario{} : sim::load_scenario_file(o.scenario_path);
   sim::validate(cfg.base);
-  std::filesystem::create_directories(dir);  // only once the input is known to be good
+  std::filesystem::create_directories(dir, ec);  // only once the input is known to be good
+  if (ec) throw io::InputError("--out: cannot create the folder '" + o.out_dir + "': " + ec.message());
   cfg.threads = o.threads;
   cfg.quiet = o.quiet;
   const int seeds = o.seeds > 0 ? o.seeds : (o.quick ? 3 : 24);
