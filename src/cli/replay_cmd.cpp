@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -17,7 +18,6 @@
 #include "design_cmd.hpp"
 #include "rkse/io/atomic_file.hpp"
 #include "rkse/io/errors.hpp"
-#include "rkse/io/format.hpp"
 #include "rkse/studies/replay.hpp"
 
 extern char** environ;
@@ -119,16 +119,22 @@ std::string setting_of(const CLI::Option* opt) {
   return s;
 }
 
+// Four significant digits for the human line (the summary file has every digit).
+std::string g4(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", x);
+  return buf;
+}
+
 void print_summary(const studies::ReplaySummary& s, const studies::ReplayOptions& o) {
-  std::cerr << "rkse replay: " << o.estimator << ", " << s.rows << " rows, period " << io::format_double(s.step_s) << " s ("
-            << s.step_source << "), initial v " << io::format_double(s.initial_v_mps) << " m/s (" << s.initial_v_source
+  std::cerr << "rkse replay: " << o.estimator << ", " << s.rows << " rows, period " << g4(s.step_s) << " s ("
+            << s.step_source << "), initial v " << g4(s.initial_v_mps) << " m/s (" << s.initial_v_source
             << "), " << s.transition_resets << " transition resets, " << s.saturation_resets << " saturation resets, "
             << s.rediscretized << " off-nominal periods, " << s.refused_steps << " refused steps";
-  if (s.has_truth) {
-    std::cerr << "; against the truth: RMS " << io::format_double(s.truth_rms_um) << " um, max "
-              << io::format_double(s.truth_max_um) << " um";
-    if (s.has_v_truth) std::cerr << ", velocity RMS " << io::format_double(s.truth_rms_v_mps) << " m/s";
-  }
+  if (s.has_truth)
+    std::cerr << "; against the truth: RMS " << g4(s.truth_rms_um) << " um, max "
+              << g4(s.truth_max_um) << " um (the encoder's RMS " << g4(s.quantizer_rms_um) << " um)";
+  if (s.has_v_truth) std::cerr << "; velocity RMS error " << g4(s.truth_rms_v_mps) << " m/s";
   if (o.guard)
     std::cerr << "; guard: " << s.encoder_glitches << " glitches held back, " << s.encoder_reanchors << " re-anchors, "
               << s.encoder_stuck << " stuck-encoder samples, " << s.accel_saturated << " saturated and " << s.accel_stuck

@@ -13,6 +13,7 @@
 #include "rkse/io/format.hpp"
 #include "rkse/pf/any_estimator.hpp"
 #include "rkse/pf/design.hpp"
+#include "rkse/sim/output.hpp"
 
 namespace rkse::studies {
 
@@ -238,10 +239,6 @@ class ExitWindow {
   std::size_t next_ = 0;
 };
 
-struct Truth {
-  double se = 0, sq = 0, sv = 0, max = 0;
-};
-
 template <class E>
 void run(E& est, const ReplayOptions& o, const design::KinematicSpec& spec, const std::vector<io::Sample>& ahead,
          io::SampleReader& reader, std::ostream& out, std::ostream* trace, ReplaySummary& sum) {
@@ -249,7 +246,7 @@ void run(E& est, const ReplayOptions& o, const design::KinematicSpec& spec, cons
   double t_prev = 0;
   std::string line;
   ExitWindow exits(static_cast<std::size_t>(std::ceil(kConvergenceWindowS / spec.step_s)));
-  Truth truth;
+  sim::ErrorAccumulator err_y, err_q, err_v;  // the project's one metric
   const double half_cell = 0.5 * spec.resolution_um * (1 + 1e-6);
   auto emit = [&](const io::Sample& s) {
     Status st;
@@ -274,12 +271,10 @@ void run(E& est, const ReplayOptions& o, const design::KinematicSpec& spec, cons
     const double y = est.y_um(), v = est.v_mps();
     exits.push(has(st, Status::saturation_reset) || std::fabs(y - s.y_q_um) > half_cell);
     if (sum.has_truth) {
-      const double e = y - s.y_true_um, q = s.y_q_um - s.y_true_um;
-      truth.se += e * e;
-      truth.sq += q * q;
-      truth.max = std::max(truth.max, std::fabs(e));
-      if (sum.has_v_truth) truth.sv += (v - s.v_true_mps) * (v - s.v_true_mps);
+      err_y.add(s.t_s, y - s.y_true_um);
+      err_q.add(s.t_s, s.y_q_um - s.y_true_um);
     }
+    if (sum.has_v_truth) err_v.add(s.t_s, v - s.v_true_mps);
     line.clear();
     io::append_double(line, s.t_s);
     line += ',';
@@ -310,12 +305,13 @@ void run(E& est, const ReplayOptions& o, const design::KinematicSpec& spec, cons
   for (const io::Sample& s : ahead) emit(s);
   while (auto s = reader.next()) emit(*s);
   if (sum.rows > 0 && sum.has_truth) {
-    const double n = static_cast<double>(sum.rows);
-    sum.truth_rms_um = std::sqrt(truth.se / n);
-    sum.truth_max_um = truth.max;
-    sum.quantizer_rms_um = std::sqrt(truth.sq / n);
-    if (sum.has_v_truth) sum.truth_rms_v_mps = std::sqrt(truth.sv / n);
+    const sim::ErrorStats e = err_y.stats();
+    sum.truth_rms_um = e.rms;
+    sum.truth_max_um = e.max_abs;
+    sum.truth_max_at_s = e.t_max_s;
+    sum.quantizer_rms_um = err_q.stats().rms;
   }
+  if (sum.rows > 0 && sum.has_v_truth) sum.truth_rms_v_mps = err_v.stats().rms;
   sum.convergence_window_rows = std::min<std::uint64_t>(exits.capacity(), sum.rows / 4);
   if (sum.convergence_window_rows >= kConvergenceMinRows) {
     sum.convergence_checked = true;
@@ -487,11 +483,14 @@ Json summary_json(const ReplaySummary& s, const ReplayOptions& o) {
                 {"stuck_samples", s.encoder_stuck},
                 {"dropout_samples", s.accel_stuck},
                 {"accel_saturated_samples", s.accel_saturated}};
-  if (s.has_truth)
-    j["truth"] = {{"rms_um", s.truth_rms_um},
-                  {"max_um", s.truth_max_um},
-                  {"rms_v_mps", s.has_v_truth ? Json(s.truth_rms_v_mps) : Json(nullptr)},
-                  {"quantizer_rms_um", s.quantizer_rms_um}};
+  if (s.has_truth || s.has_v_truth) {
+    auto y = [&](double x) { return s.has_truth ? Json(x) : Json(nullptr); };
+    j["truth"] = {{"rms_um", y(s.truth_rms_um)},
+                  {"max_um", y(s.truth_max_um)},
+                  {"max_at_s", y(s.truth_max_at_s)},
+                  {"quantizer_rms_um", y(s.quantizer_rms_um)},
+                  {"rms_v_mps", s.has_v_truth ? Json(s.truth_rms_v_mps) : Json(nullptr)}};
+  }
   return j;
 }
 

@@ -78,7 +78,7 @@ struct ReplaySummary {
   bool convergence_checked = false, converged = true;
   // Against the truth column(s), over every row.
   bool has_truth = false, has_v_truth = false;
-  double truth_rms_um = 0, truth_max_um = 0, truth_rms_v_mps = 0, quantizer_rms_um = 0;
+  double truth_rms_um = 0, truth_max_um = 0, truth_max_at_s = 0, truth_rms_v_mps = 0, quantizer_rms_um = 0;
   std::vector<std::string> warnings;
 };
 
