@@ -19,21 +19,21 @@
 namespace rkse::cli {
 
 void add_estimator_flags(CLI::App* cmd, EstimatorFlags& f) {
-  cmd->add_option("--bandwidth-hz", f.bandwidth_hz, "Estimator bandwidth f_n of eq. (33), Hz")->check(PositiveFinite)->capture_default_str();
-  cmd->add_option("--zeta", f.zeta, "Damping zeta of eq. (33)")->check(PositiveFinite)->capture_default_str();
+  cmd->add_option("--bandwidth-hz", f.bandwidth_hz, "sse/rkse: estimator bandwidth f_n of eq. (33), Hz")->check(PositiveFinite)->capture_default_str();
+  cmd->add_option("--zeta", f.zeta, "sse/rkse: damping zeta of eq. (33)")->check(PositiveFinite)->capture_default_str();
   cmd->add_option("--resolution-um", f.resolution_um, "Encoder resolution Delta, um")->check(PositiveFinite)->capture_default_str();
   cmd->add_option("--ky", f.ky, "Position scale k_y, um per m")->check(PositiveFinite)->capture_default_str();
-  cmd->add_option("--reset-interval-s", f.reset_interval_s, "RKSE saturation reset interval T, s (0: every sample)")
+  cmd->add_option("--reset-interval-s", f.reset_interval_s, "rkse: saturation reset interval T, s (0: every sample)")
       ->check(NonNegativeFinite)->capture_default_str();
-  cmd->add_option("--reset-direction", f.direction, "RKSE reset direction H: paper (eq. 17-18), balanced, position")
+  cmd->add_option("--reset-direction", f.direction, "rkse: reset direction H: paper (eq. 17-18), balanced, position")
       ->check(CLI::IsMember(std::vector<std::string>(std::begin(studies::kResetDirectionNames), std::end(studies::kResetDirectionNames))))
       ->capture_default_str();
   cmd->add_option("--discrete-form", f.form,
-                  "current: predict with a_m, correct with the newest count (poles exp(lambda h)); paper: the "
+                  "sse/rkse: current: predict with a_m, correct with the newest count (poles exp(lambda h)); paper: the "
                   "continuous estimator (15) over each period with the count held (docs/estimators.md)")
       ->check(CLI::IsMember({"current", "paper"}))->capture_default_str();
   cmd->add_option("--transition-reset", f.transition,
-                  "RKSE transition reset (26): boundary (the paper's) or if_outside (only an estimate not yet in the new cell)")
+                  "rkse: transition reset (26): boundary (the paper's) or if_outside (only an estimate not yet in the new cell)")
       ->check(CLI::IsMember({"boundary", "if_outside"}))->capture_default_str();
 }
 
