@@ -12,6 +12,7 @@
 #include "rkse/pf/particle_filter.hpp"
 #include "rkse/sim/random.hpp"
 #include "rkse/design/baselines.hpp"
+#include "rkse/design/guard.hpp"
 #include "rkse/design/kinematic.hpp"
 #include "rkse/diff_estimator.hpp"
 #include "rkse/kalman_estimator.hpp"
@@ -123,20 +124,22 @@ void BM_Rkse(benchmark::State& state) {
   rkse::KinematicEstimator<S> e(coeffs<S>(kinematic_coeffs(F)), rkse::ResetMode::reset);
   run<S>(state, e);
 }
-// RKSE behind the sensor guard (the fault study's checks); Tracker: plus the 250 Hz encoder-only
-// acceleration tracker and the bias estimate.
+// RKSE behind the sensor guard designed for it (every check on; the consistency interval of the
+// counts, the dropout run); Tracker: plus the 250 Hz encoder-only acceleration tracker and the
+// bias estimate.
 template <class S, bool Tracker>
 void BM_RkseGuarded(benchmark::State& state) {
-  rkse::GuardConfig<S> g;
-  g.glitch_threshold_um = 30;
-  g.stuck_travel_um = 30;
-  g.accel_stuck_samples = 20;
+  design::GuardSpec g;
+  g.accel_noise_mps2 = 0.38;
   if (Tracker) {
-    g.encoder_accel_hz = 250;
-    g.bias_tau_s = S(0.1);
+    g.tracker_hz = 250;
+    g.bias_tau_s = 0.1;
   }
+  const rkse::GuardConfig<double> gd = design::design_guard(g, kinematic_coeffs()).config;
+  rkse::GuardConfig<S> gs;
+  rkse::copy_guard_fields<rkse::GuardConfig<S>, rkse::GuardConfig<double>, S>(gs, gd);
   using KE = rkse::KinematicEstimator<S>;
-  rkse::SensorGuard<KE, S> e(KE(coeffs<S>(kinematic_coeffs()), rkse::ResetMode::reset), g);
+  rkse::SensorGuard<KE, S> e(KE(coeffs<S>(kinematic_coeffs()), rkse::ResetMode::reset), gs);
   run<S>(state, e);
 }
 template <class S, int N, rkse::KalmanGainMode M>

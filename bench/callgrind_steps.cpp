@@ -11,6 +11,7 @@
 #include <memory>
 
 #include "rkse/design/baselines.hpp"
+#include "rkse/design/guard.hpp"
 #include "rkse/design/kinematic.hpp"
 #include "rkse/diff_estimator.hpp"
 #include "rkse/kalman_estimator.hpp"
@@ -115,16 +116,15 @@ int main(int argc, char** argv) {
     rkse::KinematicEstimator<double> e(design::design_kinematic(kc).coeffs, rkse::ResetMode::reset);
     run_steps(e, n);
   } else if (!std::strcmp(which, "rkse_guarded") || !std::strcmp(which, "rkse_guarded_tracker")) {
-    // The fault study's guard: glitch, re-anchor, stuck and dropout checks; "_tracker" adds the
-    // 250 Hz encoder-only acceleration tracker and the bias estimate.
-    rkse::GuardConfig<double> g;
-    g.glitch_threshold_um = 30;
-    g.stuck_travel_um = 30;
-    g.accel_stuck_samples = 20;
+    // The guard designed for the RKSE (every check on); "_tracker" adds the 250 Hz encoder-only
+    // acceleration tracker and the bias estimate.
+    design::GuardSpec gs;
+    gs.accel_noise_mps2 = 0.38;
     if (!std::strcmp(which, "rkse_guarded_tracker")) {
-      g.encoder_accel_hz = 250;
-      g.bias_tau_s = 0.1;
+      gs.tracker_hz = 250;
+      gs.bias_tau_s = 0.1;
     }
+    const rkse::GuardConfig<double> g = design::design_guard(gs, design::design_kinematic(ks).coeffs).config;
     using KE = rkse::KinematicEstimator<double>;
     rkse::SensorGuard<KE, double> e(KE(design::design_kinematic(ks).coeffs, rkse::ResetMode::reset), g);
     run_steps(e, n);

@@ -23,6 +23,7 @@
 #include <stdint.h>
 
 #include "rkse/estimator_fields.h"
+#include "rkse/guard_fields.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -64,13 +65,13 @@ typedef uint32_t rkse_status_t;
 #define RKSE_F_POSITION_DOB_STORAGE_BYTES 144
 #define RKSE_F_IMP_STORAGE_BYTES 104
 #define RKSE_F_SERVO_STORAGE_BYTES 704
-#define RKSE_F_GUARD_STORAGE_BYTES 272
+#define RKSE_F_GUARD_STORAGE_BYTES 344
 #define RKSE_D_ESTIMATOR_STORAGE_BYTES 272
 #define RKSE_D_ACCEL_DOB_STORAGE_BYTES 72
 #define RKSE_D_POSITION_DOB_STORAGE_BYTES 256
 #define RKSE_D_IMP_STORAGE_BYTES 192
 #define RKSE_D_SERVO_STORAGE_BYTES 1344
-#define RKSE_D_GUARD_STORAGE_BYTES 480
+#define RKSE_D_GUARD_STORAGE_BYTES 632
 
 /* ---- hardware counter unwrapping ------------------------------------------------------------ */
 /** The 64-bit count whose low 16 bits are `raw` and that is nearest to previous_count: a 16-bit
@@ -97,6 +98,7 @@ static inline int64_t rkse_unwrap_counter32(int64_t previous_count, uint32_t raw
 #define RKSE_C_D_VECTOR(name, n, doc) double name[n];
 #define RKSE_C_D_MATRIX(name, n, doc) double name[n][n];
 #define RKSE_C_CHOICE(name, type, def, doc) uint8_t name;
+#define RKSE_C_INTEGER(name, def, doc) int32_t name;
 
 /* ---- float (rkse_f_*) --------------------------------------------------------------------- */
 
@@ -174,16 +176,12 @@ typedef struct rkse_f_guard {
   uint32_t magic;
   union { unsigned char bytes[RKSE_F_GUARD_STORAGE_BYTES]; int64_t align_i; double align_d; } storage;
 } rkse_f_guard;
-/** Settings of the sensor guard (GuardConfig, sensor_guard.hpp, docs/estimators.md "Sensor
- * faults"); 0 switches a check off. k_y, Delta and the nominal period come from the estimator. */
+/** Configuration of the sensor guard (GuardConfig<float>, sensor_guard.hpp): the fields of
+ * rkse/guard_fields.h, in its order, every number precomputed by `rkse design --emit-c FILE --guard`
+ * (rkse::design::design_guard; docs/estimators.md "Sensor faults"). k_y, Delta and the nominal
+ * period are the estimator's. */
 typedef struct rkse_f_guard_config {
-  float glitch_threshold_um; /* hold back a count this far beyond its cell from the prediction */
-  int32_t reanchor_samples;  /* consecutive inconsistent samples before re-anchoring (e.g. 3; < 1 acts as 1) */
-  float stuck_travel_um;     /* flag a count that has not moved over this estimated travel */
-  float accel_range_mps2;    /* the accelerometer's range */
-  int32_t accel_stuck_samples; /* identical a_m samples (with the count moving) = dropout */
-  float encoder_accel_hz;    /* encoder-only acceleration tracker (the fallback), pole frequency */
-  float bias_tau_s;          /* accelerometer bias estimate time constant (needs the tracker) */
+  RKSE_GUARD_CONFIG_FIELDS(RKSE_C_F_SCALAR, RKSE_C_INTEGER)
 } rkse_f_guard_config;
 typedef struct rkse_f_servo {
   uint32_t magic;
@@ -353,16 +351,12 @@ typedef struct rkse_d_guard {
   uint32_t magic;
   union { unsigned char bytes[RKSE_D_GUARD_STORAGE_BYTES]; int64_t align_i; double align_d; } storage;
 } rkse_d_guard;
-/** Settings of the sensor guard (GuardConfig, sensor_guard.hpp, docs/estimators.md "Sensor
- * faults"); 0 switches a check off. k_y, Delta and the nominal period come from the estimator. */
+/** Configuration of the sensor guard (GuardConfig<double>, sensor_guard.hpp): the fields of
+ * rkse/guard_fields.h, in its order, every number precomputed by `rkse design --emit-c FILE --guard`
+ * (rkse::design::design_guard; docs/estimators.md "Sensor faults"). k_y, Delta and the nominal
+ * period are the estimator's. */
 typedef struct rkse_d_guard_config {
-  double glitch_threshold_um; /* hold back a count this far beyond its cell from the prediction */
-  int32_t reanchor_samples;  /* consecutive inconsistent samples before re-anchoring (e.g. 3; < 1 acts as 1) */
-  double stuck_travel_um;     /* flag a count that has not moved over this estimated travel */
-  double accel_range_mps2;    /* the accelerometer's range */
-  int32_t accel_stuck_samples; /* identical a_m samples (with the count moving) = dropout */
-  double encoder_accel_hz;    /* encoder-only acceleration tracker (the fallback), pole frequency */
-  double bias_tau_s;          /* accelerometer bias estimate time constant (needs the tracker) */
+  RKSE_GUARD_CONFIG_FIELDS(RKSE_C_D_SCALAR, RKSE_C_INTEGER)
 } rkse_d_guard_config;
 typedef struct rkse_d_servo {
   uint32_t magic;

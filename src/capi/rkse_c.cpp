@@ -175,23 +175,13 @@ rkse_status_t guard_configure(H* h, const C* c, std::uint8_t mode, const G* g) n
   if (c != nullptr && (mode == RKSE_RESET_NONE || mode == RKSE_RESET))
     st = rkse::bits(est.configure(estimator_coeffs<S>(*c), static_cast<rkse::ResetMode>(mode)));
   rkse::GuardConfig<S> cfg;
-  if (c != nullptr) {
-    cfg.ky = c->ky;
-    cfg.delta_um = c->delta_um;
-    cfg.step_s = c->step_s;
-  }
   if (g != nullptr) {
-    cfg.glitch_threshold_um = g->glitch_threshold_um;
-    cfg.reanchor_samples = static_cast<int>(g->reanchor_samples);
-    cfg.stuck_travel_um = g->stuck_travel_um;
-    cfg.accel_range_mps2 = g->accel_range_mps2;
-    cfg.accel_stuck_samples = static_cast<int>(g->accel_stuck_samples);
-    cfg.encoder_accel_hz = g->encoder_accel_hz;
-    cfg.bias_tau_s = g->bias_tau_s;
+    rkse::copy_guard_fields<rkse::GuardConfig<S>, G, S>(cfg, *g);
+    if (!rkse::guard_config_valid(cfg)) st = kInvalid;
   } else {
     st = kInvalid;
-    est = rkse::KinematicEstimator<S>();  // constructed but invalid: every step refuses
   }
+  if (st == kInvalid) est = rkse::KinematicEstimator<S>();  // constructed but invalid: every step refuses
   ::new (static_cast<void*>(h->storage.bytes)) Guarded<S>(est, cfg);
   h->magic = kMagic;
   return st;

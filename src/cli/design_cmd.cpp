@@ -6,6 +6,7 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "cli_common.hpp"
 #include "rkse/design/control.hpp"
@@ -50,6 +51,46 @@ design::KinematicSpec spec_from(const EstimatorFlags& f, double step_s) {
   s.form = design::parse_form("discrete_form", f.form);
   if (!f.transition.empty()) s.transition = design::parse_transition("transition_reset", f.transition);
   return s;
+}
+
+void add_guard_flags(CLI::App* cmd, GuardFlags& f, const std::string& what) {
+  design::GuardSpec& gs = f.spec;
+  CLI::Option* on = cmd->add_flag("--guard", f.on, what);
+  f.edge = cmd->add_option("--guard-glitch-um", f.edge_um,
+                           "guard: how far a count may lie beyond the positions the motion allows before it is a fault, um "
+                           "(the encoder's edge error; default a quarter of the resolution)")
+               ->check(NonNegativeFinite)->needs(on);
+  f.noise = cmd->add_option("--guard-accel-noise-mps2", f.noise_mps2, "guard: std of one accelerometer sample's noise, m/s^2")
+                ->check(NonNegativeFinite)->needs(on);
+  f.adc = cmd->add_option("--guard-adc-step-mps2", f.adc_mps2, "guard: the accelerometer's quantisation step, m/s^2")
+              ->check(NonNegativeFinite)->needs(on);
+  cmd->add_option("--guard-accel-bias-mps2", gs.accel_bias_mps2, "guard: bound of the accelerometer's uncompensated bias, m/s^2")
+      ->check(NonNegativeFinite)->capture_default_str()->needs(on);
+  cmd->add_option("--guard-accel-range-mps2", gs.accel_range_mps2, "guard: the accelerometer's range, m/s^2 (0: off)")
+      ->check(NonNegativeFinite)->capture_default_str()->needs(on);
+  f.dropout = cmd->add_option("--guard-dropout-samples", f.dropout_samples,
+                              "guard: identical a_m samples taken as a dropout (default: derived from the noise and the ADC "
+                              "step; 0: off)")
+                  ->check(CLI::Range(0, 1000000))->needs(on);
+  f.tracker = cmd->add_option("--guard-tracker-hz", f.tracker_hz,
+                              "guard: encoder-only acceleration tracker, Hz (the accelerometer fallback; default 250, at most "
+                              "a quarter of the sample rate; 0: off)")
+                  ->check(NonNegativeFinite)->needs(on);
+  cmd->add_option("--guard-bias-tau-s", gs.bias_tau_s, "guard: accelerometer bias estimate time constant, s (0: off)")
+      ->check(NonNegativeFinite)->capture_default_str()->needs(on);
+}
+
+design::GuardSpec guard_spec_from(const GuardFlags& f) {
+  design::GuardSpec g = f.spec;
+  if (f.noise->count()) g.accel_noise_mps2 = f.noise_mps2;
+  if (f.adc->count()) g.adc_step_mps2 = f.adc_mps2;
+  if (f.edge->count()) g.edge_allowance_um = f.edge_um;
+  if (f.tracker->count()) g.tracker_hz = f.tracker_hz;
+  if (f.dropout->count()) {
+    if (f.dropout_samples == 1) throw io::InputError("--guard-dropout-samples: 1 is not a run (0: off, or at least 2)");
+    g.accel_stuck_samples = f.dropout_samples;
+  }
+  return g;
 }
 
 namespace {
@@ -152,17 +193,28 @@ void add_design_command(CLI::App& app) {
       ->check(CLI::IsMember({"a", "b"}))->capture_default_str()->needs(emit_opt);
   cmd->add_option("--estimator-ratio", *ratio, "With --emit-c: estimator ticks per controller tick N")
       ->check(CLI::Range(1, 1000))->capture_default_str()->needs(emit_opt);
-  cmd->callback([flags, step_s, json, emit, use_float, experiment, ratio] {
+  auto guard = std::make_shared<GuardFlags>();
+  add_guard_flags(cmd, *guard,
+                  "With --emit-c: also the sensor guard's configuration for the estimator (<name>_guard; needs "
+                  "--guard-accel-noise-mps2; docs/estimators.md, sensor faults)");
+  cmd->callback([flags, step_s, json, emit, use_float, experiment, ratio, guard] {
+    if (guard->on && emit->empty()) throw io::InputError("--guard: needs --emit-c (the guard's configuration is emitted with the servo's)");
     if (emit->empty()) return print_design(design::design_kinematic(spec_from(*flags, *step_s)), *json);
+    if (guard->on && !guard->noise->count())
+      throw io::InputError("--guard-accel-noise-mps2: needed with --guard (the std of one accelerometer sample's noise, m/s^2)");
     design::ServoSpec s;
     s.experiment = *experiment == "b" ? design::Experiment::b : design::Experiment::a;
     s.estimator = spec_from(*flags, *step_s);
     s.estimator_ratio = *ratio;
     s.step_s = *step_s * *ratio;
+    const design::ServoDesign sd = design::design_servo(s);
+    std::optional<design::GuardDesign> gd;
+    if (guard->on) gd = studies::design_guard_flags(guard_spec_from(*guard), sd.coeffs.estimator);
     io::AtomicFile out(*emit);
-    io::emit_c_header(design::design_servo(s), *use_float, out.stream(), "rkse_design",
+    io::emit_c_header(sd, *use_float, out.stream(), "rkse_design",
                       "rkse design --emit-c: experiment " + *experiment + ", --step-s " + io::format_double(*step_s) +
-                          ", --estimator-ratio " + std::to_string(*ratio));
+                          ", --estimator-ratio " + std::to_string(*ratio) + (guard->on ? ", --guard" : ""),
+                      gd ? &gd->config : nullptr);
     out.commit();
   });
 }

@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "rkse/design/guard.hpp"
 #include "rkse/design/kinematic.hpp"
 
 namespace rkse::cli {
@@ -18,4 +19,20 @@ struct EstimatorFlags {
 };
 void add_estimator_flags(CLI::App* cmd, EstimatorFlags& f);
 design::KinematicSpec spec_from(const EstimatorFlags& f, double step_s);
+
+/// The sensor guard's flags (--guard and --guard-*), shared by `rkse design --emit-c` and
+/// `rkse replay`: what the guard is told of the sensors (docs/estimators.md "Sensor faults").
+struct GuardFlags {
+  bool on = false;
+  design::GuardSpec spec;
+  // Given on the command line (else: the log's estimate, the default): count() > 0 of the option.
+  CLI::Option *noise = nullptr, *adc = nullptr, *edge = nullptr, *tracker = nullptr, *dropout = nullptr;
+  double noise_mps2 = 0, adc_mps2 = 0, edge_um = 0, tracker_hz = 0;
+  int dropout_samples = 0;
+};
+/// Adds the flags; `what` is the --guard flag's help.
+void add_guard_flags(CLI::App* cmd, GuardFlags& f, const std::string& what);
+/// The spec with the flags given (noise, ADC step, tracker: only when given); throws
+/// io::InputError for a dropout run of 1.
+design::GuardSpec guard_spec_from(const GuardFlags& f);
 }  // namespace rkse::cli

@@ -204,26 +204,10 @@ void add_replay_command(CLI::App& app) {
   cmd->add_option("--initial-v-mps", *init_v, "Initial velocity estimate, m/s (default: fitted to the log's first transitions)")
       ->check(Finite);
   cmd->add_flag("--skip-bad-rows", opt->skip_bad_rows, "Skip, count and report bad rows instead of stopping");
-  auto guard = std::make_shared<bool>(false);
-  auto guard_cfg = std::make_shared<GuardConfig<double>>();
-  guard_cfg->glitch_threshold_um = 30;
-  guard_cfg->reanchor_samples = 3;
-  guard_cfg->stuck_travel_um = 30;
-  guard_cfg->accel_range_mps2 = 39.2;
-  guard_cfg->accel_stuck_samples = 20;
-  guard_cfg->encoder_accel_hz = 250;
-  guard_cfg->bias_tau_s = 0;
-  auto* guard_opt = cmd->add_flag("--guard", *guard, "Run the estimator behind the sensor guard (docs/estimators.md, sensor faults)");
-  cmd->add_option("--guard-glitch-um", guard_cfg->glitch_threshold_um,
-                  "guard: hold back a count this far beyond its cell from the prediction, um (0: off)")
-      ->check(NonNegativeFinite)->capture_default_str()->needs(guard_opt);
-  cmd->add_option("--guard-accel-range-mps2", guard_cfg->accel_range_mps2, "guard: the accelerometer's range, m/s^2 (0: off)")
-      ->check(NonNegativeFinite)->capture_default_str()->needs(guard_opt);
-  cmd->add_option("--guard-tracker-hz", guard_cfg->encoder_accel_hz,
-                  "guard: encoder-only acceleration tracker, Hz (the accelerometer fallback; 0: off)")
-      ->check(NonNegativeFinite)->capture_default_str()->needs(guard_opt);
-  cmd->add_option("--guard-bias-tau-s", guard_cfg->bias_tau_s, "guard: accelerometer bias estimate time constant, s (0: off)")
-      ->check(NonNegativeFinite)->capture_default_str()->needs(guard_opt);
+  auto guard = std::make_shared<GuardFlags>();
+  add_guard_flags(cmd, *guard,
+                  "Run the estimator behind the sensor guard, its thresholds derived from the log (noise, ADC step) and "
+                  "the sensor flags (docs/estimators.md, sensor faults)");
   cmd->callback([=] {
     studies::ReplayOptions o = *opt;
     // A setting the chosen estimator does not use is an error, not silence.
@@ -233,7 +217,14 @@ void add_replay_command(CLI::App& app) {
         throw io::InputError("--" + op->get_lnames().front() + ": --estimator " + o.estimator +
                              " does not use it (a setting of " + studies::replay_setting_users(s) + ")");
     }
-    if (*guard) o.guard = *guard_cfg;
+    if (guard->on) {
+      studies::ReplayOptions::Guard g;
+      g.spec = guard_spec_from(*guard);
+      if (guard->noise->count()) g.accel_noise_mps2 = guard->noise_mps2;
+      if (guard->adc->count()) g.adc_step_mps2 = guard->adc_mps2;
+      if (guard->tracker->count()) g.tracker_hz = guard->tracker_hz;
+      o.guard = g;
+    }
     o.kalman.mode = *kalman_mode == "time-varying" ? KalmanGainMode::time_varying : KalmanGainMode::steady_state;
     o.spec = spec_from(*flags, 0);
     if (cmd->get_option("--step-s")->count()) o.step_s = *step_s;

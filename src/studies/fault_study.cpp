@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "rkse/design/baselines.hpp"
+#include "rkse/design/guard.hpp"
 #include "rkse/design/kinematic.hpp"
 #include "rkse/io/atomic_file.hpp"
 #include "rkse/kalman_estimator.hpp"
@@ -132,25 +133,38 @@ std::vector<FaultRow> run_fault_study(const FaultStudyConfig& cfg) {
   ks.form = sine.estimator.form;  // the scenario's ([estimator] discrete_form)
   ks.transition = sine.estimator.transition;
   const auto kin = design::design_kinematic(ks).coeffs;
+  // The other discrete form (its default transition rule): rows rkse_<form>, rkse_<form>_guarded.
+  design::KinematicSpec ko = ks;
+  ko.form = ks.form == DiscreteForm::paper ? DiscreteForm::current : DiscreteForm::paper;
+  ko.transition.reset();
+  const auto kin_other = design::design_kinematic(ko).coeffs;
+  const std::string other = std::string("rkse_") + design::form_name(ko.form);
   design::KalmanSpec kk;
   kk.step_s = T;
   kk.resolution_um = delta;
   kk.accel_noise_psd_m2ps3 = design::accel_psd_from_sample_std(std::sqrt(sine.accelerometer.noise_variance_mps2sq), T);
   const auto kal = design::design_kalman(kk).coeffs;
   // The guard knows the range of the simulated sensor (accelerometer.range_mps2), not an
-  // injected lower clip level.
+  // injected lower clip level; each guard is designed for the estimator it guards.
+  const double v_peak = cfg.r_um * 1e-6 * 2 * sim::kPi * sine.reference.frequency_hz;
   const auto bank = [&](double range_mps2) {
-    const GuardConfig<double> gb = guard_config(cfg, delta, T, range_mps2);
-    GuardConfig<double> g = gb;
+    const design::GuardSpec gb = guard_spec(cfg, sine, range_mps2, v_peak);
+    design::GuardSpec g = gb;
     g.bias_tau_s = 0;
     Bank b;
     using KE = KinematicEstimator<double>;
+    auto guarded_kin = [&](const EstimatorCoeffs<double>& c, const design::GuardSpec& spec) {
+      return std::make_shared<SensorGuard<KE, double>>(KE(c, ResetMode::reset), design::design_guard(spec, c).config);
+    };
     add(b, "sse", std::make_shared<KE>(kin, ResetMode::none));
     add(b, "rkse", std::make_shared<KE>(kin, ResetMode::reset));
-    add(b, "rkse_guarded", std::make_shared<SensorGuard<KE, double>>(KE(kin, ResetMode::reset), g));
-    add(b, "rkse_guarded_bias", std::make_shared<SensorGuard<KE, double>>(KE(kin, ResetMode::reset), gb));
+    add(b, "rkse_guarded", guarded_kin(kin, g));
+    add(b, "rkse_guarded_bias", guarded_kin(kin, gb));
     add(b, "kkf", std::make_shared<Kkf<double>>(kal));
-    add(b, "kkf_guarded", std::make_shared<SensorGuard<Kkf<double>, double>>(Kkf<double>(kal), g));
+    add(b, "kkf_guarded",
+        std::make_shared<SensorGuard<Kkf<double>, double>>(Kkf<double>(kal), design::design_guard(g, kal).config));
+    add(b, other, std::make_shared<KE>(kin_other, ResetMode::reset));
+    add(b, other + "_guarded", guarded_kin(kin_other, g));
     return b;
   };
   const auto simulate = [&](const sim::Scenario& sc) {
@@ -211,16 +225,14 @@ std::vector<FaultRow> run_fault_study(const FaultStudyConfig& cfg) {
   return rows;
 }
 
-GuardConfig<double> guard_config(const FaultStudyConfig& cfg, double delta_um, double step_s, double range_mps2) {
-  GuardConfig<double> g;
-  g.delta_um = delta_um;
-  g.step_s = step_s;
-  g.glitch_threshold_um = 3 * delta_um;  // one cell flags the estimate's own lag in fast moves
-  g.reanchor_samples = 3;
-  g.stuck_travel_um = 3 * delta_um;
+design::GuardSpec guard_spec(const FaultStudyConfig& cfg, const sim::Scenario& s, double range_mps2, double v_peak_mps) {
+  design::GuardSpec g;
+  g.accel_noise_mps2 = std::sqrt(s.accelerometer.white_variance_mps2sq());  // one draw per sample
+  g.adc_step_mps2 = s.accelerometer.adc_resolution_mps2;
+  g.accel_bias_mps2 = std::fabs(s.accelerometer.bias_mps2);
   g.accel_range_mps2 = range_mps2;
-  g.accel_stuck_samples = 20;
-  g.encoder_accel_hz = cfg.encoder_accel_hz;
+  g.initial_v_error_mps = v_peak_mps;  // the estimators start at v = 0
+  g.tracker_hz = cfg.encoder_accel_hz;
   g.bias_tau_s = cfg.bias_tau_s;
   return g;
 }
@@ -256,10 +268,11 @@ void write_fault_outputs(const std::vector<FaultRow>& rows, const FaultStudyConf
      << "stuck or zero for 20 ms, NaN/Inf for 5 ms, bias +0.5 m/s^2 for good; one sample 30 us late; 1 ms of samples "
      << "missing; +-15 us jitter for 20 ms. `accel_saturation_fast_move`: a 4 mm point-to-point move at 60 m/s^2 "
      << "(jerk 6e5 m/s^3) through the sensor's own 39.2 m/s^2 range (clean: a sensor that does not clip). `_guarded`: "
-     << "the estimator behind `rkse::SensorGuard` (glitch threshold three cells, re-anchor after 3 samples, dropout after 20 "
-     << "identical a_m, the sensor's range, encoder-only acceleration tracker at " << cfg.encoder_accel_hz
+     << "the estimator behind `rkse::SensorGuard`, its thresholds derived for that estimator by `rkse::design::design_guard` "
+     << "(docs/estimators.md \"Sensor faults\": the consistency interval of the counts, re-anchor after 3 samples, the "
+     << "dropout run from the noise, the sensor's range, encoder-only acceleration tracker at " << cfg.encoder_accel_hz
      << " Hz as the fallback); `rkse_guarded_bias` adds the bias estimate (time constant " << cfg.bias_tau_s
-     << " s). Data: faults.json.\n\n"
+     << " s). `rkse` is the scenario's discrete form, the `rkse_<form>` rows the other one. Data: faults.json.\n\n"
      << "| fault | estimator | peak (um) | clean (um) | recovery (ms) | NaN seen |\n|---|---|---|---|---|---|\n";
   for (const FaultRow& r : rows) {
     std::ostringstream rec;

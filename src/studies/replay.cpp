@@ -336,6 +336,44 @@ static_assert(std::size(kResetDirections) == std::size(kResetDirectionNames));
 
 }  // namespace
 
+double default_tracker_hz(double step_s) { return std::min(250.0, 0.25 / step_s); }
+
+design::GuardDesign design_guard_flags(const design::GuardSpec& spec, double delta_um, double step_s, double ky) {
+  try {
+    return design::design_guard(spec, delta_um, step_s, ky);
+  } catch (const design::DesignError& e) {
+    std::string p = e.parameter();
+    if (p == "edge_allowance_um") p = "glitch_um";
+    if (p == "accel_stuck_samples") p = "dropout_samples";
+    throw design::DesignError("guard_" + p, std::string(e.what()).substr(e.parameter().size() + 2));
+  }
+}
+
+AccelNoise estimate_accel_noise(const std::vector<io::Sample>& rows) {
+  AccelNoise n;
+  n.samples = rows.size();
+  if (rows.size() < 3) return n;
+  std::vector<double> d2;
+  for (std::size_t k = 2; k < rows.size(); ++k)
+    d2.push_back(std::fabs(rows[k].a_m_mps2 - 2 * rows[k - 1].a_m_mps2 + rows[k - 2].a_m_mps2));
+  std::nth_element(d2.begin(), d2.begin() + static_cast<std::ptrdiff_t>(d2.size() / 2), d2.end());
+  double spread = 1.4826 * d2[d2.size() / 2];
+  if (spread == 0) {  // a coarse ADC: most second differences are 0; their RMS instead
+    double ss = 0;
+    for (double x : d2) ss += x * x;
+    spread = std::sqrt(ss / static_cast<double>(d2.size()));
+  }
+  n.sigma_mps2 = spread / std::sqrt(6.0) * (1 + 4.7 / std::sqrt(static_cast<double>(d2.size())));
+  std::vector<double> a;
+  for (const io::Sample& r : rows) a.push_back(r.a_m_mps2);
+  std::sort(a.begin(), a.end());
+  double gap = 0;
+  for (std::size_t k = 1; k < a.size(); ++k)
+    if (a[k] > a[k - 1] && (gap == 0 || a[k] - a[k - 1] < gap)) gap = a[k] - a[k - 1];
+  n.adc_step_mps2 = gap;
+  return n;
+}
+
 const char* reset_direction_name(design::ResetDirection d) {
   for (std::size_t i = 0; i < std::size(kResetDirections); ++i)
     if (kResetDirections[i] == d) return kResetDirectionNames[i];
@@ -405,7 +443,14 @@ ReplaySummary replay(const ReplayOptions& o, std::istream& in, const std::string
     while (ahead.size() < kReadAheadRows && ahead.back().t_s - ahead.front().t_s < kInitWindowS && read_ahead()) {
     }
   }
-  const VelocityFit fit = fit_initial_velocity(ahead, spec.resolution_um, spec.ky);
+  // The initial-velocity fit uses the first kInitWindowS; the guard's noise estimate more rows.
+  std::size_t init_rows = ahead.size();
+  if (o.guard && ahead.size() > static_cast<std::size_t>(kPeriodIntervals))
+    while (ahead.size() < std::max(kNoiseRows, init_rows) && read_ahead()) {
+    }
+  init_rows = std::min(init_rows, ahead.size());
+  const VelocityFit fit = fit_initial_velocity(
+      std::vector<io::Sample>(ahead.begin(), ahead.begin() + static_cast<std::ptrdiff_t>(init_rows)), spec.resolution_um, spec.ky);
   sum.initial_transitions = fit.transitions;
   sum.log_v_mps = fit.v_mps;
   sum.log_v_std_mps = fit.std_mps;
@@ -427,11 +472,20 @@ ReplaySummary replay(const ReplayOptions& o, std::istream& in, const std::string
     if (!o.guard) {
       run(base, o, spec, ahead, reader, out, trace, sum);
     } else {
-      GuardConfig<double> g = *o.guard;
-      g.ky = spec.ky;
-      g.delta_um = spec.resolution_um;
-      g.step_s = spec.step_s;
-      SensorGuard<pf::AnyEstimator<double>, double> est(std::move(base), g);
+      design::GuardSpec g = o.guard->spec;
+      const AccelNoise noise = estimate_accel_noise(ahead);
+      g.accel_noise_mps2 = o.guard->accel_noise_mps2.value_or(noise.sigma_mps2);
+      g.adc_step_mps2 = o.guard->adc_step_mps2.value_or(noise.adc_step_mps2);
+      sum.guard_noise_source = o.guard->accel_noise_mps2 ? "option" : "log";
+      sum.guard_adc_source = o.guard->adc_step_mps2 ? "option" : "log";
+      g.tracker_hz = o.guard->tracker_hz.value_or(default_tracker_hz(spec.step_s));
+      // The start's errors: the initial velocity against the fit (z of its standard deviations
+      // beyond their distance), the initial position against the first reading's cell.
+      const double z = design::normal_two_sided_quantile(g.false_alarm_probability);
+      g.initial_v_error_mps = std::fabs(sum.initial_v_mps - fit.v_mps) + z * fit.std_mps;
+      g.initial_y_error_um = std::fabs(sum.initial_y_um - ahead.front().y_q_um) + 0.5 * spec.resolution_um;
+      sum.guard_design = design_guard_flags(g, base.coeffs());
+      SensorGuard<pf::AnyEstimator<double>, double> est(std::move(base), sum.guard_design->config);
       run(est, o, spec, ahead, reader, out, trace, sum);
     }
   }
@@ -483,6 +537,28 @@ Json summary_json(const ReplaySummary& s, const ReplayOptions& o) {
                 {"stuck_samples", s.encoder_stuck},
                 {"dropout_samples", s.accel_stuck},
                 {"accel_saturated_samples", s.accel_saturated}};
+  if (s.guard_design) {
+    // What the thresholds were derived from, and the derived numbers (docs/estimators.md "Sensor faults").
+    const design::GuardDesign& d = *s.guard_design;
+    Json cfg = Json::object();
+#define RKSE_GUARD_JSON(name, def, doc) cfg[#name] = d.config.name;
+    RKSE_GUARD_CONFIG_FIELDS(RKSE_GUARD_JSON, RKSE_GUARD_JSON)
+#undef RKSE_GUARD_JSON
+    j["guard"]["design"] = {{"accel_noise_mps2", d.spec.accel_noise_mps2},
+                            {"accel_noise_source", s.guard_noise_source},
+                            {"adc_step_mps2", d.spec.adc_step_mps2},
+                            {"adc_step_source", s.guard_adc_source},
+                            {"accel_bias_mps2", d.spec.accel_bias_mps2},
+                            {"false_alarm_probability", d.spec.false_alarm_probability},
+                            {"z", d.z},
+                            {"tracker_hz", d.spec.tracker_hz},
+                            {"v_quantisation_mps", d.v_quantisation_mps},
+                            {"v_noise_std_mps", d.v_noise_std_mps},
+                            {"v_bias_mps", d.v_bias_mps},
+                            {"v_motion_noise_mps", d.v_motion_noise_mps},
+                            {"reference_bandwidth_hz", d.reference_bandwidth_hz},
+                            {"config", cfg}};
+  }
   if (s.has_truth || s.has_v_truth) {
     auto y = [&](double x) { return s.has_truth ? Json(x) : Json(nullptr); };
     j["truth"] = {{"rms_um", y(s.truth_rms_um)},

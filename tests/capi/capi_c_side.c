@@ -12,6 +12,8 @@ const rkse_f_servo_coeffs* ctest_coeffs_a_f(void) { return &rkse_ctest_a_f_servo
 const rkse_d_servo_coeffs* ctest_coeffs_a_d(void) { return &rkse_ctest_a_d_servo; }
 const rkse_f_servo_coeffs* ctest_coeffs_b_f(void) { return &rkse_ctest_b_f_servo; }
 const rkse_d_servo_coeffs* ctest_coeffs_b_d(void) { return &rkse_ctest_b_d_servo; }
+const rkse_f_guard_config* ctest_guard_a_f(void) { return &rkse_ctest_a_f_guard; }
+const rkse_d_guard_config* ctest_guard_a_d(void) { return &rkse_ctest_a_d_guard; }
 
 size_t ctest_sizeof_f_servo(void) { return sizeof(rkse_f_servo); }
 size_t ctest_sizeof_d_servo(void) { return sizeof(rkse_d_servo); }

@@ -16,6 +16,9 @@ const rkse_f_servo_coeffs* ctest_coeffs_a_f(void);
 const rkse_d_servo_coeffs* ctest_coeffs_a_d(void);
 const rkse_f_servo_coeffs* ctest_coeffs_b_f(void);
 const rkse_d_servo_coeffs* ctest_coeffs_b_d(void);
+/* The guard emitted with design a (rkse::design::design_guard for its estimator). */
+const rkse_f_guard_config* ctest_guard_a_f(void);
+const rkse_d_guard_config* ctest_guard_a_d(void);
 
 /* sizeof of the C objects as C sees them. */
 size_t ctest_sizeof_f_servo(void);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "capi_c_side.h"
+#include "rkse/design/guard.hpp"
 #include "rkse/io/emit_c.hpp"
 #include "rkse/sensor_guard.hpp"
 #include "rkse/servo.hpp"
@@ -169,6 +170,7 @@ struct Api<float> {
   static constexpr auto servo = ctest_run_servo_f;
   static const rkse_f_servo_coeffs* a() { return ctest_coeffs_a_f(); }
   static const rkse_f_servo_coeffs* b() { return ctest_coeffs_b_f(); }
+  static const rkse_f_guard_config* guard_a() { return ctest_guard_a_f(); }
 };
 template <>
 struct Api<double> {
@@ -181,6 +183,7 @@ struct Api<double> {
   static constexpr auto servo = ctest_run_servo_d;
   static const rkse_d_servo_coeffs* a() { return ctest_coeffs_a_d(); }
   static const rkse_d_servo_coeffs* b() { return ctest_coeffs_b_d(); }
+  static const rkse_d_guard_config* guard_a() { return ctest_guard_a_d(); }
 };
 
 template <class S>
@@ -230,29 +233,20 @@ TYPED_TEST(CApiVsCore, GuardBitForBitWithItsFaultFlags) {
   in.count[900] += 7;                                        // one-sample glitch
   for (int k = 1200; k < 1300; ++k) in.a[k] = in.a[1200];    // dropout (stuck value)
   const std::vector<S> a = as<S>(in.a);
-  typename Api<S>::GuardConfig g{};
-  g.glitch_threshold_um = S(30);
-  g.reanchor_samples = 3;
-  g.stuck_travel_um = S(30);
-  g.accel_range_mps2 = S(39.2);
-  g.accel_stuck_samples = 20;
-  g.encoder_accel_hz = S(100);
-  g.bias_tau_s = S(0.2);
+  // The guard emitted in the header (what firmware uses) against the design, converted to S, field
+  // by field; then the C API with the emitted one against the C++ core with the design's.
+  rkse::GuardConfig<S> cfg;
+  rkse::copy_guard_fields<rkse::GuardConfig<S>, rkse::GuardConfig<double>, S>(cfg, rkse::capi_test::guard_a().config);
+  const typename Api<S>::GuardConfig& g = *Api<S>::guard_a();
+#define RKSE_EXPECT_FIELD(name, def, doc) EXPECT_BITEQ(g.name, cfg.name) << #name;
+#define RKSE_EXPECT_INTEGER(name, def, doc) EXPECT_EQ(g.name, cfg.name) << #name;
+  RKSE_GUARD_CONFIG_FIELDS(RKSE_EXPECT_FIELD, RKSE_EXPECT_INTEGER)
+#undef RKSE_EXPECT_FIELD
+#undef RKSE_EXPECT_INTEGER
   std::vector<double> y_um(kN);
   std::vector<S> a_enc(kN);
   std::vector<std::uint32_t> st(kN);
   Api<S>::guard(&Api<S>::a()->estimator, &g, kN, in.count.data(), a.data(), y_um.data(), a_enc.data(), st.data());
-  rkse::GuardConfig<S> cfg;
-  cfg.ky = sc.estimator.ky;
-  cfg.delta_um = sc.estimator.delta_um;
-  cfg.step_s = sc.estimator.step_s;
-  cfg.glitch_threshold_um = g.glitch_threshold_um;
-  cfg.reanchor_samples = 3;
-  cfg.stuck_travel_um = g.stuck_travel_um;
-  cfg.accel_range_mps2 = g.accel_range_mps2;
-  cfg.accel_stuck_samples = 20;
-  cfg.encoder_accel_hz = g.encoder_accel_hz;
-  cfg.bias_tau_s = g.bias_tau_s;
   rkse::SensorGuard<rkse::KinematicEstimator<S>, S> ref(rkse::KinematicEstimator<S>(sc.estimator, rkse::ResetMode::reset), cfg);
   std::uint32_t all = 0;
   for (int k = 0; k < kN; ++k) {
@@ -265,6 +259,11 @@ TYPED_TEST(CApiVsCore, GuardBitForBitWithItsFaultFlags) {
   EXPECT_EQ(st[0], RKSE_STATUS_NOT_INITIALIZED);
   EXPECT_NE(st[900] & RKSE_STATUS_ENCODER_GLITCH, 0u);
   EXPECT_NE(st[1250] & RKSE_STATUS_ACCEL_STUCK, 0u);
+  // The counts are clean but for the two one-sample jumps (k = 300: +5, k = 900: +7).
+  for (int k = 0; k < kN; ++k) {
+    if (k == 300 || k == 900) continue;
+    EXPECT_EQ(st[k] & (RKSE_STATUS_ENCODER_GLITCH | RKSE_STATUS_ENCODER_REANCHORED | RKSE_STATUS_ENCODER_STUCK), 0u) << k;
+  }
   EXPECT_NE(st[100] & RKSE_STATUS_INPUT_REJECTED, 0u);
   EXPECT_EQ(all & RKSE_STATUS_INVALID_CONFIG, 0u);
 }

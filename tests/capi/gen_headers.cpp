@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   }
   const std::string dir = argv[1];
   const rkse::design::ServoDesign a = rkse::capi_test::design_a(), b = rkse::capi_test::design_b();
+  const rkse::GuardConfig<double> guard_a = rkse::capi_test::guard_a().config;
   struct Out {
     const char* name;
     const rkse::design::ServoDesign* d;
@@ -22,7 +23,7 @@ int main(int argc, char** argv) {
   for (const Out& o : outs) {
     const std::string path = dir + "/" + o.name + ".h";
     std::ofstream f(path);
-    rkse::io::emit_c_header(*o.d, o.use_float, f, o.name, "tests/capi/gen_headers");
+    rkse::io::emit_c_header(*o.d, o.use_float, f, o.name, "tests/capi/gen_headers", o.d == &a ? &guard_a : nullptr);
     f.close();
     if (!f) {
       std::fprintf(stderr, "gen_headers: cannot write %s\n", path.c_str());

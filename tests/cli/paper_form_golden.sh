@@ -25,7 +25,11 @@ status=0
 # p21 was averaged with the already-averaged p12): P[0][1] -5.000000000000058e-07 and P[1][0]
 # -5.000000000000039e-07 are now both -5.000000000000001e-07 (exact: -1/(2 k_y) = -5e-07), and
 # H[1] 9.470060039577138e-12 is 9.470060039577065e-12. Everything else is byte for byte.
-grep -v ' design.json$' "$golden/paper_form.sha256" | sha256sum --quiet -c - || status=1
+grep -v ' design.json$' "$golden/paper_form.sha256" | grep -v ' replay_sse_guard.csv$' | sha256sum --quiet -c - || status=1
+# replay_sse_guard.csv is no longer the old release's: its guard (fixed thresholds) fired on this
+# clean log while the SSE started at v = 0 and changed the estimates; the derived guard
+# (docs/estimators.md "Sensor faults") flags nothing here, so the guarded output is the plain one.
+cmp replay_sse_guard.csv replay_sse.csv || status=1
 cmp design.json "$golden/design_paper.json" || status=1
 "$rkse" design $P --emit-c emit_a.h --float --step-s 2e-4 --bandwidth-hz 40 || status=1
 # every value line (a literal or symbol and its field name) of the old header, in order, is a line of the new one

@@ -457,11 +457,8 @@ TEST(Replay, GuardHoldsBackAGlitchInALog) {
     return w;
   };
   const double plain = worst(false);
-  rkse::GuardConfig<double> g;
-  g.glitch_threshold_um = 30;
-  g.reanchor_samples = 3;
-  g.accel_stuck_samples = 20;
-  g.encoder_accel_hz = 250;
+  ReplayOptions::Guard g;  // the derived thresholds (this log's a_m is exact: the noise is estimated as 0)
+  g.spec.accel_stuck_samples = 20;
   o.guard = g;
   const double guarded = worst(true);
   EXPECT_GT(plain, 40.0);

@@ -11,6 +11,7 @@
 
 #include "alloc_guard.hpp"
 #include "rkse/design/baselines.hpp"
+#include "rkse/design/guard.hpp"
 #include "rkse/design/kinematic.hpp"
 #include "rkse/kalman_estimator.hpp"
 #include "rkse/kinematic_estimator.hpp"
@@ -47,19 +48,23 @@ Est rkse_est() {
   return Est(rkse::design::design_kinematic(s).coeffs, rkse::ResetMode::reset);
 }
 
-rkse::GuardConfig<double> config() {
-  rkse::GuardConfig<double> g;
-  g.glitch_threshold_um = 10;  // one cell beyond the predicted position
-  g.reanchor_samples = 3;
-  g.accel_stuck_samples = 20;
-  g.stuck_travel_um = 30;
-  return g;
+// The guard of the 10 Hz RKSE for exact accelerations (no noise): thresholds derived by
+// rkse::design::design_guard. The exact a_m of these trajectories is noise-free, so a repeat is
+// not improbable and the dropout run is given (20 samples).
+rkse::design::GuardSpec spec() {
+  rkse::design::GuardSpec s;
+  s.accel_stuck_samples = 20;
+  s.initial_v_error_mps = 1e-4;  // the tests start with the true velocity
+  return s;
+}
+rkse::GuardConfig<double> config(const rkse::design::GuardSpec& s = spec()) {
+  return rkse::design::design_guard(s, rkse_est().coeffs()).config;
 }
 
-rkse::GuardConfig<double> with_tracker() {
-  rkse::GuardConfig<double> g = config();
-  g.encoder_accel_hz = 60;
-  return g;
+rkse::GuardConfig<double> with_tracker(double hz = 60) {
+  rkse::design::GuardSpec s = spec();
+  s.tracker_hz = hz;
+  return config(s);
 }
 
 // Runs a guarded and a plain estimator over (counts, a); returns the max |y_hat - y| after 0.2 s.
@@ -153,13 +158,73 @@ TEST(SensorGuard, StuckEncoderIsFlagged) {
   EXPECT_GT(r.encoder_stuck, 100);
 }
 
+// The false alarm: a stage oscillating inside one cell travels far (|v| h summed) without
+// ever leaving it; the consistency interval knows it never left the cell: no flag.
+TEST(SensorGuard, MotionInsideOneCellIsNotAStuckEncoder) {
+  const double h = 50e-6, w = 2 * kPi * 50;
+  Guard g(rkse_est(), config());
+  const double y0 = 1, amp = 3.5;  // within [-5, 5]: count 0 throughout
+  g.init(0, 0.0, y0, amp * 1e-6 * w);
+  int flags = 0;
+  double travel = 0;
+  for (int k = 1; k < 20000; ++k) {
+    const double t = k * h;
+    const double y = y0 + amp * std::sin(w * t);
+    ASSERT_EQ(rkse::quantize_count(y, 10.0), 0);
+    const Status st = g.step(0, -amp * 1e-6 * w * w * std::sin(w * t));
+    flags += rkse::has(st, Status::encoder_stuck) || rkse::has(st, Status::encoder_glitch);
+    travel += std::fabs(amp * 1e-6 * w * std::cos(w * t)) * 1e6 * h;
+    EXPECT_LE(g.lower_bound_um(), y + 1e-9);
+    EXPECT_GE(g.upper_bound_um(), y - 1e-9);
+  }
+  EXPECT_EQ(flags, 0);
+  EXPECT_GT(travel, 20 * 30.0);  // the old rule (30 um of |v| h) would have fired over and over
+}
+
+// The interval of consistent positions contains the true position at every sample of a clean
+// run, for every core estimator behind its own guard, while the count moves.
+template <class E>
+void truth_stays_in_the_interval(const E& est, const rkse::GuardConfig<double>& cfg, const char* name) {
+  const Trajectory t = sinusoid(20000);
+  rkse::SensorGuard<E, double> g(est, cfg);
+  const double w = 2 * kPi * 10;
+  g.init(t.c[0], t.a[0], t.y[0] - t.c[0] * 10.0, 100e-6 * w);
+  int flags = 0;
+  for (size_t k = 1; k < t.c.size(); ++k) {
+    const Status st = g.step(t.c[k], t.a[k]);
+    flags += (rkse::bits(st) & 0x3e00u) != 0;  // the guard's flags
+    ASSERT_LE(g.lower_bound_um(), t.y[k] + 1e-9) << name << " k = " << k;
+    ASSERT_GE(g.upper_bound_um(), t.y[k] - 1e-9) << name << " k = " << k;
+    ASSERT_LT(g.upper_bound_um() - g.lower_bound_um(), 10.0 + 2 * cfg.edge_allowance_um + 1e-9) << name;
+  }
+  EXPECT_EQ(flags, 0) << name;
+}
+TEST(SensorGuard, TheTruthStaysInTheConsistentInterval) {
+  namespace d = rkse::design;
+  const rkse::design::GuardSpec s = spec();
+  truth_stays_in_the_interval(rkse_est(), config(s), "rkse current");
+  d::KinematicSpec ks;
+  ks.bandwidth_hz = 10;
+  ks.form = rkse::DiscreteForm::paper;
+  const auto paper = d::design_kinematic(ks).coeffs;
+  truth_stays_in_the_interval(Est(paper, rkse::ResetMode::none), d::design_guard(s, paper).config,
+                              "sse paper");
+  d::KalmanSpec kk;
+  const auto kal = d::design_kalman(kk).coeffs;
+  truth_stays_in_the_interval(rkse::Kkf<double>(kal), d::design_guard(s, kal).config, "kkf");
+  const auto pll = d::design_pll({40, 10, 50e-6, 1e6}).coeffs;
+  truth_stays_in_the_interval(rkse::PllEstimator<double>(pll), d::design_guard(s, pll).config, "pll");
+  const auto dif = d::design_diff({300, 10, 50e-6, 1e6}).coeffs;
+  truth_stays_in_the_interval(rkse::DiffEstimator<double>(dif), d::design_guard(s, dif).config, "diff");
+}
+
 // The closed-form gains against the characteristic polynomial of the error dynamics
 // F = (I - K C) A computed from the matrices: c2 = -tr F, c1 = sum of principal 2x2 minors,
 // c0 = -det F must be those of (z - lambda)^3.
 TEST(SensorGuard, TrackerGainsPlaceTheTriplePole) {
   const double T = 50e-6;
   for (double lam : {0.0, 0.5, 0.9, 0.98446, 0.9995}) {
-    const auto g = rkse::abg_gains<double>(lam);
+    const auto g = rkse::design::abg_gains(lam);
     Eigen::Matrix3d A;
     A << 1, T, T * T / 2, 0, 1, T, 0, 0, 1;
     const Eigen::Vector3d K(g.alpha, g.beta / T, g.gamma / (T * T));
@@ -173,7 +238,7 @@ TEST(SensorGuard, TrackerGainsPlaceTheTriplePole) {
     EXPECT_NEAR(c1, 3 * lam * lam, 1e-9) << lam;
     EXPECT_NEAR(c0, -lam * lam * lam, 1e-9) << lam;
   }
-  const auto dead = rkse::abg_gains<double>(0.0);  // deadbeat: (1, 3/2, 1) in this gain convention
+  const auto dead = rkse::design::abg_gains(0.0);  // deadbeat: (1, 3/2, 1) in this gain convention
   EXPECT_DOUBLE_EQ(dead.alpha, 1.0);
   EXPECT_DOUBLE_EQ(dead.beta, 1.5);
   EXPECT_DOUBLE_EQ(dead.gamma, 1.0);
@@ -227,8 +292,8 @@ TEST(SensorGuard, SaturationFallsBackToTheEncoderBeyondTheRange) {
     return worst;
   };
   int sat_plain = 0, sat_fb = 0;
-  rkse::GuardConfig<double> fast = with_tracker();
-  fast.encoder_accel_hz = 500;  // a 4 ms pulse needs a fast tracker; its noise is small next to 40 m/s^2
+  // A 4 ms pulse needs a fast tracker; its noise is small next to 40 m/s^2.
+  const rkse::GuardConfig<double> fast = with_tracker(500);
   const double plain = verr(config(), &sat_plain), fallback = verr(fast, &sat_fb);
   EXPECT_EQ(sat_plain, 160);  // flagged either way: 8 ms at 50 us
   EXPECT_EQ(sat_fb, 160);
@@ -243,16 +308,20 @@ TEST(SensorGuard, BiasEstimateConvergesAndCorrectsTheVelocity) {
   const Trajectory t = sinusoid(40000);
   std::vector<double> a = t.a;
   for (double& x : a) x += 0.5;
-  rkse::GuardConfig<double> cfg = with_tracker();
-  cfg.bias_tau_s = 0.1;
+  rkse::design::GuardSpec bs = spec();
+  bs.tracker_hz = 60;
+  bs.bias_tau_s = 0.1;
+  bs.accel_bias_mps2 = 0.5;  // the bias bound the guard is told of
+  const rkse::GuardConfig<double> cfg = config(bs);
   Guard g(rkse_est(), cfg);
   Est plain = rkse_est();
   const double w = 2 * kPi * 10;
   g.init(t.c[0], a[0], t.y[0] - t.c[0] * 10.0, 100e-6 * w);
   plain.init(t.c[0], a[0], t.y[0] - t.c[0] * 10.0, 100e-6 * w);
   double vg = 0, vp = 0;
+  int flags = 0;
   for (size_t k = 1; k < t.c.size(); ++k) {
-    g.step(t.c[k], a[k]);
+    flags += (rkse::bits(g.step(t.c[k], a[k])) & 0x3e00u) != 0;
     plain.step(t.c[k], a[k]);
     if (k > 30000) {  // after 15 time constants
       const double v = 100e-6 * w * std::cos(w * static_cast<double>(k) * 50e-6);
@@ -262,15 +331,22 @@ TEST(SensorGuard, BiasEstimateConvergesAndCorrectsTheVelocity) {
   }
   EXPECT_NEAR(g.accel_bias_mps2(), 0.5, 0.05);
   EXPECT_LT(vg, 0.5 * vp);
+  // The encoder is clean: no flag, although the RKSE's own velocity drifts under a bias above
+  // w_n^2 Delta / (2 k_y) = 0.02 m/s^2 (its resets clamp the position error that would correct
+  // it; 0.87 m/s after 1 s without the bias estimate): the guard's reference predictor is linear
+  // and the bias is within what the guard was told of.
+  EXPECT_EQ(flags, 0);
 }
 
 // An a_m that overflows the bias update must not poison the bias estimate (found in review: the
 // bias became NaN for good and every later sample was rejected).
 TEST(SensorGuard, BiasSurvivesOverflowingSamples) {
-  rkse::GuardConfig<double> cfg = with_tracker();
-  cfg.accel_range_mps2 = 0;  // no range check: the extreme values reach the bias update
-  cfg.accel_stuck_samples = 0;
-  cfg.bias_tau_s = 0.1;
+  rkse::design::GuardSpec bs = spec();
+  bs.tracker_hz = 60;
+  bs.bias_tau_s = 0.1;
+  bs.accel_range_mps2 = 0;  // no range check: the extreme values reach the bias update
+  bs.accel_stuck_samples = 0;
+  const rkse::GuardConfig<double> cfg = config(bs);
   Guard g(rkse_est(), cfg);
   g.init(0, 0.0);
   g.step(0, std::numeric_limits<double>::max());
@@ -289,9 +365,10 @@ TEST(SensorGuard, ReanchorKeepsTheEstimatorsStateAndShiftsByTheMiscount) {
   ks.accel_noise_psd_m2ps3 = 1e-8;
   ks.bias_walk_psd_m2ps5 = 1e-4;
   using Kb = rkse::KkfBias<double>;
-  rkse::GuardConfig<double> cfg = config();
-  cfg.glitch_threshold_um = 30;  // the fault study's: the filter's own transient while it learns stays below
-  rkse::SensorGuard<Kb, double> g(Kb(rkse::design::design_kalman(ks).coeffs), cfg);
+  const auto kb = rkse::design::design_kalman(ks).coeffs;
+  rkse::design::GuardSpec bs = spec();
+  bs.accel_bias_mps2 = 0.3;  // the accelerometer's bias, which the filter learns
+  rkse::SensorGuard<Kb, double> g(Kb(kb), rkse::design::design_guard(bs, kb).config);
   const double w = 2 * kPi * 10;
   g.init(t.c[0], t.a[0] + 0.3, t.y[0] - t.c[0] * 10.0, 100e-6 * w);
   double bias_before = 0;

@@ -14,6 +14,7 @@
 #include "rkse/diff_estimator.hpp"
 #include "rkse/kalman_estimator.hpp"
 #include "rkse/kinematic_estimator.hpp"
+#include "rkse/design/guard.hpp"
 #include "rkse/sensor_guard.hpp"
 #include "rkse/pll_estimator.hpp"
 
@@ -91,38 +92,33 @@ TEST(Property, NoEstimatorEverEmitsNaNOrInf) {
   fuzz_estimator(rkse::PllEstimator<double>(pll), 6, "pll");
   fuzz_estimator(rkse::DiffEstimator<double>(diff), 7, "diff");
   // The guard with every check, the encoder-only tracker and the bias estimate on, both scalars.
-  rkse::GuardConfig<double> g;
-  g.glitch_threshold_um = 10;
-  g.stuck_travel_um = 30;
-  g.accel_stuck_samples = 3;
-  g.encoder_accel_hz = 250;
-  g.bias_tau_s = 0.05;
+  d::GuardSpec gs;
+  gs.accel_noise_mps2 = 0.05;
+  gs.accel_stuck_samples = 3;
+  gs.tracker_hz = 250;
+  gs.bias_tau_s = 0.05;
+  const rkse::GuardConfig<double> g = d::design_guard(gs, kin).config;
   using KD = rkse::KinematicEstimator<double>;
   fuzz_estimator(rkse::SensorGuard<KD, double>(KD(kin, rkse::ResetMode::reset), g), 8, "guarded rkse");
-  fuzz_estimator(rkse::SensorGuard<rkse::Kkf<double>, double>(rkse::Kkf<double>(kal), g), 9, "guarded kkf");
-  rkse::GuardConfig<float> gf;
-  gf.glitch_threshold_um = 10;
-  gf.accel_stuck_samples = 3;
-  gf.encoder_accel_hz = 250;
-  gf.bias_tau_s = 0.05f;
+  fuzz_estimator(rkse::SensorGuard<rkse::Kkf<double>, double>(rkse::Kkf<double>(kal), d::design_guard(gs, kal).config),
+                 9, "guarded kkf");
   using KF = rkse::KinematicEstimator<float>;
-  fuzz_estimator(rkse::SensorGuard<KF, float>(KF(d::to_float(kin), rkse::ResetMode::reset), gf), 10, "guarded rkse float");
-  // Hostile guard settings (NaN, Inf, negative, zero, huge) must not make the guard emit NaN either.
+  fuzz_estimator(rkse::SensorGuard<KF, float>(KF(d::to_float(kin), rkse::ResetMode::reset), d::to_float(g)), 10,
+                 "guarded rkse float");
+  // Hostile guard settings (NaN, Inf, negative, zero, huge) must not make the guard emit NaN either:
+  // every field of the list picks its value at random.
   const double bad[] = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(), -1.0, 0.0, 1e300, 1e-300};
   Rng pick(11);
   for (int c = 0; c < 12; ++c) {
-    rkse::GuardConfig<double> h;
+    rkse::GuardConfig<double> h = g;
     auto any = [&] { return bad[pick.below(6)]; };
-    h.ky = pick.below(2) ? 1e6 : any();
-    h.delta_um = pick.below(2) ? 10.0 : any();
-    h.step_s = pick.below(2) ? 50e-6 : any();
-    h.glitch_threshold_um = any();
-    h.reanchor_samples = static_cast<int>(pick.below(5)) - 2;
-    h.stuck_travel_um = any();
-    h.accel_range_mps2 = any();
-    h.accel_stuck_samples = static_cast<int>(pick.below(5)) - 2;
-    h.encoder_accel_hz = pick.below(2) ? 250.0 : any();
-    h.bias_tau_s = any();
+#define RKSE_HOSTILE_SCALAR(name, def, doc) \
+  if (pick.below(2)) h.name = any();
+#define RKSE_HOSTILE_INTEGER(name, def, doc) \
+  if (pick.below(2)) h.name = static_cast<int>(pick.below(5)) - 2;
+    RKSE_GUARD_CONFIG_FIELDS(RKSE_HOSTILE_SCALAR, RKSE_HOSTILE_INTEGER)
+#undef RKSE_HOSTILE_SCALAR
+#undef RKSE_HOSTILE_INTEGER
     fuzz_estimator(rkse::SensorGuard<KD, double>(KD(kin, rkse::ResetMode::reset), h), 20 + static_cast<std::uint64_t>(c),
                    "guard with hostile settings");
   }

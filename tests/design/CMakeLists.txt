@@ -1,3 +1,3 @@
-add_executable(rkse_design_tests linalg_test.cpp kinematic_design_test.cpp)
-target_link_libraries(rkse_design_tests PRIVATE rkse::design GTest::gtest_main rkse_warnings)
+add_executable(rkse_design_tests linalg_test.cpp kinematic_design_test.cpp guard_design_test.cpp)
+target_link_libraries(rkse_design_tests PRIVATE rkse::design rkse_sim GTest::gtest_main rkse_warnings)
 gtest_discover_tests(rkse_design_tests DISCOVERY_TIMEOUT 60)

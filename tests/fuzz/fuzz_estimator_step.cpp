@@ -11,6 +11,7 @@
 #include "rkse/kalman_estimator.hpp"
 #include "rkse/kinematic_estimator.hpp"
 #include "rkse/pll_estimator.hpp"
+#include "rkse/design/guard.hpp"
 #include "rkse/sensor_guard.hpp"
 
 namespace {
@@ -41,14 +42,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   feed(rkse::Kkf<double>(kal), data, size);
   feed(rkse::PllEstimator<double>(pll), data, size);
   feed(rkse::DiffEstimator<double>(dif), data, size);
-  rkse::GuardConfig<double> g;
-  g.glitch_threshold_um = 10;
-  g.accel_stuck_samples = 5;
-  g.stuck_travel_um = 30;
+  d::GuardSpec gs;
+  gs.accel_noise_mps2 = 0.05;
+  gs.accel_stuck_samples = 5;
+  static const auto g = d::design_guard(gs, kin).config;
   feed(rkse::SensorGuard<rkse::KinematicEstimator<double>, double>(rkse::KinematicEstimator<double>(kin, rkse::ResetMode::reset), g), data, size);
-  g.encoder_accel_hz = 250;  // the encoder-only tracker and the bias estimate on the same bytes
-  g.bias_tau_s = 0.05;
-  feed(rkse::SensorGuard<rkse::KinematicEstimator<double>, double>(rkse::KinematicEstimator<double>(kin, rkse::ResetMode::reset), g), data, size);
-  feed(rkse::SensorGuard<rkse::Kkf<double>, double>(rkse::Kkf<double>(kal), g), data, size);
+  gs.tracker_hz = 250;  // the encoder-only tracker and the bias estimate on the same bytes
+  gs.bias_tau_s = 0.05;
+  static const auto gt = d::design_guard(gs, kin).config;
+  static const auto gk = d::design_guard(gs, kal).config;
+  feed(rkse::SensorGuard<rkse::KinematicEstimator<double>, double>(rkse::KinematicEstimator<double>(kin, rkse::ResetMode::reset), gt), data, size);
+  feed(rkse::SensorGuard<rkse::Kkf<double>, double>(rkse::Kkf<double>(kal), gk), data, size);
   return 0;
 }

@@ -3,6 +3,7 @@
 
 #include <map>
 
+#include "rkse/status.hpp"
 #include "rkse/studies/fault_study.hpp"
 
 namespace {
@@ -17,7 +18,7 @@ TEST(FaultStudy, GuardHoldsBackGlitchesAndNothingEverGoesNaN) {
     by[r.fault + "/" + r.estimator] = r;
   }
   auto at = [&](const std::string& f, const std::string& e) { return by.at(f + "/" + e); };
-  ASSERT_EQ(rows.size(), 12u * 6u);
+  ASSERT_EQ(rows.size(), 12u * 8u);
   // A one-sample glitch of 6 counts: the plain RKSE resets onto the wrong boundary, the guarded
   // one is unaffected (its error stays its fault-free error).
   EXPECT_GT(at("encoder_glitch", "rkse").peak_error_um, 40.0);
@@ -40,10 +41,33 @@ TEST(FaultStudy, GuardHoldsBackGlitchesAndNothingEverGoesNaN) {
     EXPECT_LT(at(f, "rkse_guarded").peak_error_um, 0.6 * at(f, "rkse").peak_error_um) << f;
   }
   // A fast move through the sensor's range: the clipped a_m throws the Kalman filter 150 um off,
-  // the guard (fallback beyond the range, glitch hold-back) cuts that; the RKSE's resets bound it.
+  // the guard's fallback beyond the range cuts that (measured 93 um); the RKSE's resets bound it.
+  // The encoder is clean there: no guard flags it (the check is suspended while the
+  // accelerometer is saturated).
   EXPECT_LT(at("accel_saturation_fast_move", "kkf_guarded").peak_error_um,
-            0.5 * at("accel_saturation_fast_move", "kkf").peak_error_um);
+            0.7 * at("accel_saturation_fast_move", "kkf").peak_error_um);
   EXPECT_LE(at("accel_saturation_fast_move", "rkse").peak_error_um, 10.0 + 1e-6);
+  const std::uint32_t encoder_flags = rkse::bits(rkse::Status::encoder_glitch | rkse::Status::encoder_reanchored |
+                                                 rkse::Status::encoder_stuck);
+  // (rkse_guarded_bias is left out: its bias estimate, fed by a 250 Hz tracker that lags the
+  // 60 m/s^2 pulses, is off by more than the RKSE's resets absorb, and the guard says so.)
+  for (const char* e : {"rkse_guarded", "kkf_guarded", "rkse_current_guarded"})
+    EXPECT_EQ(at("accel_saturation_fast_move", e).status_bits & encoder_flags, 0u) << e;
+  // A stuck counter (20 ms of a 6 mm/s motion in one cell) is reported where the stage moves
+  // faster than the bound of the estimator's velocity error (rkse_current_guarded's is larger:
+  // its reset direction moves the velocity).
+  for (const char* e : {"rkse_guarded", "rkse_guarded_bias", "kkf_guarded"})
+    EXPECT_NE(at("encoder_stuck", e).status_bits & rkse::bits(rkse::Status::encoder_stuck), 0u) << e;
+  // The timing faults are no sensor faults: no flag.
+  for (const char* e : {"rkse_guarded", "rkse_guarded_bias", "kkf_guarded", "rkse_current_guarded"})
+    for (const char* f : {"late_sample", "missing_samples", "jitter"})
+      EXPECT_EQ(at(f, e).status_bits & (encoder_flags | 0x3000u), 0u) << f << " / " << e;
+  // The scenario's form and the other one (the current form here) behind their guards alike.
+  EXPECT_LE(at("encoder_glitch", "rkse_current_guarded").peak_error_um,
+            at("encoder_glitch", "rkse_current_guarded").clean_error_um + 0.1);
+  EXPECT_GT(at("encoder_glitch", "rkse_current").peak_error_um, 40.0);
+  for (const char* f : {"accel_dropout_stuck", "accel_dropout_zero"})
+    EXPECT_LE(at(f, "rkse_current_guarded").peak_error_um, at(f, "rkse_current_guarded").clean_error_um + 0.1) << f;
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "rkse/design/control.hpp"
+#include "rkse/sensor_guard.hpp"
 
 namespace rkse::io {
 
@@ -98,11 +99,14 @@ inline bool is_identifier(const std::string& s) {
 /// Writes a C header defining `static const rkse_f_servo_coeffs <name>_servo` (use_float) or
 /// `rkse_d_servo_coeffs` with the design's coefficients (the estimator's Phi, Gamma, H, L inside
 /// .estimator, the DOB's and the IMP controller's), plus <NAME>_STEP_S, <NAME>_ESTIMATOR_RATIO,
-/// <NAME>_RESOLUTION_UM and <NAME>_U_LIMIT_V. `name` must be a C identifier; `provenance` is put
-/// in the leading comment (for example the command line). Throws std::invalid_argument for a bad
-/// name or a non-finite coefficient.
+/// <NAME>_RESOLUTION_UM and <NAME>_U_LIMIT_V; with `guard`, also `static const
+/// rkse_f_guard_config <name>_guard` (rkse::design::design_guard's numbers, the fields of
+/// rkse/guard_fields.h) for rkse_f_guard_configure with the servo's estimator. `name` must be a C
+/// identifier; `provenance` is put in the leading comment (for example the command line). Throws
+/// std::invalid_argument for a bad name or a non-finite coefficient.
 inline void emit_c_header(const design::ServoDesign& d, bool use_float, std::ostream& out,
-                          const std::string& name = "rkse_design", const std::string& provenance = "") {
+                          const std::string& name = "rkse_design", const std::string& provenance = "",
+                          const GuardConfig<double>* guard = nullptr) {
   if (!detail_emit::is_identifier(name)) throw std::invalid_argument("emit_c_header: name '" + name + "' is not a C identifier");
   if (provenance.find("*/") != std::string::npos) throw std::invalid_argument("emit_c_header: provenance contains '*/'");
   std::string upper = name;
@@ -177,7 +181,18 @@ inline void emit_c_header(const design::ServoDesign& d, bool use_float, std::ost
   w.close();
   w.scalar("step_s", c.step_s);
   w.integer("estimator_ratio", c.estimator_ratio);
-  out << "};\n\n#endif /* " << upper << "_H */\n";
+  out << "};\n";
+  if (guard != nullptr) {
+    out << "\n/* The sensor guard of .estimator (rkse::design::design_guard; docs/estimators.md \"Sensor faults\"). */\n"
+        << "static const " << p << "_guard_config " << name << "_guard = {\n";
+#define RKSE_EMIT_GUARD_SCALAR(field, def, doc) w.scalar(#field, guard->field);
+#define RKSE_EMIT_GUARD_INTEGER(field, def, doc) w.integer(#field, guard->field);
+    RKSE_GUARD_CONFIG_FIELDS(RKSE_EMIT_GUARD_SCALAR, RKSE_EMIT_GUARD_INTEGER)
+#undef RKSE_EMIT_GUARD_SCALAR
+#undef RKSE_EMIT_GUARD_INTEGER
+    out << "};\n";
+  }
+  out << "\n#endif /* " << upper << "_H */\n";
   if (!out) throw std::runtime_error("emit_c_header: write failed");
 }
 

@@ -96,6 +96,14 @@ class AnyEstimator {
   S v_mps() const noexcept {
     return std::visit([](const auto& e) { return e.v_mps(); }, v_);
   }
+  /// The scales every estimator shares (k_y, Delta, the nominal period), as coeffs() of the core
+  /// estimators has them: what the sensor guard reads from the estimator it guards.
+  struct Scales {
+    S ky, delta_um, step_s;
+  };
+  Scales coeffs() const noexcept {
+    return std::visit([](const auto& e) { return Scales{e.coeffs().ky, e.coeffs().delta_um, e.coeffs().step_s}; }, v_);
+  }
   Variant& variant() noexcept { return v_; }
   const Variant& variant() const noexcept { return v_; }
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "rkse/sensor_guard.hpp"
+#include "rkse/design/guard.hpp"
 #include "rkse/sim/params.hpp"
 
 namespace rkse::studies {
@@ -37,9 +37,11 @@ struct FaultStudyConfig {
 
 std::vector<FaultRow> run_fault_study(const FaultStudyConfig& cfg);
 
-/// The guard settings of the study (glitch threshold one cell, re-anchor after 3 samples, stuck
-/// after 3 cells of travel, dropout after 20 identical a_m, the sensor's range, cfg's tracker and bias).
-GuardConfig<double> guard_config(const FaultStudyConfig& cfg, double delta_um, double step_s, double range_mps2);
+/// What the guard of the study knows (rkse::design::design_guard designs each guard from it for
+/// its estimator): the simulated accelerometer's noise per sample, ADC step and bias, the range
+/// `range_mps2`, the initial velocity error (the estimators start at rest, the reference at up to
+/// v_peak_mps), cfg's tracker and bias estimate.
+design::GuardSpec guard_spec(const FaultStudyConfig& cfg, const sim::Scenario& s, double range_mps2, double v_peak_mps);
 
 /// DIR/faults.json {"rows": [...]} and a markdown section.
 void write_fault_outputs(const std::vector<FaultRow>& rows, const FaultStudyConfig& cfg, const std::string& dir,

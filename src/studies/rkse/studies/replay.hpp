@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "rkse/design/baselines.hpp"
+#include "rkse/design/guard.hpp"
 #include "rkse/design/kinematic.hpp"
 #include "rkse/io/sample_csv.hpp"
 #include "rkse/sensor_guard.hpp"
@@ -27,6 +28,9 @@ inline constexpr double kMinPeriodS = 1e-6, kMaxPeriodS = 1e-2;  // a plausible 
 inline constexpr double kInitWindowS = 5e-3;          // initial velocity: transitions in the first 5 ms
 inline constexpr int kInitMinIntervals = 16;          //   (at least 16 intervals)
 inline constexpr std::size_t kReadAheadRows = 10000;  // bound of the read-ahead
+// The guard's accelerometer noise and ADC step are estimated from the first rows (at most
+// kReadAheadRows): at least kNoiseRows of them when the log has them.
+inline constexpr std::size_t kNoiseRows = 2000;
 // Convergence check: the last quarter of the log, at most 0.1 s, at least 16 samples.
 inline constexpr double kConvergenceWindowS = 0.1;
 inline constexpr std::uint64_t kConvergenceMinRows = 16;
@@ -52,10 +56,37 @@ struct ReplayOptions {
   bool resolution_given = true;     // false: spec.resolution_um is a default (refused with counts)
   bool skip_bad_rows = false;
   bool flush_rows = false;          // flush `out` after every row (live data through a pipe)
-  // Set: the estimator runs behind rkse::SensorGuard with these settings (k_y, Delta and the
-  // nominal period are filled in from spec).
-  std::optional<GuardConfig<double>> guard;
+  // Set: the estimator runs behind rkse::SensorGuard, designed by rkse::design::design_guard for
+  // the estimator from this spec (docs/estimators.md "Sensor faults"). The accelerometer's noise
+  // and ADC step are estimated from the log unless given; the initial errors come from the
+  // initial-velocity fit.
+  struct Guard {
+    design::GuardSpec spec;
+    std::optional<double> accel_noise_mps2, adc_step_mps2;
+    std::optional<double> tracker_hz;  // default: 250 Hz, at most 0.25 / h
+  };
+  std::optional<Guard> guard;
 };
+
+/// The default encoder-only tracker of `rkse replay --guard`: 250 Hz, at most a quarter of the rate.
+double default_tracker_hz(double step_s);
+
+/// rkse::design::design_guard with its errors under the names of the --guard-* flags
+/// ("guard_tracker_hz" for tracker_hz, ...).
+design::GuardDesign design_guard_flags(const design::GuardSpec& spec, double delta_um, double step_s, double ky);
+template <class Coeffs>
+design::GuardDesign design_guard_flags(const design::GuardSpec& spec, const Coeffs& c) {
+  return design_guard_flags(spec, static_cast<double>(c.delta_um), static_cast<double>(c.step_s), static_cast<double>(c.ky));
+}
+
+/// The accelerometer's white-noise std from the second differences of a_m (robust: 1.4826
+/// median |d2| / sqrt 6, times 1 + 4.7 / sqrt(n) as an upper confidence bound) and its
+/// quantisation step (the smallest gap between distinct values), from the first samples of a log.
+struct AccelNoise {
+  double sigma_mps2 = 0, adc_step_mps2 = 0;
+  std::size_t samples = 0;
+};
+AccelNoise estimate_accel_noise(const std::vector<io::Sample>& rows);
 
 struct ReplaySummary {
   std::uint64_t rows = 0, bad_rows = 0, transition_resets = 0, saturation_resets = 0, rediscretized = 0,
@@ -80,6 +111,8 @@ struct ReplaySummary {
   bool has_truth = false, has_v_truth = false;
   double truth_rms_um = 0, truth_max_um = 0, truth_max_at_s = 0, truth_rms_v_mps = 0, quantizer_rms_um = 0;
   std::vector<std::string> warnings;
+  std::optional<design::GuardDesign> guard_design;  // with --guard
+  std::string guard_noise_source, guard_adc_source;  // "log" or "option"
 };
 
 /// Reads samples from `in` (named `in_name` in messages), writes one estimate row per sample to
