@@ -50,6 +50,7 @@ int main(int argc, char** argv) {
   rkse::cli::add_design_command(app);
   rkse::cli::add_replay_command(app);
   rkse::cli::add_reproduce_command(app);
+  rkse::cli::add_tune_command(app);
   bool known = false;
   std::string names;
   for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {

@@ -157,66 +157,88 @@ std::vector<std::string> names_of(std::string (*choices)()) {
 
 }  // namespace
 
-void add_replay_command(CLI::App& app) {
-  auto flags = std::make_shared<EstimatorFlags>();
-  auto opt = std::make_shared<studies::ReplayOptions>();
-  auto input = std::make_shared<std::string>();
-  auto output = std::make_shared<std::string>("-");
-  auto summary = std::make_shared<std::string>();
-  auto png = std::make_shared<std::string>();
-  auto step_s = std::make_shared<double>(0);
-  auto init_y = std::make_shared<double>(0);
-  auto init_v = std::make_shared<double>(0);
-  auto time_unit = std::make_shared<std::string>();
-  auto position_unit = std::make_shared<std::string>();
-  CLI::App* cmd = app.add_subcommand("replay", "Run an estimator over a CSV log (t_s,y_q_um,a_m_mps2; docs/estimators.md)");
-  add_estimator_flags(cmd, *flags);
-  cmd->add_option("--estimator", opt->estimator, "Estimator: sse, rkse, kkf, pll, diff, pf")
-      ->check(CLI::IsMember({"sse", "rkse", "kkf", "pll", "diff", "pf"}))->capture_default_str();
+void add_log_flags(CLI::App* cmd, LogFlags& f, const std::vector<std::string>& estimators) {
+  f.cmd = cmd;
+  studies::ReplayOptions* opt = &f.options;
+  add_estimator_flags(cmd, f.estimator);
+  std::string names;
+  for (const std::string& e : estimators) names += (names.empty() ? "" : ", ") + e;
+  cmd->add_option("--estimator", opt->estimator, "Estimator: " + names)->check(CLI::IsMember(estimators))->capture_default_str();
   cmd->add_option("--pll-bandwidth-hz", opt->pll.bandwidth_hz, "pll: loop bandwidth w/(2 pi), Hz (its -3 dB point is 2.48 times this)")
       ->check(PositiveFinite)->capture_default_str();
   cmd->add_option("--diff-cutoff-hz", opt->diff.cutoff_hz, "diff: corner of the velocity low-pass, Hz")
       ->check(PositiveFinite)->capture_default_str();
-  auto kalman_mode = std::make_shared<std::string>("steady");
   cmd->add_option("--accel-noise-psd", opt->kalman.accel_noise_psd_m2ps3,
                   "kkf/pf: accelerometer white-noise density q_a (two-sided), (m/s^2)^2/Hz; from a datasheet's n ug/sqrt(Hz): "
                   "(n * 9.80665e-6)^2 / 2")->check(PositiveFinite)->capture_default_str();
-  cmd->add_option("--kalman-mode", *kalman_mode, "kkf: steady (DARE gain) or time-varying")
+  cmd->add_option("--kalman-mode", f.kalman_mode, "kkf: steady (DARE gain) or time-varying")
       ->check(CLI::IsMember({"steady", "time-varying"}))->capture_default_str();
   cmd->add_flag("--bias-state", opt->kalman.bias_state, "kkf: estimate an accelerometer bias (3 states)");
   cmd->add_option("--particles", opt->particles, "pf: number of particles")->check(CLI::Range(1, 10000000))->capture_default_str();
   cmd->add_option("--seed", opt->seed, "pf: random seed")->capture_default_str();
-  cmd->add_option("--input", *input, "Input CSV (- for standard input)")->required();
+  cmd->add_option("--input", f.input, "Input CSV (- for standard input)")->required();
+  cmd->add_option("--step-s", f.step_s, "Nominal sample period, s (default: the log's, the median of its first intervals)")
+      ->check(PositiveFinite);
+  cmd->add_option("--time-unit", f.time_unit, "Unit of the time column t_<unit> (default: the header's): " + io::time_unit_choices())
+      ->check(CLI::IsMember(names_of(io::time_unit_choices)));
+  cmd->add_option("--position-unit", f.position_unit,
+                  "Unit of the position column y_q_<unit> (default: the header's; counts need --resolution-um): " +
+                      io::position_unit_choices())
+      ->check(CLI::IsMember(names_of(io::position_unit_choices)));
+  cmd->add_option("--initial-y-um", f.init_y, "Initial position estimate, um (default y_q(0); not for diff)")->check(Finite);
+  cmd->add_option("--initial-v-mps", f.init_v, "Initial velocity estimate, m/s (default: fitted to the log's first transitions)")
+      ->check(Finite);
+  cmd->add_flag("--skip-bad-rows", opt->skip_bad_rows, "Skip, count and report bad rows instead of stopping");
+}
+
+studies::ReplayOptions options_from(const LogFlags& f) {
+  studies::ReplayOptions o = f.options;
+  // A setting the chosen estimator does not use is an error, not silence.
+  for (const CLI::Option* op : f.cmd->get_options()) {
+    const std::string s = setting_of(op);
+    if (op->count() > 0 && !studies::replay_setting_users(s).empty() && !studies::replay_setting_used(s, o.estimator))
+      throw io::InputError("--" + op->get_lnames().front() + ": --estimator " + o.estimator +
+                           " does not use it (a setting of " + studies::replay_setting_users(s) + ")");
+  }
+  o.kalman.mode = f.kalman_mode == "time-varying" ? KalmanGainMode::time_varying : KalmanGainMode::steady_state;
+  o.spec = spec_from(f.estimator, 0);
+  if (f.cmd->get_option("--step-s")->count()) o.step_s = f.step_s;
+  o.resolution_given = f.cmd->get_option("--resolution-um")->count() > 0;
+  if (f.cmd->get_option("--initial-y-um")->count()) o.initial_y_um = f.init_y;
+  if (f.cmd->get_option("--initial-v-mps")->count()) o.initial_v_mps = f.init_v;
+  if (!f.time_unit.empty()) o.time_unit = io::parse_time_unit(f.time_unit);
+  if (!f.position_unit.empty()) o.position_unit = io::parse_position_unit(f.position_unit);
+  return o;
+}
+
+std::istream& open_input(const std::string& input, std::ifstream& file) {
+  if (input == "-") return std::cin;
+  std::error_code ec;
+  if (fs::is_directory(input, ec)) throw io::InputError("--input: '" + input + "' is a folder");
+  file.open(input, std::ios::binary);
+  if (!file) throw io::InputError("--input: cannot open '" + input + "'");
+  return file;
+}
+
+void add_replay_command(CLI::App& app) {
+  auto log = std::make_shared<LogFlags>();
+  auto output = std::make_shared<std::string>("-");
+  auto summary = std::make_shared<std::string>();
+  auto png = std::make_shared<std::string>();
+  CLI::App* cmd = app.add_subcommand("replay", "Run an estimator over a CSV log (t_s,y_q_um,a_m_mps2; docs/estimators.md)");
+  add_log_flags(cmd, *log, {"sse", "rkse", "kkf", "pll", "diff", "pf"});
   cmd->add_option("--output", *output,
                   "Output CSV t_s,y_hat_um,v_hat_mps (- for standard output: rows as they come in, for live data)")
       ->capture_default_str();
   cmd->add_option("--summary", *summary, "Write the run's summary as JSON to this file (- for standard output)");
   cmd->add_option("--plot", *png, "Write a PNG: counts, estimate (and truth) against time, a zoom on a reversal, the velocity");
-  cmd->add_option("--step-s", *step_s, "Nominal sample period, s (default: the log's, the median of its first intervals)")
-      ->check(PositiveFinite);
-  cmd->add_option("--time-unit", *time_unit, "Unit of the time column t_<unit> (default: the header's): " + io::time_unit_choices())
-      ->check(CLI::IsMember(names_of(io::time_unit_choices)));
-  cmd->add_option("--position-unit", *position_unit,
-                  "Unit of the position column y_q_<unit> (default: the header's; counts need --resolution-um): " +
-                      io::position_unit_choices())
-      ->check(CLI::IsMember(names_of(io::position_unit_choices)));
-  cmd->add_option("--initial-y-um", *init_y, "Initial position estimate, um (default y_q(0); not for diff)")->check(Finite);
-  cmd->add_option("--initial-v-mps", *init_v, "Initial velocity estimate, m/s (default: fitted to the log's first transitions)")
-      ->check(Finite);
-  cmd->add_flag("--skip-bad-rows", opt->skip_bad_rows, "Skip, count and report bad rows instead of stopping");
   auto guard = std::make_shared<GuardFlags>();
   add_guard_flags(cmd, *guard,
                   "Run the estimator behind the sensor guard, its thresholds derived from the log (noise, ADC step) and "
                   "the sensor flags (docs/estimators.md, sensor faults)");
   cmd->callback([=] {
-    studies::ReplayOptions o = *opt;
-    // A setting the chosen estimator does not use is an error, not silence.
-    for (const CLI::Option* op : cmd->get_options()) {
-      const std::string s = setting_of(op);
-      if (op->count() > 0 && !studies::replay_setting_users(s).empty() && !studies::replay_setting_used(s, o.estimator))
-        throw io::InputError("--" + op->get_lnames().front() + ": --estimator " + o.estimator +
-                             " does not use it (a setting of " + studies::replay_setting_users(s) + ")");
-    }
+    studies::ReplayOptions o = options_from(*log);
+    const std::string& input = log->input;
     if (guard->on) {
       studies::ReplayOptions::Guard g;
       g.spec = guard_spec_from(*guard);
@@ -225,48 +247,33 @@ void add_replay_command(CLI::App& app) {
       if (guard->tracker->count()) g.tracker_hz = guard->tracker_hz;
       o.guard = g;
     }
-    o.kalman.mode = *kalman_mode == "time-varying" ? KalmanGainMode::time_varying : KalmanGainMode::steady_state;
-    o.spec = spec_from(*flags, 0);
-    if (cmd->get_option("--step-s")->count()) o.step_s = *step_s;
-    o.resolution_given = cmd->get_option("--resolution-um")->count() > 0;
-    if (cmd->get_option("--initial-y-um")->count()) o.initial_y_um = *init_y;
-    if (cmd->get_option("--initial-v-mps")->count()) o.initial_v_mps = *init_v;
-    if (!time_unit->empty()) o.time_unit = io::parse_time_unit(*time_unit);
-    if (!position_unit->empty()) o.position_unit = io::parse_position_unit(*position_unit);
     // Never destroy data: every output is checked against the input and the other outputs first.
     io::require_output_path("--output", *output);
-    io::require_not_input("--output", *output, "--input", *input);
+    io::require_not_input("--output", *output, "--input", input);
     if (!summary->empty()) {
       if (*summary == "-" && *output == "-") throw io::InputError("--summary: - (standard output) is taken by --output -");
       io::require_output_path("--summary", *summary);
-      io::require_not_input("--summary", *summary, "--input", *input);
+      io::require_not_input("--summary", *summary, "--input", input);
       if (*summary != "-") io::require_not_input("--summary", *summary, "--output", *output);
     }
     std::string script;
     if (!png->empty()) {
       if (*png == "-") throw io::InputError("--plot: needs a file name");
       io::require_output_path("--plot", *png);
-      io::require_not_input("--plot", *png, "--input", *input);
+      io::require_not_input("--plot", *png, "--input", input);
       io::require_not_input("--plot", *png, "--output", *output);
       if (!summary->empty()) io::require_not_input("--plot", *png, "--summary", *summary);
       script = plot_script();
     }
     std::ifstream file;
-    std::istream* in = &std::cin;
-    if (*input != "-") {
-      std::error_code ec;
-      if (fs::is_directory(*input, ec)) throw io::InputError("--input: '" + *input + "' is a folder");
-      file.open(*input, std::ios::binary);
-      if (!file) throw io::InputError("--input: cannot open '" + *input + "'");
-      in = &file;
-    }
+    std::istream* in = &open_input(input, file);
     // Live data (a pipe, a FIFO, a device) to standard output: every row as soon as it is made.
-    o.flush_rows = *output == "-" && !regular_input(*input);
+    o.flush_rows = *output == "-" && !regular_input(input);
     io::AtomicFile out(*output);
     std::unique_ptr<io::AtomicFile> trace;
     if (!png->empty()) trace = std::make_unique<io::AtomicFile>(*png + ".data.csv");  // never committed: removed
     const studies::ReplaySummary s =
-        studies::replay(o, *in, *input == "-" ? "<stdin>" : *input, out.stream(), trace ? &trace->stream() : nullptr);
+        studies::replay(o, *in, input == "-" ? "<stdin>" : input, out.stream(), trace ? &trace->stream() : nullptr);
     out.commit();
     if (!summary->empty()) {
       io::AtomicFile js(*summary);
@@ -277,7 +284,7 @@ void add_replay_command(CLI::App& app) {
     if (trace) {
       trace->stream().flush();
       if (!trace->stream()) throw io::InputError(*png + ".data.csv.partial: write failed");
-      plot(script, trace->temp_path(), *png, "rkse replay --estimator " + o.estimator + ": " + *input);
+      plot(script, trace->temp_path(), *png, "rkse replay --estimator " + o.estimator + ": " + input);
     }
   });
 }

@@ -12,7 +12,7 @@ void add_reproduce_command(CLI::App& app) {
   auto no_plots = std::make_shared<bool>(false);
   CLI::App* cmd = app.add_subcommand("reproduce", "Reproduce the paper's studies (Table III, Figs. 8-9) into a folder");
   cmd->add_option("--out", o->out_dir, "Output folder")->required();
-  cmd->add_option("--only", o->only, "Which study: all, table3, closed_loop, estimators, faults, guard")->check(CLI::IsMember({"all", "table3", "closed_loop", "estimators", "faults", "guard"}))->capture_default_str();
+  cmd->add_option("--only", o->only, "Which study: all, table3, closed_loop, estimators, faults, guard, tune")->check(CLI::IsMember({"all", "table3", "closed_loop", "estimators", "faults", "guard", "tune"}))->capture_default_str();
   cmd->add_flag("--quick", o->quick, "Short run: fewer seeds, coarser grids");
   cmd->add_option("--seeds", o->seeds, "Noise seeds per amplitude (default 24, quick 3)")->check(CLI::Range(1, 10000));
   cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));

@@ -96,6 +96,7 @@ sim::Scenario clean_log_scenario(const sim::Scenario& base, const CleanLog& log,
     }
   }
   if (adc) s.accelerometer.adc_resolution_mps2 = 2 * s.accelerometer.range_mps2 / 256;
+  if (log.resolution_um > 0) s.encoder.resolution_um = log.resolution_um;
   if (!(log.noise_factor > 0)) throw std::invalid_argument("guard clean set: noise factor must be > 0");
   s.accelerometer.noise_variance_mps2sq *= log.noise_factor * log.noise_factor;
   // The stage starts on its trajectory (at rest where the reference is).

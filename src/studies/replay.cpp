@@ -410,26 +410,18 @@ std::string replay_setting_users(std::string_view name) {
   return users;
 }
 
-ReplaySummary replay(const ReplayOptions& o, std::istream& in, const std::string& in_name, std::ostream& out,
-                     std::ostream* trace) {
-  const EstimatorKind kind = kind_of(o.estimator);
-  design::KinematicSpec spec = o.spec;
-  design::require_positive("resolution_um", spec.resolution_um);
-  if (o.step_s) design::require_positive("step_s", *o.step_s);
-  io::SampleFormat format;
-  format.time_unit = o.time_unit;
-  format.position_unit = o.position_unit;
-  format.resolution_um = spec.resolution_um;
-  format.resolution_given = o.resolution_given;
-  format.skip_bad_rows = o.skip_bad_rows;
-  io::SampleReader reader(in, in_name, format);
-  ReplaySummary sum;
+namespace {
+
+// The start of a log, shared by replay and load_log: the reader's units and columns, the rows read
+// ahead (the period's intervals, the initial-velocity window, at least `min_rows` more when the
+// log has them), the period, the initial state (docs/estimators.md "Replay"). Fills sum and
+// spec.step_s; returns the fit.
+VelocityFit start_log(const ReplayOptions& o, io::SampleReader& reader, std::vector<io::Sample>& ahead,
+                      std::size_t min_rows, ReplaySummary& sum, design::KinematicSpec& spec) {
   sum.time_unit = reader.time_unit();
   sum.position_unit = reader.position_unit();
   sum.has_truth = reader.has_y_true();
   sum.has_v_truth = reader.has_v_true();
-  // Read-ahead (bounded): the period from the first intervals, then the initial-velocity window.
-  std::vector<io::Sample> ahead;
   auto read_ahead = [&] {
     auto s = reader.next();
     if (s) ahead.push_back(*s);
@@ -443,10 +435,10 @@ ReplaySummary replay(const ReplayOptions& o, std::istream& in, const std::string
     while (ahead.size() < kReadAheadRows && ahead.back().t_s - ahead.front().t_s < kInitWindowS && read_ahead()) {
     }
   }
-  // The initial-velocity fit uses the first kInitWindowS; the guard's noise estimate more rows.
+  // The initial-velocity fit uses the first kInitWindowS; a caller may want more rows.
   std::size_t init_rows = ahead.size();
-  if (o.guard && ahead.size() > static_cast<std::size_t>(kPeriodIntervals))
-    while (ahead.size() < std::max(kNoiseRows, init_rows) && read_ahead()) {
+  if (ahead.size() > static_cast<std::size_t>(kPeriodIntervals))
+    while (ahead.size() < std::max(min_rows, init_rows) && read_ahead()) {
     }
   init_rows = std::min(init_rows, ahead.size());
   const VelocityFit fit = fit_initial_velocity(
@@ -456,16 +448,63 @@ ReplaySummary replay(const ReplayOptions& o, std::istream& in, const std::string
   sum.log_v_std_mps = fit.std_mps;
   sum.initial_v_mps = o.initial_v_mps.value_or(fit.v_mps);
   sum.initial_v_source = o.initial_v_mps ? "option" : "log";
-  // pf: the particles' velocity spread covers the log's evidence: the distance from a given
-  // initial velocity to the fitted one plus 3 standard deviations of the fit.
-  const double pf_v_std = std::fabs(sum.initial_v_mps - fit.v_mps) + 3 * fit.std_mps;
+  if (!ahead.empty()) sum.initial_y_um = o.initial_y_um.value_or(ahead.front().y_q_um);
+  return fit;
+}
+
+io::SampleReader open_reader(const ReplayOptions& o, std::istream& in, const std::string& in_name) {
+  design::require_positive("resolution_um", o.spec.resolution_um);
+  if (o.step_s) design::require_positive("step_s", *o.step_s);
+  io::SampleFormat format;
+  format.time_unit = o.time_unit;
+  format.position_unit = o.position_unit;
+  format.resolution_um = o.spec.resolution_um;
+  format.resolution_given = o.resolution_given;
+  format.skip_bad_rows = o.skip_bad_rows;
+  return io::SampleReader(in, in_name, format);
+}
+
+// pf: the particles' velocity spread covers the log's evidence: the distance from a given
+// initial velocity to the fitted one plus 3 standard deviations of the fit.
+double pf_velocity_spread(const ReplaySummary& sum) {
+  return std::fabs(sum.initial_v_mps - sum.log_v_mps) + 3 * sum.log_v_std_mps;
+}
+
+}  // namespace
+
+pf::AnyEstimator<double> make_replay_estimator(const ReplayOptions& o, const design::KinematicSpec& spec,
+                                               const ReplaySummary& start) {
+  return make_estimator(o, spec, kind_of(o.estimator), pf_velocity_spread(start));
+}
+
+LoadedLog load_log(const ReplayOptions& o, std::istream& in, const std::string& in_name) {
+  kind_of(o.estimator);
+  LoadedLog log;
+  log.spec = o.spec;
+  io::SampleReader reader = open_reader(o, in, in_name);
+  start_log(o, reader, log.rows, 0, log.start, log.spec);
+  while (auto s = reader.next()) log.rows.push_back(*s);
+  log.start.rows = log.rows.size();
+  log.start.bad_rows = reader.bad_rows();
+  log.start.first_bad = reader.first_bad();
+  return log;
+}
+
+ReplaySummary replay(const ReplayOptions& o, std::istream& in, const std::string& in_name, std::ostream& out,
+                     std::ostream* trace) {
+  const EstimatorKind kind = kind_of(o.estimator);
+  design::KinematicSpec spec = o.spec;
+  io::SampleReader reader = open_reader(o, in, in_name);
+  ReplaySummary sum;
+  std::vector<io::Sample> ahead;
+  const VelocityFit fit = start_log(o, reader, ahead, o.guard ? kNoiseRows : 0, sum, spec);
+  const double pf_v_std = pf_velocity_spread(sum);
   out << kEstimateHeader << '\n';
   if (trace) {
     *trace << "t_s,y_q_um,y_hat_um,v_hat_mps" << (sum.has_truth ? ",y_true_um" : "") << (sum.has_v_truth ? ",v_true_mps" : "")
            << '\n';
   }
   if (!ahead.empty()) {
-    sum.initial_y_um = o.initial_y_um.value_or(ahead.front().y_q_um);
     pf::AnyEstimator<double> base = make_estimator(o, spec, kind, pf_v_std);
     if (const auto* p = std::get_if<pf::ParticleFilter<double>>(&base.variant()))
       sum.pf_initial_v_std_mps = p->coeffs().initial_v_std_mps;

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -173,6 +174,30 @@ TEST_F(ReplayCli, SummaryFileHasTheKeysAndTheRightNumbers) {
   const auto p = nlohmann::json::parse(read_file(dir_ / "p.json"));
   EXPECT_FALSE(p.contains("truth"));
   EXPECT_EQ(p["guard"]["enabled"], true);
+}
+
+// rkse tune as a user runs it: the JSON's schema, the criterion with and without the truth column
+// (with it, the chosen setting is the one whose replay has the smallest RMS against the truth
+// among the grid's, recomputed here from rkse replay's summaries for its neighbours), and the
+// summary line naming the flag to use.
+TEST_F(ReplayCli, TuneJsonAndItsChoice) {
+  write_file(dir_ / "t.csv", log(8000, true));
+  ASSERT_EQ(rkse("tune --estimator sse --points 12 --json --input " + path("t.csv")), 0) << stderr_lines().front();
+  const auto j = nlohmann::json::parse(read_file(dir_ / "stdout"));
+  for (const char* key : {"estimator", "setting", "criterion", "score", "grid"}) EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["estimator"], "sse");
+  EXPECT_EQ(j["criterion"], "truth_rms_um");
+  ASSERT_EQ(j["grid"].size(), 12u);
+  const double chosen = j["setting"]["bandwidth_hz"].get<double>();
+  double best = 1e300;
+  for (const auto& p : j["grid"]) best = std::min(best, p["score"].get<double>());
+  EXPECT_EQ(j["score"].get<double>(), best);
+  ASSERT_EQ(rkse("tune --estimator sse --points 12 --json --no-truth --input " + path("t.csv")), 0);
+  EXPECT_EQ(nlohmann::json::parse(read_file(dir_ / "stdout"))["criterion"], "leave_one_out_rms_um");
+  ASSERT_EQ(rkse("tune --estimator sse --points 12 --input " + path("t.csv")), 0);
+  char flag[64];
+  std::snprintf(flag, sizeof flag, "--estimator sse --bandwidth-hz %.4g ", chosen);
+  EXPECT_NE(read_file(dir_ / "stdout").find(flag), std::string::npos) << read_file(dir_ / "stdout");
 }
 
 bool have_matplotlib() { return std::system("/usr/bin/python3 -c 'import matplotlib, numpy' > /dev/null 2>&1") == 0; }

@@ -23,6 +23,7 @@ struct CleanLog {
                         // <motion>_adc8bit: the accelerometer quantised by an 8-bit ADC over its range
   double rate_hz = 0;
   double noise_factor = 1;  // the accelerometer's noise std, times the paper's
+  double resolution_um = 0; // > 0: the encoder's resolution instead of the motion's own
 };
 
 /// Every motion at 4, 8, 20 kHz, noise 1x and 4x.

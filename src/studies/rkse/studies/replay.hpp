@@ -15,6 +15,7 @@
 #include "rkse/design/guard.hpp"
 #include "rkse/design/kinematic.hpp"
 #include "rkse/io/sample_csv.hpp"
+#include "rkse/pf/any_estimator.hpp"
 #include "rkse/sensor_guard.hpp"
 
 namespace rkse::studies {
@@ -121,6 +122,20 @@ struct ReplaySummary {
 /// design::DesignError (bad parameters, named as the replay's settings).
 ReplaySummary replay(const ReplayOptions& options, std::istream& in, const std::string& in_name, std::ostream& out,
                      std::ostream* trace = nullptr);
+
+/// A log read whole into memory (rkse tune): its rows, and in `start` what the replay finds at its
+/// start (period, units, truth columns, initial state; rows, bad_rows); spec has the period.
+/// The same reading and checks as replay(); throws as replay() does.
+struct LoadedLog {
+  std::vector<io::Sample> rows;
+  ReplaySummary start;
+  design::KinematicSpec spec;
+};
+LoadedLog load_log(const ReplayOptions& options, std::istream& in, const std::string& in_name);
+
+/// The replay's estimator `options.estimator` for `spec` (its period the log's) and a log's start.
+pf::AnyEstimator<double> make_replay_estimator(const ReplayOptions& options, const design::KinematicSpec& spec,
+                                               const ReplaySummary& start);
 
 /// The settings of the replay's estimators, by name ("bandwidth_hz"; the flag is --bandwidth-hz).
 const std::vector<std::string>& replay_setting_names();
