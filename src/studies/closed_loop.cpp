@@ -237,8 +237,8 @@ design::ServoSpec closed_loop_servo_spec(const ClosedLoopConfig& cfg, const Prob
   sp.estimator.zeta = cfg.base.estimator.zeta;
   sp.estimator.resolution_um = p.resolution_um;
   sp.estimator.reset_interval_s = 0;                  // saturation reset every estimator sample
-  sp.estimator.form = cfg.base.estimator.form;        // the scenario's ([estimator] discrete_form)
-  sp.estimator.transition = cfg.base.estimator.transition;
+  sp.estimator.form = p.variant.form.value_or(cfg.base.estimator.form);  // the scenario's ([estimator] discrete_form)
+  sp.estimator.transition = p.variant.form ? std::nullopt : cfg.base.estimator.transition;  // an override: its default
   sp.accel_dob.bandwidth_hz = cfg.accel_dob_bandwidth_hz;
   sp.position_dob.tau_s = p.variant.position_dob_tau_s;  // eq. (51)
   sp.imp.w0_rad_s = sim::kTwoPi * cfg.base.reference.frequency_hz;
@@ -436,9 +436,19 @@ ClosedLoopResult run_closed_loop_study(const ClosedLoopConfig& cfg) {
     problems.push_back({design::Experiment::a, r, 0.0, d0, nofric});
     problems.push_back({design::Experiment::b, r, 0.0, d0, nofric});
   }
+  const std::size_t n_sens = problems.size() - n_main - n_eq;
+  for (double r : cfg.form_r_um)
+    for (DiscreteForm f : {DiscreteForm::paper, DiscreteForm::current}) {
+      LoopVariant v = cfg.variant;
+      v.form = f;
+      v.name = std::string(design::form_name(f)) + " form";
+      problems.push_back({design::Experiment::a, r, 0.0, d0, v});
+    }
   const std::vector<Tuned> all = tune(cfg, problems);
   res.rows.assign(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(n_main));
-  res.sensitivity.assign(all.begin() + static_cast<std::ptrdiff_t>(n_main + n_eq), all.end());
+  res.sensitivity.assign(all.begin() + static_cast<std::ptrdiff_t>(n_main + n_eq),
+                         all.begin() + static_cast<std::ptrdiff_t>(n_main + n_eq + n_sens));
+  res.forms.assign(all.begin() + static_cast<std::ptrdiff_t>(n_main + n_eq + n_sens), all.end());
   auto find = [&](double r, double m, design::Experiment e) -> const Tuned* {
     for (const Tuned& t : res.rows)
       if (t.problem.r_um == r && t.problem.payload_kg == m && t.problem.exp == e) return &t;
@@ -630,6 +640,12 @@ int write_closed_loop_outputs(const ClosedLoopResult& r, const std::filesystem::
   };
   json jsens = json::array();
   for (const Tuned& t : r.sensitivity) jsens.push_back(tuned_json(t));
+  json jforms = json::array();
+  for (const Tuned& t : r.forms) {
+    json x = tuned_json(t);
+    x["discrete_form"] = design::form_name(*t.problem.variant.form);
+    jforms.push_back(x);
+  }
   json settings = {
       {"step_s", cfg.step_s},
       {"estimator_ratio", v.estimator_ratio},
@@ -663,6 +679,7 @@ int write_closed_loop_outputs(const ClosedLoopResult& r, const std::filesystem::
             {"resolution_equivalence", eq_json(r.resolution)},
             {"resolution_equivalence_dob_retuned", eq_json(r.resolution_retuned)},
             {"sensitivity", jsens},
+            {"discrete_forms", jforms},
             {"claims", jclaims},
             {"settings", settings}};
   write_file(dir / "closed_loop.json", j.dump(2) + "\n");
@@ -809,6 +826,19 @@ int write_closed_loop_outputs(const ClosedLoopResult& r, const std::filesystem::
          << fmt(t->best.max_u_v) << " | " << fmt(t->best.rms_du_v, 4) << " | " << t->best.u_limited_samples << " | "
          << (t->best.ok ? "yes" : "**no**") << " |\n";
     }
+  }
+  if (!r.forms.empty()) {
+    md << "\n## Exp A with the estimator in both discrete forms\n\n"
+       << "The same loop with the RKSE in the paper's form (the continuous estimator over each period with the count "
+       << "held) and the current form (predict with a_m, correct with the newest count; docs/estimators.md), f_n tuned "
+       << "for each, no payload. At T_s = " << fmt(cfg.step_s * 1e3, 1) << " ms the paper's form lags the encoder by about "
+       << "|v| T_s / 2; r = 2 mm at 10 Hz moves up to 0.13 m/s, " << fmt(0.126 * 1e6 * cfg.step_s / cfg.base.encoder.resolution_um, 1)
+       << " cells per sample.\n\n| r (um) | form | f_n (Hz) | RMS(e_t) (um) | max|e_t| (um) | RMS(u) (V) | RMS(du) (V) | ok |\n"
+       << "|---|---|---|---|---|---|---|---|\n";
+    for (const Tuned& t : r.forms)
+      md << "| " << fmt(t.problem.r_um, 0) << " | " << design::form_name(*t.problem.variant.form) << " | " << fmt(t.bandwidth_hz, 1)
+         << " | " << fmt(t.best.rms_et_um) << " | " << fmt(t.best.max_et_um) << " | " << fmt(t.best.rms_u_v) << " | "
+         << fmt(t.best.rms_du_v, 4) << " | " << (t.best.ok ? "yes" : "**no**") << " |\n";
   }
   md << "\n## The paper's claims (closed loop)\n\n| claim | holds | where not |\n|---|---|---|\n";
   for (const Claim& c : claims) md << "| " << c.text << " | " << (c.holds ? "yes" : "**no**") << " | " << c.detail << " |\n";

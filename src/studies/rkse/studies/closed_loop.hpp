@@ -10,6 +10,7 @@
 #pragma once
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <iosfwd>
 #include <string>
 #include <vector>
@@ -41,6 +42,7 @@ struct LoopVariant {
   double noise_scale = 1;                   // accelerometer noise density x this
   double position_dob_tau_s = 0.0016;       // Exp B: tau of eq. (51)
   bool friction = true;                     // Table II friction in the plant
+  std::optional<DiscreteForm> form;         // the estimator's discrete form; empty: the scenario's
 };
 
 /// One tuning problem: the estimator bandwidth is searched for it.
@@ -101,6 +103,9 @@ struct ClosedLoopConfig {
   std::vector<double> retuned_tau_s{0.0016, 0.0011, 0.0008, 0.0006};
   // Sensitivity of Exp A / B at the first r to the loop choices (estimator rate, noise, sensor filter).
   bool sensitivity = true;
+  // Exp A with the estimator in each discrete form (docs/estimators.md) at these amplitudes (no
+  // payload); the last, 2 mm at 10 Hz (0.13 m/s, 2.5 cells per 0.2 ms sample), is where the form matters.
+  std::vector<double> form_r_um{50, 250, 2000};
   unsigned threads = 0;                      // 0: hardware concurrency
   bool quiet = false;
 };
@@ -132,6 +137,7 @@ struct ClosedLoopResult {
   ResolutionEquivalence resolution;          // Exp B as specified (tau = 1.6 ms), f_n re-tuned
   ResolutionEquivalence resolution_retuned;  // f_n and the DOB's tau re-tuned
   std::vector<Tuned> sensitivity;
+  std::vector<Tuned> forms;                  // Exp A at form_r_um: paper then current, per r
   double wall_s = 0;
 };
 
