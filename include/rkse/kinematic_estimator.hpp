@@ -190,6 +190,15 @@ class KinematicEstimator {
     return Status::ok;
   }
 
+  /// The saturation reset (27) now, at the current sample, whatever the reset clock says: with it
+  /// right after init() the first reset falls at t = 0 (k = 0 in eq. (22)) instead of at T.
+  /// RKSE only (an SSE returns ok and does nothing); the reset clock is not moved.
+  Status saturate_now() noexcept {
+    if (!valid_) return Status::invalid_config;
+    if (mode_ != ResetMode::reset || !initialized_) return Status::ok;
+    return clamp_to_cell() ? Status::saturation_reset : Status::ok;
+  }
+
   /// Moves the anchor count by dc, the rest of the state untouched: the estimate shifts by
   /// dc * Delta (a miscount recognised by the caller, e.g. the sensor guard's re-anchor).
   Status shift_count(Count dc) noexcept { return detail::shift_anchor(count_, dc); }
@@ -262,15 +271,7 @@ class KinematicEstimator {
           if (!(since_sat_s_ >= 0 && since_sat_s_ < reset_due_s_)) since_sat_s_ = 0;  // h > T: restart the clock
         }
       }
-      if (due) {
-        const S sat = y_ > half_ ? half_ : (y_ < -half_ ? -half_ : y_);
-        const S r = y_ - sat;
-        if (r != 0) {
-          y_ = sat;
-          v_ -= c_.h2 * r;
-          st |= Status::saturation_reset;
-        }
-      }
+      if (due && clamp_to_cell()) st |= Status::saturation_reset;
     }
     // Never emit NaN/Inf: a non-finite state can only come from overflow of absurd inputs; fall
     // back to the encoder reading at rest and say so.
@@ -280,6 +281,16 @@ class KinematicEstimator {
       st |= Status::input_rejected;
     }
     return st;
+  }
+
+  // eq. (27) with (24): y_hat clamped to within Delta/2 of y_q, v moved along H; true if it acted.
+  bool clamp_to_cell() noexcept {
+    const S sat = y_ > half_ ? half_ : (y_ < -half_ ? -half_ : y_);
+    const S r = y_ - sat;
+    if (r == 0) return false;
+    y_ = sat;
+    v_ -= c_.h2 * r;
+    return true;
   }
 
   EstimatorCoeffs<S> c_{};

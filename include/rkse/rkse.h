@@ -149,6 +149,7 @@ typedef struct rkse_f_servo_coeffs {
   rkse_f_imp_coeffs imp;
   float step_s;         /* controller period T_s, s */
   int32_t estimator_ratio; /* N = T_s / T, >= 1 */
+  float encoder_offset_um; /* the encoder counts y + this (a homing offset); y_r is in the frame of y */
 } rkse_f_servo_coeffs;
 
 /* Objects in caller memory: declare one (static, on the stack or inside your own struct) and call
@@ -328,6 +329,7 @@ typedef struct rkse_d_servo_coeffs {
   rkse_d_imp_coeffs imp;
   double step_s;         /* controller period T_s, s */
   int32_t estimator_ratio; /* N = T_s / T, >= 1 */
+  double encoder_offset_um; /* the encoder counts y + this (a homing offset); y_r is in the frame of y */
 } rkse_d_servo_coeffs;
 
 /* Objects in caller memory: declare one (static, on the stack or inside your own struct) and call

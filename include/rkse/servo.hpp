@@ -46,6 +46,9 @@ struct ServoCoeffs {
   ImpCoeffs<S> imp{};
   S step_s = S(2e-4);         // controller period T_s
   int estimator_ratio = 1;    // N = T_s / T
+  /// The encoder's reading of the reference frame's origin, um (a homing offset): the encoder
+  /// counts y + encoder_offset_um, and the controller tracks y_r in the frame of y.
+  S encoder_offset_um = 0;
 };
 
 template <class S>
@@ -60,7 +63,7 @@ class Servo {
   /// period times N and each part's period equal T_s (relative 1e-6).
   Status configure(const ServoCoeffs<S>& c) noexcept {
     c_ = c;
-    valid_ = std::isfinite(c.step_s) && c.step_s > 0 && c.estimator_ratio >= 1;
+    valid_ = std::isfinite(c.step_s) && c.step_s > 0 && c.estimator_ratio >= 1 && std::isfinite(c.encoder_offset_um);
     valid_ = valid_ && est_.configure(c.estimator, c.reset_mode) == Status::ok;
     valid_ = valid_ && imp_.configure(c.imp) == Status::ok && same_period(c.imp.step_s, c.step_s);
     valid_ = valid_ && same_period(c.estimator.step_s * static_cast<S>(c.estimator_ratio), c.step_s);
@@ -117,7 +120,7 @@ class Servo {
     st |= static_cast<Status>(bits(sd) & ~bits(Status::not_initialized));  // the estimator reports it
     // eq. (48); y_hat = count * Delta + offset formed in S: no double arithmetic, which an FPU
     // without double (Cortex-M4F) would emulate in software at ~160 instructions.
-    const S y_hat = static_cast<S>(est_.count()) * c_.estimator.delta_um + est_.y_offset_um();
+    const S y_hat = static_cast<S>(est_.count()) * c_.estimator.delta_um + (est_.y_offset_um() - c_.encoder_offset_um);
     st |= imp_.step(y_hat, est_.v_mps(), y_r_um, u_d_);
     u_c_ = imp_.u_c();
     u_ = u_c_ + u_d_;

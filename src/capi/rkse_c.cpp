@@ -130,6 +130,7 @@ rkse::ServoCoeffs<S> servo_coeffs(const C& c) noexcept {
   r.imp = imp_coeffs<S>(c.imp);
   r.step_s = c.step_s;
   r.estimator_ratio = static_cast<int>(c.estimator_ratio);
+  r.encoder_offset_um = c.encoder_offset_um;
   return r;
 }
 

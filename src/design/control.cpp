@@ -254,6 +254,8 @@ ServoDesign design_servo(const ServoSpec& spec) {
   c.imp = d.imp.coeffs;
   c.step_s = spec.step_s;
   c.estimator_ratio = spec.estimator_ratio;
+  require_finite("encoder_offset_um", spec.encoder_offset_um);
+  c.encoder_offset_um = spec.encoder_offset_um;
   if (spec.experiment == Experiment::a) {
     d.accel_dob = design_accel_dob(s.accel_dob);
     c.dob = DobKind::acceleration;
@@ -320,6 +322,7 @@ ServoCoeffs<float> to_float(const ServoCoeffs<double>& c) {
   f.imp = to_float(c.imp);
   f.step_s = static_cast<float>(c.step_s);
   f.estimator_ratio = c.estimator_ratio;
+  f.encoder_offset_um = static_cast<float>(c.encoder_offset_um);
   return f;
 }
 

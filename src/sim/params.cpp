@@ -91,6 +91,7 @@ void validate(const Scenario& s) {
   positive("disturbance.bandwidth_hz", d.bandwidth_hz);
 
   positive("encoder.resolution_um", s.encoder.resolution_um);
+  finite("encoder.offset_um", s.encoder.offset_um);
 
   const auto& l = s.loop;
   positive("loop.step_s", l.step_s);

@@ -92,6 +92,7 @@ std::vector<Field> fields(Scenario& s) {
   v.push_back(real("disturbance", "phase_rad", &d.phase_rad, C::finite));
   v.push_back(real("disturbance", "bandwidth_hz", &d.bandwidth_hz, C::positive));
   v.push_back(real("encoder", "resolution_um", &s.encoder.resolution_um, C::positive));
+  v.push_back(real("encoder", "offset_um", &s.encoder.offset_um, C::finite));
   auto& a = s.accelerometer;
   v.push_back(real("accelerometer", "noise_variance_mps2sq", &a.noise_variance_mps2sq, C::non_negative));
   v.push_back(real("accelerometer", "noise_psd_mps2sq_per_hz", &a.noise_psd_mps2sq_per_hz, C::non_negative));

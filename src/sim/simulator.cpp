@@ -51,7 +51,7 @@ RunResult Simulator::run(const EstimatorCallback& on_estimator, const Controller
       Sample smp;
       smp.step = k;
       smp.t_s = static_cast<double>(k) * h;
-      smp.y_um = plant.y_um();
+      smp.y_um = plant.y_um() + s_.encoder.offset_um;  // in the encoder's frame
       smp.v_mps = plant.v_mps();
       smp.a_mps2 = plant.acceleration_mps2(f_amp - d);
       smp.count = encoder.count(smp.y_um);
@@ -79,7 +79,7 @@ RunResult Simulator::run(const EstimatorCallback& on_estimator, const Controller
       if (ctl) {
         double u = 0;
         if (on_controller) u = on_controller(smp);
-        else if (use_pid) u = pid.update(smp.ref.y_um, smp.y_um, smp.ref.a_mps2);
+        else if (use_pid) u = pid.update(smp.ref.y_um, plant.y_um(), smp.ref.a_mps2);  // plant frame, as y_r
         if (!std::isfinite(u)) {
           res.nonfinite_control = true;
           u = 0;

@@ -34,19 +34,19 @@ std::uint64_t bits_of(T x) {
 // ---- coefficients from the emitted headers equal the design's bits -------------------------
 template <class CE, class S>
 void expect_same(const CE& c, const rkse::EstimatorCoeffs<S>& r) {
-  EXPECT_BITEQ(c.ky, r.ky);
-  EXPECT_BITEQ(c.b, r.b);
-  EXPECT_BITEQ(c.l1, r.l1);
-  EXPECT_BITEQ(c.l2, r.l2);
-  EXPECT_BITEQ(c.h1, r.h1);
-  EXPECT_BITEQ(c.h2, r.h2);
-  EXPECT_BITEQ(c.delta_um, r.delta_um);
-  EXPECT_BITEQ(c.step_s, r.step_s);
-  for (int i = 0; i < 2; ++i) {
-    for (int j = 0; j < 2; ++j) EXPECT_BITEQ(c.phi[i][j], r.phi[i][j]);
-    EXPECT_BITEQ(c.gamma_u[i], r.gamma_u[i]);
-  }
-  EXPECT_BITEQ(c.reset_interval_s, r.reset_interval_s);
+  // Every field of the one field list (rkse/estimator_fields.h), by name in both structs.
+#define RKSE_T_SCALAR(f, def, doc) EXPECT_BITEQ(c.f, r.f);
+#define RKSE_T_VECTOR(f, n, doc) \
+  for (int i = 0; i < n; ++i) EXPECT_BITEQ(c.f[i], r.f[i]);
+#define RKSE_T_MATRIX(f, n, doc) \
+  for (int i = 0; i < n; ++i)    \
+    for (int j = 0; j < n; ++j) EXPECT_BITEQ(c.f[i][j], r.f[i][j]);
+#define RKSE_T_CHOICE(f, type, def, doc) EXPECT_EQ(static_cast<unsigned>(c.f), static_cast<unsigned>(r.f));
+  RKSE_ESTIMATOR_COEFF_FIELDS(RKSE_T_SCALAR, RKSE_T_VECTOR, RKSE_T_MATRIX, RKSE_T_CHOICE)
+#undef RKSE_T_SCALAR
+#undef RKSE_T_VECTOR
+#undef RKSE_T_MATRIX
+#undef RKSE_T_CHOICE
 }
 template <class CS, class S>
 void expect_same(const CS& c, const rkse::ServoCoeffs<S>& r) {
@@ -78,6 +78,7 @@ void expect_same(const CS& c, const rkse::ServoCoeffs<S>& r) {
   EXPECT_BITEQ(c.imp.step_s, r.imp.step_s);
   EXPECT_BITEQ(c.step_s, r.step_s);
   EXPECT_EQ(c.estimator_ratio, r.estimator_ratio);
+  EXPECT_BITEQ(c.encoder_offset_um, r.encoder_offset_um);
 }
 
 const design::ServoDesign& da() {

@@ -331,3 +331,20 @@ TEST(Estimator, StepNeverAllocates) {
 }
 
 }  // namespace
+
+namespace {
+TEST(Rkse, SaturateNowAppliesEq27AtOnce) {
+  // k = 0 in eq. (22): the saturation reset at t_0, right after init.
+  const auto d = paper_design();
+  KinematicEstimator<double> e(d.coeffs, ResetMode::reset);
+  e.init(2, 0.0, -9.0, 0.01);  // y_hat = 11 um, the cell of count 2 is [15, 25)
+  EXPECT_EQ(e.saturate_now(), Status::saturation_reset);
+  EXPECT_EQ(e.y_um(), 15.0);  // y_q - Delta/2
+  EXPECT_DOUBLE_EQ(e.v_mps(), 0.01 - d.h(1) * (-9.0 + 5.0));
+  EXPECT_EQ(e.saturate_now(), Status::ok);  // inside the cell now: nothing to do
+  KinematicEstimator<double> s(d.coeffs, ResetMode::none);
+  s.init(2, 0.0, -9.0, 0.01);
+  EXPECT_EQ(s.saturate_now(), Status::ok);  // the SSE has no resets
+  EXPECT_EQ(s.y_um(), 11.0);
+}
+}  // namespace

@@ -253,3 +253,28 @@ TEST(Servo, NonFiniteInputsAreFlaggedAndNeverReachTheOutput) {
 }
 
 }  // namespace
+
+namespace {
+TEST(Servo, EncoderOffsetOfWholeCellsChangesNothing) {
+  // The encoder counts y + phi and the servo is told phi: with phi a whole number of cells the
+  // counts are those of y shifted by phi / Delta, so every output must equal the unshifted loop's.
+  for (double phi : {30.0, -70.0}) {
+    auto d0 = make(design::Experiment::a, 10, 1, 60);
+    design::ServoSpec s1 = d0.spec;
+    s1.encoder_offset_um = phi;
+    const auto d1 = design::design_servo(s1);
+    rkse::Servo<double> a(d0.coeffs), b(d1.coeffs);
+    Plant pa, pb;
+    pa.y_um = pb.y_um = 3;
+    for (int k = 0; k < 4000; ++k) {
+      const double yr = 50 * std::sin(kW0 * k * kTs);
+      a.step(rkse::quantize_count(pa.y_um, 10.0), 0.0, yr);
+      b.step(rkse::quantize_count(pb.y_um + phi, 10.0), 0.0, yr);
+      ASSERT_NEAR(a.u(), b.u(), 1e-9 * (1 + std::fabs(a.u()))) << phi << " " << k;
+      pa.advance(a.u());
+      pb.advance(b.u());
+    }
+    EXPECT_NEAR(pa.y_um, pb.y_um, 1e-6);
+  }
+}
+}  // namespace

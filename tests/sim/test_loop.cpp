@@ -226,3 +226,22 @@ TEST(Loop, NoiseDisturbanceHasConfiguredStd) {
   }
   EXPECT_NEAR(std::sqrt(s2 / n) / 0.5, 1.0, 0.03);
 }
+
+TEST(Loop, EncoderOffsetShiftsTheGridNotThePlant) {
+  // encoder.offset_um = phi: the encoder counts y + phi and every Sample position is in that
+  // frame; the plant, the PID (on the plant's position) and the reference are not moved.
+  Scenario s;
+  s.loop.duration_s = 0.05;
+  Scenario o = s;
+  o.encoder.offset_um = 3.7;
+  std::vector<double> y0, y1;
+  Simulator(s).run([&](const Sample& smp) { y0.push_back(smp.y_um); });
+  bool all_in_cell = true;
+  Simulator(o).run([&](const Sample& smp) {
+    y1.push_back(smp.y_um);
+    all_in_cell = all_in_cell && std::fabs(smp.y_um - smp.y_q_um) <= 5.0 && smp.count == rkse::quantize_count(smp.y_um, 10.0);
+  });
+  ASSERT_EQ(y0.size(), y1.size());
+  for (std::size_t i = 0; i < y0.size(); ++i) ASSERT_NEAR(y1[i] - 3.7, y0[i], 1e-9) << i;
+  EXPECT_TRUE(all_in_cell);
+}

@@ -135,6 +135,7 @@ struct ServoSpec {
   PlantNominal plant{};
   double step_s = 2e-4;      // T_s; overrides the parts' step_s
   int estimator_ratio = 1;   // N: estimator period T = step_s / N
+  double encoder_offset_um = 0;  // the encoder counts y + this; y_r in the frame of y (ServoCoeffs)
   double u_limit_v = 10;     // overrides imp.u_limit_v
   KinematicSpec estimator{}; // bandwidth, zeta, resolution, reset interval; b and step_s are set here
   AccelDobSpec accel_dob{};

@@ -177,6 +177,7 @@ inline void emit_c_header(const design::ServoDesign& d, bool use_float, std::ost
   w.close();
   w.scalar("step_s", c.step_s);
   w.integer("estimator_ratio", c.estimator_ratio);
+  w.scalar("encoder_offset_um", c.encoder_offset_um);
   out << "};\n\n#endif /* " << upper << "_H */\n";
   if (!out) throw std::runtime_error("emit_c_header: write failed");
 }

@@ -84,6 +84,10 @@ struct DisturbanceParams {
 
 struct EncoderParams {
   double resolution_um = 10.0;  // Delta, eq. (3) and (6)
+  /// Where the encoder's grid sits against the plant: it counts y_E = y + offset_um, so a
+  /// reversal at a given plant position falls elsewhere in its cell. Every Sample position (y_um,
+  /// y_q_um) is in this encoder frame; references, the plant's state and the travel are not.
+  double offset_um = 0.0;
 };
 
 /// How the accelerometer's white noise is specified; all three map to (variance, noise period).

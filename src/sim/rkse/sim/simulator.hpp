@@ -27,7 +27,7 @@ namespace rkse::sim {
 struct Sample {
   std::int64_t step = 0;    // k, t = k h_sim
   double t_s = 0;
-  double y_um = 0;          // true position y
+  double y_um = 0;          // true position y in the encoder's frame (y + encoder.offset_um)
   double v_mps = 0;         // true velocity
   double a_mps2 = 0;        // true acceleration at t- (with the input held before this tick)
   Count count = 0;          // encoder count, eq. (3)
