@@ -7,6 +7,9 @@ if(TARGET rkse_studies)
   target_link_libraries(rkse PRIVATE rkse_studies)
 endif()
 # Data files the command finds at <prefix>/share/rkse beside <prefix>/bin (the same layout in the
-# build tree and an installation): the replay's plotting script.
-configure_file(${PROJECT_SOURCE_DIR}/scripts/plot_replay.py ${CMAKE_BINARY_DIR}/share/rkse/plot_replay.py COPYONLY)
-install(FILES ${PROJECT_SOURCE_DIR}/scripts/plot_replay.py DESTINATION ${CMAKE_INSTALL_DATADIR}/rkse)
+# build tree and an installation): the plotting scripts and the stored reading of Section V.C.
+foreach(f scripts/plot_replay.py scripts/plot_reproduction.py scenarios/paper.reading.json)
+  get_filename_component(name ${f} NAME)
+  configure_file(${PROJECT_SOURCE_DIR}/${f} ${CMAKE_BINARY_DIR}/share/rkse/${name} COPYONLY)
+  install(FILES ${PROJECT_SOURCE_DIR}/${f} DESTINATION ${CMAKE_INSTALL_DATADIR}/rkse)
+endforeach()

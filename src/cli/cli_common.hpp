@@ -1,6 +1,7 @@
 // Shared pieces of the rkse subcommands: error reporting and flag validation.
 #pragma once
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <stdexcept>
 #include <string>
 
@@ -24,5 +25,10 @@ extern const CLI::Validator PositiveFinite;
 extern const CLI::Validator NonNegativeFinite;
 /// CLI11 validator: any finite number.
 extern const CLI::Validator Finite;
+
+/// Where rkse finds its data files (the plotting scripts, the stored reading): $RKSE_DATA_DIR,
+/// else <prefix>/share/rkse beside the executable's <prefix>/bin (the build tree and an
+/// installation have the same layout). Empty when the executable's path is unknown.
+std::filesystem::path data_dir();
 
 }  // namespace rkse::cli

@@ -10,6 +10,8 @@
 #include "rkse/sim/scenario.hpp"
 
 #include <cmath>
+#include <cstdlib>
+#include <system_error>
 
 namespace rkse::cli {
 
@@ -40,6 +42,14 @@ CLI::Validator number_check(bool (*ok)(double), const std::string& what) {
 const CLI::Validator PositiveFinite = number_check([](double v) { return std::isfinite(v) && v > 0; }, "a finite number > 0");
 const CLI::Validator NonNegativeFinite = number_check([](double v) { return std::isfinite(v) && v >= 0; }, "a finite number >= 0");
 const CLI::Validator Finite = number_check([](double v) { return std::isfinite(v) != 0; }, "a finite number");
+
+std::filesystem::path data_dir() {
+  if (const char* d = std::getenv("RKSE_DATA_DIR"); d && *d) return d;
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) return {};
+  return exe.parent_path().parent_path() / "share" / "rkse";
+}
 
 }  // namespace rkse::cli
 

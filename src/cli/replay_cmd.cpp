@@ -31,16 +31,6 @@ namespace fs = std::filesystem;
 constexpr const char* kPython = "/usr/bin/python3";  // Debian's, which sees python3-matplotlib
 constexpr const char* kPlotScript = "plot_replay.py";
 
-// Where rkse finds its data files: $RKSE_DATA_DIR, else <prefix>/share/rkse beside the executable's
-// <prefix>/bin (the build tree and an installation have the same layout).
-fs::path data_dir() {
-  if (const char* d = std::getenv("RKSE_DATA_DIR"); d && *d) return d;
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (ec) return {};
-  return exe.parent_path().parent_path() / "share" / "rkse";
-}
-
 // Runs argv[0] with the arguments, standard output discarded and standard error to `log` (or
 // discarded); returns its exit status (-1 when it could not be started or did not exit).
 int run_program(const std::vector<std::string>& args, const std::string& log) {

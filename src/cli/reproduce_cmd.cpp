@@ -19,9 +19,19 @@ void add_reproduce_command(CLI::App& app) {
   cmd->add_option("--scenario", o->scenario_path, "Scenario TOML (default: the built-in paper setup)")->check(CLI::ExistingFile);
   cmd->add_flag("--quiet", o->quiet, "No progress bar or summary on stderr");
   cmd->add_flag("--no-plots", *no_plots, "Skip the PNG figures (matplotlib)");
-  cmd->callback([o, no_plots] {
+  cmd->add_option("--reading", o->reading_path,
+                  "The stored reading of Section V.C (default: paper.reading.json in the data folder, "
+                  "<prefix>/share/rkse; in a clone: scenarios/paper.reading.json)");
+  cmd->add_flag("--calibrate", o->calibrate,
+                "Search the reading first (every candidate against all five rows of Table III; minutes), write "
+                "calibration.json and rewrite the --reading file (give it: --reading scenarios/paper.reading.json)");
+  cmd->callback([o, no_plots, cmd] {
     studies::ReproduceOptions opt = *o;
     opt.plots = !*no_plots;
+    opt.data_dir = data_dir().string();
+    if (opt.calibrate && cmd->count("--reading") == 0)
+      throw CLI::ValidationError("--calibrate", "needs --reading FILE: the reading file it rewrites");
+    if (opt.reading_path.empty()) opt.reading_path = (data_dir() / "paper.reading.json").string();
     studies::reproduce(opt);
   });
 }

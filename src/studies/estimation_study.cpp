@@ -1,15 +1,13 @@
 #include "rkse/studies/estimation_study.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
-#include <thread>
 
 #include "rkse/design/kinematic.hpp"
 #include "rkse/kinematic_estimator.hpp"
 #include "rkse/sim/simulator.hpp"
-#include "rkse/studies/progress.hpp"
 
 namespace rkse::studies {
 
@@ -21,6 +19,38 @@ std::vector<double> log_grid(double lo_hz, double hi_hz, int per_decade) {
   return g;
 }
 
+std::string Reading::name() const {
+  std::ostringstream s;
+  auto us = [](double t) { return std::to_string(static_cast<long long>(std::llround(t * 1e6))) + "us"; };
+  s << "est " << us(estimator_period_s) << ", noise/" << us(noise_period_s) << (accel_filter_order ? ", lp100" : "")
+    << ", pid " << static_cast<long long>(std::llround(pid_bandwidth_hz)) << (feedforward ? "" : ", no ff")
+    << (friction ? "" : ", no friction") << (first_reset_at_zero ? ", reset at 0" : "") << (accel_clip ? ", clipped" : "")
+    << (init_zero ? "" : ", init y_q");
+  return s.str();
+}
+
+bool Reading::operator==(const Reading& o) const {
+  return noise_period_s == o.noise_period_s && estimator_period_s == o.estimator_period_s &&
+         accel_filter_order == o.accel_filter_order && pid_bandwidth_hz == o.pid_bandwidth_hz &&
+         pid_period_s == o.pid_period_s && friction == o.friction && feedforward == o.feedforward &&
+         first_reset_at_zero == o.first_reset_at_zero && accel_clip == o.accel_clip && init_zero == o.init_zero &&
+         rms_window.begin_s == o.rms_window.begin_s && rms_window.end_s == o.rms_window.end_s &&
+         max_window.begin_s == o.max_window.begin_s && max_window.end_s == o.max_window.end_s;
+}
+
+namespace {
+
+constexpr double kResetIntervalS = 50e-6;  // Section V.C: "The reset interval for RKSE is 50 us"
+constexpr double kUnclipped = 1e9;         // m/s^2: a range no motion of the study reaches
+
+double end_of(const SweepConfig& cfg, const Reading& reading) {
+  double end = std::max(reading.rms_window.end_s, reading.max_window.end_s);
+  if (cfg.steady_window) end = std::max(end, cfg.steady_window->end_s);
+  return end;
+}
+
+}  // namespace
+
 sim::Scenario job_scenario(const SweepConfig& cfg, const Reading& reading, double r_um, std::uint64_t seed) {
   sim::Scenario s = cfg.base;
   s.seed = seed;
@@ -28,128 +58,144 @@ sim::Scenario job_scenario(const SweepConfig& cfg, const Reading& reading, doubl
   s.reference.amplitude_um = r_um;
   s.plant.initial_position_um = 23;  // eq. (34): at rest at y(0) = 23 um
   s.plant.initial_velocity_mps = 0;
+  s.friction.enabled = s.friction.enabled && reading.friction;
   s.loop.estimator_period_s = reading.estimator_period_s;
   s.accelerometer.noise_form = sim::NoiseForm::variance_per_sample;
   s.accelerometer.noise_period_s = reading.noise_period_s;
   s.accelerometer.filter_order = reading.accel_filter_order;
+  if (!reading.accel_clip) s.accelerometer.range_mps2 = kUnclipped;
   s.controller.kind = sim::ControllerKind::pid;
   s.controller.bandwidth_hz = reading.pid_bandwidth_hz;
+  s.controller.acceleration_feedforward = reading.feedforward;
   s.loop.controller_period_s = reading.pid_period_s;
   // one estimator period past the last window, so its last sample is simulated
-  s.loop.duration_s = std::max(reading.rms_window.end_s, reading.max_window.end_s) + s.loop.estimator_period_s;
+  s.loop.duration_s = end_of(cfg, reading) + s.loop.estimator_period_s;
   return s;
 }
 
 namespace {
 
-constexpr double kResetIntervalS = 50e-6;  // Section V.C
-
-struct Bank {
-  std::vector<EstimatorCoeffs<double>> coeffs;  // one per bandwidth
-};
-
-// other: the other discrete form than the scenario's (its transition rule the form's default).
-Bank make_bank(const sim::Scenario& s, const std::vector<double>& grid, bool other = false) {
-  Bank b;
-  for (double bw : grid) {
-    design::KinematicSpec spec;
-    spec.bandwidth_hz = bw;
-    spec.zeta = s.estimator.zeta;
-    spec.resolution_um = s.encoder.resolution_um;
-    spec.step_s = s.loop.estimator_period_s;
-    spec.reset_interval_s = kResetIntervalS;  // the paper's 50 us reset interval
-    spec.form = s.estimator.form;             // the scenario's ([estimator] discrete_form; paper.toml: paper)
-    spec.transition = s.estimator.transition;
-    if (other) {
-      spec.form = s.estimator.form == DiscreteForm::paper ? DiscreteForm::current : DiscreteForm::paper;
-      spec.transition.reset();
+// One coefficient set per bandwidth in the scenario's discrete form, then (other) in the other
+// form with that form's default transition rule.
+std::vector<EstimatorCoeffs<double>> make_bank(const sim::Scenario& s, const std::vector<double>& grid, bool other) {
+  std::vector<EstimatorCoeffs<double>> bank;
+  for (int pass = 0; pass < (other ? 2 : 1); ++pass)
+    for (double bw : grid) {
+      design::KinematicSpec spec;
+      spec.bandwidth_hz = bw;
+      spec.zeta = s.estimator.zeta;
+      spec.resolution_um = s.encoder.resolution_um;
+      spec.step_s = s.loop.estimator_period_s;
+      spec.reset_interval_s = kResetIntervalS;
+      spec.form = s.estimator.form;  // the scenario's ([estimator] discrete_form; paper.toml: paper)
+      spec.transition = s.estimator.transition;
+      if (pass == 1) {
+        spec.form = s.estimator.form == DiscreteForm::paper ? DiscreteForm::current : DiscreteForm::paper;
+        spec.transition.reset();
+      }
+      bank.push_back(design::design_kinematic(spec).coeffs);
     }
-    b.coeffs.push_back(design::design_kinematic(spec).coeffs);
-  }
-  return b;
+  return bank;
 }
 
+// Per coefficient set: the RKSE's and the SSE's error over the three windows.
+struct Lane {
+  sim::ErrorAccumulator rms, max, steady;
+};
 struct JobResult {
-  std::vector<sim::ErrorStats> rkse_rms, sse_rms, rkse_max, sse_max;  // per bandwidth (and the
-                                                                     // other form's after them)
-  sim::ErrorStats q_rms, q_max;
+  std::vector<sim::ErrorStats> rkse_rms, rkse_max, rkse_steady, sse_rms, sse_max, sse_steady;
+  sim::ErrorStats q_rms, q_max, q_steady;
+  std::int64_t clipped = 0;
   bool ok = true;
 };
 
-std::vector<sim::ErrorStats> stats_of(const std::vector<sim::ErrorAccumulator>& acc) {
-  std::vector<sim::ErrorStats> out;
-  for (const auto& a : acc) out.push_back(a.stats());
-  return out;
-}
-
-// Every coefficient set of `bank` as RKSE and as SSE on one simulation of s.
-JobResult run_job(const sim::Scenario& s, const Bank& bank, const Reading& reading) {
-  const std::size_t n = bank.coeffs.size();
+JobResult run_job(const sim::Scenario& s, const std::vector<EstimatorCoeffs<double>>& bank, const Reading& reading,
+                  const sim::TimeWindow& steady) {
+  const std::size_t n = bank.size();
   std::vector<KinematicEstimator<double>> rk, ss;
   rk.reserve(n);
   ss.reserve(n);
-  for (const auto& c : bank.coeffs) {
+  for (const auto& c : bank) {
     rk.emplace_back(c, ResetMode::reset);
     ss.emplace_back(c, ResetMode::none);
   }
-  JobResult r;
-  std::vector<sim::ErrorAccumulator> rk_rms(n, sim::ErrorAccumulator(reading.rms_window)), ss_rms = rk_rms;
-  std::vector<sim::ErrorAccumulator> rk_max(n, sim::ErrorAccumulator(reading.max_window)), ss_max = rk_max;
-  sim::ErrorAccumulator q_rms(reading.rms_window), q_max(reading.max_window);
+  const Lane proto{sim::ErrorAccumulator(reading.rms_window), sim::ErrorAccumulator(reading.max_window),
+                   sim::ErrorAccumulator(steady)};
+  std::vector<Lane> lr(n, proto), ls(n, proto);
+  Lane q = proto;
+  auto add = [](Lane& l, double t, double e) {
+    l.rms.add(t, e);
+    l.max.add(t, e);
+    l.steady.add(t, e);
+  };
   bool first = true;
   const double delta = s.encoder.resolution_um;
-  sim::Simulator simulator(s);
-  const sim::RunResult run = simulator.run([&](const sim::Sample& smp) {
+  const sim::RunResult run = sim::Simulator(s).run([&](const sim::Sample& smp) {
     for (std::size_t i = 0; i < n; ++i) {
       if (first) {
         const double off = reading.init_zero ? -count_to_position(smp.count, delta) : 0.0;
         rk[i].init(smp.count, smp.a_m_mps2, off, 0.0);
         ss[i].init(smp.count, smp.a_m_mps2, off, 0.0);
+        if (reading.first_reset_at_zero) rk[i].saturate_now();
       } else {
         rk[i].step(smp.count, smp.a_m_mps2);
         ss[i].step(smp.count, smp.a_m_mps2);
       }
-      const double er = smp.y_um - rk[i].y_um(), es = smp.y_um - ss[i].y_um();
-      rk_rms[i].add(smp.t_s, er);
-      ss_rms[i].add(smp.t_s, es);
-      rk_max[i].add(smp.t_s, er);
-      ss_max[i].add(smp.t_s, es);
+      add(lr[i], smp.t_s, smp.y_um - rk[i].y_um());
+      add(ls[i], smp.t_s, smp.y_um - ss[i].y_um());
     }
     first = false;
-    q_rms.add(smp.t_s, smp.y_um - smp.y_q_um);
-    q_max.add(smp.t_s, smp.y_um - smp.y_q_um);
+    add(q, smp.t_s, smp.y_um - smp.y_q_um);
   });
-  r.rkse_rms = stats_of(rk_rms);
-  r.sse_rms = stats_of(ss_rms);
-  r.rkse_max = stats_of(rk_max);
-  r.sse_max = stats_of(ss_max);
-  r.q_rms = q_rms.stats();
-  r.q_max = q_max.stats();
+  JobResult r;
+  for (std::size_t i = 0; i < n; ++i) {
+    r.rkse_rms.push_back(lr[i].rms.stats());
+    r.rkse_max.push_back(lr[i].max.stats());
+    r.rkse_steady.push_back(lr[i].steady.stats());
+    r.sse_rms.push_back(ls[i].rms.stats());
+    r.sse_max.push_back(ls[i].max.stats());
+    r.sse_steady.push_back(ls[i].steady.stats());
+  }
+  r.q_rms = q.rms.stats();
+  r.q_max = q.max.stats();
+  r.q_steady = q.steady.stats();
+  r.clipped = run.accel_saturated_samples;
   r.ok = run.ok();
   return r;
 }
 
-void fill_curve(Curve& c, const std::vector<const std::vector<sim::ErrorStats>*>& rms, const std::vector<const std::vector<sim::ErrorStats>*>& mx,
-                const std::vector<double>& grid) {
-  const std::size_t n = grid.size(), seeds = rms.size();
-  c.rms_um.assign(n, 0);
-  c.max_um.assign(n, 0);
+// The curve of lanes [from, from + n) over the seeds' jobs.
+Curve make_curve(const std::vector<const JobResult*>& jobs, bool rkse, std::size_t from, const std::vector<double>& grid,
+                 bool steady) {
+  Curve c;
+  const std::size_t n = grid.size();
   for (std::size_t i = 0; i < n; ++i) {
-    double ms = 0;
-    for (std::size_t k = 0; k < seeds; ++k) {
-      ms += (*rms[k])[i].rms * (*rms[k])[i].rms;
-      c.max_um[i] = std::max(c.max_um[i], (*mx[k])[i].max_abs);
+    std::vector<sim::ErrorStats> a, m, st;
+    for (const JobResult* j : jobs) {
+      a.push_back((rkse ? j->rkse_rms : j->sse_rms)[from + i]);
+      m.push_back((rkse ? j->rkse_max : j->sse_max)[from + i]);
+      st.push_back((rkse ? j->rkse_steady : j->sse_steady)[from + i]);
     }
-    c.rms_um[i] = std::sqrt(ms / static_cast<double>(seeds));
+    c.rms.push_back(pool_stats(a));
+    c.max.push_back(pool_stats(m));
+    if (steady) c.steady.push_back(pool_stats(st));
   }
-  c.best = static_cast<std::size_t>(std::min_element(c.rms_um.begin(), c.rms_um.end()) - c.rms_um.begin());
-  for (std::size_t k = 0; k < seeds; ++k) {
+  auto argmin = [](const std::vector<Pooled>& v) {
+    std::size_t b = 0;
+    for (std::size_t i = 1; i < v.size(); ++i)
+      if (v[i].rms < v[b].rms) b = i;
+    return b;
+  };
+  c.best = argmin(c.rms);
+  if (steady) c.best_steady = argmin(c.steady);
+  for (const JobResult* j : jobs) {
+    const std::vector<sim::ErrorStats>& v = rkse ? j->rkse_rms : j->sse_rms;
     std::size_t b = 0;
     for (std::size_t i = 1; i < n; ++i)
-      if ((*rms[k])[i].rms < (*rms[k])[b].rms) b = i;
+      if (v[from + i].rms < v[from + b].rms) b = i;
     c.best_bw_per_seed.push_back(grid[b]);
-    c.best_rms_per_seed.push_back((*rms[k])[c.best].rms);
   }
+  return c;
 }
 
 }  // namespace
@@ -157,75 +203,40 @@ void fill_curve(Curve& c, const std::vector<const std::vector<sim::ErrorStats>*>
 std::vector<RowResult> run_estimation_sweep(const SweepConfig& cfg, const Reading& reading) {
   if (cfg.bandwidths_hz.empty() || cfg.seeds < 1 || cfg.r_um.empty())
     throw std::invalid_argument("estimation sweep: empty bandwidth grid, seeds or amplitudes");
-  Bank bank = make_bank(job_scenario(cfg, reading, cfg.r_um[0], cfg.first_seed), cfg.bandwidths_hz);
-  const std::size_t n_bw = bank.coeffs.size();
-  if (cfg.other_form) {  // one bank: the other form's coefficients after the scenario form's
-    const Bank other = make_bank(job_scenario(cfg, reading, cfg.r_um[0], cfg.first_seed), cfg.bandwidths_hz, true);
-    bank.coeffs.insert(bank.coeffs.end(), other.coeffs.begin(), other.coeffs.end());
-  }
-  const std::size_t n_jobs = cfg.r_um.size() * static_cast<std::size_t>(cfg.seeds);
-  std::vector<JobResult> results(n_jobs);
-  std::vector<std::string> errors(n_jobs);
-  std::atomic<std::size_t> next{0};
-  Progress progress("sweep " + reading.name, static_cast<std::int64_t>(n_jobs), cfg.quiet);
-  auto worker = [&] {
-    for (std::size_t j = next++; j < n_jobs; j = next++) {
-      const double r = cfg.r_um[j / static_cast<std::size_t>(cfg.seeds)];
-      const std::uint64_t seed = cfg.first_seed + j % static_cast<std::size_t>(cfg.seeds);
-      try {
-        results[j] = run_job(job_scenario(cfg, reading, r, seed), bank, reading);
-      } catch (const std::exception& e) {
-        errors[j] = e.what();
-      }
-      progress.tick();
-    }
-  };
-  unsigned threads = cfg.threads ? cfg.threads : std::max(1u, std::thread::hardware_concurrency());
-  threads = static_cast<unsigned>(std::min<std::size_t>(threads, n_jobs));
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  for (const std::string& e : errors)
-    if (!e.empty()) throw std::runtime_error(e);
-
+  const std::vector<EstimatorCoeffs<double>> bank =
+      make_bank(job_scenario(cfg, reading, cfg.r_um[0], cfg.first_seed), cfg.bandwidths_hz, cfg.other_form);
+  const sim::TimeWindow steady = cfg.steady_window.value_or(sim::TimeWindow{0, 0});
+  const std::size_t seeds = static_cast<std::size_t>(cfg.seeds);
+  const std::vector<JobResult> results =
+      run_jobs(cfg.r_um.size() * seeds, cfg.run, "sweep " + reading.name(), [&](std::size_t j) {
+        return run_job(job_scenario(cfg, reading, cfg.r_um[j / seeds], cfg.first_seed + j % seeds), bank, reading, steady);
+      });
+  const std::size_t nb = cfg.bandwidths_hz.size();
+  const bool st = cfg.steady_window.has_value();
   std::vector<RowResult> rows;
   for (std::size_t ri = 0; ri < cfg.r_um.size(); ++ri) {
     RowResult row;
     row.r_um = cfg.r_um[ri];
-    std::vector<const std::vector<sim::ErrorStats>*> rr, rm, sr, sm;
-    double q_ms = 0, q_max = 0;
-    for (int k = 0; k < cfg.seeds; ++k) {
-      const JobResult& j = results[ri * static_cast<std::size_t>(cfg.seeds) + static_cast<std::size_t>(k)];
-      rr.push_back(&j.rkse_rms);
-      rm.push_back(&j.rkse_max);
-      sr.push_back(&j.sse_rms);
-      sm.push_back(&j.sse_max);
-      q_ms += j.q_rms.rms * j.q_rms.rms;
-      q_max = std::max(q_max, j.q_max.max_abs);
+    std::vector<const JobResult*> jobs;
+    std::vector<sim::ErrorStats> q, qm, qs;
+    for (std::size_t k = 0; k < seeds; ++k) {
+      const JobResult& j = results[ri * seeds + k];
+      jobs.push_back(&j);
+      q.push_back(j.q_rms);
+      qm.push_back(j.q_max);
+      qs.push_back(j.q_steady);
+      row.clipped_samples.push_back(j.clipped);
       row.runs_ok = row.runs_ok && j.ok;
     }
-    // Split each job's stats into the scenario form's bandwidths and the other form's.
-    std::vector<std::vector<sim::ErrorStats>> parts[4][2];  // rr, rm, sr, sm x (form, other)
-    const std::vector<const std::vector<sim::ErrorStats>*>* all[4] = {&rr, &rm, &sr, &sm};
-    for (int q = 0; q < 4; ++q)
-      for (const auto* v : *all[q]) {
-        parts[q][0].emplace_back(v->begin(), v->begin() + static_cast<std::ptrdiff_t>(n_bw));
-        if (cfg.other_form) parts[q][1].emplace_back(v->begin() + static_cast<std::ptrdiff_t>(n_bw), v->end());
-      }
-    auto ptrs = [](const std::vector<std::vector<sim::ErrorStats>>& v) {
-      std::vector<const std::vector<sim::ErrorStats>*> p;
-      for (const auto& x : v) p.push_back(&x);
-      return p;
-    };
-    fill_curve(row.rkse, ptrs(parts[0][0]), ptrs(parts[1][0]), cfg.bandwidths_hz);
-    fill_curve(row.sse, ptrs(parts[2][0]), ptrs(parts[3][0]), cfg.bandwidths_hz);
+    row.rkse = make_curve(jobs, true, 0, cfg.bandwidths_hz, st);
+    row.sse = make_curve(jobs, false, 0, cfg.bandwidths_hz, st);
     if (cfg.other_form) {
-      fill_curve(row.rkse_other, ptrs(parts[0][1]), ptrs(parts[1][1]), cfg.bandwidths_hz);
-      fill_curve(row.sse_other, ptrs(parts[2][1]), ptrs(parts[3][1]), cfg.bandwidths_hz);
+      row.rkse_other = make_curve(jobs, true, nb, cfg.bandwidths_hz, st);
+      row.sse_other = make_curve(jobs, false, nb, cfg.bandwidths_hz, st);
     }
-    row.quantizer_rms_um = std::sqrt(q_ms / cfg.seeds);
-    row.quantizer_max_um = q_max;
+    row.quantizer = pool_stats(q);
+    row.quantizer_max = pool_stats(qm);
+    row.quantizer_steady = pool_stats(qs);
     rows.push_back(std::move(row));
   }
   return rows;
@@ -234,18 +245,18 @@ std::vector<RowResult> run_estimation_sweep(const SweepConfig& cfg, const Readin
 std::vector<TraceRow> run_trace(const SweepConfig& cfg, const Reading& reading, double r_um, double rkse_bw_hz,
                                 double sse_bw_hz, std::uint64_t seed) {
   const sim::Scenario s = job_scenario(cfg, reading, r_um, seed);
-  const Bank bank = make_bank(s, {rkse_bw_hz, sse_bw_hz});
-  KinematicEstimator<double> rk(bank.coeffs[0], ResetMode::reset), ss(bank.coeffs[1], ResetMode::none);
+  const auto bank = make_bank(s, {rkse_bw_hz, sse_bw_hz}, false);
+  KinematicEstimator<double> rk(bank[0], ResetMode::reset), ss(bank[1], ResetMode::none);
   std::vector<TraceRow> out;
   bool first = true;
   const double delta = s.encoder.resolution_um;
-  sim::Simulator simulator(s);
-  simulator.run([&](const sim::Sample& smp) {
+  sim::Simulator(s).run([&](const sim::Sample& smp) {
     Status st = Status::ok;
     if (first) {
       const double off = reading.init_zero ? -count_to_position(smp.count, delta) : 0.0;
       rk.init(smp.count, smp.a_m_mps2, off, 0.0);
       ss.init(smp.count, smp.a_m_mps2, off, 0.0);
+      if (reading.first_reset_at_zero) st = rk.saturate_now();
       first = false;
     } else {
       st = rk.step(smp.count, smp.a_m_mps2);

@@ -22,6 +22,7 @@
 #include "rkse/sim/simulator.hpp"
 #include "rkse/studies/estimation_study.hpp"
 #include "rkse/studies/progress.hpp"
+#include "rkse/studies/report_kit.hpp"
 
 namespace rkse::studies {
 
@@ -36,8 +37,8 @@ constexpr std::uint64_t kPfSeedOffset = 0x5eed0000;  // pf generator seed = nois
 // [y_q(0); 0] and the metrics over the steady-state window.
 Reading comparison_reading(const ComparisonConfig& cfg) {
   Reading r;
-  r.name = "comparison";
   r.noise_period_s = 1e-6;
+  r.accel_clip = true;
   r.estimator_period_s = 1e-6;
   r.accel_filter_order = 0;
   r.pid_bandwidth_hz = 100;
@@ -320,20 +321,7 @@ JobOut run_pf_job(const sim::Scenario& s, const Bank& b, std::int64_t particles,
   return out;
 }
 
-SeedSpread spread(const std::vector<double>& rms) {
-  SeedSpread s;
-  if (rms.empty()) return s;
-  s.min = *std::min_element(rms.begin(), rms.end());
-  s.max = *std::max_element(rms.begin(), rms.end());
-  for (double x : rms) s.mean += x;
-  s.mean /= static_cast<double>(rms.size());
-  double v = 0;
-  for (double x : rms) v += (x - s.mean) * (x - s.mean);
-  s.std = rms.size() > 1 ? std::sqrt(v / static_cast<double>(rms.size() - 1)) : 0.0;
-  return s;
-}
 
-json spread_json(const SeedSpread& s) { return {{"mean", s.mean}, {"std", s.std}, {"min", s.min}, {"max", s.max}}; }
 
 // Pools the per-seed stats of one candidate.
 ComparisonRow pool(const std::vector<const Stats*>& per_seed) {
@@ -349,7 +337,7 @@ ComparisonRow pool(const std::vector<const Stats*>& per_seed) {
   const double n = static_cast<double>(per_seed.size());
   r.rms_um = std::sqrt(ms_y / n);
   r.rms_v_mps = std::sqrt(ms_v / n);
-  r.rms_seeds = spread(rms);
+  r.rms_seeds = spread_of(rms);
   r.seeds = static_cast<int>(per_seed.size());
   return r;
 }
@@ -613,7 +601,7 @@ ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
                         {"rms_um", pooled.back().rms_um},
                         {"max_um", pooled.back().max_um},
                         {"rms_v_mps", pooled.back().rms_v_mps},
-                        {"rms_um_over_seeds", spread_json(pooled.back().rms_seeds)}});
+                        {"rms_um_over_seeds", report::spread_json(pooled.back().rms_seeds)}});
       }
       std::size_t best = 0;
       for (std::size_t p = 1; p < n_pf; ++p)
@@ -683,7 +671,7 @@ json to_json(const ComparisonResult& r) {
                     {"tuning", row.tuning},
                     {"tuning_at_grid_edge", row.at_grid_edge},
                     {"seeds", row.seeds},
-                    {"rms_um_over_seeds", spread_json(row.rms_seeds)},
+                    {"rms_um_over_seeds", report::spread_json(row.rms_seeds)},
                     {"cost", cost}});
   }
   json sc = json::array();

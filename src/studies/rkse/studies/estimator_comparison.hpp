@@ -31,6 +31,7 @@
 
 #include "rkse/sim/output.hpp"
 #include "rkse/sim/params.hpp"
+#include "rkse/studies/seeds.hpp"
 
 namespace rkse::studies {
 
@@ -65,9 +66,6 @@ struct ComparisonConfig {
 /// The default grids (log-spaced; see estimator_comparison.cpp for the ranges).
 ComparisonConfig default_comparison_config();
 
-struct SeedSpread {
-  double mean = 0, std = 0, min = 0, max = 0;  // of the per-seed RMS(e_y), um
-};
 
 struct ComparisonRow {
   std::string scenario, estimator;

@@ -13,10 +13,14 @@ struct ReproduceOptions {
   unsigned threads = 0;          // 0: all cores
   bool quiet = false;
   bool plots = true;             // PNG figures through /usr/bin/python3 + matplotlib
+  std::string reading_path;      // the stored reading (scenarios/paper.reading.json); --calibrate rewrites it
+  bool calibrate = false;        // search the reading first (minutes), then run with it
+  std::string data_dir;          // where plot_reproduction.py is (<prefix>/share/rkse)
 };
 
-/// Runs the selected studies and writes DIR/table3.json, fig8.csv, fig9.csv, readings.json,
-/// report.md and the PNG figures. Returns the number of the paper's claims that failed.
+/// Runs the selected studies with the stored reading (or, with calibrate, the reading it finds
+/// and stores) and writes DIR/table3.json, fig8.csv, fig9.csv, report.md, ... and the PNG figures.
+/// Returns the number of the paper's claims (and targets) that failed.
 int reproduce(const ReproduceOptions& o);
 
 }  // namespace rkse::studies
