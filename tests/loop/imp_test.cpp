@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <complex>
 #include <type_traits>
@@ -63,6 +64,34 @@ TEST(ImpDesign, ContinuousGainPlacesTheErrorSystemAndTheRealisedLawHasTheSamePol
   const Eigen::RowVector4d ku(-d.k(2), -d.k(3), d.k(0), d.k(1));  // u_c on [y, v, q1, q2]
   acl.row(1) += kKf / kM * ku;
   EXPECT_LT(match_error(eig(acl), kPoles, true), 1e-8);
+}
+
+// Roots of the quartic c4 s^4 + ... + c0 (companion matrix eigenvalues).
+std::vector<cd> roots4(const std::array<double, 5>& c) {
+  Eigen::Matrix4d m = Eigen::Matrix4d::Zero();
+  for (int i = 0; i < 3; ++i) m(i + 1, i) = 1;
+  for (int i = 0; i < 4; ++i) m(i, 3) = -c[i] / c[4];
+  return eig(m);
+}
+
+TEST(ImpDesign, Eq50PrintsTheWrongSignOfTheK3Term) {
+  // N(s) = (s^2 + (k_f k4/M) s + sigma k_f k3 k_y/M)(s^2 + w0^2) - (k_f k_y/M)(k2 s + k1): with
+  // the paper's sigma = -1 (as printed in eq. (50)) and the designed K the roots are +39.4 and
+  // 56.7 +- 81.9i (unstable: not the design); with sigma = +1 they are the design poles, which is
+  // what the realised law (47)/(48) gives (the test above). Eq. (50)'s minus sign is a misprint.
+  const auto d = make(design::ImpDiscretisation::exact_poles);
+  const double g = kKf / kM, k1 = d.k(0), k2 = d.k(1), k3 = d.k(2), k4 = d.k(3);
+  auto n_of = [&](double sigma) {
+    const double a1 = g * k4, a0 = sigma * g * k3 * kKy, w2 = kW0 * kW0;
+    // (s^2 + a1 s + a0)(s^2 + w2) - g k_y (k2 s + k1)
+    return std::array<double, 5>{a0 * w2 - g * kKy * k1, a1 * w2 - g * kKy * k2, a0 + w2, a1, 1.0};
+  };
+  EXPECT_LT(match_error(roots4(n_of(+1)), kPoles, true), 1e-7);
+  const std::vector<cd> printed = roots4(n_of(-1));
+  EXPECT_LT(match_error(printed, {{39.4, 0}, {56.7, 81.9}, {56.7, -81.9}}, false), 0.1);
+  int unstable = 0;
+  for (const cd& r : printed) unstable += r.real() > 0;
+  EXPECT_GE(unstable, 3);
 }
 
 TEST(ImpDesign, InternalModelPolesAreExactlyAtExpPlusMinusJW0Ts) {
