@@ -29,6 +29,7 @@
 #include <type_traits>
 
 #include "rkse/detail/count_delta.hpp"
+#include "rkse/detail/period.hpp"
 #include "rkse/quantizer.hpp"
 #include "rkse/status.hpp"
 
@@ -75,6 +76,23 @@ inline void kalman_discretize(S h, S q_w, S q_beta, bool held, S phi[3][3], S ga
   q[1][2] = q[2][1] = -q_beta * h2 / 2;
   q[2][2] = q_beta * h;
 }
+
+/// The coefficients KalmanEstimator::configure accepts: all finite, h, Delta, k_y and R > 0,
+/// noise densities >= 0, Q and P0 symmetric, a known gain mode.
+template <class S>
+inline bool kalman_coeffs_valid(const KalmanCoeffs<S>& c) noexcept {
+  bool ok = std::isfinite(c.ky) && std::isfinite(c.delta_um) && std::isfinite(c.step_s) && std::isfinite(c.q_w) &&
+            std::isfinite(c.q_beta) && std::isfinite(c.noise_held) && std::isfinite(c.r_um2);
+  for (int i = 0; i < 3; ++i) {
+    ok = ok && std::isfinite(c.gamma[i]) && std::isfinite(c.k[i]);
+    for (int j = 0; j < 3; ++j)
+      ok = ok && std::isfinite(c.phi[i][j]) && std::isfinite(c.q[i][j]) && std::isfinite(c.p0[i][j]) &&
+           c.q[i][j] == c.q[j][i] && c.p0[i][j] == c.p0[j][i];
+  }
+  ok = ok && c.ky > 0 && c.delta_um > 0 && c.step_s > 0 && c.r_um2 > 0 && c.q_w >= 0 && c.q_beta >= 0 &&
+       (c.mode == KalmanGainMode::steady_state || c.mode == KalmanGainMode::time_varying);
+  return ok;
+}
 }  // namespace detail
 
 /// N = 2: x = [y; v]. N = 3: x = [y; v; b_a] with the accelerometer-bias state.
@@ -93,16 +111,7 @@ class KalmanEstimator {
   Status configure(const KalmanCoeffs<S>& c) noexcept {
     c_ = c;
     initialized_ = false;
-    valid_ = std::isfinite(c.ky) && std::isfinite(c.delta_um) && std::isfinite(c.step_s) && std::isfinite(c.q_w) &&
-             std::isfinite(c.q_beta) && std::isfinite(c.noise_held) && std::isfinite(c.r_um2);
-    for (int i = 0; i < 3; ++i) {
-      valid_ = valid_ && std::isfinite(c.gamma[i]) && std::isfinite(c.k[i]);
-      for (int j = 0; j < 3; ++j)
-        valid_ = valid_ && std::isfinite(c.phi[i][j]) && std::isfinite(c.q[i][j]) && std::isfinite(c.p0[i][j]) &&
-                 c.q[i][j] == c.q[j][i] && c.p0[i][j] == c.p0[j][i];
-    }
-    valid_ = valid_ && c.ky > 0 && c.delta_um > 0 && c.step_s > 0 && c.r_um2 > 0 && c.q_w >= 0 && c.q_beta >= 0 &&
-             (c.mode == KalmanGainMode::steady_state || c.mode == KalmanGainMode::time_varying);
+    valid_ = detail::kalman_coeffs_valid(c);
     return valid_ ? Status::ok : Status::invalid_config;
   }
 
@@ -131,7 +140,7 @@ class KalmanEstimator {
   /// steady-state mode the design-time gain is kept (it is the gain for the nominal h).
   Status step(Count count, S a_m, S h_s) noexcept {
     if (!(std::isfinite(h_s) && h_s > 0)) return Status::step_rejected;
-    if (std::fabs(h_s - c_.step_s) <= S(1e-6) * c_.step_s) return step(count, a_m);
+    if (detail::is_nominal_period(h_s, c_.step_s)) return step(count, a_m);
     S phi[3][3], gamma[3], q[3][3];
     detail::kalman_discretize(h_s, c_.q_w, c_.q_beta, c_.noise_held > S(0.5), phi, gamma, q);
     return advance(count, a_m, phi, gamma, q, Status::rediscretized);

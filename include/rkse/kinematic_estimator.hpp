@@ -31,6 +31,7 @@
 #include "rkse/detail/count_delta.hpp"
 #include "rkse/detail/current_form.hpp"
 #include "rkse/detail/expm_zoh.hpp"
+#include "rkse/detail/period.hpp"
 #include "rkse/estimator_fields.h"
 #include "rkse/quantizer.hpp"
 #include "rkse/status.hpp"
@@ -114,6 +115,77 @@ void copy_coeff_fields(To& to, const From& from) noexcept {
 /// Which estimator: SSE (no resets) or RKSE (resets (26) and (27)).
 enum class ResetMode : std::uint8_t { none = 0, reset = 1 };
 
+namespace detail {
+
+/// One period's transition of the kinematic estimator: x(k) = phi x(k-1) + gamma u(k-1) relative
+/// to the previous count, and what a count jump of one level does to the offset
+/// (jump_y = (1 - k1) Delta) and to the velocity (jump_v = k2 Delta).
+template <class S>
+struct KinematicTransition {
+  S phi[2][2];
+  S gamma[2];
+  S jump_y, jump_v;
+};
+
+/// The coefficients KinematicEstimator::configure accepts: all finite, enumerations in range,
+/// h > 0, Delta > 0, k_y > 0, T >= 0, h1 = 1, and K = 0 in the paper form.
+template <class S>
+inline bool kinematic_coeffs_valid(const EstimatorCoeffs<S>& c) noexcept {
+  bool ok = true;
+  for_each_coeff(c, [&ok](const char*, S x) { ok = ok && std::isfinite(x); }, [](const char*, unsigned) {});
+  ok = ok && (c.form == DiscreteForm::paper || c.form == DiscreteForm::current);
+  ok = ok && (c.transition == TransitionRule::boundary || c.transition == TransitionRule::if_outside);
+  ok = ok && c.step_s > 0 && c.delta_um > 0 && c.ky > 0 && c.reset_interval_s >= 0 && c.h1 == S(1);
+  return ok && (c.form == DiscreteForm::current || (c.k1 == 0 && c.k2 == 0));
+}
+
+/// The transition over the nominal period, from the design-time coefficients.
+template <class S>
+inline KinematicTransition<S> nominal_transition(const EstimatorCoeffs<S>& c) noexcept {
+  return {{{c.phi[0][0], c.phi[0][1]}, {c.phi[1][0], c.phi[1][1]}},
+          {c.gamma_u[0], c.gamma_u[1]},
+          (S(1) - c.k1) * c.delta_um,
+          c.k2 * c.delta_um};
+}
+
+/// The transition over an arbitrary period h (s), recomputed exactly for the coefficients' form.
+template <class S>
+inline KinematicTransition<S> transition_over(const EstimatorCoeffs<S>& c, S h_s) noexcept {
+  KinematicTransition<S> t;
+  if (c.form == DiscreteForm::current) {
+    S k[2];
+    current_form_kinematic(c.l1, c.l2, c.ky, c.b, h_s, t.phi, t.gamma, k);
+    t.jump_y = (S(1) - k[0]) * c.delta_um;
+    t.jump_v = k[1] * c.delta_um;
+  } else {
+    zoh_kinematic(c.l1, c.l2, c.ky, c.b, h_s, t.phi, t.gamma);
+    t.jump_y = c.delta_um;
+    t.jump_v = 0;
+  }
+  return t;
+}
+
+/// When the saturation reset (27) is due: the clock since the last one has reached T, with a
+/// relative 1e-6 allowance for the rounding of the clock's sum of periods.
+template <class S>
+constexpr S saturation_due_s(S reset_interval_s) noexcept {
+  return reset_interval_s * S(1 - 1e-6);
+}
+
+/// The saturation reset's clock: advances `since_s` by the period h and returns whether the reset
+/// (27) is due in this sample (always for T = 0: every sample). due_s = saturation_due_s(T).
+template <class S>
+inline bool saturation_clock(S& since_s, S h_s, S interval_s, S due_s) noexcept {
+  if (!(interval_s > 0)) return true;
+  since_s += h_s;
+  if (!(since_s >= due_s)) return false;
+  since_s -= interval_s;
+  if (!(since_s >= 0 && since_s < due_s)) since_s = 0;  // h > T: restart the clock
+  return true;
+}
+
+}  // namespace detail
+
 template <class S>
 class KinematicEstimator {
   static_assert(std::is_floating_point<S>::value, "Scalar must be float or double");
@@ -128,18 +200,10 @@ class KinematicEstimator {
     c_ = c;
     mode_ = mode;
     initialized_ = false;
-    valid_ = true;
-    for_each_coeff(c, [this](const char*, S x) { valid_ = valid_ && std::isfinite(x); }, [](const char*, unsigned) {});
-    valid_ = valid_ && (c.form == DiscreteForm::paper || c.form == DiscreteForm::current);
-    valid_ = valid_ && (c.transition == TransitionRule::boundary || c.transition == TransitionRule::if_outside);
-    valid_ = valid_ && c.step_s > 0 && c.delta_um > 0 && c.ky > 0 && c.reset_interval_s >= 0 && c.h1 == S(1);
-    valid_ = valid_ && (c.form == DiscreteForm::current || (c.k1 == 0 && c.k2 == 0));
+    valid_ = detail::kinematic_coeffs_valid(c);
     half_ = S(0.5) * c.delta_um;
-    reset_due_s_ = c.reset_interval_s * S(1 - 1e-6);
-    nominal_ = {{{c.phi[0][0], c.phi[0][1]}, {c.phi[1][0], c.phi[1][1]}},
-                {c.gamma_u[0], c.gamma_u[1]},
-                (S(1) - c.k1) * c.delta_um,
-                c.k2 * c.delta_um};
+    reset_due_s_ = detail::saturation_due_s(c.reset_interval_s);
+    nominal_ = detail::nominal_transition(c);
     return valid_ ? Status::ok : Status::invalid_config;
   }
 
@@ -165,18 +229,8 @@ class KinematicEstimator {
   /// One sample after an arbitrary period h (s); Phi, Gamma (and K) are recomputed when h differs.
   Status step(Count count, S u, S h_s) noexcept {
     if (!(std::isfinite(h_s) && h_s > 0)) return Status::step_rejected;
-    if (std::fabs(h_s - c_.step_s) <= S(1e-6) * c_.step_s) return step(count, u);
-    Transition t;
-    if (c_.form == DiscreteForm::current) {
-      S k[2];
-      detail::current_form_kinematic(c_.l1, c_.l2, c_.ky, c_.b, h_s, t.phi, t.gamma, k);
-      t.jump_y = (S(1) - k[0]) * c_.delta_um;
-      t.jump_v = k[1] * c_.delta_um;
-    } else {
-      detail::zoh_kinematic(c_.l1, c_.l2, c_.ky, c_.b, h_s, t.phi, t.gamma);
-      t.jump_y = c_.delta_um;
-      t.jump_v = 0;
-    }
+    if (detail::is_nominal_period(h_s, c_.step_s)) return step(count, u);
+    const Transition t = detail::transition_over(c_, h_s);
     return advance(count, u, h_s, t, Status::rediscretized);
   }
 
@@ -204,14 +258,7 @@ class KinematicEstimator {
   ResetMode mode() const noexcept { return mode_; }
 
  private:
-  // One period's transition: x(k) = phi x(k-1) + gamma u(k-1) relative to the previous count, and
-  // what a count jump of one level does to the offset (jump_y = (1 - k1) Delta) and to the
-  // velocity (jump_v = k2 Delta).
-  struct Transition {
-    S phi[2][2];
-    S gamma[2];
-    S jump_y, jump_v;
-  };
+  using Transition = detail::KinematicTransition<S>;
 
   Status advance(Count count, S u, S h, const Transition& t, Status st) noexcept {
     if (!valid_) return Status::invalid_config;
@@ -251,15 +298,7 @@ class KinematicEstimator {
     }
     if (mode_ == ResetMode::reset) {
       // eq. (27) with (24): every reset interval T, clamp y_hat to within Delta/2 of y_q.
-      bool due = true;
-      if (c_.reset_interval_s > 0) {
-        since_sat_s_ += h;
-        due = since_sat_s_ >= reset_due_s_;
-        if (due) {
-          since_sat_s_ -= c_.reset_interval_s;
-          if (!(since_sat_s_ >= 0 && since_sat_s_ < reset_due_s_)) since_sat_s_ = 0;  // h > T: restart the clock
-        }
-      }
+      const bool due = detail::saturation_clock(since_sat_s_, h, c_.reset_interval_s, reset_due_s_);
       if (due) {
         const S sat = y_ > half_ ? half_ : (y_ < -half_ ? -half_ : y_);
         const S r = y_ - sat;
