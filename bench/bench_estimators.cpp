@@ -3,10 +3,15 @@
 // Delta = 10 um and a_m with N(0, 0.5^2) m/s^2 noise per sample, precomputed (4096 samples,
 // exactly 4 periods, so the index wraps without a jump). The particle filter (not real-time) at
 // a few particle counts: BM_Step/pf/double/<N>.
+// Banks (estimator_bank.hpp): BM_Bank/<sse|rkse|kkf>/<N>/<float|double>, one sample for N lanes
+// per iteration (bandwidths 5-500 Hz, or assumed noise 0.05-5 m/s^2 for kkf); items are
+// estimator-steps, N per sample, so 1/items_per_second is the time per estimator-step.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <cstdint>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include "rkse/pf/particle_filter.hpp"
@@ -14,6 +19,7 @@
 #include "rkse/design/baselines.hpp"
 #include "rkse/design/kinematic.hpp"
 #include "rkse/diff_estimator.hpp"
+#include "rkse/estimator_bank.hpp"
 #include "rkse/kalman_estimator.hpp"
 #include "rkse/kinematic_estimator.hpp"
 #include "rkse/pll_estimator.hpp"
@@ -71,17 +77,17 @@ void run(benchmark::State& state, E& e) {
   state.SetItemsProcessed(state.iterations());
 }
 
-rkse::EstimatorCoeffs<double> kinematic_coeffs() {
+rkse::EstimatorCoeffs<double> kinematic_coeffs(double bandwidth_hz = 30) {
   design::KinematicSpec s;
-  s.bandwidth_hz = 30;
+  s.bandwidth_hz = bandwidth_hz;
   s.resolution_um = kDelta;
   s.step_s = kStep;
   return design::design_kinematic(s).coeffs;
 }
 
-design::KalmanDesign kalman(bool bias, rkse::KalmanGainMode mode) {
+design::KalmanDesign kalman(bool bias, rkse::KalmanGainMode mode, double sigma = kSigma) {
   design::KalmanSpec s;
-  s.accel_noise_psd_m2ps3 = design::accel_psd_from_sample_std(kSigma, kStep);
+  s.accel_noise_psd_m2ps3 = design::accel_psd_from_sample_std(sigma, kStep);
   s.bias_state = bias;
   s.mode = mode;
   s.resolution_um = kDelta;
@@ -165,6 +171,48 @@ void BM_Pf(benchmark::State& state) {
   run<double>(state, e);
 }
 
+// N lanes, one sample per iteration; lane i at bandwidth 5 * 100^(i / (N - 1)) Hz (kkf: assumed
+// noise 0.05 * 100^(i / (N - 1)) m/s^2). The bank is on the heap (it is large at N = 256).
+template <class S, std::size_t N, class Bank, class Add>
+void run_bank(benchmark::State& state, Add&& add) {
+  static const Arrays<S> in;
+  auto bank = std::make_unique<Bank>();
+  for (std::size_t i = 0; i < N; ++i) add(*bank, std::pow(100.0, static_cast<double>(i) / (N - 1)));
+  bank->init(in.count[0], in.a_m[0]);
+  std::size_t k = 1;
+  for (auto _ : state) {
+    const std::size_t i = k++ & (kSamples - 1);
+    const rkse::BankStatus st = bank->step(in.count[i], in.a_m[i]);
+    benchmark::DoNotOptimize(st);
+    const double y = bank->y_um(N / 2);
+    benchmark::DoNotOptimize(y);
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * N));
+}
+template <class S, std::size_t N, rkse::ResetMode M>
+void BM_KinematicBank(benchmark::State& state) {
+  run_bank<S, N, rkse::KinematicBank<S, N>>(state, [](rkse::KinematicBank<S, N>& b, double x) {
+    b.add(coeffs<S>(kinematic_coeffs(5 * x)), M);
+  });
+}
+template <class S, std::size_t N>
+void BM_KalmanBank(benchmark::State& state) {
+  run_bank<S, N, rkse::KalmanBank<S, N>>(state, [](rkse::KalmanBank<S, N>& b, double x) {
+    b.add(coeffs<S>(kalman(false, rkse::KalmanGainMode::steady_state, 0.05 * x).coeffs));
+  });
+}
+template <std::size_t N>
+void register_banks() {
+  using rkse::ResetMode;
+  const std::string n = "/" + std::to_string(N);
+  benchmark::RegisterBenchmark(("BM_Bank/sse" + n + "/float").c_str(), BM_KinematicBank<float, N, ResetMode::none>);
+  benchmark::RegisterBenchmark(("BM_Bank/sse" + n + "/double").c_str(), BM_KinematicBank<double, N, ResetMode::none>);
+  benchmark::RegisterBenchmark(("BM_Bank/rkse" + n + "/float").c_str(), BM_KinematicBank<float, N, ResetMode::reset>);
+  benchmark::RegisterBenchmark(("BM_Bank/rkse" + n + "/double").c_str(), BM_KinematicBank<double, N, ResetMode::reset>);
+  benchmark::RegisterBenchmark(("BM_Bank/kkf" + n + "/float").c_str(), BM_KalmanBank<float, N>);
+  benchmark::RegisterBenchmark(("BM_Bank/kkf" + n + "/double").c_str(), BM_KalmanBank<double, N>);
+}
+
 using rkse::KalmanGainMode;
 [[maybe_unused]] const int registered = [] {
   benchmark::RegisterBenchmark("BM_Step/sse/float", BM_Sse<float>);
@@ -188,6 +236,9 @@ using rkse::KalmanGainMode;
   benchmark::RegisterBenchmark("BM_Step/diff/float", BM_Diff<float>);
   benchmark::RegisterBenchmark("BM_Step/diff/double", BM_Diff<double>);
   benchmark::RegisterBenchmark("BM_Step/pf/double", BM_Pf)->Arg(100)->Arg(1000)->Arg(10000);  // .../<N>
+  register_banks<8>();
+  register_banks<64>();
+  register_banks<256>();
   return 0;
 }();
 

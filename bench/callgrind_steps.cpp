@@ -1,7 +1,8 @@
 // Instruction counts per step for `scripts/callgrind-steps.sh`: runs 1e6 steps of one estimator
 // (argv[1]) on precomputed inputs (a 100 um sinusoid through a 10 um encoder, noisy a_m) inside
 // run_steps(), which callgrind counts alone (--toggle-collect). "none" runs the same loop with a
-// do-nothing estimator so that the loop's own cost can be subtracted.
+// do-nothing estimator so that the loop's own cost can be subtracted. "bank_<sse|rkse|kkf>_<N>"
+// steps a bank of N lanes per sample (lane N/2 reported); the script divides by N.
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -9,10 +10,12 @@
 #include <vector>
 
 #include <memory>
+#include <string>
 
 #include "rkse/design/baselines.hpp"
 #include "rkse/design/kinematic.hpp"
 #include "rkse/diff_estimator.hpp"
+#include "rkse/estimator_bank.hpp"
 #include "rkse/kalman_estimator.hpp"
 #include "rkse/kinematic_estimator.hpp"
 #include "rkse/pll_estimator.hpp"
@@ -66,6 +69,45 @@ struct ServoLoop {
   std::size_t k = 0;
   S yr[4096];
 };
+
+// A bank of N lanes behind the same loop (bandwidths 5-500 Hz or assumed noise 0.05-5 m/s^2,
+// as BM_Bank); reports lane N/2.
+template <class Bank>
+struct BankLoop {
+  void init(rkse::Count c, double a) { bank.init(c, a); }
+  rkse::Status step(rkse::Count c, double a) { return bank.step(c, a).flags; }
+  double y_um() const { return bank.y_um(bank.size() / 2); }
+  double v_mps() const { return bank.v_mps(bank.size() / 2); }
+  Bank bank;
+};
+
+template <std::size_t N>
+bool run_bank(const char* which, int n) {
+  const std::string w = which;
+  const double scale[2] = {5, 0.05};
+  auto x = [](std::size_t i) { return std::pow(100.0, static_cast<double>(i) / (N - 1)); };
+  if (w == "bank_sse_" + std::to_string(N) || w == "bank_rkse_" + std::to_string(N)) {
+    auto loop = std::make_unique<BankLoop<rkse::KinematicBank<double, N>>>();
+    for (std::size_t i = 0; i < N; ++i) {
+      design::KinematicSpec ks;
+      ks.bandwidth_hz = scale[0] * x(i);
+      loop->bank.add(design::design_kinematic(ks).coeffs, w[5] == 'r' ? rkse::ResetMode::reset : rkse::ResetMode::none);
+    }
+    run_steps(*loop, n);
+    return true;
+  }
+  if (w == "bank_kkf_" + std::to_string(N)) {
+    auto loop = std::make_unique<BankLoop<rkse::KalmanBank<double, N>>>();
+    for (std::size_t i = 0; i < N; ++i) {
+      design::KalmanSpec kk;
+      kk.accel_noise_psd_m2ps3 = design::accel_psd_from_sample_std(scale[1] * x(i), 50e-6);
+      loop->bank.add(design::design_kalman(kk).coeffs);
+    }
+    run_steps(*loop, n);
+    return true;
+  }
+  return false;
+}
 
 template <class S>
 void run_servo(rkse::design::Experiment exp, int n) {
@@ -137,6 +179,7 @@ int main(int argc, char** argv) {
     run_servo<double>(rkse::design::Experiment::b, n);
   } else if (!std::strcmp(which, "servo_b_float")) {
     run_servo<float>(rkse::design::Experiment::b, n);
+  } else if (run_bank<8>(which, n) || run_bank<64>(which, n) || run_bank<256>(which, n)) {
   } else {
     std::fprintf(stderr, "unknown estimator '%s'\n", which);
     return 2;
