@@ -35,7 +35,7 @@ Accelerometer::Accelerometer(const AccelerometerParams& p, double step_s, std::u
                step_s, make_normal(seed, Stream::accel_colored)),
       colored_on_(p.colored_psd_mps2sq_per_hz > 0),
       through_(p.noise_through_filter && p.filter_order > 0),
-      scale_error_(p.scale_factor_error),
+      gain_(1 + p.scale_factor_error),
       bias_(p.bias_mps2),
       range_(p.range_mps2),
       adc_(p.adc_resolution_mps2) {}

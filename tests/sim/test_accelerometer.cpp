@@ -1,5 +1,6 @@
 // Accelerometer: measured noise PSD (Welch) against the configured density, the sensor filter
-// against its transfer function, and the output chain (sign convention, scale, bias, range, ADC).
+// against its transfer function, the output chain (sign convention, scale, bias, range, ADC), and
+// the encoder against quantize_count.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -259,4 +260,40 @@ TEST(Encoder, CountsAreEquationThree) {
   EXPECT_EQ(enc.count(-5.001), -1);
   EXPECT_EQ(enc.count(23.0), 2);
   EXPECT_DOUBLE_EQ(enc.position_um(enc.count(23.0)), 20.0);
+}
+
+// The encoder remembers the cell of its last reading; its counts must be quantize_count's for
+// any sequence of readings: slow and fast motion, readings on a bound and one ulp either side of
+// it, far from the origin (cells not remembered beyond 2^50), NaN and infinities.
+TEST(Encoder, RememberedCellGivesQuantizeCountsCounts) {
+  for (double delta : {10.0, 0.1, 3.0e-3, 7.0}) {
+    EncoderParams e;
+    e.resolution_um = delta;
+    Encoder enc(e);
+    rkse::sim::Xoshiro256ss rng(99);
+    double y = 0;
+    long checked = 0;
+    for (int k = 0; k < 200000; ++k) {
+      const double u = rng.uniform();
+      if (k % 1000 < 900) y += (u - 0.5) * delta * 0.3;        // slow: mostly the same cell
+      else y += (u - 0.5) * delta * 40;                           // fast: several cells a reading
+      double reading = y;
+      const rkse::Count c = rkse::quantize_count(y, delta);
+      switch (k % 7) {                                            // a bound of the cell, and next to it
+        case 0: reading = (static_cast<double>(c) + 0.5) * delta; break;
+        case 1: reading = std::nextafter((static_cast<double>(c) + 0.5) * delta, -HUGE_VAL); break;
+        case 2: reading = std::nextafter((static_cast<double>(c) - 0.5) * delta, HUGE_VAL); break;
+        case 3: reading = (static_cast<double>(c) - 0.5) * delta; break;
+        default: break;
+      }
+      ASSERT_EQ(enc.count(reading), rkse::quantize_count(reading, delta)) << "delta " << delta << " y " << reading;
+      ++checked;
+    }
+    for (double far : {1e15 * delta, 0x1p50 * delta, 0x1p51 * delta + 0.25 * delta, -0x1p52 * delta, 1e300, -1e300,
+                       HUGE_VAL, -HUGE_VAL, std::nan(""), 0.0, 4.9 * delta, 0x1p50 * delta}) {
+      EXPECT_EQ(enc.count(far), rkse::quantize_count(far, delta)) << "delta " << delta << " y " << far;
+      EXPECT_EQ(enc.count(far), rkse::quantize_count(far, delta)) << "again, delta " << delta << " y " << far;
+    }
+    EXPECT_EQ(checked, 200000);
+  }
 }

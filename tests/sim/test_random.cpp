@@ -53,6 +53,14 @@ TEST(Random, PortableLogAgreesWithLibm) {
     const double ref = std::log(x);
     EXPECT_NEAR(portable_log(x), ref, 4e-16 * std::fabs(ref) + 1e-300) << x;
   }
+  // Subnormal arguments (their mantissa and exponent are not read from the bits).
+  for (int i = 0; i < 2000; ++i) {
+    const double x = std::ldexp(g.uniform() + 1e-3, -1023 - static_cast<int>(g.next() % 40));  // >= 2^-1072
+    const double ref = std::log(x);
+    EXPECT_NEAR(portable_log(x), ref, 4e-16 * std::fabs(ref)) << x;
+  }
+  EXPECT_NEAR(portable_log(0x1p-1074), -1074 * std::log(2.0), 1e-12);
+  EXPECT_EQ(portable_log(HUGE_VAL), HUGE_VAL);
   EXPECT_EQ(portable_log(1.0), 0.0);
   EXPECT_TRUE(std::isinf(portable_log(0.0)));
   EXPECT_TRUE(std::isnan(portable_log(-1.0)));

@@ -33,7 +33,9 @@ class Plant {
         breakaway_(friction.breakaway_n()),
         ripple_a_(friction.ripple_amplitude_n),
         ripple_k_(kTwoPi / friction.ripple_period_m),
-        ripple_phase_(friction.ripple_phase_rad) {
+        ripple_phase_(friction.ripple_phase_rad),
+        kv_(k_vf_ * inv_mass_),
+        csf_(k_sf_ * inv_mass_) {
     reset(plant.initial_position_um * 1e-6, plant.initial_velocity_mps);
   }
 
@@ -60,8 +62,8 @@ class Plant {
   void step(double f_ext_n, double h) noexcept {
     const double v0 = v_;
     if (!friction_on_) {
-      double y1, v1;
-      rk4(y_, v_, f_ext_n, 0, h, 1.0, y1, v1);
+      double y1;
+      const double v1 = rk4(y_, v_, f_ext_n, 0, h, 1.0, y1).v1;
       y_ = y1;
       v_ = v1;
       mean_a_ = (v1 - v0) / h;
@@ -94,15 +96,17 @@ class Plant {
       e_sgn_ = sgn;
       e_age_ = 0;
     }
-    double y1, v1;
-    e_cache_ = rk4(y_, v_, f_ext_n, sgn, h, e0, y1, v1);
+    double y1;
+    const Rk4 r = rk4(y_, v_, f_ext_n, sgn, h, e0, y1);
+    double v1 = r.v1;
+    e_cache_ = r.e1;
     if (v1 * sgn < 0) {
       e_sgn_ = 0;
       // Velocity reversal inside the step: land on v = 0 at the crossing, then decide stick/slip.
       double theta = (v0 * sgn > 0) ? v0 / (v0 - v1) : 0.0;
       theta = theta < 0 ? 0 : (theta > 1 ? 1 : theta);
-      double ym = y_, vm = v_;
-      if (theta > 0) rk4(y_, v_, f_ext_n, sgn, theta * h, e0, ym, vm);
+      double ym = y_;
+      if (theta > 0) rk4(y_, v_, f_ext_n, sgn, theta * h, e0, ym);  // to the crossing: y only, v = 0 there
       y_ = ym;
       v_ = 0;
       const double rest = h - theta * h;
@@ -113,7 +117,7 @@ class Plant {
         return;
       }
       const int sgn2 = fa > 0 ? 1 : -1;
-      rk4(y_, 0.0, f_ext_n, sgn2, rest, 1.0, y1, v1);
+      v1 = rk4(y_, 0.0, f_ext_n, sgn2, rest, 1.0, y1).v1;
       if (v1 * sgn2 < 0) v1 = 0;  // cannot reverse twice within one step; guard against roundoff
     }
     y_ = y1;
@@ -162,31 +166,41 @@ class Plant {
   // |x| < 1e-2 (< x^7/5040 < 2e-18), std::exp beyond. The bound on |x| comes from the first
   // stage: every stage's velocity lies within h |k_i| of v0 and the k_i differ from k1 by a
   // relative O(h (k_vf + k_sf/sigma) / M) < 1e-3 for h <= 1e-5 s, so 1.5 |k1| h / sigma bounds |x|.
-  // e0 = exp(-sgn v0 / sigma); returns exp(-sgn v1 / sigma).
-  double rk4(double y0, double v0, double f_ext, int sgn, double h, double e0, double& y1, double& v1) const noexcept {
+  // e0 = exp(-sgn v0 / sigma); returns v1 and exp(-sgn v1 / sigma), y1 through the reference.
+  // v1 and e1 are on the step-to-step dependency chain: returned in registers, not through memory.
+  struct Rk4 {
+    double v1, e1;
+  };
+  Rk4 rk4(double y0, double v0, double f_ext, int sgn, double h, double e0, double& y1) const noexcept {
+    return ripple_on_ ? rk4<true>(y0, v0, f_ext, sgn, h, e0, y1) : rk4<false>(y0, v0, f_ext, sgn, h, e0, y1);
+  }
+  // One copy with the ripple Delta_f(y) and one without, so that the common case carries no test
+  // of it and no stage positions for it.
+  template <bool Ripple>
+  Rk4 rk4(double y0, double v0, double f_ext, int sgn, double h, double e0, double& y1) const noexcept {
     if (sgn == 0) {  // frictionless (Delta_f belongs to friction and is off too): exact
       const double a = f_ext * inv_mass_;
       y1 = y0 + h * v0 + 0.5 * h * h * a;
-      v1 = v0 + h * a;
-      return 1.0;
+      return {v0 + h * a, 1.0};
     }
     const double s = static_cast<double>(sgn);
     const double ks = s * inv_sigma_;
     const double base = (f_ext - s * k_cf_) * inv_mass_;  // constant part of the acceleration
-    const double kv = k_vf_ * inv_mass_;
-    const double c = s * k_sf_ * inv_mass_ * e0;
-    const double k1v = (ripple_on_ ? base - ripple(y0) * inv_mass_ : base) - kv * v0 - c;
+    const double kv = kv_;
+    const double c = s * csf_ * e0;  // = s k_sf / M e0: s csf_ is s * k_sf_ * inv_mass_ to the bit
+    const double k1v = (Ripple ? base - ripple(y0) * inv_mass_ : base) - kv * v0 - c;
     const double xmax = 1.5 * std::fabs(k1v) * h * inv_sigma_;
     const double hh = 0.5 * h;
     const double k1y = v0;
     const double b0 = base - kv * v0;
-    double k2y, k3y, k4y, k2v, k3v, k4v, e1;
+    double k2y, k3y, k4y, k2v, k3v, k4v, v1, e1;
     // Stages in terms of the velocity change dv = v - v0 (x = dv s / sigma), which keeps the
     // step-to-step dependency chain short.
+    // expneg(dv) = exp(-x) for x = dv ks, by the polynomial chosen below.
     auto stages = [&](auto expneg) {
       auto acc = [&](double y, double dv) {
-        const double b = ripple_on_ ? b0 - ripple(y) * inv_mass_ : b0;
-        return (b - kv * dv) - c * expneg(dv * ks);
+        const double b = Ripple ? b0 - ripple(y) * inv_mass_ : b0;
+        return (b - kv * dv) - c * expneg(dv);
       };
       const double dv2 = hh * k1v;
       k2y = v0 + dv2;
@@ -199,33 +213,44 @@ class Plant {
       k4v = acc(y0 + h * k3y, dv4);
       const double dv = h * (1.0 / 6) * ((k1v + k4v) + 2 * (k2v + k3v));
       v1 = v0 + dv;
-      e1 = e0 * expneg(dv * ks);
+      e1 = e0 * expneg(dv);
     };
     if (xmax < 2e-5) {
-      stages([](double x) { return (1 - x) + 0.5 * x * x; });
+      // (1 - x) + (0.5 x) x with 0.5 x formed as dv (0.5 ks), beside x = dv ks instead of after
+      // it: one multiplication less on the step-to-step dependency chain, and the same number,
+      // since halving is exact and commutes with rounding unless dv ks is subnormal (|dv| below
+      // 2^-1022 sigma, not a velocity change of a step; 0 gives 0 both ways).
+      const double hks = 0.5 * ks;
+      stages([ks, hks](double dv) {
+        const double x = dv * ks, half_x = dv * hks;
+        return (1 - x) + half_x * x;
+      });
     } else if (xmax < 1e-3) {
-      stages([](double x) {
+      stages([ks](double dv) {
+        const double x = dv * ks;
         const double x2 = x * x;
         return (1 - x) + x2 * (0.5 - x * (1.0 / 6));
       });
     } else if (xmax < 1e-2) {
-      stages([](double x) {
+      stages([ks](double dv) {
+        const double x = dv * ks;
         const double x2 = x * x;
         const double x4 = x2 * x2;
         return ((1 - x) + x2 * (0.5 - x * (1.0 / 6))) + x4 * ((1.0 / 24 - x * (1.0 / 120)) + x2 * (1.0 / 720));
       });
     } else {
-      stages([](double x) { return std::exp(-x); });
+      stages([ks](double dv) { return std::exp(-(dv * ks)); });
       e1 = std::exp(-ks * v1);
     }
     y1 = y0 + h * (1.0 / 6) * (k1y + 2 * k2y + 2 * k3y + k4y);
-    return e1;
+    return {v1, e1};
   }
 
   bool friction_on_, ripple_on_;
   double inv_mass_, k_f_, u_max_;
   double k_vf_, k_cf_, k_sf_, inv_sigma_, band_, breakaway_;
   double ripple_a_, ripple_k_, ripple_phase_;
+  double kv_, csf_;  // k_vf / M and k_sf / M (as k_vf_ * inv_mass_, k_sf_ * inv_mass_)
   double y_ = 0, v_ = 0, mean_a_ = 0;
   bool stuck_ = false;
   int e_sgn_ = 0, e_age_ = 0;  // branch and age of e_cache_ = exp(-e_sgn_ v_ / sigma)

@@ -12,6 +12,7 @@
 #pragma once
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 
 namespace rkse::sim {
 
@@ -85,19 +86,23 @@ class Xoshiro256ss {
   std::uint64_t s_[4];
 };
 
-/// Natural logarithm of a finite x > 0 using only frexp (exact), +, * and /:
-/// x = m 2^e with m in [sqrt(1/2), sqrt(2)), log m = 2 atanh(s), s = (m-1)/(m+1), |s| <= 0.1716,
-/// atanh by its series to s^25 (truncation < 1e-20 relative); ln 2 split in a high part exact in
-/// 32 bits and a low part. Accurate to a few ulp; returns -inf for 0 and NaN for x < 0.
-inline double portable_log(double x) noexcept {
-  if (!(x > 0)) return x == 0 ? -HUGE_VAL : NAN;
-  if (x == HUGE_VAL) return x;
-  int e = 0;
-  double m = std::frexp(x, &e);
-  if (m < 0.70710678118654752440) {
-    m *= 2;
-    --e;
-  }
+/// portable_log for a finite x > 0, without the checks (NormalGenerator's s is in (0, 1)).
+inline double portable_log_positive(double x) noexcept {
+  // m, e of frexp (m in [1/2, 1)), from the bits for a normal x (exact, no call), by frexp for
+  // a subnormal one.
+  std::uint64_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  const int biased = static_cast<int>(bits >> 52);  // sign bit 0: x > 0
+  int e = biased - 1022;
+  bits = (bits & 0x000fffffffffffffull) | 0x3fe0000000000000ull;
+  double m;
+  std::memcpy(&m, &bits, sizeof m);
+  if (biased == 0) m = std::frexp(x, &e);
+  // Into [sqrt(1/2), sqrt(2)) without a branch (this one is taken at random): m * 2 and m * 1
+  // are exact.
+  const bool low = m < 0.70710678118654752440;
+  m *= low ? 2.0 : 1.0;
+  e -= low ? 1 : 0;
   const double s = (m - 1) / (m + 1);
   const double s2 = s * s;
   double p = 1.0 / 25;
@@ -119,6 +124,16 @@ inline double portable_log(double x) noexcept {
   return de * ln2_hi + (log_m + de * ln2_lo);
 }
 
+/// Natural logarithm of a finite x > 0 using only frexp (exact), +, * and /:
+/// x = m 2^e with m in [sqrt(1/2), sqrt(2)), log m = 2 atanh(s), s = (m-1)/(m+1), |s| <= 0.1716,
+/// atanh by its series to s^25 (truncation < 1e-20 relative); ln 2 split in a high part exact in
+/// 32 bits and a low part. Accurate to a few ulp; returns -inf for 0 and NaN for x < 0.
+inline double portable_log(double x) noexcept {
+  if (!(x > 0)) return x == 0 ? -HUGE_VAL : NAN;
+  if (x == HUGE_VAL) return x;
+  return portable_log_positive(x);
+}
+
 /// Standard normal deviates N(0, 1): Marsaglia's polar method, two deviates per accepted pair.
 class NormalGenerator {
  public:
@@ -134,7 +149,7 @@ class NormalGenerator {
       v = 2 * rng_.uniform() - 1;
       s = u * u + v * v;
     } while (s >= 1 || s == 0);
-    const double f = std::sqrt(-2 * portable_log(s) / s);
+    const double f = std::sqrt(-2 * portable_log_positive(s) / s);  // portable_log(s), s in (0, 1)
     spare_ = v * f;
     has_spare_ = true;
     return u * f;

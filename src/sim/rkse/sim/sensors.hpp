@@ -15,13 +15,36 @@ namespace rkse::sim {
 
 class Encoder {
  public:
-  explicit Encoder(const EncoderParams& p) noexcept : delta_um_(p.resolution_um) {}
-  Count count(double y_um) const noexcept { return quantize_count(y_um, delta_um_); }  // eq. (3)
+  explicit Encoder(const EncoderParams& p) noexcept : delta_um_(p.resolution_um) { remember(0); }
+  /// eq. (3): quantize_count(y_um, Delta). The cell of the last reading is remembered, with its
+  /// bounds computed as quantize_count computes them; while y stays inside it (nearly every
+  /// 1 us step) the count is that cell's, without the division and floor. quantize_count returns
+  /// the cell whose bounds hold y whenever its first guess is within one cell, which it is for
+  /// |y / Delta| < 2^50, so the answer is the same; larger counts are not remembered.
+  Count count(double y_um) noexcept {
+    if (y_um >= lo_ && y_um < hi_) return cell_;
+    const Count c = quantize_count(y_um, delta_um_);
+    remember(c);
+    return c;
+  }
   double position_um(Count c) const noexcept { return count_to_position(c, delta_um_); }
   double resolution_um() const noexcept { return delta_um_; }
 
  private:
+  void remember(Count c) noexcept {
+    constexpr Count kExact = Count{1} << 50;  // c +- 0.5 exact, quantize_count's guess within one cell
+    cell_ = c;
+    lo_ = HUGE_VAL;  // an empty cell: every reading goes to quantize_count
+    hi_ = -HUGE_VAL;
+    if (c > -kExact && c < kExact) {
+      lo_ = (static_cast<double>(c) - 0.5) * delta_um_;
+      hi_ = (static_cast<double>(c) + 0.5) * delta_um_;
+    }
+  }
+
   double delta_um_;
+  Count cell_ = 0;
+  double lo_ = 0, hi_ = 0;  // [lo_, hi_): the readings of cell_
 };
 
 /// Independent N(0, sigma^2) samples drawn every `period_steps` plant steps and held between
@@ -133,14 +156,14 @@ class Accelerometer {
 
  private:
   double unclipped() const noexcept {
-    return (1 + scale_error_) * filter_.output() + bias_ - (through_ ? 0.0 : n_white_ + n_colored_);
+    return gain_ * filter_.output() + bias_ - (through_ ? 0.0 : n_white_ + n_colored_);
   }
 
   SensorFilter filter_;
   HeldWhiteNoise white_;
   GaussMarkov colored_;
   bool colored_on_, through_;
-  double scale_error_, bias_, range_, adc_;
+  double gain_, bias_, range_, adc_;  // gain_ = 1 + scale_factor_error
   double n_white_ = 0, n_colored_ = 0;
 };
 
