@@ -2,7 +2,9 @@
 // (argv[1]) on precomputed inputs (a 100 um sinusoid through a 10 um encoder, noisy a_m) inside
 // run_steps(), which callgrind counts alone (--toggle-collect). "none" runs the same loop with a
 // do-nothing estimator so that the loop's own cost can be subtracted. "bank_<sse|rkse|kkf>_<N>"
-// steps a bank of N lanes per sample (lane N/2 reported); the script divides by N.
+// steps a bank of N lanes per sample (lane N/2 reported); the script divides by N. "sim" runs
+// BM_SimPlantSensors' loop (plant, accelerometer, encoder at every 1 us step) for 1e6 steps in
+// run_steps_sim(), counted whole (no baseline to subtract).
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -22,7 +24,10 @@
 #include "rkse/sensor_guard.hpp"
 #include "rkse/design/control.hpp"
 #include "rkse/servo.hpp"
+#include "rkse/sim/params.hpp"
+#include "rkse/sim/plant.hpp"
 #include "rkse/sim/random.hpp"
+#include "rkse/sim/sensors.hpp"
 
 namespace design = rkse::design;
 static std::vector<rkse::Count> cnt;
@@ -109,6 +114,31 @@ bool run_bank(const char* which, int n) {
   return false;
 }
 
+// The loop of BM_SimPlantSensors (bench/bench_sim.cpp), n plant steps.
+__attribute__((noinline)) void run_steps_sim(int n) {
+  using namespace rkse::sim;
+  Scenario s;
+  const double h = s.loop.step_s;
+  Plant plant(s.plant, s.friction);
+  Encoder encoder(s.encoder);
+  Accelerometer accel(s.accelerometer, h, s.seed);
+  const double w = kTwoPi * 10.0, r_m = 50e-6, m = s.plant.effective_mass_kg();
+  rkse::Count count_sum = 0;
+  double am_sum = 0, f = 0;
+  for (int k = 0; k < n; ++k) {
+    if (k % 200 == 0) {
+      const double t = static_cast<double>(k) * h;
+      f = m * (-r_m * w * w * std::sin(w * t)) + 14.8 * (std::cos(w * t) > 0 ? 1 : -1);
+    }
+    plant.step(f, h);
+    accel.step(plant.mean_a_mps2());
+    count_sum += encoder.count(plant.y_um());
+    am_sum += accel.output();
+  }
+  sink_y = am_sum;
+  sink_s = static_cast<unsigned>(count_sum);
+}
+
 template <class S>
 void run_servo(rkse::design::Experiment exp, int n) {
   rkse::design::ServoSpec spec;
@@ -179,6 +209,8 @@ int main(int argc, char** argv) {
     run_servo<double>(rkse::design::Experiment::b, n);
   } else if (!std::strcmp(which, "servo_b_float")) {
     run_servo<float>(rkse::design::Experiment::b, n);
+  } else if (!std::strcmp(which, "sim")) {
+    run_steps_sim(n);
   } else if (run_bank<8>(which, n) || run_bank<64>(which, n) || run_bank<256>(which, n)) {
   } else {
     std::fprintf(stderr, "unknown estimator '%s'\n", which);

@@ -2,7 +2,8 @@
 # Instructions per estimator step, counted by callgrind (repeatable, unlike timings):
 # (Ir of run_steps with the estimator - Ir with a do-nothing estimator) / 1e6 steps; a bank
 # "bank_<sse|rkse|kkf>_<N>" does N estimator-steps per sample, so its figure is divided by N.
-# Valgrind has no AVX-512: under it a bank runs its AVX2 copy.
+# Valgrind has no AVX-512: under it a bank runs its AVX2 copy. "sim" is the simulator's plant +
+# sensors at one 1 us step (BM_SimPlantSensors' loop), counted whole.
 # Usage: scripts/callgrind-steps.sh [build-dir] [estimator ...]
 set -euo pipefail
 build=${1:-build}
@@ -19,8 +20,9 @@ base=$(count none)
 printf 'estimator instructions_per_step\n'
 for n in "${names[@]}"; do
   ir=$(count "$n")
-  lanes=1
+  lanes=1 b=$base
   [[ $n =~ ^bank_.*_([0-9]+)$ ]] && lanes=${BASH_REMATCH[1]}
-  awk -v a="$ir" -v b="$base" -v n="$n" -v l="$lanes" 'BEGIN { printf "%s %.2f\n", n, (a - b) / 1e6 / l }'
+  [[ $n == sim ]] && b=0
+  awk -v a="$ir" -v b="$b" -v n="$n" -v l="$lanes" 'BEGIN { printf "%s %.2f\n", n, (a - b) / 1e6 / l }'
 done
 rm -rf "$tmp"
