@@ -5,7 +5,9 @@
 // a few particle counts: BM_Step/pf/double/<N>.
 // Banks (estimator_bank.hpp): BM_Bank/<sse|rkse|kkf>/<N>/<float|double>, one sample for N lanes
 // per iteration (bandwidths 5-500 Hz, or assumed noise 0.05-5 m/s^2 for kkf); items are
-// estimator-steps, N per sample, so 1/items_per_second is the time per estimator-step.
+// estimator-steps, N per sample, so 1/items_per_second is the time per estimator-step. The banks
+// run the widest copy of their loop the CPU has; BM_BankKernel/rkse/<N>/double/<copy> runs each
+// copy (portable = 16-byte vectors, SSE2 on x86-64; avx2; avx512) where the CPU has it.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -174,9 +176,13 @@ void BM_Pf(benchmark::State& state) {
 // N lanes, one sample per iteration; lane i at bandwidth 5 * 100^(i / (N - 1)) Hz (kkf: assumed
 // noise 0.05 * 100^(i / (N - 1)) m/s^2). The bank is on the heap (it is large at N = 256).
 template <class S, std::size_t N, class Bank, class Add>
-void run_bank(benchmark::State& state, Add&& add) {
+void run_bank(benchmark::State& state, Add&& add, const rkse::BankKernel* kernel = nullptr) {
   static const Arrays<S> in;
   auto bank = std::make_unique<Bank>();
+  if (kernel && !bank->use_kernel(*kernel)) {
+    state.SkipWithError("this CPU does not run that copy of the loop");
+    return;
+  }
   for (std::size_t i = 0; i < N; ++i) add(*bank, std::pow(100.0, static_cast<double>(i) / (N - 1)));
   bank->init(in.count[0], in.a_m[0]);
   std::size_t k = 1;
@@ -190,10 +196,13 @@ void run_bank(benchmark::State& state, Add&& add) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * N));
 }
 template <class S, std::size_t N, rkse::ResetMode M>
+void BM_KinematicBankKernel(benchmark::State& state, const rkse::BankKernel* kernel) {
+  run_bank<S, N, rkse::KinematicBank<S, N>>(
+      state, [](rkse::KinematicBank<S, N>& b, double x) { b.add(coeffs<S>(kinematic_coeffs(5 * x)), M); }, kernel);
+}
+template <class S, std::size_t N, rkse::ResetMode M>
 void BM_KinematicBank(benchmark::State& state) {
-  run_bank<S, N, rkse::KinematicBank<S, N>>(state, [](rkse::KinematicBank<S, N>& b, double x) {
-    b.add(coeffs<S>(kinematic_coeffs(5 * x)), M);
-  });
+  BM_KinematicBankKernel<S, N, M>(state, nullptr);
 }
 template <class S, std::size_t N>
 void BM_KalmanBank(benchmark::State& state) {
@@ -211,6 +220,14 @@ void register_banks() {
   benchmark::RegisterBenchmark(("BM_Bank/rkse" + n + "/double").c_str(), BM_KinematicBank<double, N, ResetMode::reset>);
   benchmark::RegisterBenchmark(("BM_Bank/kkf" + n + "/float").c_str(), BM_KalmanBank<float, N>);
   benchmark::RegisterBenchmark(("BM_Bank/kkf" + n + "/double").c_str(), BM_KalmanBank<double, N>);
+}
+template <std::size_t N>
+void register_bank_kernels() {
+  static const rkse::BankKernel kernels[] = {rkse::BankKernel::portable, rkse::BankKernel::avx2, rkse::BankKernel::avx512};
+  static const char* const names[] = {"portable", "avx2", "avx512"};
+  for (int k = 0; k < 3; ++k)
+    benchmark::RegisterBenchmark(("BM_BankKernel/rkse/" + std::to_string(N) + "/double/" + names[k]).c_str(),
+                                 [k](benchmark::State& st) { BM_KinematicBankKernel<double, N, rkse::ResetMode::reset>(st, &kernels[k]); });
 }
 
 using rkse::KalmanGainMode;
@@ -239,6 +256,8 @@ using rkse::KalmanGainMode;
   register_banks<8>();
   register_banks<64>();
   register_banks<256>();
+  register_bank_kernels<64>();
+  register_bank_kernels<256>();
   return 0;
 }();
 
