@@ -23,7 +23,8 @@
 // x86-64 two more copies are compiled for AVX2 (32 bytes) and AVX-512 (64 bytes) by target
 // attributes, with no -march flag for the rest of the program, and the widest the CPU runs is
 // chosen at construction (use_kernel() selects one; the results are the same). Other compilers
-// get the same code with W = 1. FMA contraction is off in all of them.
+// get the same code with W = 1. GCC and clang compile the loops without FMA contraction whatever
+// the flags; with another compiler, build without it (as rkse_sim's users are) for the same bits.
 #pragma once
 #include <cmath>
 #include <cstddef>
