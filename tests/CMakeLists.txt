@@ -14,11 +14,21 @@ if(RKSE_BUILD_TOOLS)
   add_subdirectory(target)  # Cortex-M4F cross build + QEMU test vectors (ctest -L target)
 endif()
 
-# find_package(rkse) from another project, against this build installed into a scratch prefix.
-add_test(NAME consumer_find_package
-  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DBUILD=${CMAKE_BINARY_DIR}
-          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer_work "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}"
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+# Consumers of an installed rkse (tests/consumer/run.cmake): this build installed into a scratch
+# prefix once (fixture), then C++ and C projects built against it by CMake and by pkg-config.
+set(RKSE_CONSUMER_ARGS -DBUILD=${CMAKE_BINARY_DIR} -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer_work -DLIBDIR=${CMAKE_INSTALL_LIBDIR} "-DFLAGS=${CMAKE_CXX_FLAGS}"
+    -DCC=${CMAKE_C_COMPILER} -DCXX=${CMAKE_CXX_COMPILER} -DREADME=${PROJECT_SOURCE_DIR}/README.md -DVERSION=${PROJECT_VERSION}
+    -DPYTHON=${RKSE_PYTHON} -DPYTHON_DIR=${RKSE_PYTHON_INSTALL_DIR})
+foreach(mode install cxx_find_package readme_snippet cxx_pkgconfig c_find_package c_pkgconfig versions)
+  set(name consumer_${mode})
+  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} ${RKSE_CONSUMER_ARGS} -DMODE=${mode} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+  if(mode STREQUAL "install")
+    set_tests_properties(${name} PROPERTIES FIXTURES_SETUP rkse_installed LABELS consumer)
+  else()
+    set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED rkse_installed LABELS consumer)
+  endif()
+endforeach()
 
 # libFuzzer targets (clang): CSV reader, scenario loader, estimator step; a short run each, one
 # test per target so that their clang builds overlap with the rest of the suite.

@@ -8,6 +8,7 @@
 #include "rkse/io/errors.hpp"
 #include "rkse/sim/params.hpp"
 #include "rkse/sim/scenario.hpp"
+#include "rkse/version.h"
 
 #include <cmath>
 
@@ -47,6 +48,7 @@ int main(int argc, char** argv) {
   CLI::App app{"rkse: reset kinematic state estimation with an accelerometer and a coarse encoder (Zheng & Fu 2009)"};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "Help for every subcommand");
+  app.set_version_flag("--version", "rkse " RKSE_VERSION_STRING, "Print the version and exit");
   rkse::cli::add_design_command(app);
   rkse::cli::add_replay_command(app);
   rkse::cli::add_reproduce_command(app);
@@ -65,6 +67,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::cerr << "rkse: error: " << e.what() << '\n';
