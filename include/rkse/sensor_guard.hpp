@@ -61,6 +61,24 @@ struct GuardConfig {
   S bias_tau_s = 0;              // > 0: accelerometer bias estimation time constant (needs the tracker)
 };
 
+/// The settings `rkse replay --guard` and the Python module's rkse.SensorGuard start from (the
+/// fault study's at Delta = 10 um, docs/estimators.md): counts more than 30 um beyond their cell
+/// held back, re-anchored after 3 samples, stuck after 30 um of travel, dropout after 20
+/// identical a_m, a 39.2 m/s^2 sensor, the 250 Hz encoder tracker, no bias estimate. k_y, Delta
+/// and the period are the caller's.
+template <class S>
+constexpr GuardConfig<S> standard_guard_config() noexcept {
+  GuardConfig<S> g;
+  g.glitch_threshold_um = 30;
+  g.reanchor_samples = 3;
+  g.stuck_travel_um = 30;
+  g.accel_range_mps2 = S(39.2);
+  g.accel_stuck_samples = 20;
+  g.encoder_accel_hz = 250;
+  g.bias_tau_s = 0;
+  return g;
+}
+
 /// Gains (alpha, beta, gamma) of the alpha-beta-gamma tracker x = A x^- + K (y - x^-_p) with
 /// K = [alpha, beta / T, gamma / T^2] whose three closed-loop poles are all at lambda:
 /// from det(zI - (I - K C) A) = z^3 + (alpha + beta + gamma/2 - 3) z^2

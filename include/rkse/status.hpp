@@ -24,6 +24,31 @@ enum class Status : std::uint32_t {
   accel_stuck = 1u << 13,       // a_m repeated bit for bit while the stage moved: treated as dropout
 };
 
+/// Every flag and its name as spelled above, lowest bit first (the Python module's rkse.Status
+/// is built from this table).
+struct StatusFlagName {
+  Status flag;
+  const char* name;
+};
+inline constexpr StatusFlagName kStatusFlagNames[] = {
+    {Status::transition_reset, "transition_reset"},     {Status::saturation_reset, "saturation_reset"},
+    {Status::multi_level_jump, "multi_level_jump"},     {Status::input_rejected, "input_rejected"},
+    {Status::step_rejected, "step_rejected"},           {Status::rediscretized, "rediscretized"},
+    {Status::not_initialized, "not_initialized"},       {Status::output_clamped, "output_clamped"},
+    {Status::invalid_config, "invalid_config"},         {Status::encoder_glitch, "encoder_glitch"},
+    {Status::encoder_reanchored, "encoder_reanchored"}, {Status::encoder_stuck, "encoder_stuck"},
+    {Status::accel_saturated, "accel_saturated"},       {Status::accel_stuck, "accel_stuck"},
+};
+namespace detail {
+constexpr bool status_table_is_bit_order() noexcept {
+  unsigned i = 0;
+  for (const StatusFlagName& f : kStatusFlagNames)
+    if (static_cast<std::uint32_t>(f.flag) != (1u << i++)) return false;
+  return true;
+}
+}  // namespace detail
+static_assert(detail::status_table_is_bit_order(), "kStatusFlagNames: one entry per bit, lowest first");
+
 constexpr Status operator|(Status a, Status b) noexcept {
   return static_cast<Status>(static_cast<std::uint32_t>(a) | static_cast<std::uint32_t>(b));
 }

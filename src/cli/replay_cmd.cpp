@@ -16,6 +16,7 @@
 
 #include "cli_common.hpp"
 #include "design_cmd.hpp"
+#include "rkse/design/names.hpp"
 #include "rkse/io/atomic_file.hpp"
 #include "rkse/io/errors.hpp"
 #include "rkse/studies/replay.hpp"
@@ -182,7 +183,7 @@ void add_replay_command(CLI::App& app) {
                   "kkf/pf: accelerometer white-noise density q_a (two-sided), (m/s^2)^2/Hz; from a datasheet's n ug/sqrt(Hz): "
                   "(n * 9.80665e-6)^2 / 2")->check(PositiveFinite)->capture_default_str();
   cmd->add_option("--kalman-mode", *kalman_mode, "kkf: steady (DARE gain) or time-varying")
-      ->check(CLI::IsMember({"steady", "time-varying"}))->capture_default_str();
+      ->check(CLI::IsMember(design::choice_names(design::kKalmanModeNames)))->capture_default_str();
   cmd->add_flag("--bias-state", opt->kalman.bias_state, "kkf: estimate an accelerometer bias (3 states)");
   cmd->add_option("--particles", opt->particles, "pf: number of particles")->check(CLI::Range(1, 10000000))->capture_default_str();
   cmd->add_option("--seed", opt->seed, "pf: random seed")->capture_default_str();
@@ -205,14 +206,7 @@ void add_replay_command(CLI::App& app) {
       ->check(Finite);
   cmd->add_flag("--skip-bad-rows", opt->skip_bad_rows, "Skip, count and report bad rows instead of stopping");
   auto guard = std::make_shared<bool>(false);
-  auto guard_cfg = std::make_shared<GuardConfig<double>>();
-  guard_cfg->glitch_threshold_um = 30;
-  guard_cfg->reanchor_samples = 3;
-  guard_cfg->stuck_travel_um = 30;
-  guard_cfg->accel_range_mps2 = 39.2;
-  guard_cfg->accel_stuck_samples = 20;
-  guard_cfg->encoder_accel_hz = 250;
-  guard_cfg->bias_tau_s = 0;
+  auto guard_cfg = std::make_shared<GuardConfig<double>>(standard_guard_config<double>());
   auto* guard_opt = cmd->add_flag("--guard", *guard, "Run the estimator behind the sensor guard (docs/estimators.md, sensor faults)");
   cmd->add_option("--guard-glitch-um", guard_cfg->glitch_threshold_um,
                   "guard: hold back a count this far beyond its cell from the prediction, um (0: off)")
@@ -234,7 +228,7 @@ void add_replay_command(CLI::App& app) {
                              " does not use it (a setting of " + studies::replay_setting_users(s) + ")");
     }
     if (*guard) o.guard = *guard_cfg;
-    o.kalman.mode = *kalman_mode == "time-varying" ? KalmanGainMode::time_varying : KalmanGainMode::steady_state;
+    o.kalman.mode = design::parse_choice(design::kKalmanModeNames, *kalman_mode).value_or(KalmanGainMode::steady_state);
     o.spec = spec_from(*flags, 0);
     if (cmd->get_option("--step-s")->count()) o.step_s = *step_s;
     o.resolution_given = cmd->get_option("--resolution-um")->count() > 0;

@@ -6,11 +6,6 @@ namespace rkse::design {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
-
-void require_nonnegative(const std::string& name, double value) {
-  require_finite(name, value);
-  if (value < 0) throw DesignError(name, "= " + format_value(value) + ": must be >= 0");
-}
 }  // namespace
 
 double accel_psd_from_sample_std(double sigma_mps2, double step_s) {

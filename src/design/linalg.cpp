@@ -13,6 +13,10 @@ void require_positive(const std::string& name, double value) {
   require_finite(name, value);
   if (!(value > 0)) throw DesignError(name, "= " + format_value(value) + ": must be > 0");
 }
+void require_nonnegative(const std::string& name, double value) {
+  require_finite(name, value);
+  if (value < 0) throw DesignError(name, "= " + format_value(value) + ": must be >= 0");
+}
 void require_in_range(const std::string& name, double value, double lo, double hi) {
   require_finite(name, value);
   if (!(value >= lo && value <= hi))

@@ -80,10 +80,29 @@ bool valid_name(const std::string& n) {
 
 }  // namespace
 
-const std::vector<std::string>& TraceWriter::base_columns() {
-  static const std::vector<std::string> cols = {"t_s",      "y_um", "v_mps", "a_mps2", "count",   "y_q_um",
-                                                "a_m_mps2", "u_v",  "d_n",   "y_ref_um"};
+const std::vector<TraceColumn>& trace_columns() {
+  static const std::vector<TraceColumn> cols = {
+      {"t_s", [](const Sample& s) { return s.t_s; }, nullptr},
+      {"y_um", [](const Sample& s) { return s.y_um; }, nullptr},
+      {"v_mps", [](const Sample& s) { return s.v_mps; }, nullptr},
+      {"a_mps2", [](const Sample& s) { return s.a_mps2; }, nullptr},
+      {"count", nullptr, [](const Sample& s) { return s.count; }},
+      {"y_q_um", [](const Sample& s) { return s.y_q_um; }, nullptr},
+      {"a_m_mps2", [](const Sample& s) { return s.a_m_mps2; }, nullptr},
+      {"u_v", [](const Sample& s) { return s.u_v; }, nullptr},
+      {"d_n", [](const Sample& s) { return s.d_n; }, nullptr},
+      {"y_ref_um", [](const Sample& s) { return s.ref.y_um; }, nullptr},
+  };
   return cols;
+}
+
+const std::vector<std::string>& TraceWriter::base_columns() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> v;
+    for (const TraceColumn& c : trace_columns()) v.emplace_back(c.name);
+    return v;
+  }();
+  return names;
 }
 
 TraceWriter::TraceWriter(const std::string& path, std::vector<std::string> extra) : file_(path), n_extra_(extra.size()) {
@@ -104,13 +123,11 @@ void TraceWriter::row(const Sample& s, const double* extras, std::size_t n) {
     throw std::invalid_argument("trace row with " + std::to_string(n) + " extra values, header has " +
                                 std::to_string(n_extra_));
   line_.clear();
-  io::append_double(line_, s.t_s);
-  const double vals[] = {s.y_um, s.v_mps, s.a_mps2};
-  for (double v : vals) line_ += ',', io::append_double(line_, v);
-  line_ += ',';
-  line_ += std::to_string(s.count);
-  const double rest[] = {s.y_q_um, s.a_m_mps2, s.u_v, s.d_n, s.ref.y_um};
-  for (double v : rest) line_ += ',', io::append_double(line_, v);
+  for (const TraceColumn& c : trace_columns()) {
+    if (!line_.empty()) line_ += ',';
+    if (c.integer) line_ += std::to_string(c.integer(s));
+    else io::append_double(line_, c.real(s));
+  }
   for (std::size_t i = 0; i < n; ++i) line_ += ',', io::append_double(line_, extras[i]);
   line_ += '\n';
   file_.write(line_);

@@ -11,6 +11,7 @@
 
 #include "rkse/design/baselines.hpp"
 #include "rkse/design/kinematic.hpp"
+#include "rkse/design/names.hpp"
 #include "rkse/diff_estimator.hpp"
 #include "rkse/io/atomic_file.hpp"
 #include "rkse/io/format.hpp"
@@ -184,7 +185,7 @@ Bank make_bank(const ComparisonConfig& cfg, const sim::Scenario& s) {
                         {{"accel_noise_psd_m2ps3", ks.accel_noise_psd_m2ps3},
                          {"ratio_to_true", ratio},
                          {"true_accel_noise_psd_m2ps3", b.q_true},
-                         {"noise_model", ks.noise_model == design::AccelNoiseModel::held_per_sample ? "held_per_sample" : "white"},
+                         {"noise_model", design::choice_name(design::kAccelNoiseModelNames, ks.noise_model)},
                          {"measurement_noise_um2", delta * delta / 12},
                          {"gain", mode == KalmanGainMode::steady_state ? "steady_state" : "time_varying"},
                          {"ratio_grid", grid_json(cfg.kkf_noise_ratios)}}});

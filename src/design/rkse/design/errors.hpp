@@ -25,6 +25,7 @@ inline std::string format_value(double v) {
 }
 void require_finite(const std::string& name, double value);
 void require_positive(const std::string& name, double value);
+void require_nonnegative(const std::string& name, double value);
 void require_in_range(const std::string& name, double value, double lo, double hi);
 
 }  // namespace rkse::design

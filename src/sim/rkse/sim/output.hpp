@@ -54,8 +54,19 @@ nlohmann::json to_json(const ErrorStats& s, const TimeWindow& w, const std::stri
 /// Writes `j` (pretty, 2 spaces) to path atomically.
 void write_json_file(const std::string& path, const nlohmann::json& j);
 
-/// Trace CSV: header t_s,y_um,v_mps,a_mps2,count,y_q_um,a_m_mps2,u_v,d_n,y_ref_um then the extra
-/// (e.g. estimator) columns; numbers in shortest round-trip form.
+/// One column of a trace: its name and how to read it from a Sample. `count` is the one integer
+/// column (exact as an int64); every other column is real. The table is what TraceWriter writes
+/// and what the Python module's rkse.simulate returns.
+struct TraceColumn {
+  const char* name;
+  double (*real)(const Sample&);  // nullptr for the integer column
+  Count (*integer)(const Sample&);  // nullptr for the real columns
+};
+/// t_s, y_um, v_mps, a_mps2, count, y_q_um, a_m_mps2, u_v, d_n, y_ref_um.
+const std::vector<TraceColumn>& trace_columns();
+
+/// Trace CSV: header of trace_columns() then the extra (e.g. estimator) columns; numbers in
+/// shortest round-trip form.
 class TraceWriter {
  public:
   static const std::vector<std::string>& base_columns();
