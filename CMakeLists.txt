@@ -61,6 +61,10 @@ if(RKSE_BUILD_TOOLS)
   add_subdirectory(src/cli)
 endif()
 
+if(RKSE_BUILD_PYTHON AND RKSE_BUILD_TOOLS)
+  add_subdirectory(python)
+endif()
+
 if(RKSE_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

@@ -11,6 +11,7 @@ if(RKSE_BUILD_TOOLS)
     endif()
   endforeach()
   add_subdirectory(capi)    # C API (include/rkse/rkse.h) against the C++ core
+  add_subdirectory(python)  # the Python package (pytest; skipped visibly without pybind11)
   add_subdirectory(target)  # Cortex-M4F cross build + QEMU test vectors (ctest -L target)
 endif()
 
@@ -20,7 +21,11 @@ set(RKSE_CONSUMER_ARGS -DBUILD=${CMAKE_BINARY_DIR} -DSRC=${CMAKE_CURRENT_SOURCE_
     -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer_work -DLIBDIR=${CMAKE_INSTALL_LIBDIR} "-DFLAGS=${CMAKE_CXX_FLAGS}"
     -DCC=${CMAKE_C_COMPILER} -DCXX=${CMAKE_CXX_COMPILER} -DREADME=${PROJECT_SOURCE_DIR}/README.md -DVERSION=${PROJECT_VERSION}
     -DPYTHON=${RKSE_PYTHON} -DPYTHON_DIR=${RKSE_PYTHON_INSTALL_DIR})
-foreach(mode install cxx_find_package readme_snippet cxx_pkgconfig c_find_package c_pkgconfig versions)
+set(RKSE_CONSUMER_MODES install cxx_find_package readme_snippet cxx_pkgconfig c_find_package c_pkgconfig versions)
+if(TARGET rkse_py)
+  list(APPEND RKSE_CONSUMER_MODES python)
+endif()
+foreach(mode ${RKSE_CONSUMER_MODES})
   set(name consumer_${mode})
   add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} ${RKSE_CONSUMER_ARGS} -DMODE=${mode} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
   if(mode STREQUAL "install")

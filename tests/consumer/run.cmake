@@ -6,6 +6,8 @@
 #   c_find_package    tests/consumer/c: a C-only CMake project with rkse::c and rkse::c_shared
 #   cxx_pkgconfig     g++ + `pkg-config rkse` (core + design, Eigen through its eigen3.pc)
 #   c_pkgconfig       gcc + `pkg-config rkse-c`, shared and static; librkse_c.so needs libc/libm only
+#   python            the package from the prefix alone: PYTHONPATH=<prefix>/PYTHON_DIR PYTHON -c
+#                     "import rkse", simulating the installed share/rkse/scenarios/paper.toml
 #   versions          rkse --version, the CMake package version, rkse.pc, rkse-c.pc, rkse/version.h
 #                     and (when installed) Python's rkse.__version__ agree with the build's version
 # Every consumer is compiled with FLAGS (the build's CMAKE_CXX_FLAGS: the sanitizer preset's).
@@ -105,6 +107,20 @@ elseif(MODE STREQUAL "c_pkgconfig")
     endif()
   endforeach()
   message(STATUS "librkse_c.so: ${needed}")
+elseif(MODE STREQUAL "python")
+  set(script [=[
+import pathlib, sys
+import numpy as np
+import rkse
+prefix = pathlib.Path(sys.argv[1]).resolve()
+assert pathlib.Path(rkse.__file__).resolve().is_relative_to(prefix), rkse.__file__
+tr = rkse.simulate(prefix / "share/rkse/scenarios/paper.toml")
+assert np.array_equal(tr["y_q_um"], tr["count"] * 10.0)
+out = rkse.Rkse(rkse.design_kinematic()).run(tr["count"], tr["a_m_mps2"], tr["t_s"])
+print("rkse", rkse.__version__, "from", rkse.__file__, "RMS e_y", np.sqrt(np.mean((out["y_hat_um"] - tr["y_um"]) ** 2)))
+]=])
+  run("python from the prefix" ${CMAKE_COMMAND} -E env PYTHONPATH=${PREFIX}/${PYTHON_DIR} ${PYTHON} -c "${script}" ${PREFIX})
+  message(STATUS "${OUT}")
 elseif(MODE STREQUAL "versions")
   run("installed rkse --version" ${PREFIX}/bin/rkse --version)
   string(STRIP "${OUT}" cli)
@@ -125,13 +141,18 @@ elseif(MODE STREQUAL "versions")
   list(APPEND versions ${header})
   string(APPEND found "\nrkse/version.h: ${header}")
   if(PYTHON_DIR AND EXISTS ${PREFIX}/${PYTHON_DIR}/rkse)
-    run("python" ${CMAKE_COMMAND} -E env PYTHONPATH=${PREFIX}/${PYTHON_DIR} ${PYTHON} -c "import rkse; print(rkse.__version__)")
+    run("python" ${CMAKE_COMMAND} -E env PYTHONPATH=${PREFIX}/${PYTHON_DIR} ${PYTHON} -c "import rkse\nprint(rkse.__version__)")
     string(STRIP "${OUT}" py)
     list(APPEND versions ${py})
     string(APPEND found "\nrkse.__version__: ${py}")
   endif()
+  list(LENGTH versions n)
+  set(expected 5)  # rkse --version, 2 .pc files, the CMake version file, version.h (+ Python)
+  if(py)
+    set(expected 6)
+  endif()
   foreach(v IN LISTS versions)
-    if(NOT v STREQUAL VERSION)
+    if(NOT v STREQUAL VERSION OR NOT n EQUAL expected)
       message(FATAL_ERROR "versions disagree (project(rkse VERSION ${VERSION})):\n${found}")
     endif()
   endforeach()

@@ -1,0 +1,594 @@
+// The extension module rkse._rkse behind the Python package rkse (python/rkse/__init__.py).
+// Thin by design: every number comes from the C++ the command line runs -- rkse::design's
+// design_* functions, the core's estimators and sensor guard (driven through pf::AnyEstimator,
+// as `rkse replay` drives them), the scenario loader and the simulator. This file only converts
+// arguments and numpy arrays and maps the C++ errors to Python exceptions with the same message.
+// Long loops (Estimator.run, simulate) run with the GIL released.
+#include <pybind11/complex.h>
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <toml++/toml.h>
+#include <utility>
+#include <vector>
+
+#include "rkse/design/baselines.hpp"
+#include "rkse/design/errors.hpp"
+#include "rkse/design/kinematic.hpp"
+#include "rkse/design/names.hpp"
+#include "rkse/io/errors.hpp"
+#include "rkse/pf/any_estimator.hpp"
+#include "rkse/sensor_guard.hpp"
+#include "rkse/sim/output.hpp"
+#include "rkse/sim/scenario.hpp"
+#include "rkse/sim/simulator.hpp"
+#include "rkse/status.hpp"
+#include "rkse/studies/replay.hpp"
+#include "rkse/version.h"
+
+namespace py = pybind11;
+using namespace pybind11::literals;
+
+namespace {
+
+using rkse::Count;
+using rkse::Status;
+namespace design = rkse::design;
+namespace sim = rkse::sim;
+using AnyEstimator = rkse::pf::AnyEstimator<double>;
+
+// ---- exceptions ----------------------------------------------------------------------------
+// Subclasses of ValueError carrying what the C++ error knows (.parameter; .file, .line, .key).
+// New references kept for the life of the process, as pybind11's register_exception does.
+PyObject* g_design_error = nullptr;
+PyObject* g_scenario_error = nullptr;
+PyObject* g_config_error = nullptr;
+PyObject* g_input_error = nullptr;
+
+void raise_with(PyObject* type, const std::string& message, const std::vector<std::pair<const char*, py::object>>& attrs) {
+  py::object e = py::reinterpret_borrow<py::object>(type)(message);
+  for (const auto& [name, value] : attrs) e.attr(name) = value;
+  PyErr_SetObject(type, e.ptr());
+}
+
+void translate(std::exception_ptr p) {
+  try {
+    if (p) std::rethrow_exception(p);
+  } catch (const design::DesignError& e) {
+    raise_with(g_design_error, e.what(), {{"parameter", py::str(e.parameter())}});
+  } catch (const sim::ScenarioError& e) {
+    raise_with(g_scenario_error, e.what(),
+               {{"file", py::str(e.file())}, {"line", e.line() > 0 ? py::object(py::int_(e.line())) : py::object(py::none())},
+                {"key", py::str(e.key())}});
+  } catch (const sim::ConfigError& e) {  // as the CLI prints it: "scenario parameter '...' = ...: ..."
+    raise_with(g_config_error, std::string("scenario ") + e.what(), {{"parameter", py::str(e.parameter())}});
+  } catch (const rkse::io::InputError& e) {
+    raise_with(g_input_error, e.what(), {});
+  }
+}
+
+// ---- arguments -----------------------------------------------------------------------------
+template <class It>
+std::string join(It first, It last) {
+  std::string s;
+  for (; first != last; ++first) s += (s.empty() ? "" : ", ") + std::string(*first);
+  return s;
+}
+
+template <class E, std::size_t N>
+E choice(const design::NamedChoice<E> (&table)[N], const std::string& parameter, const std::string& name) {
+  if (auto v = design::parse_choice(table, name)) return *v;
+  throw py::value_error(parameter + ": '" + name + "' is not one of " + design::choice_list(table));
+}
+
+// A 1-D numpy array of T, contiguous, from any array-like; kinds lists the accepted dtype kinds
+// (numpy's dtype.kind: 'i' signed, 'u' unsigned, 'f' float). Anything else is a TypeError, a
+// wrong shape a ValueError, both naming the argument.
+template <class T>
+py::array_t<T> vector_arg(const py::handle& obj, const char* name, const std::string& kinds, const char* what) {
+  py::array a = py::array::ensure(obj);
+  if (!a) {
+    PyErr_Clear();
+    throw py::type_error(std::string(name) + ": must be an array of " + what + ", got " +
+                         std::string(py::str(py::type::handle_of(obj).attr("__name__"))));
+  }
+  const char kind = a.dtype().kind();
+  if (kinds.find(kind) == std::string::npos)
+    throw py::type_error(std::string(name) + ": must be an array of " + what + ", got dtype " + std::string(py::str(a.dtype())));
+  if (a.ndim() != 1) {
+    std::string shape;
+    for (py::ssize_t i = 0; i < a.ndim(); ++i) shape += (i ? ", " : "") + std::to_string(a.shape(i));
+    throw py::value_error(std::string(name) + ": must be 1-D, got shape (" + shape + ")");
+  }
+  auto out = py::array_t<T, py::array::c_style | py::array::forcecast>::ensure(a);
+  if (!out) throw py::error_already_set();
+  return out;
+}
+
+py::array_t<Count> counts_arg(const py::handle& obj) {
+  const py::array a = py::array::ensure(obj);
+  PyErr_Clear();
+  const bool uint64 = a && a.dtype().kind() == 'u' && a.dtype().itemsize() == 8;
+  auto c = vector_arg<Count>(obj, "counts", "iu", "integer encoder counts (y_q / resolution)");
+  if (uint64)  // values beyond the int64 range wrapped to negative ones in the cast
+    for (py::ssize_t i = 0; i < c.shape(0); ++i)
+      if (c.data()[i] < 0) throw py::value_error("counts: element " + std::to_string(i) + " is beyond the int64 range");
+  return c;
+}
+
+// ---- designs -------------------------------------------------------------------------------
+py::array_t<std::complex<double>> complex_array(const std::vector<std::complex<double>>& v) {
+  py::array_t<std::complex<double>> a(static_cast<py::ssize_t>(v.size()));
+  for (std::size_t i = 0; i < v.size(); ++i) a.mutable_data()[i] = v[i];
+  return a;
+}
+
+py::dict spec_dict(const design::KinematicSpec& s) {
+  return py::dict("bandwidth_hz"_a = s.bandwidth_hz, "zeta"_a = s.zeta, "resolution_um"_a = s.resolution_um,
+                  "step_s"_a = s.step_s, "ky"_a = s.ky, "reset_interval_s"_a = s.reset_interval_s,
+                  "reset_direction"_a = rkse::studies::reset_direction_name(s.direction), "discrete_form"_a = design::form_name(s.form),
+                  "transition_reset"_a = design::transition_name(s.transition.value_or(design::default_transition(s.form))));
+}
+py::dict spec_dict(const design::KalmanSpec& s) {
+  return py::dict("accel_noise_psd_m2ps3"_a = s.accel_noise_psd_m2ps3,
+                  "noise_model"_a = design::choice_name(design::kAccelNoiseModelNames, s.noise_model),
+                  "bias_state"_a = s.bias_state, "bias_walk_psd_m2ps5"_a = s.bias_walk_psd_m2ps5,
+                  "resolution_um"_a = s.resolution_um, "step_s"_a = s.step_s, "ky"_a = s.ky,
+                  "mode"_a = design::choice_name(design::kKalmanModeNames, s.mode),
+                  "initial_v_std_mps"_a = s.initial_v_std_mps, "initial_bias_std_mps2"_a = s.initial_bias_std_mps2);
+}
+py::dict spec_dict(const design::PllSpec& s) {
+  return py::dict("bandwidth_hz"_a = s.bandwidth_hz, "resolution_um"_a = s.resolution_um, "step_s"_a = s.step_s, "ky"_a = s.ky);
+}
+py::dict spec_dict(const design::DiffSpec& s) {
+  return py::dict("cutoff_hz"_a = s.cutoff_hz, "resolution_um"_a = s.resolution_um, "step_s"_a = s.step_s, "ky"_a = s.ky);
+}
+
+// ---- estimators ----------------------------------------------------------------------------
+// What every Python estimator holds: the C++ step object, the last status, and the time of the
+// last sample of a run(..., t_s) so that the next run continues with the right period.
+template <class E>
+struct Stepper {
+  Stepper(E est, double ky_um_per_m, double resolution_um, double period_s)
+      : e(std::move(est)), ky(ky_um_per_m), delta_um(resolution_um), step_s(period_s) {}
+  E e;
+  double ky, delta_um, step_s;  // from the design: what the sensor guard needs
+  std::uint32_t last = 0;
+  bool started = false;
+  std::optional<double> last_t;
+
+  std::uint32_t init(Count count, double a_m, double y_offset_um, double v_mps) {
+    last = rkse::bits(e.init(count, a_m, y_offset_um, v_mps));
+    started = true;
+    last_t.reset();
+    return last;
+  }
+  std::uint32_t step(Count count, double a_m, std::optional<double> h_s) {
+    last = rkse::bits(h_s ? e.step(count, a_m, *h_s) : e.step(count, a_m));
+    started = true;
+    last_t.reset();
+    return last;
+  }
+  // Steps over arrays without the GIL (see the docstring in bind_stepper).
+  py::dict run(const py::handle& counts_obj, const py::handle& a_m_obj, const py::handle& t_obj) {
+    const py::array_t<Count> counts = counts_arg(counts_obj);
+    const auto a_m = vector_arg<double>(a_m_obj, "a_m", "iuf", "real numbers (m/s^2)");
+    std::optional<py::array_t<double>> t;
+    if (!t_obj.is_none()) t = vector_arg<double>(t_obj, "t_s", "iuf", "real numbers (s)");
+    const py::ssize_t n = counts.shape(0);
+    if (a_m.shape(0) != n)
+      throw py::value_error("a_m: " + std::to_string(a_m.shape(0)) + " samples, counts has " + std::to_string(n));
+    if (t && t->shape(0) != n)
+      throw py::value_error("t_s: " + std::to_string(t->shape(0)) + " samples, counts has " + std::to_string(n));
+    py::array_t<double> y(n), v(n);
+    py::array_t<std::uint32_t> st(n);
+    const Count* c = counts.data();
+    const double* a = a_m.data();
+    const double* ts = t ? t->data() : nullptr;
+    double* yo = y.mutable_data();
+    double* vo = v.mutable_data();
+    std::uint32_t* so = st.mutable_data();
+    {
+      py::gil_scoped_release nogil;
+      for (py::ssize_t k = 0; k < n; ++k) {
+        Status s;
+        if (!started) {
+          s = e.init(c[k], a[k], 0.0, 0.0);
+          started = true;
+        } else if (ts && (k > 0 || last_t)) {
+          s = e.step(c[k], a[k], ts[k] - (k > 0 ? ts[k - 1] : *last_t));
+        } else {
+          s = e.step(c[k], a[k]);
+        }
+        yo[k] = e.y_um();
+        vo[k] = static_cast<double>(e.v_mps());
+        so[k] = rkse::bits(s);
+        last = so[k];
+      }
+      if (n > 0) {
+        if (ts) last_t = ts[n - 1];
+        else last_t.reset();
+      }
+    }
+    return py::dict("y_hat_um"_a = y, "v_hat_mps"_a = v, "status"_a = st);
+  }
+};
+
+using Estimator = Stepper<AnyEstimator>;
+using Guard = Stepper<rkse::SensorGuard<AnyEstimator, double>>;
+// The Python classes Sse, Rkse, Kkf, Pll, Diff: an Estimator made from their design.
+struct Sse : Estimator {
+  using Estimator::Estimator;
+};
+struct Rkse : Estimator {
+  using Estimator::Estimator;
+};
+struct Kkf : Estimator {
+  using Estimator::Estimator;
+};
+struct Pll : Estimator {
+  using Estimator::Estimator;
+};
+struct Diff : Estimator {
+  using Estimator::Estimator;
+};
+
+template <class S, class... Extra>
+void bind_stepper(py::class_<S, Extra...>& c) {
+  c.def("init", &S::init, "count"_a, "a_m"_a, "y_offset_um"_a = 0.0, "v_mps"_a = 0.0,
+        "Sets the state from a first sample: encoder count, a_m (m/s^2), the position's offset from\n"
+        "count * resolution (um) and the velocity (m/s). Returns the status bits (rkse.Status).")
+      .def("step", &S::step, "count"_a, "a_m"_a, "h_s"_a = py::none(),
+           "One sample: encoder count and a_m (m/s^2), after the nominal period or after h_s seconds\n"
+           "(Phi, Gamma recomputed). Returns the status bits (rkse.Status). A step before init()\n"
+           "initialises from its sample (Status.NOT_INITIALIZED).")
+      .def("run", &S::run, "counts"_a, "a_m"_a, "t_s"_a = py::none(),
+           "Steps over arrays in C++ (GIL released): counts (integers), a_m (m/s^2) and optionally the\n"
+           "sample times t_s (s), all of one length. A fresh object is initialised by the first\n"
+           "sample (init(counts[0], a_m[0]), as `rkse replay`); with t_s each further sample steps\n"
+           "over t_s[k] - t_s[k-1] (the first one over t_s[0] minus the last time of a previous\n"
+           "run with t_s), without it at the nominal period. Returns {'y_hat_um', 'v_hat_mps',\n"
+           "'status'} (float64, float64, uint32 arrays). Do not use one object from two threads.")
+      .def_property_readonly("y_um", [](const S& s) { return s.e.y_um(); }, "Estimated position, um")
+      .def_property_readonly("v_mps", [](const S& s) { return static_cast<double>(s.e.v_mps()); }, "Estimated velocity, m/s")
+      .def_property_readonly("status", [](const S& s) { return s.last; }, "Status bits of the last init/step/run sample");
+}
+
+// The Python class T (an Estimator) made from a design by `make`.
+template <class T, class Design>
+void bind_estimator(py::module_& m, const char* name, const char* doc, AnyEstimator (*make)(const Design&)) {
+  py::class_<T, Estimator>(m, name, doc)
+      .def(py::init([make](const Design& d) { return T(make(d), d.spec.ky, d.spec.resolution_um, d.spec.step_s); }), "design"_a);
+}
+
+// ---- scenarios -----------------------------------------------------------------------------
+// A Python dict as TOML: tables, arrays (of tables), booleans, integers, floats, strings.
+toml::table toml_table(const py::dict& d, const std::string& where);
+void toml_value(const py::handle& v, const std::string& key, const std::function<void(toml::node&&)>& put);
+
+std::string key_of(const py::handle& k, const std::string& where) {
+  if (!py::isinstance<py::str>(k))
+    throw py::type_error("scenario dict: key " + std::string(py::repr(k)) + (where.empty() ? "" : " in '" + where + "'") +
+                         " is not a string");
+  return k.cast<std::string>();
+}
+
+void toml_value(const py::handle& v, const std::string& key, const std::function<void(toml::node&&)>& put) {
+  if (py::isinstance<py::bool_>(v)) return put(toml::value<bool>(v.cast<bool>()));
+  if (py::isinstance<py::int_>(v)) {
+    long long x = 0;
+    try {
+      x = v.cast<long long>();
+    } catch (const py::cast_error&) {
+      throw py::value_error("scenario dict: key '" + key + "' = " + std::string(py::str(v)) + ": out of the int64 range");
+    }
+    return put(toml::value<std::int64_t>(x));
+  }
+  if (py::isinstance<py::float_>(v)) return put(toml::value<double>(v.cast<double>()));
+  if (py::isinstance<py::str>(v)) return put(toml::value<std::string>(v.cast<std::string>()));
+  if (py::isinstance<py::dict>(v)) return put(toml_table(v.cast<py::dict>(), key));
+  if (py::isinstance<py::list>(v) || py::isinstance<py::tuple>(v)) {
+    toml::array arr;
+    std::size_t i = 0;
+    for (const py::handle& e : v) {
+      const std::string k = key + "[" + std::to_string(++i) + "]";
+      toml_value(e, k, [&](toml::node&& n) { arr.push_back(std::move(n)); });
+    }
+    return put(std::move(arr));
+  }
+  if (py::hasattr(v, "dtype") && py::hasattr(v, "item") && py::getattr(v, "ndim", py::int_(1)).cast<int>() == 0)
+    return toml_value(v.attr("item")(), key, put);  // numpy scalar
+  throw py::type_error("scenario dict: key '" + key + "': a " + std::string(py::str(py::type::handle_of(v).attr("__name__"))) +
+                       " is not a scenario value (bool, int, float, str, dict, list)");
+}
+
+toml::table toml_table(const py::dict& d, const std::string& where) {
+  toml::table t;
+  for (const auto& [k, v] : d) {
+    const std::string key = key_of(k, where);
+    const std::string dotted = where.empty() ? key : where + "." + key;
+    toml_value(v, dotted, [&](toml::node&& n) { t.insert_or_assign(key, std::move(n)); });
+  }
+  return t;
+}
+
+// A scenario from a path (str or os.PathLike) or a dict of sections. The loader validates
+// either; for a dict its messages name "scenario dict" and the key, without the line of the
+// TOML text the dict was written to.
+sim::Scenario scenario_arg(const py::handle& obj) {
+  if (py::isinstance<py::dict>(obj)) {
+    std::ostringstream text;
+    text << toml_table(obj.cast<py::dict>(), "");
+    const std::string name = "scenario dict";
+    try {
+      return sim::load_scenario_string(text.str(), name);
+    } catch (const sim::ScenarioError& e) {
+      std::string msg = e.what();
+      const std::string with_line = name + ":" + std::to_string(e.line()) + ":";
+      if (e.line() > 0 && msg.rfind(with_line, 0) == 0) msg = name + ":" + msg.substr(with_line.size());
+      throw sim::ScenarioError(msg, name, 0, e.key());
+    }
+  }
+  if (py::isinstance<py::str>(obj) || py::hasattr(obj, "__fspath__")) {
+    const std::string path = py::module_::import("os").attr("fspath")(obj).cast<std::string>();
+    return sim::load_scenario_file(path);
+  }
+  throw py::type_error("scenario: must be a path (str, os.PathLike) or a dict of sections, got " +
+                       std::string(py::str(py::type::handle_of(obj).attr("__name__"))));
+}
+
+py::dict simulate(const py::handle& scenario, const py::object& seed) {
+  sim::Scenario s = scenario_arg(scenario);
+  if (!seed.is_none()) {
+    if (!py::isinstance<py::int_>(seed) || py::isinstance<py::bool_>(seed))
+      throw py::type_error("seed: must be an integer, got " + std::string(py::str(py::type::handle_of(seed).attr("__name__"))));
+    try {
+      s.seed = seed.cast<std::uint64_t>();
+    } catch (const py::cast_error&) {
+      throw py::value_error("seed: " + std::string(py::str(seed)) + " is not in [0, 2^64)");
+    }
+  }
+  const sim::Simulator simulator(s);
+  const auto& columns = sim::trace_columns();
+  std::vector<std::vector<double>> real(columns.size());
+  std::vector<Count> count;
+  std::vector<double> h_s;
+  std::vector<std::uint32_t> faults;
+  sim::RunResult r;
+  {
+    py::gil_scoped_release nogil;
+    const auto n = static_cast<std::size_t>(simulator.total_steps() / simulator.estimator_steps() + 1);
+    for (auto& v : real) v.reserve(n);
+    r = simulator.run([&](const sim::Sample& smp) {
+      for (std::size_t i = 0; i < columns.size(); ++i) {
+        if (columns[i].integer) count.push_back(columns[i].integer(smp));
+        else real[i].push_back(columns[i].real(smp));
+      }
+      h_s.push_back(smp.h_s);
+      faults.push_back(smp.faults);
+    });
+  }
+  py::dict out;
+  for (std::size_t i = 0; i < columns.size(); ++i) {
+    if (columns[i].integer) out[columns[i].name] = py::array_t<Count>(static_cast<py::ssize_t>(count.size()), count.data());
+    else out[columns[i].name] = py::array_t<double>(static_cast<py::ssize_t>(real[i].size()), real[i].data());
+  }
+  out["h_s"] = py::array_t<double>(static_cast<py::ssize_t>(h_s.size()), h_s.data());
+  out["faults"] = py::array_t<std::uint32_t>(static_cast<py::ssize_t>(faults.size()), faults.data());
+  out["run"] = py::dict("completed"_a = r.completed, "travel_limit_exceeded"_a = r.travel_limit_exceeded,
+                        "nonfinite_control"_a = r.nonfinite_control, "end_time_s"_a = r.end_time_s, "steps"_a = r.steps,
+                        "estimator_samples"_a = r.estimator_samples,
+                        "estimator_samples_dropped"_a = r.estimator_samples_dropped,
+                        "controller_updates"_a = r.controller_updates, "amplifier_saturations"_a = r.amplifier_saturations,
+                        "accel_saturated_samples"_a = r.accel_saturated_samples, "ok"_a = r.ok());
+  return out;
+}
+
+PyObject* new_error(py::module_& m, const char* name, const char* doc) {
+  const std::string full = std::string("rkse.") + name;
+  PyObject* t = PyErr_NewExceptionWithDoc(full.c_str(), doc, PyExc_ValueError, nullptr);
+  if (!t) throw py::error_already_set();
+  m.add_object(name, py::handle(t));  // the module takes its own reference; ours stays
+  return t;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_rkse, m) {
+  m.doc() = "rkse extension module; use the package: import rkse";
+  m.attr("__version__") = RKSE_VERSION_STRING;
+
+  g_design_error = new_error(m, "DesignError", "A design parameter is out of range; .parameter names it (a keyword of the design function).");
+  g_scenario_error = new_error(m, "ScenarioError", "A scenario is invalid: 'file:line: key ...'; .file, .line (None if none applies), .key.");
+  g_config_error = new_error(m, "ConfigError", "A scenario parameter is out of range or inconsistent; .parameter names it.");
+  g_input_error = new_error(m, "InputError", "Bad input data: the message names where and what.");
+  py::register_exception_translator(&translate);
+
+  py::list flags;
+  for (const auto& f : rkse::kStatusFlagNames) flags.append(py::make_tuple(f.name, rkse::bits(f.flag)));
+  m.attr("status_flags") = flags;
+
+  // Designs.
+  py::class_<design::KinematicDesign>(m, "KinematicDesign", "SSE/RKSE design (Zheng & Fu 2009, Section V); units um, m/s, s")
+      .def_property_readonly("L", [](const design::KinematicDesign& d) -> Eigen::Vector2d { return d.l; }, "Gain L, eq. (33)")
+      .def_property_readonly("P", [](const design::KinematicDesign& d) -> Eigen::Matrix2d { return d.p; }, "P of eq. (18)")
+      .def_property_readonly("H", [](const design::KinematicDesign& d) -> Eigen::Vector2d { return d.h; }, "Reset direction H, eq. (17)")
+      .def_property_readonly("Ae", [](const design::KinematicDesign& d) -> Eigen::Matrix2d { return d.a_e; }, "A_e = A_r - L C_r")
+      .def_property_readonly("Ae_eigenvalues", [](const design::KinematicDesign& d) { return complex_array(d.ae_eigenvalues); })
+      .def_property_readonly("Phi", [](const design::KinematicDesign& d) -> Eigen::Matrix2d { return d.phi; },
+                             "Error dynamics over h: expm(A_e h) (paper form) or (I - K C) Phi_r (current form)")
+      .def_property_readonly("Gamma", [](const design::KinematicDesign& d) -> Eigen::Matrix2d { return d.gamma; },
+                             "Input matrix, columns (a_m(k-1), y_q): y_q(k-1) in the paper form, y_q(k) in the current form")
+      .def_property_readonly("K", [](const design::KinematicDesign& d) -> Eigen::Vector2d { return d.k; },
+                             "Correction gain of the current form (zero in the paper form)")
+      .def_property_readonly("Phi_eigenvalues", [](const design::KinematicDesign& d) { return complex_array(d.phi_eigenvalues); },
+                             "exp(lambda_i h), both forms")
+      .def_property_readonly("spec", [](const design::KinematicDesign& d) { return spec_dict(d.spec); });
+  const design::KinematicSpec k0;
+  m.def(
+      "design_kinematic",
+      [](double bandwidth_hz, double zeta, double resolution_um, double step_s, double ky, const std::string& direction,
+         double reset_interval_s, const std::string& form, const std::optional<std::string>& transition) {
+        design::KinematicSpec s;
+        s.bandwidth_hz = bandwidth_hz;
+        s.zeta = zeta;
+        s.resolution_um = resolution_um;
+        s.step_s = step_s;
+        s.ky = ky;
+        const auto d = rkse::studies::parse_reset_direction(direction);
+        if (!d)
+          throw py::value_error("reset_direction: '" + direction + "' is not one of " +
+                                join(std::begin(rkse::studies::kResetDirectionNames), std::end(rkse::studies::kResetDirectionNames)));
+        s.direction = *d;
+        s.reset_interval_s = reset_interval_s;
+        s.form = design::parse_form("discrete_form", form);
+        if (transition) s.transition = design::parse_transition("transition_reset", *transition);
+        return design::design_kinematic(s);
+      },
+      py::kw_only(), "bandwidth_hz"_a = k0.bandwidth_hz, "zeta"_a = k0.zeta, "resolution_um"_a = k0.resolution_um,
+      "step_s"_a = k0.step_s, "ky"_a = k0.ky, "reset_direction"_a = rkse::studies::reset_direction_name(k0.direction),
+      "reset_interval_s"_a = k0.reset_interval_s, "discrete_form"_a = design::form_name(k0.form),
+      "transition_reset"_a = py::none(),
+      "The SSE/RKSE design, as `rkse design`: reset_direction paper (eq. 17-18), balanced or position;\n"
+      "discrete_form current (predict, then correct with the newest count) or paper (the continuous\n"
+      "estimator over each period, count held); transition_reset boundary or if_outside (None: the\n"
+      "form's default, design.spec says which).\n"
+      "Raises DesignError (a ValueError) naming the parameter.");
+
+  py::class_<design::KalmanDesign>(m, "KalmanDesign", "Kinematic Kalman filter design (kkf); balanced units um, um/s, um/s^2")
+      .def_readonly("states", &design::KalmanDesign::states)
+      .def_readonly("A", &design::KalmanDesign::a)
+      .def_readonly("Phi", &design::KalmanDesign::phi)
+      .def_readonly("Gamma", &design::KalmanDesign::gamma)
+      .def_readonly("Q", &design::KalmanDesign::q)
+      .def_readonly("R", &design::KalmanDesign::r_um2, "Delta^2 / 12, um^2")
+      .def_readonly("P_prior", &design::KalmanDesign::p_prior, "DARE solution (a priori covariance)")
+      .def_readonly("P_post", &design::KalmanDesign::p_post)
+      .def_readonly("K", &design::KalmanDesign::k, "Steady-state gain")
+      .def_property_readonly("eigenvalues", [](const design::KalmanDesign& d) { return complex_array(d.eigenvalues); },
+                             "of (I - K C) Phi")
+      .def_property_readonly("spec", [](const design::KalmanDesign& d) { return spec_dict(d.spec); });
+  const design::KalmanSpec q0;
+  m.def(
+      "design_kalman",
+      [](double q_a, const std::string& noise_model, bool bias_state, double q_b, double resolution_um, double step_s, double ky,
+         const std::string& mode, double v_std, double b_std) {
+        design::KalmanSpec s;
+        s.accel_noise_psd_m2ps3 = q_a;
+        s.noise_model = choice(design::kAccelNoiseModelNames, "noise_model", noise_model);
+        s.bias_state = bias_state;
+        s.bias_walk_psd_m2ps5 = q_b;
+        s.resolution_um = resolution_um;
+        s.step_s = step_s;
+        s.ky = ky;
+        s.mode = choice(design::kKalmanModeNames, "mode", mode);
+        s.initial_v_std_mps = v_std;
+        s.initial_bias_std_mps2 = b_std;
+        return design::design_kalman(s);
+      },
+      py::kw_only(), "accel_noise_psd_m2ps3"_a = q0.accel_noise_psd_m2ps3,
+      "noise_model"_a = design::choice_name(design::kAccelNoiseModelNames, q0.noise_model), "bias_state"_a = q0.bias_state,
+      "bias_walk_psd_m2ps5"_a = q0.bias_walk_psd_m2ps5, "resolution_um"_a = q0.resolution_um, "step_s"_a = q0.step_s,
+      "ky"_a = q0.ky, "mode"_a = design::choice_name(design::kKalmanModeNames, q0.mode), "initial_v_std_mps"_a = q0.initial_v_std_mps,
+      "initial_bias_std_mps2"_a = q0.initial_bias_std_mps2,
+      "The kkf design from the accelerometer noise density q_a ((m/s^2)^2/Hz): DARE gain, Phi, Q.\n"
+      "mode steady (DARE gain) or time-varying; noise_model held_per_sample or white.");
+
+  py::class_<design::PllDesign>(m, "PllDesign", "Encoder tracking loop (pll) design")
+      .def_readonly("w_rad_s", &design::PllDesign::w_rad_s)
+      .def_readonly("kp_per_s", &design::PllDesign::kp_per_s, "2 w")
+      .def_readonly("ki_per_s2", &design::PllDesign::ki_per_s2, "w^2")
+      .def_readonly("minus3db_hz", &design::PllDesign::minus3db_hz)
+      .def_property_readonly("eigenvalues", [](const design::PllDesign& d) { return complex_array(d.eigenvalues); })
+      .def_property_readonly("spec", [](const design::PllDesign& d) { return spec_dict(d.spec); });
+  const design::PllSpec p0;
+  m.def(
+      "design_pll",
+      [](double bandwidth_hz, double resolution_um, double step_s, double ky) {
+        return design::design_pll({bandwidth_hz, resolution_um, step_s, ky});
+      },
+      py::kw_only(), "bandwidth_hz"_a = p0.bandwidth_hz, "resolution_um"_a = p0.resolution_um, "step_s"_a = p0.step_s,
+      "ky"_a = p0.ky, "The pll design: k_p = 2 w, k_i = w^2, w = 2 pi bandwidth_hz.");
+
+  py::class_<design::DiffDesign>(m, "DiffDesign", "Encoder differentiator (diff) design")
+      .def_readonly("cutoff_rad_s", &design::DiffDesign::cutoff_rad_s)
+      .def_readonly("alpha", &design::DiffDesign::alpha, "exp(-2 pi f_c h)")
+      .def_property_readonly("spec", [](const design::DiffDesign& d) { return spec_dict(d.spec); });
+  const design::DiffSpec f0;
+  m.def(
+      "design_diff",
+      [](double cutoff_hz, double resolution_um, double step_s, double ky) {
+        return design::design_diff({cutoff_hz, resolution_um, step_s, ky});
+      },
+      py::kw_only(), "cutoff_hz"_a = f0.cutoff_hz, "resolution_um"_a = f0.resolution_um, "step_s"_a = f0.step_s, "ky"_a = f0.ky,
+      "The diff design: finite difference through a first-order low-pass of corner cutoff_hz.");
+
+  // Estimators (double core objects). The base class Estimator has the methods.
+  py::class_<Estimator> est(m, "Estimator", "An estimator of the real-time core (double); made by Sse, Rkse, Kkf, Pll or Diff");
+  bind_stepper(est);
+  est.def_property_readonly("name", [](const Estimator& e) { return std::string(e.e.name()); }, "sse, rkse, kkf, pll or diff");
+  using KD = design::KinematicDesign;
+  bind_estimator<Sse, KD>(m, "Sse", "Standard state estimator, eq. (15)-(16)", [](const KD& d) { return AnyEstimator::sse(d.coeffs); });
+  bind_estimator<Rkse, KD>(m, "Rkse", "Reset kinematic state estimator, eq. (17)-(28)",
+                           [](const KD& d) { return AnyEstimator::rkse(d.coeffs); });
+  bind_estimator<Kkf, design::KalmanDesign>(m, "Kkf", "Kinematic Kalman filter (2 states, or 3 with design.spec['bias_state'])",
+                                            [](const design::KalmanDesign& d) { return AnyEstimator::kkf(d.coeffs, d.spec.bias_state); });
+  bind_estimator<Pll, design::PllDesign>(m, "Pll", "Encoder tracking loop (a_m is ignored)",
+                                         [](const design::PllDesign& d) { return AnyEstimator::pll(d.coeffs); });
+  bind_estimator<Diff, design::DiffDesign>(m, "Diff", "Encoder differentiator (a_m is ignored)",
+                                           [](const design::DiffDesign& d) { return AnyEstimator::diff(d.coeffs); });
+
+  const auto g0 = rkse::standard_guard_config<double>();
+  py::class_<Guard> guard(m, "SensorGuard",
+                          "An estimator (a copy of the one given) behind rkse::SensorGuard: encoder glitches, lost counts,\n"
+                          "stuck encoder, accelerometer saturation, dropout and bias (docs/estimators.md). 0 switches a\n"
+                          "check off; the defaults are `rkse replay --guard`'s.");
+  guard.def(py::init([](const Estimator& e, double glitch_um, int reanchor, double stuck_um, double range, int stuck_samples,
+                        double tracker_hz, double bias_tau_s) {
+              rkse::GuardConfig<double> g;
+              g.ky = e.ky;
+              g.delta_um = e.delta_um;
+              g.step_s = e.step_s;
+              g.glitch_threshold_um = glitch_um;
+              g.reanchor_samples = reanchor;
+              g.stuck_travel_um = stuck_um;
+              g.accel_range_mps2 = range;
+              g.accel_stuck_samples = stuck_samples;
+              g.encoder_accel_hz = tracker_hz;
+              g.bias_tau_s = bias_tau_s;
+              for (const auto& [name, x] : {std::pair<const char*, double>{"glitch_threshold_um", glitch_um},
+                                            {"stuck_travel_um", stuck_um}, {"accel_range_mps2", range},
+                                            {"accel_stuck_samples", static_cast<double>(stuck_samples)}, {"encoder_accel_hz", tracker_hz},
+                                            {"bias_tau_s", bias_tau_s}})
+                design::require_nonnegative(name, x);
+              return Guard(rkse::SensorGuard<AnyEstimator, double>(e.e, g), e.ky, e.delta_um, e.step_s);
+            }),
+            "estimator"_a, py::kw_only(), "glitch_threshold_um"_a = g0.glitch_threshold_um, "reanchor_samples"_a = g0.reanchor_samples,
+            "stuck_travel_um"_a = g0.stuck_travel_um, "accel_range_mps2"_a = g0.accel_range_mps2,
+            "accel_stuck_samples"_a = g0.accel_stuck_samples, "encoder_accel_hz"_a = g0.encoder_accel_hz,
+            "bias_tau_s"_a = g0.bias_tau_s);
+  bind_stepper(guard);
+  guard.def_property_readonly("accepted_count", [](const Guard& g) { return g.e.accepted_count(); },
+                              "The count the estimator last used (differs while a glitch is held back)")
+      .def_property_readonly("encoder_accel_mps2", [](const Guard& g) { return g.e.encoder_accel_mps2(); })
+      .def_property_readonly("accel_bias_mps2", [](const Guard& g) { return g.e.accel_bias_mps2(); });
+
+  // Scenarios and the simulator.
+  m.def(
+      "scenario_toml", [](const py::handle& scenario) { return sim::scenario_to_toml(scenario_arg(scenario)); }, "scenario"_a,
+      "Every parameter of a scenario (path or dict) as TOML, defaults filled in; raises ScenarioError.");
+  m.def("simulate", &simulate, "scenario"_a, "seed"_a = py::none(),
+        "Runs a scenario (TOML path or dict of sections, as rkse.load_scenario returns) with its own\n"
+        "controller and returns its trace at the estimator samples as numpy arrays: t_s, y_um, v_mps,\n"
+        "a_mps2, count (int64), y_q_um, a_m_mps2, u_v, d_n, y_ref_um, h_s (period since the previous\n"
+        "sample), faults (uint32 fault bits), and 'run' (a dict: completed, ok, ...). seed replaces\n"
+        "the scenario's [seed] value. The GIL is released while it runs.");
+}

@@ -1,0 +1,31 @@
+# Shared fixtures of the Python tests (ctest python_*, tests/python/CMakeLists.txt): the built
+# command line, the source tree, and a simulated trace of the paper's scenario.
+import os
+import pathlib
+import subprocess
+
+import pytest
+
+SOURCE_DIR = pathlib.Path(os.environ.get("RKSE_SOURCE_DIR", pathlib.Path(__file__).resolve().parents[2]))
+RKSE_CLI = pathlib.Path(os.environ.get("RKSE_CLI", SOURCE_DIR / "build" / "bin" / "rkse"))
+PAPER = SOURCE_DIR / "scenarios" / "paper.toml"
+
+
+def cli(*args, check=True):
+    """Runs the rkse command line; returns the CompletedProcess (text)."""
+    return subprocess.run([str(RKSE_CLI), *map(str, args)], capture_output=True, text=True, check=check)
+
+
+def cli_error(*args):
+    """The one-line message of a command that must fail with exit code 2, without 'rkse: error: '."""
+    p = cli(*args, check=False)
+    assert p.returncode == 2, (p.returncode, p.stderr)
+    line = p.stderr.strip()
+    assert line.startswith("rkse: error: ") and "\n" not in line, line
+    return line[len("rkse: error: "):]
+
+
+@pytest.fixture(scope="session")
+def paper_trace():
+    import rkse
+    return rkse.simulate(PAPER)
