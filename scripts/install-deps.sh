@@ -11,6 +11,8 @@ packages=(
   libcli11-dev            # command line
   nlohmann-json3-dev      # JSON output
   python3 python3-matplotlib python3-numpy  # figures (/usr/bin/python3)
+  python3-dev pybind11-dev python3-pybind11 python3-pytest  # the Python module rkse and its tests
+  clang libclang-rt-dev   # the libFuzzer runs (tests/fuzz): clang++ and libclang_rt.fuzzer (libclang-rt-14-dev)
   valgrind                # callgrind instruction counts
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm  # Cortex-M4F target tests (ctest -L target)
 )
