@@ -39,7 +39,9 @@ int main() {
   } catch (const rkse::design::DesignError& err) {
     if (err.parameter() != "bandwidth_hz") return 5;
   }
+#ifdef RKSE_PACKAGE_VERSION  // the version the build system found (find_package / pkg-config)
   if (std::strcmp(RKSE_VERSION_STRING, RKSE_PACKAGE_VERSION) != 0) return 6;
+#endif
   std::printf("rkse %s: C++ consumer ok\n", RKSE_VERSION_STRING);
   return 0;
 }
