@@ -96,11 +96,13 @@ int reproduce(const ReproduceOptions& o) {
   if (all || o.only == "closed_loop") {
     ClosedLoopConfig c;
     c.base = base;
-    c.threads = o.threads;
-    c.quiet = o.quiet;
+    c.run = run;
+    c.noise_period_s = stored.reading.noise_period_s;  // the one reading: what the variance applies to
+    if (o.seeds > 0) c.seeds = o.seeds;
     if (o.quick) {
-      c.seeds = 1;
-      c.refine_iterations = 5;
+      c.seeds = 2;
+      c.refine_iterations = 3;
+      c.resolution_scan_um = {10, 5, 2.5, 1.2};
     }
     failed += write_closed_loop_outputs(run_closed_loop_study(c), dir, md);
   }

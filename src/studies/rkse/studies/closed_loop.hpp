@@ -4,9 +4,9 @@
 // over 2501 controller samples after the loop has settled. The estimator bandwidth is tuned per
 // (r, payload, experiment) to minimise RMS(e_t): a log grid, then golden-section refinement.
 //
-// One simulation per job; jobs run on a std::thread pool and are gathered in a fixed order, so
-// results do not depend on the thread count. The settings and their reasons are written into the
-// report section (write_closed_loop_outputs).
+// One simulation per job through the studies' one runner (sweep.hpp), gathered in a fixed order, so
+// results do not depend on the thread count; every index pooled over seeds (seeds.hpp), each seed
+// with its own encoder alignment. Compute here, report in closed_loop_report.cpp.
 #pragma once
 #include <cstdint>
 #include <filesystem>
@@ -17,6 +17,8 @@
 
 #include "rkse/design/control.hpp"
 #include "rkse/sim/params.hpp"
+#include "rkse/studies/seeds.hpp"
+#include "rkse/studies/sweep.hpp"
 
 namespace rkse::studies {
 
@@ -54,14 +56,21 @@ struct Problem {
   LoopVariant variant{};
 };
 
-/// Indices of Section VII over the measurement window, pooled over the seeds (RMS: root of the
-/// mean of the seeds' mean squares; max: over all seeds).
+/// Indices of Section VII over the measurement window, pooled over the seeds: RMS as the root of
+/// the mean of the seeds' mean squares (with the spread of the per-seed RMS), max as the mean of
+/// the per-seed maxima (with their spread). Each seed has its own encoder alignment.
 struct Indices {
-  double rms_et_um = 0, max_et_um = 0;  // e_t = y_r - y (true position)
-  double rms_u_v = 0, max_u_v = 0;      // u = u_c + u_d, the applied drive
-  double rms_du_v = 0;                  // u(k) - u(k-1) inside the window
+  Pooled et;                            // e_t = y_r - y (true position, the reference's frame)
+  Pooled u;                             // u = u_c + u_d, the applied drive
+  Pooled du;                            // u(k) - u(k-1) inside the window
   std::int64_t u_limited_samples = 0;   // window samples where |u| hit u_limit_v (all seeds)
   bool ok = true;                       // every run completed (no travel-limit / non-finite u)
+  int seeds = 0;
+  double rms_et_um() const { return et.rms; }
+  double max_et_um() const { return et.max_seeds.mean; }
+  double rms_u_v() const { return u.rms; }
+  double max_u_v() const { return u.max_seeds.mean; }
+  double rms_du_v() const { return du.rms; }
 };
 
 struct Tuned {
@@ -75,71 +84,84 @@ struct TracePoint {
   double t_s, y_r_um, y_um, e_t_um, u_v, u_d_v;
 };
 
+/// How Exp B's position DOB time constant follows the encoder in a resolution-equivalence scan.
+enum class TauRule : std::uint8_t {
+  fixed,           // tau = 1.6 ms at every Delta (Exp B as specified)
+  chatter_capped,  // tau re-tuned (with f_n) among tau_choices, subject to RMS(du) <= Exp B's at Delta0
+  sqrt_rule,       // tau = 1.6 ms sqrt(Delta / Delta0): the same jump of u per count
+};
+
 struct ClosedLoopConfig {
-  sim::Scenario base;                        // plant (Table II friction), encoder 10 um, accelerometer range
+  sim::Scenario base;                        // plant (Table II friction), encoder 10 um, accelerometer
   std::vector<double> r_um{50, 100, 150, 200, 250};
   std::vector<double> payloads_kg{0, 1};     // 1 kg: Delta_m = 1/(3.31 + 1)
   double step_s = 2e-4;                      // T_s
+  double plant_step_s = 10e-6;               // the plant's integration step (the scenario's is 1 us;
+                                             // tests/studies show the indices equal within the seed spread)
   double settle_s = 0.3;                     // simulated before the window opens
   int samples = 2501;                        // controller samples in the window
   LoopVariant variant{};                     // the main table's loop
   double accel_dob_bandwidth_hz = 600;       // Section VII
-  double noise_density_mps2sq_per_hz = 2 * 7.3 * 1e-6;  // the calibrated reading
+  /// Accelerometer noise: the reading's (7.3 (m/s^2)^2 per draw of Reading::noise_period_s) as a
+  /// one-sided density 2 x 7.3 x T_n, drawn once per estimator period (AccelNoiseModel::density).
+  double noise_period_s = 1e-6;
   double bw_min_hz_a = 5, bw_min_hz_b = 100; // search range of f_n (Exp B's optimum is always high)
-  double bw_max_hz = 1000;
+  double bw_max_hz_a = 1000;
+  double bw_max_hz_b = 0;                    // 0: Nyquist of the estimator period, 1 / (2 T)
   int grid_per_decade = 4;                   // coarse log grid
   int refine_iterations = 5;                 // golden-section evaluations on log f_n around the grid's best
-  int seeds = 3;
+  int seeds = 10;                            // each with its own encoder alignment
   std::uint64_t first_seed = 1;
-  // The cost claim: Exp B at r = resolution_r_um with a finer (or coarser) encoder, scanned, then
-  // bisected in log Delta on the first bracket where Exp B crosses Exp A's RMS(e_t) at Delta0.
+  bool random_alignment = true;              // encoder offset uniform in [0, Delta) per seed
+  // The cost claim: Exp B at resolution_r_um over resolution_scan_um, in three ways of setting tau
+  // (TauRule), each averaged over the alignment; the crossing with Exp A's RMS(e_t) at Delta0.
   bool resolution_equivalence = true;
   double resolution_r_um = 50;
-  std::vector<double> resolution_down_um{8, 5, 3, 2, 1, 0.5};
-  std::vector<double> resolution_up_um{12.5, 15, 20, 30};
-  int resolution_bisections = 2;
-  std::size_t resolution_chunk = 2;          // Delta values tuned per batch while scanning
-  // The same with the position DOB's tau re-tuned at each Delta (a finer encoder permits a faster DOB).
-  std::vector<double> retuned_tau_s{0.0016, 0.0011, 0.0008, 0.0006};
+  std::vector<double> resolution_scan_um{15, 10, 7, 5, 3.5, 2.5, 1.7, 1.2, 0.8};
+  std::vector<double> tau_choices_s{0.0016, 0.001, 0.0006, 0.0004};  // chatter_capped
   // Sensitivity of Exp A / B at the first r to the loop choices (estimator rate, noise, sensor filter).
   bool sensitivity = true;
   // Exp A with the estimator in each discrete form (docs/estimators.md) at these amplitudes (no
   // payload); the last, 2 mm at 10 Hz (0.13 m/s, 2.5 cells per 0.2 ms sample), is where the form matters.
   std::vector<double> form_r_um{50, 250, 2000};
-  unsigned threads = 0;                      // 0: hardware concurrency
-  bool quiet = false;
+  RunOptions run;
 };
 
-/// Exp B at one encoder resolution, the best over the DOB taus tried.
+/// Exp B at one encoder resolution in one scan: the tau used and the tuned loop.
 struct Level {
   double resolution_um = 0;
+  double tau_s = 0;
   Tuned best;
-  std::vector<Tuned> all;  // one per tau
+  bool within_cap = true;                    // chatter_capped: RMS(du) <= the cap
+  std::vector<Tuned> all;                    // chatter_capped: one per tau choice
 };
 
 struct ResolutionEquivalence {
-  std::string name;
+  TauRule rule = TauRule::fixed;
+  std::string key, name;
   double r_um = 50;
   double exp_a_resolution_um = 10;
   double target_rms_et_um = 0;               // Exp A's RMS(e_t) at Delta0
-  std::vector<double> taus_s;                // position DOB taus tried at each Delta
-  bool reached = false;                      // Exp B crosses the target within the scan
-  double exp_b_resolution_um = 0;            // NaN unless reached
+  double du_cap_v = 0;                       // chatter_capped: Exp B's RMS(du) at Delta0 with tau 1.6 ms
+  bool reached = false;                      // Exp B reaches the target within the scan
+  double exp_b_resolution_um = 0;            // the largest Delta meeting it (interpolated); NaN unless reached
   double ratio = 0;                          // Delta0 / exp_b_resolution_um (NaN unless reached)
-  double bound_um = 0;                       // not reached: the last Delta tried
-  std::vector<Level> levels;                 // in order of evaluation
+  double bound_um = 0;                       // not reached: the finest Delta tried; reached at the coarsest: it
+  std::vector<Level> levels;                 // coarse to fine
 };
 
 struct ClosedLoopResult {
   ClosedLoopConfig cfg;
   std::vector<Tuned> rows;                   // r-major, then payload, then A, B
   std::vector<TracePoint> trace_a, trace_b;  // Fig. 10: r = first r, no payload, first seed
-  ResolutionEquivalence resolution;          // Exp B as specified (tau = 1.6 ms), f_n re-tuned
-  ResolutionEquivalence resolution_retuned;  // f_n and the DOB's tau re-tuned
+  std::vector<ResolutionEquivalence> equivalence;  // fixed, chatter_capped, sqrt_rule
   std::vector<Tuned> sensitivity;
   std::vector<Tuned> forms;                  // Exp A at form_r_um: paper then current, per r
   double wall_s = 0;
 };
+
+/// The encoder offset of a seed: uniform in [0, Delta) from the seed (0 without random_alignment).
+double encoder_offset_um(const ClosedLoopConfig& cfg, double resolution_um, std::uint64_t seed);
 
 /// Indices of one loop at one estimator bandwidth and seed; optionally its trace over the window.
 Indices simulate_closed_loop(const ClosedLoopConfig& cfg, const Problem& p, double bandwidth_hz, std::uint64_t seed,
@@ -147,9 +169,11 @@ Indices simulate_closed_loop(const ClosedLoopConfig& cfg, const Problem& p, doub
 
 /// The scenario one simulation runs, and the servo design it uses.
 sim::Scenario closed_loop_scenario(const ClosedLoopConfig& cfg, const Problem& p, std::uint64_t seed);
-design::ServoSpec closed_loop_servo_spec(const ClosedLoopConfig& cfg, const Problem& p, double bandwidth_hz);
+design::ServoSpec closed_loop_servo_spec(const ClosedLoopConfig& cfg, const Problem& p, double bandwidth_hz,
+                                         std::uint64_t seed);
 
-/// Bandwidth search for each problem (grid in parallel, then one refinement job per problem).
+/// Bandwidth search for each problem: a log grid (every (problem, point, seed) a job), then
+/// golden-section refinement around each problem's best grid point.
 std::vector<Tuned> tune(const ClosedLoopConfig& cfg, const std::vector<Problem>& problems);
 
 ClosedLoopResult run_closed_loop_study(const ClosedLoopConfig& cfg);
