@@ -164,9 +164,10 @@ sim::Scenario closed_loop_scenario(const ClosedLoopConfig& cfg, const Problem& p
   s.reference.offset_um = 0;
   s.reference.phase_rad = 0;
   s.reference.amplitude2_um = 0;
-  s.loop.step_s = cfg.plant_step_s;
   s.loop.controller_period_s = cfg.step_s;
   s.loop.estimator_period_s = cfg.step_s / p.variant.estimator_ratio;
+  // The plant step: at most plant_step_s, a whole fraction of the estimator period.
+  s.loop.step_s = s.loop.estimator_period_s / std::ceil(s.loop.estimator_period_s / cfg.plant_step_s * (1 - 1e-9));
   s.loop.duration_s = cfg.settle_s + cfg.samples * cfg.step_s;
   s.controller.kind = sim::ControllerKind::none;  // the servo is the controller callback
   sim::AccelerometerParams& a = s.accelerometer;
@@ -181,9 +182,11 @@ sim::Scenario closed_loop_scenario(const ClosedLoopConfig& cfg, const Problem& p
     a.noise_psd_mps2sq_per_hz = density;
     a.noise_period_s = s.loop.estimator_period_s;  // one independent draw per estimator sample
   } else {
+    // The raw draws sampled as they are: each estimator sample gets one draw of the reading's
+    // variance (drawn every plant step: the samples see independent draws either way).
     a.noise_form = sim::NoiseForm::variance_per_sample;
-    a.noise_period_s = std::max(cfg.noise_period_s, cfg.plant_step_s);
-    a.noise_variance_mps2sq = density / (2 * a.noise_period_s);
+    a.noise_period_s = s.loop.step_s;
+    a.noise_variance_mps2sq = cfg.base.accelerometer.white_variance_mps2sq() * p.variant.noise_scale;
   }
   return s;
 }
@@ -214,7 +217,38 @@ Indices simulate_closed_loop(const ClosedLoopConfig& cfg, const Problem& p, doub
   return pool_runs({run_one(cfg, p, bandwidth_hz, seed, trace)});
 }
 
+namespace {
+bool same_problem(const Problem& a, const Problem& b) {
+  const LoopVariant &x = a.variant, &y = b.variant;
+  return a.exp == b.exp && a.r_um == b.r_um && a.payload_kg == b.payload_kg && a.resolution_um == b.resolution_um &&
+         x.estimator_ratio == y.estimator_ratio && x.noise == y.noise && x.accel_filter_order == y.accel_filter_order &&
+         x.accel_bandwidth_hz == y.accel_bandwidth_hz && x.noise_scale == y.noise_scale &&
+         x.position_dob_tau_s == y.position_dob_tau_s && x.friction == y.friction && x.form == y.form;
+}
+std::vector<Tuned> tune_distinct(const ClosedLoopConfig& cfg, const std::vector<Problem>& problems);
+}  // namespace
+
+// Problems that run the same loop (the resolution scans share levels) are tuned once.
 std::vector<Tuned> tune(const ClosedLoopConfig& cfg, const std::vector<Problem>& problems) {
+  std::vector<Problem> distinct;
+  std::vector<std::size_t> which;
+  for (const Problem& p : problems) {
+    std::size_t k = 0;
+    while (k < distinct.size() && !same_problem(distinct[k], p)) ++k;
+    if (k == distinct.size()) distinct.push_back(p);
+    which.push_back(k);
+  }
+  const std::vector<Tuned> t = tune_distinct(cfg, distinct);
+  std::vector<Tuned> out;
+  for (std::size_t i = 0; i < problems.size(); ++i) {
+    out.push_back(t[which[i]]);
+    out.back().problem = problems[i];  // its own name
+  }
+  return out;
+}
+
+namespace {
+std::vector<Tuned> tune_distinct(const ClosedLoopConfig& cfg, const std::vector<Problem>& problems) {
   if (cfg.seeds < 1 || !(cfg.bw_min_hz_a > 0 && cfg.bw_min_hz_b > 0 && cfg.bw_max_hz_a > cfg.bw_min_hz_a))
     throw std::invalid_argument("closed loop: seeds >= 1 and 0 < bw_min_hz_a < bw_max_hz_a, bw_min_hz_b > 0 required");
   std::vector<std::vector<double>> grids;
@@ -261,6 +295,7 @@ std::vector<Tuned> tune(const ClosedLoopConfig& cfg, const std::vector<Problem>&
   });
   return refined;
 }
+}  // namespace
 
 namespace {
 

@@ -160,7 +160,7 @@ TEST(ClosedLoop, EachSeedHasItsOwnEncoderAlignment) {
 }
 
 TEST(ClosedLoop, CoarserPlantStepGivesTheSameIndicesWithinTheSeedSpread) {
-  // The study integrates the plant at 10 us instead of the scenario's 1 us (20 plant steps per
+  // The study integrates the plant at 20 us instead of the scenario's 1 us (10 plant steps per
   // controller period; the friction's stick band is landed on either way). Seed by seed the two
   // can differ: Exp A reads a_m, the mean acceleration of the last plant step, which near a
   // friction reversal (a jump of ~9 m/s^2) depends on the step, and the stick-slip loop is
@@ -169,7 +169,7 @@ TEST(ClosedLoop, CoarserPlantStepGivesTheSameIndicesWithinTheSeedSpread) {
   // seeds. The mean over seeds must agree within the seeds' spread (two standard errors).
   ClosedLoopConfig fine = reduced(), coarse = reduced();
   fine.plant_step_s = 1e-6;
-  coarse.plant_step_s = 10e-6;
+  coarse.plant_step_s = 20e-6;
   for (Experiment e : {Experiment::a, Experiment::b}) {
     Problem p;
     p.exp = e;

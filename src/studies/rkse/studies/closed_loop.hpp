@@ -96,9 +96,10 @@ struct ClosedLoopConfig {
   std::vector<double> r_um{50, 100, 150, 200, 250};
   std::vector<double> payloads_kg{0, 1};     // 1 kg: Delta_m = 1/(3.31 + 1)
   double step_s = 2e-4;                      // T_s
-  double plant_step_s = 10e-6;               // the plant's integration step (the scenario's is 1 us;
+  double plant_step_s = 20e-6;               // the plant's integration step (the scenario's is 1 us;
                                              // tests/studies show the indices equal within the seed spread)
-  double settle_s = 0.3;                     // simulated before the window opens
+  double settle_s = 0.15;                    // simulated before the window opens (13 time constants
+                                             // of the slowest closed-loop pole, 1/88.8 s)
   int samples = 2501;                        // controller samples in the window
   LoopVariant variant{};                     // the main table's loop
   double accel_dob_bandwidth_hz = 600;       // Section VII
