@@ -494,6 +494,25 @@ class KinematicBank : public detail::BankBase<S> {
   /// One sample at each lane's nominal period.
   BankStatus step(Count count, S u) noexcept { return advance(count, u, nominal_, Status::ok); }
 
+  /// KinematicEstimator::saturate_now() on every RKSE lane: the saturation reset (27) now (after
+  /// init(): the first reset at t = 0). The reset clocks are not moved. Once per run: a plain loop.
+  BankStatus saturate_now() noexcept {
+    BankStatus out;
+    if (!initialized_) return out;
+    for (std::size_t i = 0; i < n_; ++i) {
+      if (mode_[i] != ResetMode::reset) continue;
+      const S h = lanes_.half[i], y = lanes_.y[i];
+      const S sat = y > h ? h : (y < -h ? -h : y);
+      const S r = y - sat;
+      if (r == 0) continue;
+      lanes_.y[i] = sat;
+      lanes_.v[i] -= lanes_.h2[i] * r;
+      ++out.saturation_resets;
+      out.flags |= Status::saturation_reset;
+    }
+    return out;
+  }
+
   /// One sample after an arbitrary period h (s). A lane whose nominal period is within 1e-6 of h
   /// steps as at its nominal period; the others get Phi, Gamma (and K) recomputed for h, once
   /// for a run of samples with the same h. step_rejected unless h is finite and positive.

@@ -16,11 +16,7 @@ void ErrorAccumulator::add(double t_s, double e) noexcept {
     ++bad_;
     return;
   }
-  // Kahan-compensated sum of squares: long windows keep full precision.
-  const double y = e * e - comp_;
-  const double t = sum_sq_ + y;
-  comp_ = (t - sum_sq_) - y;
-  sum_sq_ = t;
+  detail::kahan_add_square(sum_sq_, comp_, e);
   const double a = std::fabs(e);
   if (a > max_ || std::isnan(t_max_)) {
     max_ = a;

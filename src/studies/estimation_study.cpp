@@ -1,11 +1,13 @@
 #include "rkse/studies/estimation_study.hpp"
 
 #include <algorithm>
+#include <memory>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 
 #include "rkse/design/kinematic.hpp"
+#include "rkse/estimator_bank.hpp"
 #include "rkse/kinematic_estimator.hpp"
 #include "rkse/sim/simulator.hpp"
 
@@ -98,10 +100,6 @@ std::vector<EstimatorCoeffs<double>> make_bank(const sim::Scenario& s, const std
   return bank;
 }
 
-// Per coefficient set: the RKSE's and the SSE's error over the three windows.
-struct Lane {
-  sim::ErrorAccumulator rms, max, steady;
-};
 struct JobResult {
   std::vector<sim::ErrorStats> rkse_rms, rkse_max, rkse_steady, sse_rms, sse_max, sse_steady;
   sim::ErrorStats q_rms, q_max, q_steady;
@@ -109,56 +107,55 @@ struct JobResult {
   bool ok = true;
 };
 
-JobResult run_job(const sim::Scenario& s, const std::vector<EstimatorCoeffs<double>>& bank, const Reading& reading,
+// Up to 2 x 2 x 128 lanes: RKSE and SSE of each coefficient set (both forms, a 128-point grid).
+using Bank = KinematicBank<double, 512>;
+
+JobResult run_job(const sim::Scenario& s, const std::vector<EstimatorCoeffs<double>>& coeffs, const Reading& reading,
                   const sim::TimeWindow& steady) {
-  const std::size_t n = bank.size();
-  std::vector<KinematicEstimator<double>> rk, ss;
-  rk.reserve(n);
-  ss.reserve(n);
-  for (const auto& c : bank) {
-    rk.emplace_back(c, ResetMode::reset);
-    ss.emplace_back(c, ResetMode::none);
-  }
-  const Lane proto{sim::ErrorAccumulator(reading.rms_window), sim::ErrorAccumulator(reading.max_window),
-                   sim::ErrorAccumulator(steady)};
-  std::vector<Lane> lr(n, proto), ls(n, proto);
-  Lane q = proto;
-  auto add = [](Lane& l, double t, double e) {
-    l.rms.add(t, e);
-    l.max.add(t, e);
-    l.steady.add(t, e);
-  };
+  const std::size_t n = coeffs.size();
+  // Lanes 0..n-1 the RKSE of each coefficient set, n..2n-1 the SSE.
+  auto bank = std::make_unique<Bank>();
+  for (ResetMode m : {ResetMode::reset, ResetMode::none})
+    for (const auto& c : coeffs)
+      if (bank->add(c, m) != Status::ok) throw std::invalid_argument("estimation sweep: more lanes than the bank holds, or bad coefficients");
+  sim::ErrorBank rms(reading.rms_window, 2 * n), mx(reading.max_window, 2 * n), st(steady, 2 * n);
+  sim::ErrorAccumulator q_rms(reading.rms_window), q_max(reading.max_window), q_st(steady);
+  std::vector<double> e(2 * n);
   bool first = true;
   const double delta = s.encoder.resolution_um;
   const sim::RunResult run = sim::Simulator(s).run([&](const sim::Sample& smp) {
-    for (std::size_t i = 0; i < n; ++i) {
-      if (first) {
-        const double off = reading.init_zero ? -count_to_position(smp.count, delta) : 0.0;
-        rk[i].init(smp.count, smp.a_m_mps2, off, 0.0);
-        ss[i].init(smp.count, smp.a_m_mps2, off, 0.0);
-        if (reading.first_reset_at_zero) rk[i].saturate_now();
-      } else {
-        rk[i].step(smp.count, smp.a_m_mps2);
-        ss[i].step(smp.count, smp.a_m_mps2);
-      }
-      add(lr[i], smp.t_s, smp.y_um - rk[i].y_um());
-      add(ls[i], smp.t_s, smp.y_um - ss[i].y_um());
+    if (first) {
+      const double off = reading.init_zero ? -count_to_position(smp.count, delta) : 0.0;
+      bank->init(smp.count, smp.a_m_mps2, off, 0.0);
+      if (reading.first_reset_at_zero) bank->saturate_now();
+      first = false;
+    } else {
+      bank->step(smp.count, smp.a_m_mps2);
     }
-    first = false;
-    add(q, smp.t_s, smp.y_um - smp.y_q_um);
+    // e = y - y_hat with y_hat = count * Delta + offset formed as the scalar objects' y_um() does.
+    const double cd = static_cast<double>(bank->count()) * delta;
+    const double* off = bank->y_offsets_um();
+    for (std::size_t i = 0; i < 2 * n; ++i) e[i] = smp.y_um - (cd + off[i]);
+    rms.add(smp.t_s, e.data());
+    mx.add(smp.t_s, e.data());
+    st.add(smp.t_s, e.data());
+    const double eq = smp.y_um - smp.y_q_um;
+    q_rms.add(smp.t_s, eq);
+    q_max.add(smp.t_s, eq);
+    q_st.add(smp.t_s, eq);
   });
   JobResult r;
   for (std::size_t i = 0; i < n; ++i) {
-    r.rkse_rms.push_back(lr[i].rms.stats());
-    r.rkse_max.push_back(lr[i].max.stats());
-    r.rkse_steady.push_back(lr[i].steady.stats());
-    r.sse_rms.push_back(ls[i].rms.stats());
-    r.sse_max.push_back(ls[i].max.stats());
-    r.sse_steady.push_back(ls[i].steady.stats());
+    r.rkse_rms.push_back(rms.stats(i));
+    r.rkse_max.push_back(mx.stats(i));
+    r.rkse_steady.push_back(st.stats(i));
+    r.sse_rms.push_back(rms.stats(n + i));
+    r.sse_max.push_back(mx.stats(n + i));
+    r.sse_steady.push_back(st.stats(n + i));
   }
-  r.q_rms = q.rms.stats();
-  r.q_max = q.max.stats();
-  r.q_steady = q.steady.stats();
+  r.q_rms = q_rms.stats();
+  r.q_max = q_max.stats();
+  r.q_steady = q_st.stats();
   r.clipped = run.accel_saturated_samples;
   r.ok = run.ok();
   return r;

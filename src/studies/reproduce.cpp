@@ -84,7 +84,7 @@ int reproduce(const ReproduceOptions& o) {
     t.sweep.base = base;
     t.sweep.run = run;
     t.sweep.seeds = o.seeds > 0 ? o.seeds : (o.quick ? 3 : 24);
-    t.sweep.bandwidths_hz = log_grid(5, 800, o.quick ? 16 : 40);
+    t.sweep.bandwidths_hz = log_grid(5, 800, o.quick ? 16 : 24);  // 53 points: 10 % steps
     t.reading = stored;
     t.scenario_name = scen_path;
     t.command = command;

@@ -396,3 +396,37 @@ TEST(KalmanBank, RefusesTimeVaryingAndInvalid) {
 }
 
 }  // namespace
+
+namespace {
+TEST(KinematicBank, SaturateNowIsTheScalarOnesOnEveryRkseLane) {
+  using rkse::KinematicEstimator;
+  rkse::design::KinematicSpec s;
+  s.form = rkse::DiscreteForm::paper;
+  std::vector<rkse::EstimatorCoeffs<double>> cs;
+  for (double f : {10.0, 40.0, 150.0}) {
+    s.bandwidth_hz = f;
+    cs.push_back(rkse::design::design_kinematic(s).coeffs);
+  }
+  rkse::KinematicBank<double, 8> bank;
+  std::vector<KinematicEstimator<double>> ref;
+  for (const auto& c : cs)
+    for (auto m : {rkse::ResetMode::reset, rkse::ResetMode::none}) {
+      bank.add(c, m);
+      ref.emplace_back(c, m);
+    }
+  bank.init(2, 0.5, -9.0, 0.01);
+  for (auto& e : ref) e.init(2, 0.5, -9.0, 0.01);
+  const rkse::BankStatus st = bank.saturate_now();
+  EXPECT_EQ(st.saturation_resets, 3u);
+  for (auto& e : ref) e.saturate_now();
+  for (int k = 0; k < 200; ++k) {  // and the runs stay identical afterwards
+    for (std::size_t i = 0; i < ref.size(); ++i) {
+      ASSERT_EQ(bank.y_um(i), ref[i].y_um()) << i << " " << k;
+      ASSERT_EQ(bank.v_mps(i), ref[i].v_mps()) << i << " " << k;
+    }
+    const rkse::Count c = 2 + (k / 40);
+    bank.step(c, 0.1 * k);
+    for (auto& e : ref) e.step(c, 0.1 * k);
+  }
+}
+}  // namespace

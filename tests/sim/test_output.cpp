@@ -119,3 +119,33 @@ TEST(Output, MetricsJsonIsWrittenAtomically) {
   EXPECT_FALSE(exists(path + ".partial"));
   std::remove(path.c_str());
 }
+
+TEST(ErrorBank, EachLaneEqualsAnErrorAccumulator) {
+  // Many lanes at once, the same metric: bit for bit the accumulator's RMS and max, a lane with a
+  // non-finite error reported as the accumulator does (rms NaN).
+  const TimeWindow w{0.01, 0.05};
+  const std::size_t lanes = 37;
+  ErrorBank bank(w, lanes);
+  std::vector<ErrorAccumulator> acc(lanes, ErrorAccumulator(w));
+  std::vector<double> e(lanes);
+  for (int k = 0; k < 10000; ++k) {
+    const double t = k * 1e-5;
+    for (std::size_t i = 0; i < lanes; ++i) {
+      e[i] = std::sin(0.37 * k + static_cast<double>(i)) * (1 + static_cast<double>(i)) * 1e-3 + 1e-7 * k;
+      if (i == 5 && k == 3000) e[i] = std::nan("");
+    }
+    bank.add(t, e.data());
+    for (std::size_t i = 0; i < lanes; ++i) acc[i].add(t, e[i]);
+  }
+  for (std::size_t i = 0; i < lanes; ++i) {
+    const ErrorStats a = acc[i].stats(), b = bank.stats(i);
+    EXPECT_EQ(a.count, b.count);
+    if (i == 5) {
+      EXPECT_TRUE(std::isnan(b.rms));
+      EXPECT_GT(b.nonfinite, 0u);
+    } else {
+      EXPECT_EQ(a.rms, b.rms) << i;
+    }
+    EXPECT_EQ(a.max_abs, b.max_abs) << i;
+  }
+}

@@ -2,6 +2,7 @@
 // no half-written file looks complete) and summary metrics (RMS and max|e| over a time window)
 // as JSON. error_stats / ErrorAccumulator is the project's one metric function.
 #pragma once
+#include <cmath>
 #include <cstddef>
 #include <cstdio>
 #include <initializer_list>
@@ -30,6 +31,17 @@ struct ErrorStats {
   std::size_t nonfinite = 0;    // non-finite errors seen in the window
 };
 
+namespace detail {
+/// The metric's sum of squares, Kahan-compensated (long windows keep full precision): one place
+/// for ErrorAccumulator and ErrorBank.
+inline void kahan_add_square(double& sum_sq, double& comp, double e) noexcept {
+  const double y = e * e - comp;
+  const double t = sum_sq + y;
+  comp = (t - sum_sq) - y;
+  sum_sq = t;
+}
+}  // namespace detail
+
 /// Streaming form of the metric: add (t, e) in any order, read stats() at any time.
 class ErrorAccumulator {
  public:
@@ -42,6 +54,47 @@ class ErrorAccumulator {
   TimeWindow w_;
   std::size_t n_ = 0, bad_ = 0;
   double sum_sq_ = 0, comp_ = 0, max_ = 0, t_max_ = std::numeric_limits<double>::quiet_NaN();
+};
+
+/// The same metric for many errors sampled together (one per lane: the estimators of a bank on
+/// one run), over one window; add() is one loop over the lanes. stats(i) equals what an
+/// ErrorAccumulator fed lane i's errors gives (t_max_s excepted: not tracked, NaN).
+class ErrorBank {
+ public:
+  ErrorBank(TimeWindow w, std::size_t lanes) : w_(w), ss_(lanes, 0.0), comp_(lanes, 0.0), max_(lanes, 0.0) {}
+  /// e[0 .. lanes) at time t. Branch-free over the lanes (vectorised): a non-finite e makes its
+  /// lane's sum non-finite, which stats() reports as ErrorAccumulator does (rms NaN).
+  void add(double t_s, const double* e) noexcept {
+    if (!w_.contains(t_s)) return;
+    ++n_;
+    double* ss = ss_.data();
+    double* comp = comp_.data();
+    double* mx = max_.data();
+    const std::size_t n = ss_.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      detail::kahan_add_square(ss[i], comp[i], e[i]);
+      const double a = std::fabs(e[i]);
+      mx[i] = a > mx[i] ? a : mx[i];
+    }
+  }
+  ErrorStats stats(std::size_t i) const noexcept {
+    ErrorStats s;
+    s.count = n_;
+    s.max_abs = max_[i];
+    if (!std::isfinite(ss_[i]) || !std::isfinite(comp_[i])) {
+      s.nonfinite = 1;  // at least one
+      s.rms = std::numeric_limits<double>::quiet_NaN();
+    } else {
+      s.rms = n_ > 0 ? std::sqrt(ss_[i] / static_cast<double>(n_)) : 0.0;
+    }
+    return s;
+  }
+  std::size_t lanes() const noexcept { return ss_.size(); }
+
+ private:
+  TimeWindow w_;
+  std::size_t n_ = 0;
+  std::vector<double> ss_, comp_, max_;
 };
 
 /// RMS and max|e| of e over the samples whose t lies in w (t and e of equal length, else
