@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <filesystem>
+#include <memory>
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
@@ -13,6 +14,8 @@
 #include "rkse/design/kinematic.hpp"
 #include "rkse/design/names.hpp"
 #include "rkse/diff_estimator.hpp"
+#include "rkse/estimator_bank.hpp"
+#include "rkse/estimators/registry.hpp"
 #include "rkse/io/atomic_file.hpp"
 #include "rkse/io/format.hpp"
 #include "rkse/kalman_estimator.hpp"
@@ -94,13 +97,15 @@ struct Candidate {
   json tuning;
 };
 
-// Every grid point of every real-time estimator for one scenario, stepped by one simulation.
+// Every grid point of every real-time estimator for one scenario, stepped by one simulation: the
+// kinematic ones in one KinematicBank, the steady-state Kalman filters in one KalmanBank, the
+// rest (time-varying Kalman, pll, diff) as objects.
 struct Bank {
-  std::vector<Candidate> cand;  // kin, then kkf, then pll, then diff (the order of the vectors below)
+  std::vector<Candidate> cand;  // kin, then kkf (steady, then time-varying), then pll, then diff
   std::vector<EstimatorCoeffs<double>> kin_c;
   std::vector<ResetMode> kin_mode;
-  std::vector<KalmanCoeffs<double>> kkf_c;
-  std::vector<KalmanGainMode> kkf_mode;
+  std::vector<KalmanCoeffs<double>> kkf_c;     // steady-state gain: the KalmanBank's lanes
+  std::vector<KalmanCoeffs<double>> kkf_tv_c;  // time-varying gain
   std::vector<PllCoeffs<double>> pll_c;
   std::vector<DiffCoeffs<double>> diff_c;
   design::KalmanDesign true_kalman;  // the true noise model (for pf)
@@ -120,30 +125,18 @@ design::AccelNoiseModel noise_model(const sim::Scenario& s) {
 
 json grid_json(const std::vector<double>& g) { return {{"min", g.front()}, {"max", g.back()}, {"points", g.size()}}; }
 
+const char* direction_name(design::ResetDirection d) {
+  return d == design::ResetDirection::balanced_lyapunov ? "balanced_lyapunov"
+         : d == design::ResetDirection::position_only  ? "position_only"
+                                                        : "paper_lyapunov";
+}
+
 Bank make_bank(const ComparisonConfig& cfg, const sim::Scenario& s) {
   Bank b;
   const double h = s.loop.estimator_period_s, delta = s.encoder.resolution_um;
-  struct Kin {
-    const char* name;
-    ResetMode mode;
-    design::ResetDirection dir;
-    const char* dir_name;
-    DiscreteForm form;
-    std::optional<TransitionRule> transition;
-  };
-  using DF = DiscreteForm;
-  const std::optional<TransitionRule> by_form;  // the form's default
   const double T = reset_interval(h);
-  for (const Kin& k :
-       {Kin{"sse", ResetMode::none, design::ResetDirection::paper_lyapunov, "none", DF::paper, by_form},
-        Kin{"sse_current", ResetMode::none, design::ResetDirection::paper_lyapunov, "none", DF::current, by_form},
-        Kin{"rkse", ResetMode::reset, design::ResetDirection::paper_lyapunov, "paper_lyapunov", DF::paper, by_form},
-        Kin{"rkse_current", ResetMode::reset, design::ResetDirection::paper_lyapunov, "paper_lyapunov", DF::current, by_form},
-        Kin{"rkse_current_boundary", ResetMode::reset, design::ResetDirection::paper_lyapunov, "paper_lyapunov", DF::current,
-            TransitionRule::boundary},
-        Kin{"rkse_balanced", ResetMode::reset, design::ResetDirection::balanced_lyapunov, "balanced_lyapunov", DF::paper, by_form},
-        Kin{"rkse_balanced_current", ResetMode::reset, design::ResetDirection::balanced_lyapunov, "balanced_lyapunov",
-            DF::current, by_form}}) {
+  for (const estimators::Kind& k : estimators::kinds()) {
+    if (k.family != estimators::Family::kinematic) continue;
     for (double bw : cfg.bandwidths_hz) {
       design::KinematicSpec spec;
       spec.bandwidth_hz = bw;
@@ -151,18 +144,15 @@ Bank make_bank(const ComparisonConfig& cfg, const sim::Scenario& s) {
       spec.resolution_um = delta;
       spec.step_s = h;
       spec.reset_interval_s = T;
-      spec.direction = k.dir;
-      spec.form = k.form;
-      spec.transition = k.transition;
-      const design::KinematicDesign d = design::design_kinematic(spec);
+      const design::KinematicDesign d = design::design_kinematic(estimators::kinematic_spec(k, spec));
       b.kin_c.push_back(d.coeffs);
       b.kin_mode.push_back(k.mode);
       json t = {{"bandwidth_hz", bw}, {"zeta", s.estimator.zeta}, {"grid_hz", grid_json(cfg.bandwidths_hz)}};
-      if (k.form == DF::current) t["discrete_form"] = "current";  // (absent: the paper's form)
+      if (k.form == DiscreteForm::current) t["discrete_form"] = "current";  // (absent: the paper's form)
       if (k.mode == ResetMode::reset) {
-        t["reset_direction"] = k.dir_name;
+        t["reset_direction"] = direction_name(k.direction);
         t["reset_interval_s"] = T;
-        if (k.form == DF::current) t["transition_reset"] = design::transition_name(*d.spec.transition);
+        if (k.form == DiscreteForm::current) t["transition_reset"] = design::transition_name(*d.spec.transition);
       }
       b.cand.push_back({k.name, bw, t});
     }
@@ -180,8 +170,7 @@ Bank make_bank(const ComparisonConfig& cfg, const sim::Scenario& s) {
     for (double ratio : cfg.kkf_noise_ratios) {
       ks.accel_noise_psd_m2ps3 = ratio * b.q_true;
       ks.mode = mode;
-      b.kkf_c.push_back(design::design_kalman(ks).coeffs);
-      b.kkf_mode.push_back(mode);
+      (mode == KalmanGainMode::steady_state ? b.kkf_c : b.kkf_tv_c).push_back(design::design_kalman(ks).coeffs);
       b.cand.push_back({mode == KalmanGainMode::steady_state ? "kkf" : "kkf_tv", ratio,
                         {{"accel_noise_psd_m2ps3", ks.accel_noise_psd_m2ps3},
                          {"ratio_to_true", ratio},
@@ -227,61 +216,84 @@ struct JobOut {
   bool ok = true;
 };
 
-// Steps every estimator of `v` with the sample and adds its errors to acc[offset + i].
-template <class E>
-void drive(std::vector<E>& v, const sim::Sample& smp, bool first, bool in_window, std::vector<sim::ErrorAccumulator>& ay,
-           std::vector<sim::ErrorAccumulator>& av, std::size_t offset) {
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    E& e = v[i];
-    if (first) e.init(smp.count, smp.a_m_mps2);  // [y_q(0); 0]
-    else e.step(smp.count, smp.a_m_mps2);
-    if (in_window) {
-      ay[offset + i].add(smp.t_s, smp.y_um - e.y_um());
-      av[offset + i].add(smp.t_s, smp.v_mps - static_cast<double>(e.v_mps()));
-    }
-  }
-}
-
 Stats to_stats(const sim::ErrorAccumulator& y, const sim::ErrorAccumulator& v) {
   const sim::ErrorStats sy = y.stats(), sv = v.stats();
   return {sy.rms * sy.rms, sy.max_abs, sv.rms * sv.rms};
 }
 
 JobOut run_bank_job(const sim::Scenario& s, const Bank& b, const sim::TimeWindow& w) {
-  std::vector<KinematicEstimator<double>> kin;
-  for (std::size_t i = 0; i < b.kin_c.size(); ++i) kin.emplace_back(b.kin_c[i], b.kin_mode[i]);
-  std::vector<Kkf<double>> kkf;
-  for (const auto& c : b.kkf_c) kkf.emplace_back(c);
+  auto kin = std::make_unique<KinematicBank<double, 1024>>();
+  for (std::size_t i = 0; i < b.kin_c.size(); ++i)
+    if (kin->add(b.kin_c[i], b.kin_mode[i]) != Status::ok) throw std::invalid_argument("estimator comparison: kinematic bank full or refused");
+  auto kkf = std::make_unique<KalmanBank<double, 128>>();
+  for (const auto& c : b.kkf_c)
+    if (kkf->add(c) != Status::ok) throw std::invalid_argument("estimator comparison: Kalman bank full or refused");
+  std::vector<Kkf<double>> kkf_tv;
+  for (const auto& c : b.kkf_tv_c) kkf_tv.emplace_back(c);
   std::vector<PllEstimator<double>> pll;
   for (const auto& c : b.pll_c) pll.emplace_back(c);
   std::vector<DiffEstimator<double>> diff;
   for (const auto& c : b.diff_c) diff.emplace_back(c);
-  const std::size_t n = b.cand.size();
-  std::vector<sim::ErrorAccumulator> ay(n, sim::ErrorAccumulator(w)), av = ay;
+  const std::size_t n = b.cand.size(), nk = b.kin_c.size(), nq = b.kkf_c.size();
+  sim::ErrorBank ay(w, n), av(w, n);
+  std::vector<double> ey(n), ev(n);
   sim::ErrorAccumulator qy(w), qv(w);
   double max_v = 0;
   bool first = true;
+  const double delta = s.encoder.resolution_um;
   const sim::Simulator simulator(s);
   const sim::RunResult run = simulator.run([&](const sim::Sample& smp) {
-    const bool in = w.contains(smp.t_s);
-    std::size_t off = 0;
-    drive(kin, smp, first, in, ay, av, off);
-    off += kin.size();
-    drive(kkf, smp, first, in, ay, av, off);
-    off += kkf.size();
-    drive(pll, smp, first, in, ay, av, off);
-    off += pll.size();
-    drive(diff, smp, first, in, ay, av, off);
-    first = false;
-    if (in) {
-      qy.add(smp.t_s, smp.y_um - smp.y_q_um);
-      max_v = std::max(max_v, std::fabs(smp.v_mps));
+    if (first) {  // [y_q(0); 0]
+      kin->init(smp.count, smp.a_m_mps2);
+      kkf->init(smp.count, smp.a_m_mps2);
+    } else {
+      kin->step(smp.count, smp.a_m_mps2);
+      kkf->step(smp.count, smp.a_m_mps2);
     }
+    auto step_all = [&](auto& v) {
+      for (auto& e : v) {
+        if (first) e.init(smp.count, smp.a_m_mps2);
+        else e.step(smp.count, smp.a_m_mps2);
+      }
+    };
+    step_all(kkf_tv);
+    step_all(pll);
+    step_all(diff);
+    first = false;
+    if (!w.contains(smp.t_s)) return;
+    // e = y - y_hat, y_hat = count * Delta + offset as the objects' y_um() forms it.
+    std::size_t j = 0;
+    const double ck = static_cast<double>(kin->count()) * delta, cq = static_cast<double>(kkf->count()) * delta;
+    for (std::size_t i = 0; i < nk; ++i, ++j) {
+      ey[j] = smp.y_um - (ck + kin->y_offsets_um()[i]);
+      ev[j] = smp.v_mps - kin->velocities_mps()[i];
+    }
+    for (std::size_t i = 0; i < nq; ++i, ++j) {
+      ey[j] = smp.y_um - (cq + kkf->y_offset_um(i));
+      ev[j] = smp.v_mps - static_cast<double>(kkf->v_mps(i));
+    }
+    auto errors_of = [&](const auto& v) {
+      for (const auto& e : v) {
+        ey[j] = smp.y_um - e.y_um();
+        ev[j] = smp.v_mps - static_cast<double>(e.v_mps());
+        ++j;
+      }
+    };
+    errors_of(kkf_tv);
+    errors_of(pll);
+    errors_of(diff);
+    ay.add(smp.t_s, ey.data());
+    av.add(smp.t_s, ev.data());
+    qy.add(smp.t_s, smp.y_um - smp.y_q_um);
+    max_v = std::max(max_v, std::fabs(smp.v_mps));
   });
   JobOut out;
-  out.max_speed_mps = max_v;
-  for (std::size_t i = 0; i < n; ++i) out.est.push_back(to_stats(ay[i], av[i]));
+  for (std::size_t i = 0; i < n; ++i) {
+    const sim::ErrorStats sy = ay.stats(i), sv = av.stats(i);
+    out.est.push_back({sy.rms * sy.rms, sy.max_abs, sv.rms * sv.rms});
+  }
   out.quantizer = to_stats(qy, qv);
+  out.max_speed_mps = max_v;
   out.ok = run.ok();
   return out;
 }
