@@ -19,7 +19,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr std::uint64_t kAlignmentSalt = 0xa11917e5ull;  // the offset's stream: seed ^ this
 constexpr double kTauPaper = 0.0016;                      // Section VII: tau of eq. (51)
 
 // One run's metrics (the project's one metric, sim::ErrorAccumulator); pooled by pool_runs.
@@ -142,9 +141,7 @@ void refine(const ClosedLoopConfig& cfg, Tuned& t, double lo, double hi) {
 }  // namespace
 
 double encoder_offset_um(const ClosedLoopConfig& cfg, double resolution_um, std::uint64_t seed) {
-  if (!cfg.random_alignment) return 0.0;
-  sim::Xoshiro256ss rng(seed ^ kAlignmentSalt);
-  return resolution_um * rng.uniform();
+  return cfg.random_alignment ? alignment_offset_um(seed, resolution_um) : 0.0;
 }
 
 sim::Scenario closed_loop_scenario(const ClosedLoopConfig& cfg, const Problem& p, std::uint64_t seed) {

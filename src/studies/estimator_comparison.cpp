@@ -36,18 +36,16 @@ namespace {
 
 constexpr double kResetIntervalS = 50e-6;  // Section V.C: saturation resets every 50 us
 constexpr std::uint64_t kPfSeedOffset = 0x5eed0000;  // pf generator seed = noise seed + this
+constexpr std::uint64_t kReportSeedOffset = 1000;     // report seeds: first_seed + this + k
 
 // The calibrated reading of docs/reproduction.md ("The reading"), with the estimators started at
 // [y_q(0); 0] and the metrics over the steady-state window.
+// The study's reading with the comparison's own start and windows: every estimator from
+// [y_q(0); 0], scored after the start-up transient.
 Reading comparison_reading(const ComparisonConfig& cfg) {
-  Reading r;
-  r.noise_period_s = 1e-6;
-  r.accel_clip = true;
-  r.estimator_period_s = 1e-6;
-  r.accel_filter_order = 0;
-  r.pid_bandwidth_hz = 100;
-  r.pid_period_s = 50e-6;
+  Reading r = cfg.reading;
   r.init_zero = false;
+  r.first_reset_at_zero = false;  // (a reset at t = 0 does nothing from y_q(0))
   r.rms_window = cfg.window;
   r.max_window = cfg.window;
   return r;
@@ -167,7 +165,7 @@ Bank make_bank(const ComparisonConfig& cfg, const sim::Scenario& s) {
   std::vector<KalmanGainMode> modes{KalmanGainMode::steady_state};
   if (cfg.kkf_time_varying) modes.push_back(KalmanGainMode::time_varying);
   for (KalmanGainMode mode : modes)
-    for (double ratio : cfg.kkf_noise_ratios) {
+    for (double ratio : mode == KalmanGainMode::steady_state ? cfg.kkf_noise_ratios : cfg.kkf_tv_noise_ratios) {
       ks.accel_noise_psd_m2ps3 = ratio * b.q_true;
       ks.mode = mode;
       (mode == KalmanGainMode::steady_state ? b.kkf_c : b.kkf_tv_c).push_back(design::design_kalman(ks).coeffs);
@@ -375,7 +373,21 @@ ComparisonConfig default_comparison_config() {
   c.pll_bandwidths_hz = log_grid(3, 3000, 8);
   c.diff_cutoffs_hz = log_grid(3, 3000, 8);
   c.kkf_noise_ratios = log_grid(1e-6, 1e4, 3);  // up to 1e4: a fast vibration at 4 kHz wants > 1e2
+  // The time-varying filter (a scalar object: ~2.5x the steady-state step) on a grid a third as
+  // dense: its gain reaches the steady state within milliseconds, so it lands where kkf does.
+  c.kkf_tv_noise_ratios = log_grid(1e-6, 1e4, 1);
   return c;
+}
+
+Reading default_reading() {
+  Reading r;
+  r.noise_period_s = 1e-6;
+  r.accel_clip = true;
+  r.estimator_period_s = 1e-6;
+  r.accel_filter_order = 0;
+  r.pid_bandwidth_hz = 100;
+  r.pid_period_s = 50e-6;
+  return r;
 }
 
 std::vector<std::string> default_scenarios() {
@@ -389,6 +401,8 @@ std::vector<std::string> default_scenarios() {
     for (const std::string& r : rates) v.push_back(std::string(b) + "@" + r);
   return v;
 }
+
+std::uint64_t report_seed(const ComparisonConfig& cfg, int k) { return cfg.first_seed + kReportSeedOffset + static_cast<std::uint64_t>(k); }
 
 sim::TimeWindow scenario_window(const ComparisonConfig& cfg, const std::string& name) {
   return real_rate_only(split_rate(name).first) ? sim::TimeWindow{0.1, 0.5} : cfg.window;
@@ -467,6 +481,8 @@ sim::Scenario comparison_scenario(const ComparisonConfig& cfg, const std::string
     s.accelerometer.noise_variance_mps2sq = density / h;
   }
   s.loop.duration_s = w.end_s + s.loop.estimator_period_s;  // its last sample is simulated
+  // Each seed its own encoder alignment (where a reversal falls in its cell).
+  s.encoder.offset_um = cfg.random_alignment ? alignment_offset_um(seed, s.encoder.resolution_um) : 0.0;
   return s;
 }
 
@@ -477,68 +493,48 @@ ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
   if (cfg.pll_bandwidths_hz.empty()) cfg.pll_bandwidths_hz = def.pll_bandwidths_hz;
   if (cfg.diff_cutoffs_hz.empty()) cfg.diff_cutoffs_hz = def.diff_cutoffs_hz;
   if (cfg.kkf_noise_ratios.empty()) cfg.kkf_noise_ratios = def.kkf_noise_ratios;
-  if (cfg.scenarios.empty() || cfg.seeds < 1 || cfg.pf_seeds < 0 || cfg.pf_seeds > cfg.seeds)
-    throw std::invalid_argument("estimator comparison: need scenarios, seeds >= 1 and 0 <= pf_seeds <= seeds");
+  if (cfg.kkf_tv_noise_ratios.empty()) cfg.kkf_tv_noise_ratios = def.kkf_tv_noise_ratios;
+  if (cfg.scenarios.empty() || cfg.seeds < 1 || cfg.tuning_seeds < 1 || cfg.pf_seeds < 0 || cfg.pf_seeds > cfg.seeds)
+    throw std::invalid_argument("estimator comparison: need scenarios, seeds >= 1, tuning_seeds >= 1 and 0 <= pf_seeds <= seeds");
   if (!(cfg.window.end_s > cfg.window.begin_s && cfg.window.begin_s >= 0 && std::isfinite(cfg.window.end_s)))
     throw std::invalid_argument("estimator comparison: the window must be finite with end > begin >= 0");
   if (!(cfg.pf_warm_up_s >= 0 && std::isfinite(cfg.pf_warm_up_s)))
     throw std::invalid_argument("estimator comparison: pf_warm_up_s must be finite and >= 0");
-  for (std::int64_t n : cfg.pf_particles)
-    if (n < 1) throw std::invalid_argument("estimator comparison: pf particle counts must be >= 1");
-  if (cfg.pf_seeds == 0) cfg.pf_particles.clear();
+  if (cfg.pf_particles < 1) throw std::invalid_argument("estimator comparison: pf_particles must be >= 1");
 
-  const std::size_t n_sc = cfg.scenarios.size(), n_seed = static_cast<std::size_t>(cfg.seeds);
-  const std::size_t n_pf = cfg.pf_particles.size(), n_pf_seed = static_cast<std::size_t>(cfg.pf_seeds);
+  const std::size_t n_sc = cfg.scenarios.size(), n_tune = static_cast<std::size_t>(cfg.tuning_seeds),
+                    n_rep = static_cast<std::size_t>(cfg.seeds), n_pf_seed = static_cast<std::size_t>(cfg.pf_seeds);
+  const bool pf_on = n_pf_seed > 0;
   std::vector<Bank> banks;
   for (const std::string& name : cfg.scenarios) banks.push_back(make_bank(cfg, comparison_scenario(cfg, name, cfg.first_seed)));
 
-  // Jobs: pf first (the longest, largest particle count first), then the banks.
+  // Jobs: pf first (the longest), then the banks on the tuning seeds and on the report seeds.
+  // Seeds: tuning first_seed + k, report first_seed + kReportSeedOffset + k (the pf's are the
+  // report seeds').
   struct Job {
-    std::size_t sc, seed, pf;  // pf == n_pf: bank job
+    std::size_t sc;
+    std::uint64_t seed;
+    bool pf;
   };
   std::vector<Job> jobs;
-  std::vector<std::size_t> pf_order(n_pf);
-  for (std::size_t i = 0; i < n_pf; ++i) pf_order[i] = i;
-  std::stable_sort(pf_order.begin(), pf_order.end(),
-                   [&](std::size_t a, std::size_t b) { return cfg.pf_particles[a] > cfg.pf_particles[b]; });
-  for (std::size_t p : pf_order)
+  auto report_seed_k = [&](std::size_t k) { return report_seed(cfg, static_cast<int>(k)); };
+  if (pf_on)
     for (std::size_t sc = 0; sc < n_sc; ++sc)
-      for (std::size_t k = 0; k < n_pf_seed; ++k) jobs.push_back({sc, k, p});
-  for (std::size_t sc = 0; sc < n_sc; ++sc)
-    for (std::size_t k = 0; k < n_seed; ++k) jobs.push_back({sc, k, n_pf});
-
-  std::vector<JobOut> out(jobs.size());
-  std::vector<std::string> errors(jobs.size());
-  std::atomic<std::size_t> next{0};
-  Progress progress("estimator comparison", static_cast<std::int64_t>(jobs.size()), cfg.quiet);
-  auto worker = [&] {
-    for (std::size_t j = next++; j < jobs.size(); j = next++) {
-      const Job& job = jobs[j];
-      try {
-        const sim::Scenario s = comparison_scenario(cfg, cfg.scenarios[job.sc], cfg.first_seed + job.seed);
-        const sim::TimeWindow w = scenario_window(cfg, cfg.scenarios[job.sc]);
-        out[j] = job.pf == n_pf ? run_bank_job(s, banks[job.sc], w)
-                                : run_pf_job(s, banks[job.sc], cfg.pf_particles[job.pf], w, cfg.pf_warm_up_s);
-      } catch (const std::exception& e) {
-        errors[j] = e.what();
-      }
-      progress.tick();
-    }
-  };
-  unsigned threads = cfg.threads ? cfg.threads : std::max(1u, std::thread::hardware_concurrency());
-  threads = static_cast<unsigned>(std::min<std::size_t>(threads, jobs.size()));
-  std::vector<std::thread> pool_threads;
-  for (unsigned t = 1; t < threads; ++t) pool_threads.emplace_back(worker);
-  worker();
-  for (auto& t : pool_threads) t.join();
-  for (const std::string& e : errors)
-    if (!e.empty()) throw std::runtime_error(e);
-
-  // Gather in a fixed order: job index -> (scenario, seed, pf).
-  auto find_job = [&](std::size_t sc, std::size_t seed, std::size_t p) -> const JobOut& {
-    for (std::size_t j = 0; j < jobs.size(); ++j)
-      if (jobs[j].sc == sc && jobs[j].seed == seed && jobs[j].pf == p) return out[j];
-    throw std::logic_error("estimator comparison: job not found");
+      for (std::size_t k = 0; k < n_pf_seed; ++k) jobs.push_back({sc, report_seed_k(k), true});
+  const std::size_t first_bank = jobs.size();
+  for (std::size_t sc = 0; sc < n_sc; ++sc) {
+    for (std::size_t k = 0; k < n_tune; ++k) jobs.push_back({sc, cfg.first_seed + k, false});
+    for (std::size_t k = 0; k < n_rep; ++k) jobs.push_back({sc, report_seed_k(k), false});
+  }
+  const std::vector<JobOut> out = run_jobs(jobs.size(), RunOptions{cfg.threads, cfg.quiet}, "estimator comparison", [&](std::size_t j) {
+    const Job& job = jobs[j];
+    const sim::Scenario s = comparison_scenario(cfg, cfg.scenarios[job.sc], job.seed);
+    const sim::TimeWindow w = scenario_window(cfg, cfg.scenarios[job.sc]);
+    return job.pf ? run_pf_job(s, banks[job.sc], cfg.pf_particles, w, cfg.pf_warm_up_s) : run_bank_job(s, banks[job.sc], w);
+  });
+  auto pf_job = [&](std::size_t sc, std::size_t k) -> const JobOut& { return out[sc * n_pf_seed + k]; };
+  auto bank_job = [&](std::size_t sc, std::size_t k, bool tuning) -> const JobOut& {
+    return out[first_bank + sc * (n_tune + n_rep) + (tuning ? k : n_tune + k)];
   };
 
   ComparisonResult res;
@@ -549,15 +545,19 @@ ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
     ScenarioSummary sum;
     sum.name = cfg.scenarios[sc];
     double q_ms = 0;
-    std::vector<const JobOut*> bank_jobs;
-    for (std::size_t k = 0; k < n_seed; ++k) {
-      bank_jobs.push_back(&find_job(sc, k, n_pf));
-      q_ms += bank_jobs.back()->quantizer.ms_y;
-      sum.quantizer_max_um = std::max(sum.quantizer_max_um, bank_jobs.back()->quantizer.max_y);
-      sum.max_speed_mps = std::max(sum.max_speed_mps, bank_jobs.back()->max_speed_mps);
-      sum.runs_ok = sum.runs_ok && bank_jobs.back()->ok;
+    std::vector<const JobOut*> tune_jobs, rep_jobs;
+    for (std::size_t k = 0; k < n_tune; ++k) tune_jobs.push_back(&bank_job(sc, k, true));
+    for (std::size_t k = 0; k < n_rep; ++k) {
+      rep_jobs.push_back(&bank_job(sc, k, false));
+      q_ms += rep_jobs.back()->quantizer.ms_y;
+      sum.quantizer_max_um = std::max(sum.quantizer_max_um, rep_jobs.back()->quantizer.max_y);
     }
-    sum.quantizer_rms_um = std::sqrt(q_ms / static_cast<double>(n_seed));
+    for (const JobOut* j : tune_jobs) sum.runs_ok = sum.runs_ok && j->ok;
+    for (const JobOut* j : rep_jobs) {
+      sum.max_speed_mps = std::max(sum.max_speed_mps, j->max_speed_mps);
+      sum.runs_ok = sum.runs_ok && j->ok;
+    }
+    sum.quantizer_rms_um = std::sqrt(q_ms / static_cast<double>(n_rep));
     sum.max_counts_per_sample = sum.max_speed_mps * 1e6 /* um per m */ * s0.loop.estimator_period_s / s0.encoder.resolution_um;
     const sim::TimeWindow win = scenario_window(cfg, sum.name);
     sum.description = {{"resolution_um", s0.encoder.resolution_um},
@@ -582,10 +582,11 @@ ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
       for (std::size_t i = 0; i < b.cand.size(); ++i)
         if (b.cand[i].estimator == name) idx.push_back(i);
       if (idx.empty()) continue;
+      // Chosen on the tuning seeds, reported on the report seeds.
       std::vector<ComparisonRow> pooled;
       for (std::size_t i : idx) {
         std::vector<const Stats*> ps;
-        for (const JobOut* j : bank_jobs) ps.push_back(&j->est[i]);
+        for (const JobOut* j : tune_jobs) ps.push_back(&j->est[i]);
         pooled.push_back(pool(ps));
       }
       // diff's position is y_q whatever the corner: choose the corner by the velocity RMS.
@@ -595,41 +596,32 @@ ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
         const double a = by_v ? pooled[k].rms_v_mps : pooled[k].rms_um, bb = by_v ? pooled[best].rms_v_mps : pooled[best].rms_um;
         if (a < bb) best = k;
       }
-      ComparisonRow row = pooled[best];
+      std::vector<const Stats*> ps;
+      for (const JobOut* j : rep_jobs) ps.push_back(&j->est[idx[best]]);
+      ComparisonRow row = pool(ps);
+      row.rms_um_tuning = pooled[best].rms_um;
       row.scenario = sum.name;
       row.estimator = name;
       row.tuning = b.cand[idx[best]].tuning;
       row.at_grid_edge = best == 0 || best + 1 == pooled.size();
       res.rows.push_back(row);
     }
-    // pf: the particle count with the smallest RMS; every count's spread in the tuning.
-    if (n_pf > 0) {
-      std::vector<ComparisonRow> pooled;
-      json by_n = json::array();
-      for (std::size_t p = 0; p < n_pf; ++p) {
-        std::vector<const Stats*> ps;
-        for (std::size_t k = 0; k < n_pf_seed; ++k) ps.push_back(&find_job(sc, k, p).est[0]);
-        pooled.push_back(pool(ps));
-        by_n.push_back({{"particles", cfg.pf_particles[p]},
-                        {"rms_um", pooled.back().rms_um},
-                        {"max_um", pooled.back().max_um},
-                        {"rms_v_mps", pooled.back().rms_v_mps},
-                        {"rms_um_over_seeds", report::spread_json(pooled.back().rms_seeds)}});
-      }
-      std::size_t best = 0;
-      for (std::size_t p = 1; p < n_pf; ++p)
-        if (pooled[p].rms_um < pooled[best].rms_um) best = p;
-      ComparisonRow row = pooled[best];
+    // pf: one particle count, not chosen on the data it is reported on.
+    if (pf_on) {
+      std::vector<const Stats*> ps;
+      for (std::size_t k = 0; k < n_pf_seed; ++k) ps.push_back(&pf_job(sc, k).est[0]);
+      ComparisonRow row = pool(ps);
+      row.rms_um_tuning = std::numeric_limits<double>::quiet_NaN();
       row.scenario = sum.name;
       row.estimator = "pf";
-      row.tuning = {{"particles", cfg.pf_particles[best]},
+      row.tuning = {{"particles", cfg.pf_particles},
                     {"accel_noise_psd_m2ps3", b.q_true},
                     {"soft_fraction", 0.01},
                     {"resample_fraction", 0.5},
                     {"start_s", std::max(0.0, win.begin_s - cfg.pf_warm_up_s)},
                     {"started_from", "state of a steady-state kkf with the true noise model"},
                     {"seed", "noise seed + " + std::to_string(kPfSeedOffset)},
-                    {"by_particles", by_n}};
+                    {"converged", "not shown: a particle filter at this count is an upper bound on the floor"}};
       row.at_grid_edge = false;
       res.rows.push_back(row);
     }
@@ -679,6 +671,7 @@ json to_json(const ComparisonResult& r) {
     rows.push_back({{"scenario", row.scenario},
                     {"estimator", row.estimator},
                     {"rms_um", row.rms_um},
+                    {"rms_um_tuning", report::num(row.rms_um_tuning)},
                     {"max_um", row.max_um},
                     {"rms_v_mps", row.rms_v_mps},
                     {"tuning", row.tuning},
@@ -697,21 +690,23 @@ json to_json(const ComparisonResult& r) {
                   {"simulation_ok", s.runs_ok},
                   {"setup", s.description}});
   const ComparisonConfig& c = r.config;
-  json pfn = json::array();
-  for (std::int64_t n : c.pf_particles) pfn.push_back(n);
+  const Reading rd = comparison_reading(c);
   return {{"rows", rows},
           {"scenarios", sc},
           {"window_s", {c.window.begin_s, c.window.end_s}},
+          {"tuning_seeds", c.tuning_seeds},
           {"seeds", c.seeds},
           {"pf_seeds", c.pf_seeds},
           {"first_seed", c.first_seed},
-          {"pf_particles", pfn},
+          {"first_report_seed", c.first_seed + kReportSeedOffset},
+          {"pf_particles", c.pf_particles},
+          {"encoder_alignment", c.random_alignment ? "offset uniform in [0, Delta) per seed" : "none"},
           {"estimator_initial_state", "y_q(0), v = 0"},
-          {"selection", "per estimator the grid point with the smallest RMS(e_y) pooled over seeds (diff: smallest velocity RMS)"},
-          {"reading", "estimators every 1 us, saturation resets every 50 us, a_m noise 7.3 (m/s^2)^2 per 1 us draw, "
-                      "no sensor filter, PID 100 Hz every 50 us on the true position; <name>@<k>k: estimators and a_m "
-                      "samples at k kHz, the same noise density (variance 7.3e-6 / h per sample), saturation resets "
-                      "every sample"}};
+          {"selection", "per estimator the grid point with the smallest RMS(e_y) pooled over the tuning seeds (diff: "
+                        "smallest velocity RMS); rms_um etc. on the report seeds, rms_um_tuning on the tuning seeds"},
+          {"reading", rd.name() + "; the estimators every " + report::fmt_g(rd.estimator_period_s * 1e6) +
+                          " us with saturation resets every 50 us; <name>@<k>k: estimators and a_m samples at k kHz, the "
+                          "same noise density (variance x noise period / h per sample), saturation resets every sample"}};
 }
 
 void write_comparison_markdown(const ComparisonResult& r, std::ostream& md) {
@@ -736,12 +731,16 @@ void write_comparison_markdown(const ComparisonResult& r, std::ostream& md) {
      << "started " << fmt_g(c.pf_warm_up_s * 1e3) << " ms before the window from the state of a steady-state kkf with the "
      << "true noise model (the pf costs O(N) per 1 us sample; started cold at t = 0 like the others it does worse in the "
      << "window, e.g. 0.615 instead of 0.478 um at N = 1000 on table3_r50 seed 1: with so few particles its cloud does not "
-     << "recover fully from the start-up within 0.1 s); particle counts";
-  for (std::int64_t n : c.pf_particles) md << " " << n;
-  md << ", " << c.pf_seeds << " seeds each; the row shows the best count, the spread over seeds is in brackets "
-     << "(min-max of the per-seed RMS). Tunings marked * lie on the edge of their grid. pll and diff see only the encoder, "
-     << "and the trajectory does not depend on the accelerometer noise (the PID acts on the true position), so every "
-     << "seed gives them the same data and their spread is zero.\n\n";
+     << "recover fully from the start-up within 0.1 s); " << c.pf_particles << " particles on " << c.pf_seeds
+     << " of the report seeds (one count, not chosen on these data; not shown to be converged: an upper bound on the floor). "
+     << "Tunings marked * lie on the edge of their grid.\n\n"
+     << "**Fair by construction:** each estimator's tuning is chosen on " << c.tuning_seeds << " tuning seeds (" << c.first_seed
+     << ".." << c.first_seed + static_cast<std::uint64_t>(c.tuning_seeds) - 1 << ") and every figure below is measured on "
+     << c.seeds << " other seeds (" << c.first_seed + kReportSeedOffset << ".."
+     << c.first_seed + kReportSeedOffset + static_cast<std::uint64_t>(c.seeds) - 1 << "); every seed has its own noise and its own "
+     << "encoder alignment (the encoder counts y + offset, offset uniform in the cell), so no estimator is favoured by "
+     << "reversals that the scenarios' round numbers put at cell centres. The reading: " << comparison_reading(c).name()
+     << " (docs/reproduction.md, \"The reading\").\n\n";
 
   // Summary: RMS(e_y) per scenario (rows) and estimator (columns).
   auto find_row = [&](const std::string& sc, const std::string& est) -> const ComparisonRow* {
@@ -827,10 +826,7 @@ void write_comparison_markdown(const ComparisonResult& r, std::ostream& md) {
       else if (row.estimator == "diff")
         tuning = "f_c " + fmt_g(t.value("cutoff_hz", 0.0)) + " Hz";
       else if (row.estimator == "pf") {
-        tuning = "N = " + std::to_string(t.value("particles", std::int64_t{0})) + "; by N:";
-        for (const json& b : t.at("by_particles"))
-          tuning += " " + std::to_string(b.value("particles", std::int64_t{0})) + ": " + fmt(b.value("rms_um", 0.0), 3) + " (" +
-                    fmt(b.at("rms_um_over_seeds").value("min", 0.0), 3) + "-" + fmt(b.at("rms_um_over_seeds").value("max", 0.0), 3) + ")";
+        tuning = "N = " + std::to_string(t.value("particles", std::int64_t{0})) + " (not swept)";
       }
       if (row.at_grid_edge) tuning += " *";
       const std::int64_t n = row.estimator == "pf" ? t.value("particles", std::int64_t{0}) : 0;

@@ -109,10 +109,12 @@ int reproduce(const ReproduceOptions& o) {
   if (all || o.only == "estimators") {
     ComparisonConfig c = default_comparison_config();
     c.base = base;
+    c.reading = stored.reading;  // the one reading
     c.threads = o.threads;
     c.quiet = o.quiet;
+    if (o.seeds > 0) c.seeds = c.tuning_seeds = o.seeds;
     if (o.quick) {
-      c.seeds = 2;
+      c.seeds = c.tuning_seeds = 2;
       c.pf_seeds = 1;
     }
     write_comparison_outputs(run_estimator_comparison(c), dir.string(), md);

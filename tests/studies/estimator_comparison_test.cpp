@@ -132,7 +132,7 @@ TEST(EstimatorComparisonSingle, RowsMatchAnIndependentRunOfEachEstimator) {
   const auto m = by_name(run_estimator_comparison(c));
   EXPECT_EQ(m.count("pf"), 0u);
 
-  const sim::Scenario s = comparison_scenario(c, "table3_r50", c.first_seed);
+  const sim::Scenario s = comparison_scenario(c, "table3_r50", report_seed(c, 0));  // where the rows are measured
   design::KinematicSpec ks;
   ks.bandwidth_hz = 40;
   ks.zeta = s.estimator.zeta;
@@ -230,7 +230,7 @@ TEST(EstimatorComparisonSingle, CurrentFormRowsMatchAnIndependentRunAtADriveRate
   c.kkf_noise_ratios = {1};
   const ComparisonResult res = run_estimator_comparison(c);
   const auto m = by_name(res);
-  const sim::Scenario s = comparison_scenario(c, "point_to_point@8k", c.first_seed);
+  const sim::Scenario s = comparison_scenario(c, "point_to_point@8k", report_seed(c, 0));
   const sim::TimeWindow w = scenario_window(c, "point_to_point@8k");
   design::KinematicSpec ks;
   ks.bandwidth_hz = 60;
@@ -257,5 +257,67 @@ TEST(EstimatorComparisonSingle, CurrentFormRowsMatchAnIndependentRunAtADriveRate
   EXPECT_NEAR(res.scenarios[0].max_counts_per_sample, vmax * 1e6 * 125e-6 / s.encoder.resolution_um, 1e-12);
 }
 
+}  // namespace
+}  // namespace rkse::studies
+
+namespace rkse::studies {
+namespace {
+TEST(EstimatorComparisonFairness, TuningIsChosenOnTuningSeedsAndReportedOnOthers) {
+  ComparisonConfig c = reduced();
+  c.scenarios = {"table3_r100@8k"};
+  c.tuning_seeds = 1;
+  c.seeds = 1;
+  c.pf_seeds = 0;
+  c.bandwidths_hz = {15, 60, 240};
+  c.pll_bandwidths_hz = {200};
+  c.diff_cutoffs_hz = {100};
+  c.kkf_noise_ratios = {1};
+  c.kkf_tv_noise_ratios = {1};
+  const auto m = by_name(run_estimator_comparison(c));
+  // An independent run of the rkse (paper form) at each bandwidth on the tuning seed and on the report seed.
+  auto rms_at = [&](double bw, std::uint64_t seed) {
+    const sim::Scenario s = comparison_scenario(c, "table3_r100@8k", seed);
+    design::KinematicSpec ks;
+    ks.bandwidth_hz = bw;
+    ks.zeta = s.estimator.zeta;
+    ks.resolution_um = s.encoder.resolution_um;
+    ks.step_s = s.loop.estimator_period_s;
+    ks.form = rkse::DiscreteForm::paper;
+    KinematicEstimator<double> e(design::design_kinematic(ks).coeffs, ResetMode::reset);
+    std::vector<double> t, ey;
+    bool first = true;
+    sim::Simulator(s).run([&](const sim::Sample& smp) {
+      if (first) e.init(smp.count, smp.a_m_mps2);
+      else e.step(smp.count, smp.a_m_mps2);
+      first = false;
+      t.push_back(smp.t_s);
+      ey.push_back(smp.y_um - e.y_um());
+    });
+    return sim::error_stats(t, ey, scenario_window(c, "table3_r100@8k")).rms;
+  };
+  double best_bw = 0, best = 1e300;
+  for (double bw : c.bandwidths_hz)
+    if (const double r = rms_at(bw, c.first_seed); r < best) {
+      best = r;
+      best_bw = bw;
+    }
+  const ComparisonRow& row = m.at("rkse");
+  EXPECT_EQ(row.tuning.value("bandwidth_hz", 0.0), best_bw);        // chosen on the tuning seed
+  EXPECT_NEAR(row.rms_um_tuning, best, 1e-12 * best);
+  EXPECT_NEAR(row.rms_um, rms_at(best_bw, report_seed(c, 0)), 1e-12 * best);  // reported on the other
+  EXPECT_NE(report_seed(c, 0), c.first_seed);
+}
+
+TEST(EstimatorComparisonFairness, EverySeedHasItsOwnEncoderAlignment) {
+  const ComparisonConfig c = default_comparison_config();
+  const sim::Scenario a = comparison_scenario(c, "table3_r50", 1), b = comparison_scenario(c, "table3_r50", 2);
+  EXPECT_EQ(a.encoder.offset_um, alignment_offset_um(1, 10.0));
+  EXPECT_NE(a.encoder.offset_um, b.encoder.offset_um);
+  EXPECT_GE(a.encoder.offset_um, 0.0);
+  EXPECT_LT(a.encoder.offset_um, 10.0);
+  ComparisonConfig off = c;
+  off.random_alignment = false;
+  EXPECT_EQ(comparison_scenario(off, "table3_r50", 1).encoder.offset_um, 0.0);
+}
 }  // namespace
 }  // namespace rkse::studies

@@ -65,6 +65,7 @@ class ParticleFilter {
     y_.assign(n, 0);
     w_.assign(n, 0);
     lw_.assign(n, 0);
+    wt_.assign(n, 1);
     ry_.assign(n, 0);
     rw_.assign(n, 0);
     discretize(c.step_s, nominal_);
@@ -143,8 +144,10 @@ class ParticleFilter {
     const double half = 0.5 * c_.delta_um;
     const double inv2s2 = 1.0 / (2.0 * static_cast<double>(c_.soft_um) * c_.soft_um);
     double lmax = -INFINITY;
+    bool reweighted = false;  // a likelihood below 1 (a particle outside the cell): new weights
+    const bool rank1 = m.l11 == 0;  // held-per-sample noise: Q = sigma^2 Gamma Gamma^T, one draw
     for (std::size_t i = 0; i < y_.size(); ++i) {
-      const double n0 = rng_.next(), n1 = rng_.next();
+      const double n0 = rng_.next(), n1 = rank1 ? 0.0 : rng_.next();
       // Propagation with a_m(k-1) held, then re-anchoring to the new count.
       const double y = y_[i] + m.phi01 * w_[i] + m.g0 * u_held_ + m.l00 * n0 - shift;
       const double w = w_[i] + m.g1 * u_held_ + m.l10 * n0 + m.l11 * n1;
@@ -152,13 +155,21 @@ class ParticleFilter {
       w_[i] = w;
       // eq. (3): the cell of the reading is [-Delta/2, Delta/2) relative to the count.
       const double d = y < -half ? -half - y : (y >= half ? y - half : 0.0);
-      lw_[i] -= d * d * inv2s2;
+      if (d != 0) {
+        lw_[i] -= d * d * inv2s2;
+        reweighted = true;
+      }
       lmax = lw_[i] > lmax ? lw_[i] : lmax;
     }
     if (std::isfinite(static_cast<double>(a_m) * c_.ky)) u_held_ = static_cast<double>(a_m) * c_.ky;
     else st |= Status::input_rejected;
-    for (double& l : lw_) l -= lmax;  // log weights relative to the best particle: max weight 1
-    estimate();
+    if (lmax != 0) {  // log weights relative to the best particle: max weight 1
+      for (double& l : lw_) l -= lmax;
+      reweighted = true;
+    }
+    // With the weights unchanged (every particle inside the cell: the usual sample) the cached
+    // exp(lw) and their sums stand and only the weighted means are formed again.
+    estimate(!reweighted);
     if (ess_ < static_cast<double>(c_.resample_fraction) * static_cast<double>(y_.size())) resample();
     if (!std::isfinite(y_est_) || !std::isfinite(w_est_)) {
       y_est_ = 0;
@@ -168,33 +179,46 @@ class ParticleFilter {
     return st;
   }
 
-  void estimate() {
-    double sw = 0, sw2 = 0, sy = 0, sv = 0;
-    for (std::size_t i = 0; i < y_.size(); ++i) {
-      const double wt = std::exp(lw_[i]);
-      sw += wt;
-      sw2 += wt * wt;
-      sy += wt * y_[i];
-      sv += wt * w_[i];
+  // The weighted means and the effective sample size; weights_unchanged: wt_ = exp(lw_) and the
+  // sums sw_, sw2_ of the last call still hold.
+  void estimate(bool weights_unchanged = false) {
+    double sy = 0, sv = 0;
+    if (weights_unchanged) {
+      for (std::size_t i = 0; i < y_.size(); ++i) {
+        sy += wt_[i] * y_[i];
+        sv += wt_[i] * w_[i];
+      }
+    } else {
+      double sw = 0, sw2 = 0;
+      for (std::size_t i = 0; i < y_.size(); ++i) {
+        const double wt = std::exp(lw_[i]);
+        wt_[i] = wt;
+        sw += wt;
+        sw2 += wt * wt;
+        sy += wt * y_[i];
+        sv += wt * w_[i];
+      }
+      sw_ = sw;
+      sw2_ = sw2;
     }
-    y_est_ = sy / sw;
-    w_est_ = sv / sw;
-    ess_ = sw * sw / sw2;
+    y_est_ = sy / sw_;
+    w_est_ = sv / sw_;
+    ess_ = sw_ * sw_ / sw2_;
   }
 
   // Systematic resampling: one uniform offset, N evenly spaced pointers into the weight CDF.
   void resample() {
     const std::size_t n = y_.size();
     double total = 0;
-    for (double l : lw_) total += std::exp(l);
+    for (double wt : wt_) total += wt;
     const double step = total / static_cast<double>(n);
     double pointer = rng_.engine().uniform() * step;
-    double cdf = std::exp(lw_[0]);
+    double cdf = wt_[0];
     std::size_t j = 0;
     for (std::size_t i = 0; i < n; ++i) {
       while (pointer > cdf && j + 1 < n) {
         ++j;
-        cdf += std::exp(lw_[j]);
+        cdf += wt_[j];
       }
       ry_[i] = y_[j];
       rw_[i] = w_[j];
@@ -203,6 +227,8 @@ class ParticleFilter {
     y_.swap(ry_);
     w_.swap(rw_);
     for (double& l : lw_) l = 0;
+    for (double& wt : wt_) wt = 1;  // exp(0): the cache holds after resampling
+    sw_ = sw2_ = static_cast<double>(n);
     ++resamplings_;
   }
 
@@ -211,7 +237,8 @@ class ParticleFilter {
   bool initialized_ = false;
   Count count_ = 0;
   Model nominal_{};
-  std::vector<double> y_, w_, lw_, ry_, rw_;
+  std::vector<double> y_, w_, lw_, wt_, ry_, rw_;  // wt_ = exp(lw_), cached with sw_, sw2_
+  double sw_ = 0, sw2_ = 0;
   double u_held_ = 0;
   double y_est_ = 0, w_est_ = 0, ess_ = 0;
   std::int64_t resamplings_ = 0;

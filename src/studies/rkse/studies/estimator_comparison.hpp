@@ -31,12 +31,17 @@
 
 #include "rkse/sim/output.hpp"
 #include "rkse/sim/params.hpp"
+#include "rkse/studies/estimation_study.hpp"
 #include "rkse/studies/seeds.hpp"
 
 namespace rkse::studies {
 
 /// Every scenario of the comparison, in the report's order.
 std::vector<std::string> default_scenarios();
+/// The reading the comparison uses when none is handed to it: estimators and noise draws every
+/// 1 us, PID 100 Hz, friction on, the sensor's range applied (the comparison's set-up before the
+/// stored reading existed).
+Reading default_reading();
 
 struct ComparisonConfig {
   sim::Scenario base;                       // the paper's scenario (sim::Scenario{} = scenarios/paper.toml)
@@ -49,14 +54,20 @@ struct ComparisonConfig {
   std::vector<std::string> scenarios = default_scenarios();
   sim::TimeWindow window{0.1, 0.2};         // RMS and max over this window (steady state); the
                                             // real-rate-only scenarios use [0.1, 0.5) (scenario_window)
-  int seeds = 4;                            // noise seeds first_seed.. for the real-time estimators
-  int pf_seeds = 2;                         // the first pf_seeds of them for pf
+  int tuning_seeds = 4;                     // seeds first_seed.. on which each estimator's tuning is chosen
+  int seeds = 4;                            // other seeds (first_seed + 1000 ..) on which it is reported
+  int pf_seeds = 2;                         // the first pf_seeds of the report seeds for pf
   std::uint64_t first_seed = 1;
+  /// The reading of Section V.C (calibration.hpp; reproduce hands the stored one): noise period,
+  /// estimator period, PID, friction; the estimators start at y_q(0) and are scored on `window`.
+  Reading reading = default_reading();
+  bool random_alignment = true;             // encoder offset uniform in [0, Delta) per seed
   std::vector<double> bandwidths_hz;        // sse, rkse, rkse_balanced f_n grid (empty: default)
   std::vector<double> pll_bandwidths_hz;    // pll w / (2 pi) grid (empty: default)
   std::vector<double> diff_cutoffs_hz;      // diff low-pass corner grid (empty: default)
   std::vector<double> kkf_noise_ratios;     // assumed q_a / true q_a (empty: default)
-  std::vector<std::int64_t> pf_particles{300, 1000};
+  std::vector<double> kkf_tv_noise_ratios;  // the same for kkf_tv (empty: default, coarser)
+  std::int64_t pf_particles = 1000;         // one count (no choice on the data it is reported on)
   double pf_warm_up_s = 0.02;               // pf starts this long before the window (see the .cpp)
   bool kkf_time_varying = true;             // also the time-varying kkf (row kkf_tv)
   unsigned threads = 0;                     // 0 = hardware concurrency
@@ -69,7 +80,8 @@ ComparisonConfig default_comparison_config();
 
 struct ComparisonRow {
   std::string scenario, estimator;
-  double rms_um = 0;        // RMS(e_y) over the window, pooled over seeds: sqrt(mean of MS)
+  double rms_um = 0;        // RMS(e_y) over the window, pooled over the report seeds: sqrt(mean of MS)
+  double rms_um_tuning = 0; // the same on the tuning seeds (where the tuning was chosen)
   double max_um = 0;        // max |e_y| over the window and the seeds
   double rms_v_mps = 0;     // RMS of the velocity error, pooled likewise
   SeedSpread rms_seeds;     // per-seed RMS(e_y) at the chosen tuning
@@ -95,6 +107,8 @@ struct ComparisonResult {
 
 /// The scenario `name` with noise seed `seed` (std::invalid_argument for an unknown name).
 sim::Scenario comparison_scenario(const ComparisonConfig& cfg, const std::string& name, std::uint64_t seed);
+/// The k-th report seed (the tuning seeds are first_seed + k).
+std::uint64_t report_seed(const ComparisonConfig& cfg, int k);
 /// The window over which `name` is scored.
 sim::TimeWindow scenario_window(const ComparisonConfig& cfg, const std::string& name);
 

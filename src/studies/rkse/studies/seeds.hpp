@@ -4,11 +4,21 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "rkse/sim/output.hpp"
+#include "rkse/sim/random.hpp"
 
 namespace rkse::studies {
+
+/// The encoder offset of a seed: uniform in [0, Delta), from the seed alone (its own stream), so
+/// that every study's seeds give the grid a random alignment against the motion (a reversal falls
+/// anywhere in its cell, not where the paper's round numbers put it).
+inline double alignment_offset_um(std::uint64_t seed, double resolution_um) {
+  sim::Xoshiro256ss rng(seed ^ 0xa11917e5ull);
+  return resolution_um * rng.uniform();
+}
 
 /// Mean, sample standard deviation (n - 1), min and max of per-seed values.
 struct SeedSpread {
