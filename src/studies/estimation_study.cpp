@@ -42,7 +42,6 @@ bool Reading::operator==(const Reading& o) const {
 
 namespace {
 
-constexpr double kResetIntervalS = 50e-6;  // Section V.C: "The reset interval for RKSE is 50 us"
 constexpr double kUnclipped = 1e9;         // m/s^2: a range no motion of the study reaches
 
 double end_of(const SweepConfig& cfg, const Reading& reading) {
@@ -88,7 +87,7 @@ std::vector<EstimatorCoeffs<double>> make_bank(const sim::Scenario& s, const std
       spec.zeta = s.estimator.zeta;
       spec.resolution_um = s.encoder.resolution_um;
       spec.step_s = s.loop.estimator_period_s;
-      spec.reset_interval_s = kResetIntervalS;
+      spec.reset_interval_s = kPaperResetIntervalS;
       spec.form = s.estimator.form;  // the scenario's ([estimator] discrete_form; paper.toml: paper)
       spec.transition = s.estimator.transition;
       if (pass == 1) {

@@ -34,7 +34,6 @@ using nlohmann::json;
 
 namespace {
 
-constexpr double kResetIntervalS = 50e-6;  // Section V.C: saturation resets every 50 us
 constexpr std::uint64_t kPfSeedOffset = 0x5eed0000;  // pf generator seed = noise seed + this
 constexpr std::uint64_t kReportSeedOffset = 1000;     // report seeds: first_seed + this + k
 
@@ -87,7 +86,7 @@ bool real_rate_only(const std::string& base) {
 }
 
 // The saturation reset interval T: the paper's 50 us where the estimator runs faster, else every sample.
-double reset_interval(double h) { return h < kResetIntervalS * (1 - 1e-9) ? kResetIntervalS : 0.0; }
+double reset_interval(double h) { return h < kPaperResetIntervalS * (1 - 1e-9) ? kPaperResetIntervalS : 0.0; }
 
 struct Candidate {
   std::string estimator;
@@ -711,10 +710,14 @@ json to_json(const ComparisonResult& r) {
 
 void write_comparison_markdown(const ComparisonResult& r, std::ostream& md) {
   const ComparisonConfig& c = r.config;
-  md << "\n## Estimators on the same data (issue 6)\n\n"
+  const Reading rd = comparison_reading(c);
+  md << "\n## Estimators on the same data\n\n"
      << "Every estimator on the same simulated runs, each at its own best tuning. Setup: the Section V.C stage in the "
-     << "calibrated reading (estimators stepped every 1 us, saturation resets every 50 us, a_m noise 7.3 (m/s^2)^2 per "
-     << "1 us draw, no sensor filter, PID at 100 Hz every 50 us on the true position). Unlike Table III, every estimator "
+     << "stored reading (" << rd.name() << ": estimators stepped every " << fmt_g(rd.estimator_period_s * 1e6)
+     << " us, saturation resets every " << fmt_g(kPaperResetIntervalS * 1e6) << " us, a_m noise of variance "
+     << fmt_g(c.base.accelerometer.white_variance_mps2sq()) << " (m/s^2)^2 per " << fmt_g(rd.noise_period_s * 1e6)
+     << " us draw, PID at " << fmt_g(rd.pid_bandwidth_hz) << " Hz every " << fmt_g(rd.pid_period_s * 1e6)
+     << " us on the true position). Unlike Table III, every estimator "
      << "starts at [y_q(0); 0] and the metrics are taken over the **steady-state window t in [" << c.window.begin_s << ", "
      << c.window.end_s << ") s**, after the start-up transient, so they say how good each estimator is in operation. "
      << "(The paper's Table III window, the first 0.1 s from a zero initial state, mostly measures convergence from a "

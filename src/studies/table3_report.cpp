@@ -21,9 +21,9 @@ using report::pct;
 // SSE within 10 %, quantizer within 3 %, RKSE best bandwidth within 30 %.
 constexpr double kRkseTol = 0.15, kSseTol = 0.10, kQTol = 0.03, kBwTol = 0.30;
 
-json reading_json(const Reading& r) {
+json reading_json(const Reading& r, double noise_variance_mps2sq) {
   return {{"name", r.name()},
-          {"noise_variance_mps2sq", 7.3},
+          {"noise_variance_mps2sq", noise_variance_mps2sq},
           {"noise_period_s", r.noise_period_s},
           {"accel_filter_order", r.accel_filter_order},
           {"accel_bandwidth_hz", r.accel_filter_order ? 100.0 : 0.0},
@@ -36,7 +36,7 @@ json reading_json(const Reading& r) {
           {"estimator_initial_state", r.init_zero ? "zero" : "y_q(0), v = 0"},
           {"rms_window_s", {r.rms_window.begin_s, r.rms_window.end_s}},
           {"max_window_s", {r.max_window.begin_s, r.max_window.end_s}},
-          {"reset_interval_s", 50e-6},
+          {"reset_interval_s", kPaperResetIntervalS},
           {"estimator_period_s", r.estimator_period_s},
           {"zeta", 0.707}};
 }
@@ -154,7 +154,7 @@ int write_table3_outputs(const Table3Result& res, const std::filesystem::path& d
   }
   json table3 = {{"rows", jrows},
                  {"paper", paper_json()},
-                 {"reading", reading_json(reading)},
+                 {"reading", reading_json(reading, cfg.sweep.base.accelerometer.white_variance_mps2sq())},
                  {"reading_score", cfg.reading.score},
                  {"leave_one_out", cfg.reading.leave_one_out},
                  {"bandwidth_grid_hz", {{"min", g.front()}, {"max", g.back()}, {"points", g.size()}}},
@@ -258,8 +258,9 @@ int write_table3_outputs(const Table3Result& res, const std::filesystem::path& d
      << "squared log-ratio of its five numbers (RKSE, SSE and quantizer RMS; RKSE and SSE best bandwidth) to the paper's, "
      << "runs the best again with more seeds and a finer grid, and stores the winner in scenarios/paper.reading.json with "
      << "its score; calibration.json (written by --calibrate) lists every candidate.\n\n**" << reading.name()
-     << "**: estimators stepped every " << fmt(reading.estimator_period_s * 1e6, 0) << " us with saturation resets every 50 us"
-     << (reading.first_reset_at_zero ? " (the first at t = 0)" : " (the first at T)") << "; white noise of variance 7.3 (m/s^2)^2 "
+     << "**: estimators stepped every " << fmt(reading.estimator_period_s * 1e6, 0) << " us with saturation resets every "
+     << fmt(kPaperResetIntervalS * 1e6, 0) << " us" << (reading.first_reset_at_zero ? " (the first at t = 0)" : " (the first at T)")
+     << "; white noise of variance " << report::fmt_g(cfg.sweep.base.accelerometer.white_variance_mps2sq()) << " (m/s^2)^2 "
      << "drawn every " << fmt(reading.noise_period_s * 1e6, 0) << " us"
      << (reading.accel_filter_order ? ", through a first-order 100 Hz sensor filter" : ", sensor bandwidth not modelled")
      << "; PID (triple pole at " << fmt(reading.pid_bandwidth_hz, 0) << " Hz, period " << fmt(reading.pid_period_s * 1e6, 0)

@@ -19,6 +19,9 @@
 
 namespace rkse::studies {
 
+/// Section V.C: "The reset interval for RKSE is 50 us" (the saturation reset interval T of eq. (22)).
+inline constexpr double kPaperResetIntervalS = 50e-6;
+
 /// One reading of what Section V.C leaves open (docs/reproduction.md, "The reading"). The stored
 /// reading is scenarios/paper.reading.toml (calibration.hpp); every study uses the one reading.
 struct Reading {
