@@ -6,9 +6,9 @@ cd "$(dirname "$0")/.."
 out=out/reproduction-docs
 build/bin/rkse reproduce --out "$out" "$@"
 rm -rf docs/reproduction && mkdir -p docs/reproduction
-cp "$out"/*.png "$out"/*.json "$out"/fig8.csv docs/reproduction/
-sed -e 's|](\(fig[0-9]*\.png\))|](reproduction/\1)|g' \
-    -e 's|(data: fig8.csv)|(data: reproduction/fig8.csv)|' \
+cp "$out"/*.png "$out"/*.json "$out"/fig8.csv "$out"/rates.csv docs/reproduction/
+sed -e 's|](\(fig[0-9a-z_]*\.png\))|](reproduction/\1)|g' \
+    -e 's|data: \(fig8.csv\|rates.csv\)|data: reproduction/\1|' \
     "$out"/report.md > docs/reproduction.md.partial
 mv docs/reproduction.md.partial docs/reproduction.md
 echo "updated docs/reproduction.md" >&2

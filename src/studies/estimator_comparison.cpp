@@ -784,6 +784,9 @@ void write_comparison_markdown(const ComparisonResult& r, std::ostream& md) {
     }
     md << " " << fmt(s.quantizer_rms_um, 3) << " |\n";
   }
+  md << "\n![RMS against speed](fig_rates.png)\n\n*RMS(e_y) / Delta against |v| h / Delta, the encoder cells moved per "
+     << "estimator sample, over every scenario above, one point per scenario, rate and "
+     << "estimator (scenarios that never move a cell per sample are drawn at 0.001; data: rates.csv).*\n";
   md << "\nCost per step (double): ";
   for (const std::string& c : cols) {
     std::int64_t pf_n = 0;
