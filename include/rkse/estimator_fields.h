@@ -36,4 +36,25 @@
   CHOICE(form, DiscreteForm, paper, "RKSE_FORM_PAPER or RKSE_FORM_CURRENT")                          \
   CHOICE(transition, TransitionRule, boundary, "RKSE_TRANSITION_BOUNDARY or _IF_OUTSIDE")
 
+/* The crossing-time estimator's coefficients (rkse::CrossingCoeffs<S>, crossing_estimator.hpp;
+ * C: rkse_f/d_crossing_coeffs), the same four kinds of entry. Balanced units: y in um, w = k_y v
+ * in um/s; P entries [P_yy, P_yw, P_ww] in um^2, um^2/s, um^2/s^2. */
+#define RKSE_INPUT_HOLD_ZOH 0u /* a_m(k-1) held over [t_{k-1}, t_k] */
+#define RKSE_INPUT_HOLD_FOH 1u /* a_m linear from a_m(k-1) to a_m(k) over [t_{k-1}, t_k] */
+
+#define RKSE_CROSSING_COEFF_FIELDS(SCALAR, VECTOR, MATRIX, CHOICE)                                     \
+  SCALAR(ky, 1e6, "position scale k_y, um per m")                                                    \
+  SCALAR(delta_um, 10, "encoder resolution Delta, um per count")                                     \
+  SCALAR(step_s, 50e-6, "nominal sample period h, s")                                                \
+  SCALAR(q_w, 0, "k_y^2 q_a: two-sided density of the accelerometer noise, um^2/s^3")               \
+  SCALAR(noise_held, 1, "1: the a_m noise is one sample held over h; 0: continuous white")           \
+  VECTOR(q, 3, "process noise over the nominal h: [Q_yy, Q_yw, Q_ww]")                              \
+  VECTOR(gamma_prev, 2, "input column of k_y a_m(k-1) over the nominal h, [y; w]")                 \
+  VECTOR(gamma_new, 2, "input column of k_y a_m(k) over the nominal h (0 for the ZOH input)")       \
+  VECTOR(p0, 3, "covariance at init: [P_yy, P_yw, P_ww]")                                           \
+  SCALAR(p_yy_max, 1e12, "cap on P_yy, um^2 (P_yw scaled with it, the correlation kept)")            \
+  SCALAR(p_ww_max, 1e16, "cap on P_ww, um^2/s^2 (no less certain of the speed than the prior)")      \
+  SCALAR(r_min_um2, 1e-4, "variance floor of a crossing measurement (boundary placement), um^2")     \
+  CHOICE(input_hold, CrossingInput, foh, "RKSE_INPUT_HOLD_ZOH or RKSE_INPUT_HOLD_FOH")
+
 #endif /* RKSE_ESTIMATOR_FIELDS_H */

@@ -31,6 +31,7 @@
 #include "rkse/detail/count_delta.hpp"
 #include "rkse/detail/current_form.hpp"
 #include "rkse/detail/expm_zoh.hpp"
+#include "rkse/detail/field_list.hpp"
 #include "rkse/detail/period.hpp"
 #include "rkse/estimator_fields.h"
 #include "rkse/quantizer.hpp"
@@ -64,53 +65,15 @@ enum class TransitionRule : std::uint8_t {
 /// rkse/estimator_fields.h. Units: um, m/s, s.
 template <class S>
 struct EstimatorCoeffs {
-#define RKSE_FIELD_SCALAR(name, def, doc) S name = S(def);
-#define RKSE_FIELD_VECTOR(name, n, doc) S name[n] = {};
-#define RKSE_FIELD_MATRIX(name, n, doc) S name[n][n] = {{1, 0}, {0, 1}};
-#define RKSE_FIELD_CHOICE(name, type, def, doc) type name = type::def;
-  RKSE_ESTIMATOR_COEFF_FIELDS(RKSE_FIELD_SCALAR, RKSE_FIELD_VECTOR, RKSE_FIELD_MATRIX, RKSE_FIELD_CHOICE)
-#undef RKSE_FIELD_SCALAR
-#undef RKSE_FIELD_VECTOR
-#undef RKSE_FIELD_MATRIX
-#undef RKSE_FIELD_CHOICE
-  static_assert(sizeof(phi) == 4 * sizeof(S), "the MATRIX default above is written for 2 x 2");
+  RKSE_DETAIL_FIELD_MEMBERS(RKSE_ESTIMATOR_COEFF_FIELDS)
+  static_assert(sizeof(phi) == 4 * sizeof(S), "the MATRIX default of detail/field_list.hpp is written for 2 x 2");
 };
 
-/// Calls f(name, value) for every scalar of c (arrays element by element) and
+/// for_each_coeff(c, f, g): f(name, value) for every scalar of c (arrays element by element) and
 /// g(name, choice_value_as_unsigned) for every enumeration, in the order of the field list.
-template <class S, class F, class G>
-void for_each_coeff(const EstimatorCoeffs<S>& c, F&& f, G&& g) {
-#define RKSE_FIELD_SCALAR(name, def, doc) f(#name, c.name);
-#define RKSE_FIELD_VECTOR(name, n, doc) \
-  for (int i = 0; i < n; ++i) f(#name, c.name[i]);
-#define RKSE_FIELD_MATRIX(name, n, doc) \
-  for (int i = 0; i < n; ++i)           \
-    for (int j = 0; j < n; ++j) f(#name, c.name[i][j]);
-#define RKSE_FIELD_CHOICE(name, type, def, doc) g(#name, static_cast<unsigned>(c.name));
-  RKSE_ESTIMATOR_COEFF_FIELDS(RKSE_FIELD_SCALAR, RKSE_FIELD_VECTOR, RKSE_FIELD_MATRIX, RKSE_FIELD_CHOICE)
-#undef RKSE_FIELD_SCALAR
-#undef RKSE_FIELD_VECTOR
-#undef RKSE_FIELD_MATRIX
-#undef RKSE_FIELD_CHOICE
-}
-
-/// Copies every field of `from` into `to` (any two structs with the field list's names, e.g. the
-/// C and C++ coefficients, or double and float), converting scalars and enumerations.
-template <class To, class From, class ToScalar>
-void copy_coeff_fields(To& to, const From& from) noexcept {
-#define RKSE_FIELD_SCALAR(name, def, doc) to.name = static_cast<ToScalar>(from.name);
-#define RKSE_FIELD_VECTOR(name, n, doc) \
-  for (int i = 0; i < n; ++i) to.name[i] = static_cast<ToScalar>(from.name[i]);
-#define RKSE_FIELD_MATRIX(name, n, doc) \
-  for (int i = 0; i < n; ++i)           \
-    for (int j = 0; j < n; ++j) to.name[i][j] = static_cast<ToScalar>(from.name[i][j]);
-#define RKSE_FIELD_CHOICE(name, type, def, doc) to.name = static_cast<decltype(to.name)>(from.name);
-  RKSE_ESTIMATOR_COEFF_FIELDS(RKSE_FIELD_SCALAR, RKSE_FIELD_VECTOR, RKSE_FIELD_MATRIX, RKSE_FIELD_CHOICE)
-#undef RKSE_FIELD_SCALAR
-#undef RKSE_FIELD_VECTOR
-#undef RKSE_FIELD_MATRIX
-#undef RKSE_FIELD_CHOICE
-}
+/// copy_coeff_fields<To, From, ToScalar>(to, from): every field of `from` into `to` (any two
+/// structs with the field list's names, e.g. the C and C++ coefficients, or double and float).
+RKSE_DETAIL_FIELD_FUNCTIONS(RKSE_ESTIMATOR_COEFF_FIELDS, EstimatorCoeffs, for_each_coeff, copy_coeff_fields)
 
 /// Which estimator: SSE (no resets) or RKSE (resets (26) and (27)).
 enum class ResetMode : std::uint8_t { none = 0, reset = 1 };

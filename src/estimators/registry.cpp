@@ -30,6 +30,8 @@ const std::vector<Kind>& kinds() {
       {"rkse_balanced", Family::kinematic, kReset, kPaper, kByForm, kBalancedH, kSteady, "RKSE, the paper's form, balanced H"},
       {"rkse_balanced_current", Family::kinematic, kReset, kCurrent, kByForm, kBalancedH, kSteady,
        "RKSE, the current form, balanced H"},
+      {"rkse_ct", Family::crossing, kReset, kCurrent, kByForm, kPaperH, kSteady,
+       "crossing-time RKSE: resets by the covariance, the crossing as a measurement"},
       {"kkf", Family::kalman, kNone, kPaper, kByForm, kPaperH, kSteady, "kinematic Kalman filter, steady-state gain"},
       {"kkf_tv", Family::kalman, kNone, kPaper, kByForm, kPaperH, KalmanGainMode::time_varying,
        "kinematic Kalman filter, time-varying gain"},
@@ -81,6 +83,7 @@ pf::AnyEstimator<double> make(const Kind& k, const Spec& spec) {
     }
     case Family::pll: return pf::AnyEstimator<double>::pll(design::design_pll(spec.pll).coeffs);
     case Family::diff: return pf::AnyEstimator<double>::diff(design::design_diff(spec.diff).coeffs);
+    case Family::crossing: return pf::AnyEstimator<double>::crossing(design::design_crossing(spec.crossing).coeffs);
     case Family::pf: {
       design::KalmanSpec ks = spec.kalman;
       ks.bias_state = false;

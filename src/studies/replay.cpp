@@ -110,6 +110,7 @@ pf::AnyEstimator<double> make_estimator(const ReplayOptions& o, const design::Ki
       c.initial_v_std_mps = std::max(c.initial_v_std_mps, pf_v_std_mps);
       return pf::AnyEstimator<double>::pf(c);
     }
+    case EstimatorKind::rkse_ct: break;  // not a replay choice yet (parse_estimator does not offer it)
   }
   throw io::InputError("--estimator: '" + o.estimator + "' is not supported");
 }

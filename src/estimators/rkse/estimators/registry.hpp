@@ -11,12 +11,13 @@
 #include <vector>
 
 #include "rkse/design/baselines.hpp"
+#include "rkse/design/crossing.hpp"
 #include "rkse/design/kinematic.hpp"
 #include "rkse/pf/any_estimator.hpp"
 
 namespace rkse::estimators {
 
-enum class Family : std::uint8_t { kinematic, kalman, pll, diff, pf };
+enum class Family : std::uint8_t { kinematic, kalman, pll, diff, pf, crossing };
 
 /// One estimator of the registry.
 struct Kind {
@@ -51,6 +52,7 @@ struct Spec {
   design::KalmanSpec kalman;
   design::PllSpec pll;
   design::DiffSpec diff;
+  design::CrossingSpec crossing;
   std::int64_t particles = 1000;  // pf
   std::uint64_t seed = 1;         // pf
 };

@@ -7,6 +7,7 @@
 #include <string_view>
 #include <variant>
 
+#include "rkse/crossing_estimator.hpp"
 #include "rkse/diff_estimator.hpp"
 #include "rkse/kalman_estimator.hpp"
 #include "rkse/kinematic_estimator.hpp"
@@ -17,7 +18,7 @@ namespace rkse::pf {
 
 /// Estimator names of the comparison: sse, rkse, kkf, pll, diff, pf (kkf with the bias state is
 /// "kkf" with a tuning flag; kind kkf_bias here).
-enum class EstimatorKind { sse, rkse, kkf, kkf_bias, pll, diff, pf };
+enum class EstimatorKind { sse, rkse, kkf, kkf_bias, pll, diff, pf, rkse_ct };
 
 constexpr std::string_view estimator_name(EstimatorKind k) noexcept {
   switch (k) {
@@ -28,6 +29,7 @@ constexpr std::string_view estimator_name(EstimatorKind k) noexcept {
     case EstimatorKind::pll: return "pll";
     case EstimatorKind::diff: return "diff";
     case EstimatorKind::pf: return "pf";
+    case EstimatorKind::rkse_ct: return "rkse_ct";
   }
   return "";
 }
@@ -44,7 +46,7 @@ template <class S>
 class AnyEstimator {
  public:
   using Variant = std::variant<KinematicEstimator<S>, Kkf<S>, KkfBias<S>, PllEstimator<S>, DiffEstimator<S>,
-                               ParticleFilter<S>>;
+                               ParticleFilter<S>, CrossingEstimator<S>>;
 
   static AnyEstimator sse(const EstimatorCoeffs<S>& c) {
     return AnyEstimator(EstimatorKind::sse, Variant(std::in_place_index<0>, c, ResetMode::none));
@@ -66,6 +68,10 @@ class AnyEstimator {
   }
   static AnyEstimator pf(const PfCoeffs<S>& c) {
     return AnyEstimator(EstimatorKind::pf, Variant(std::in_place_index<5>, c));
+  }
+
+  static AnyEstimator crossing(const CrossingCoeffs<S>& c) {
+    return AnyEstimator(EstimatorKind::rkse_ct, Variant(std::in_place_index<6>, c));
   }
 
   EstimatorKind kind() const noexcept { return kind_; }

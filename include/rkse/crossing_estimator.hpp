@@ -1,0 +1,253 @@
+// Crossing-time estimator (rkse_ct): an RKSE whose two resets are driven by the state's
+// covariance instead of the fixed direction H of eq. (17). docs/estimators.md, "The crossing-time
+// estimator", derives it; in short, one step per sample k (count c_k, accelerometer a_m(k)):
+//
+//   predict   x = [y; w] (y um relative to the anchor count, w = k_y v um/s) over [t_{k-1}, t_k]
+//             with the accelerometer as input: y += h w + g_p0 a(k-1) + g_n0 a(k),
+//             w += g_p1 a(k-1) + g_n1 a(k) (input_hold foh: a_m linear between the two samples;
+//             zoh: a_m(k-1) held, g_n = 0); P = Phi P Phi^T + Q, Phi = [[1, h], [0, 1]].
+//   crossing  (the count changed: the transition reset) the last boundary crossed, b, was
+//             reached at an unknown instant of the period. With the speed w over it, the stage
+//             is now m = min(|w| h, Delta) or less past b, uniformly: a measurement of y,
+//             z = b + sgn m / 2 with variance R = m^2 / 12 + r_min. Kalman update with
+//             H = [1, 0]: K = P H^T / (P_yy + R), x += K (z - y), P = (I - K H) P. At a high
+//             rate (|w| h << Delta) this is eq. (26)'s reset to the boundary with the velocity
+//             moved by P_yw / P_yy instead of h2; at a drive's rate the estimate lands where the
+//             stage most likely is, not on the boundary.
+//   outside   (the estimate left the cell without a count change: the saturation reset) the
+//             estimate is projected onto the cell with the metric P^-1: y to the bound, w moved
+//             by P_yw / P_yy times the same amount (the estimate-projection of constrained
+//             Kalman filtering); P is kept.
+//
+// Bounded covariance: between crossings P grows (the accelerometer's noise integrated); P_ww is
+// capped at p_ww_max and P_yy at p_yy_max (P_yw scaled to keep the correlation), so a stage at
+// rest for hours neither overflows nor loses the filter. Anchoring as kinematic_estimator.hpp.
+#pragma once
+#include <cmath>
+#include <cstdint>
+#include <type_traits>
+
+#include "rkse/detail/count_delta.hpp"
+#include "rkse/detail/field_list.hpp"
+#include "rkse/detail/period.hpp"
+#include "rkse/estimator_fields.h"
+#include "rkse/quantizer.hpp"
+#include "rkse/status.hpp"
+
+namespace rkse {
+
+/// How the accelerometer enters over one period.
+enum class CrossingInput : std::uint8_t {
+  /// a_m(k-1) held over [t_{k-1}, t_k] (the paper's and the Kalman filter's input model).
+  zoh = RKSE_INPUT_HOLD_ZOH,
+  /// a_m linear from a_m(k-1) to a_m(k): second-order accurate for a smooth acceleration, where
+  /// the held input lags by h / 2.
+  foh = RKSE_INPUT_HOLD_FOH,
+};
+
+/// Coefficients from rkse::design::design_crossing; fields, defaults and meanings in the one list
+/// of rkse/estimator_fields.h (RKSE_CROSSING_COEFF_FIELDS).
+template <class S>
+struct CrossingCoeffs {
+  RKSE_DETAIL_FIELD_MEMBERS(RKSE_CROSSING_COEFF_FIELDS)
+};
+
+/// for_each_crossing_coeff(c, f, g) and copy_crossing_fields<To, From, ToScalar>(to, from): as
+/// for_each_coeff and copy_coeff_fields of the kinematic estimator, over this list.
+RKSE_DETAIL_FIELD_FUNCTIONS(RKSE_CROSSING_COEFF_FIELDS, CrossingCoeffs, for_each_crossing_coeff, copy_crossing_fields)
+
+namespace detail {
+
+/// Input columns and process noise of one period h (balanced units, k_y a_m as the input):
+/// zoh: g_prev = [h^2/2; h], g_new = 0; foh: g_prev = [h^2/3; h/2], g_new = [h^2/6; h/2].
+/// Q is the held-noise or white-noise Q of the kinematic Kalman filter (kalman_estimator.hpp).
+template <class S>
+struct CrossingPeriod {
+  S h;
+  S g_prev[2], g_new[2];
+  S q[3];  // [Q_yy, Q_yw, Q_ww]
+};
+
+template <class S>
+inline CrossingPeriod<S> crossing_period(S h, S ky, S q_w, bool held, CrossingInput input) noexcept {
+  CrossingPeriod<S> p;
+  const S h2 = h * h;
+  p.h = h;
+  if (input == CrossingInput::foh) {
+    p.g_prev[0] = ky * h2 / 3;
+    p.g_prev[1] = ky * h / 2;
+    p.g_new[0] = ky * h2 / 6;
+    p.g_new[1] = ky * h / 2;
+  } else {
+    p.g_prev[0] = ky * h2 / 2;
+    p.g_prev[1] = ky * h;
+    p.g_new[0] = 0;
+    p.g_new[1] = 0;
+  }
+  p.q[0] = q_w * h2 * h / (held ? S(4) : S(3));
+  p.q[1] = q_w * h2 / 2;
+  p.q[2] = q_w * h;
+  return p;
+}
+
+/// A 2 x 2 covariance [a, b, c] = [[a, b], [b, c]] that is positive semidefinite (to rounding).
+template <class S>
+constexpr bool psd3(const S (&p)[3]) noexcept {
+  return p[0] >= 0 && p[2] >= 0 && p[1] * p[1] <= p[0] * p[2] * S(1 + 1e-6);
+}
+
+/// The coefficients CrossingEstimator::configure accepts: all finite, h, Delta, k_y, r_min and
+/// the caps > 0, q_w >= 0, Q and P0 positive semidefinite, a known input hold.
+template <class S>
+inline bool crossing_coeffs_valid(const CrossingCoeffs<S>& c) noexcept {
+  bool ok = true;
+  for_each_crossing_coeff(c, [&ok](const char*, S x) { ok = ok && std::isfinite(x); }, [](const char*, unsigned) {});
+  ok = ok && (c.input_hold == CrossingInput::zoh || c.input_hold == CrossingInput::foh);
+  ok = ok && c.ky > 0 && c.delta_um > 0 && c.step_s > 0 && c.q_w >= 0 && c.r_min_um2 > 0 && c.p_yy_max > 0 &&
+       c.p_ww_max > 0 && (c.noise_held == 0 || c.noise_held == 1);
+  return ok && psd3(c.q) && psd3(c.p0);
+}
+
+}  // namespace detail
+
+template <class S>
+class CrossingEstimator {
+  static_assert(std::is_floating_point<S>::value, "Scalar must be float or double");
+
+ public:
+  CrossingEstimator() noexcept = default;
+  explicit CrossingEstimator(const CrossingCoeffs<S>& c) noexcept { configure(c); }
+
+  /// Install coefficients; invalid_config (and the object refuses to run) for non-finite values,
+  /// h, Delta, k_y, r_min or a cap <= 0, q_w < 0, Q or P0 not positive semidefinite.
+  Status configure(const CrossingCoeffs<S>& c) noexcept {
+    c_ = c;
+    initialized_ = false;
+    valid_ = detail::crossing_coeffs_valid(c);
+    half_ = S(0.5) * c.delta_um;
+    nominal_.h = c.step_s;
+    for (int i = 0; i < 2; ++i) {
+      nominal_.g_prev[i] = c.gamma_prev[i];
+      nominal_.g_new[i] = c.gamma_new[i];
+    }
+    for (int i = 0; i < 3; ++i) nominal_.q[i] = c.q[i];
+    return valid_ ? Status::ok : Status::invalid_config;
+  }
+
+  /// State at t_0: offset (um, relative to count*Delta), v (m/s), first input a_m(0); P = P0.
+  Status init(Count count, S a_m0, S y_offset_um = 0, S v_mps = 0) noexcept {
+    if (!valid_) return Status::invalid_config;
+    Status st = Status::ok;
+    count_ = count;
+    y_ = std::isfinite(y_offset_um) ? y_offset_um : S(0);
+    w_ = std::isfinite(v_mps * c_.ky) ? v_mps * c_.ky : S(0);
+    if (!std::isfinite(y_offset_um) || !std::isfinite(v_mps * c_.ky)) st |= Status::input_rejected;
+    a_held_ = 0;
+    if (std::isfinite(a_m0 * c_.ky)) a_held_ = a_m0;
+    else st |= Status::input_rejected;
+    for (int i = 0; i < 3; ++i) p_[i] = c_.p0[i];
+    initialized_ = true;
+    return st;
+  }
+
+  /// One sample at the nominal period.
+  Status step(Count count, S a_m) noexcept { return advance(count, a_m, nominal_, Status::ok); }
+
+  /// One sample after an arbitrary period h (s): input columns and Q recomputed in closed form.
+  Status step(Count count, S a_m, S h_s) noexcept {
+    if (!(std::isfinite(h_s) && h_s > 0)) return Status::step_rejected;
+    if (detail::is_nominal_period(h_s, c_.step_s)) return step(count, a_m);
+    const Period p = detail::crossing_period(h_s, c_.ky, c_.q_w, c_.noise_held > S(0.5), c_.input_hold);
+    return advance(count, a_m, p, Status::rediscretized);
+  }
+
+  /// Moves the anchor count by dc, the rest of the state untouched (see KinematicEstimator).
+  Status shift_count(Count dc) noexcept { return detail::shift_anchor(count_, dc); }
+  Count count() const noexcept { return count_; }
+  S y_offset_um() const noexcept { return y_; }
+  double y_um() const noexcept { return absolute_position(count_, y_, static_cast<double>(c_.delta_um)); }
+  S v_mps() const noexcept { return w_ / c_.ky; }
+  /// Covariance [P_yy, P_yw, P_ww] after the last step (balanced units um, um/s).
+  S p(int i) const noexcept { return p_[i]; }
+  bool initialized() const noexcept { return initialized_; }
+  bool valid() const noexcept { return valid_; }
+  const CrossingCoeffs<S>& coeffs() const noexcept { return c_; }
+
+ private:
+  using Period = detail::CrossingPeriod<S>;
+
+  Status advance(Count count, S a_m, const Period& p, Status st) noexcept {
+    if (!valid_) return Status::invalid_config;
+    if (!initialized_) return init(count, a_m) | Status::not_initialized;
+    S a_new = a_held_;  // a non-finite a_m(k): a_m(k-1) continues
+    if (std::isfinite(a_m * c_.ky)) a_new = a_m;
+    else st |= Status::input_rejected;
+    const S h = p.h;
+    y_ += h * w_ + p.g_prev[0] * a_held_ + p.g_new[0] * a_new;
+    w_ += p.g_prev[1] * a_held_ + p.g_new[1] * a_new;
+    a_held_ = a_new;
+    // P = Phi P Phi^T + Q, Phi = [[1, h], [0, 1]]; then the caps (P_yw scaled to keep the
+    // correlation coefficient, so P stays positive semidefinite).
+    p_[0] += h * (2 * p_[1] + h * p_[2]) + p.q[0];
+    p_[1] += h * p_[2] + p.q[1];
+    p_[2] += p.q[2];
+    if (p_[2] > c_.p_ww_max) {
+      p_[1] *= std::sqrt(c_.p_ww_max / p_[2]);
+      p_[2] = c_.p_ww_max;
+    }
+    if (p_[0] > c_.p_yy_max) {
+      p_[1] *= std::sqrt(c_.p_yy_max / p_[0]);
+      p_[0] = c_.p_yy_max;
+    }
+    if (count != count_) {
+      const S jump = detail::count_delta<S>(count, count_);
+      y_ -= jump * c_.delta_um;
+      count_ = count;
+      // The crossing as a measurement of y: the stage is 0 .. m past the boundary crossed last.
+      const bool up = jump > 0;
+      const S m = std::fmin(std::fabs(w_) * h, c_.delta_um);
+      const S z = up ? m / 2 - half_ : half_ - m / 2;
+      const S r = m * m / 12 + c_.r_min_um2;
+      const S s = p_[0] + r;  // > 0: r_min > 0, P_yy >= 0
+      const S k0 = p_[0] / s, k1 = p_[1] / s;
+      const S nu = z - y_;
+      y_ += k0 * nu;
+      w_ += k1 * nu;
+      // P = (I - K H) P in the form without cancellation: P_yy R / S, P_yw R / S.
+      p_[2] -= k1 * p_[1];
+      p_[0] *= r / s;
+      p_[1] *= r / s;
+      st |= Status::transition_reset;
+      if (std::fabs(jump) > S(1.5)) st |= Status::multi_level_jump;
+    }
+    if (y_ > half_ || y_ < -half_) {
+      // Outside the cell without a count change: the P^-1-weighted projection onto the cell.
+      const S bound = y_ > half_ ? half_ : -half_;
+      const S g = p_[0] > 0 ? p_[1] / p_[0] : S(0);
+      w_ += g * (bound - y_);
+      y_ = bound;
+      st |= Status::saturation_reset;
+    }
+    bool finite = std::isfinite(y_) && std::isfinite(w_);
+    for (int i = 0; i < 3; ++i) finite = finite && std::isfinite(p_[i]);
+    if (!finite) {
+      // Only reachable through overflow of absurd inputs: the cell centre at rest, P = P0.
+      y_ = 0;
+      w_ = 0;
+      for (int i = 0; i < 3; ++i) p_[i] = c_.p0[i];
+      st |= Status::input_rejected;
+    }
+    return st;
+  }
+
+  CrossingCoeffs<S> c_{};
+  Period nominal_{};
+  bool valid_ = false;
+  bool initialized_ = false;
+  Count count_ = 0;
+  S y_ = 0, w_ = 0, a_held_ = 0;  // a_held_: a_m(k-1), m/s^2
+  S p_[3] = {0, 0, 0};
+  S half_ = 5;
+};
+
+}  // namespace rkse
