@@ -76,13 +76,6 @@ void translate(std::exception_ptr p) {
 }
 
 // ---- arguments -----------------------------------------------------------------------------
-template <class It>
-std::string join(It first, It last) {
-  std::string s;
-  for (; first != last; ++first) s += (s.empty() ? "" : ", ") + std::string(*first);
-  return s;
-}
-
 template <class E, std::size_t N>
 E choice(const design::NamedChoice<E> (&table)[N], const std::string& parameter, const std::string& name) {
   if (auto v = design::parse_choice(table, name)) return *v;
@@ -134,7 +127,7 @@ py::array_t<std::complex<double>> complex_array(const std::vector<std::complex<d
 py::dict spec_dict(const design::KinematicSpec& s) {
   return py::dict("bandwidth_hz"_a = s.bandwidth_hz, "zeta"_a = s.zeta, "resolution_um"_a = s.resolution_um,
                   "step_s"_a = s.step_s, "ky"_a = s.ky, "reset_interval_s"_a = s.reset_interval_s,
-                  "reset_direction"_a = rkse::studies::reset_direction_name(s.direction), "discrete_form"_a = design::form_name(s.form),
+                  "reset_direction"_a = design::reset_direction_name(s.direction), "discrete_form"_a = design::form_name(s.form),
                   "transition_reset"_a = design::transition_name(s.transition.value_or(design::default_transition(s.form))));
 }
 py::dict spec_dict(const design::KalmanSpec& s) {
@@ -443,18 +436,14 @@ PYBIND11_MODULE(_rkse, m) {
         s.resolution_um = resolution_um;
         s.step_s = step_s;
         s.ky = ky;
-        const auto d = rkse::studies::parse_reset_direction(direction);
-        if (!d)
-          throw py::value_error("reset_direction: '" + direction + "' is not one of " +
-                                join(std::begin(rkse::studies::kResetDirectionNames), std::end(rkse::studies::kResetDirectionNames)));
-        s.direction = *d;
+        s.direction = choice(design::kResetDirectionNames, "reset_direction", direction);
         s.reset_interval_s = reset_interval_s;
         s.form = design::parse_form("discrete_form", form);
         if (transition) s.transition = design::parse_transition("transition_reset", *transition);
         return design::design_kinematic(s);
       },
       py::kw_only(), "bandwidth_hz"_a = k0.bandwidth_hz, "zeta"_a = k0.zeta, "resolution_um"_a = k0.resolution_um,
-      "step_s"_a = k0.step_s, "ky"_a = k0.ky, "reset_direction"_a = rkse::studies::reset_direction_name(k0.direction),
+      "step_s"_a = k0.step_s, "ky"_a = k0.ky, "reset_direction"_a = design::reset_direction_name(k0.direction),
       "reset_interval_s"_a = k0.reset_interval_s, "discrete_form"_a = design::form_name(k0.form),
       "transition_reset"_a = py::none(),
       "The SSE/RKSE design, as `rkse design`: reset_direction paper (eq. 17-18), balanced or position;\n"

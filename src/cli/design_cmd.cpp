@@ -10,11 +10,11 @@
 #include "cli_common.hpp"
 #include "rkse/design/control.hpp"
 #include "rkse/design/kinematic.hpp"
+#include "rkse/design/names.hpp"
 #include "rkse/io/atomic_file.hpp"
 #include "rkse/io/emit_c.hpp"
 #include "rkse/io/errors.hpp"
 #include "rkse/io/format.hpp"
-#include "rkse/studies/replay.hpp"
 
 namespace rkse::cli {
 
@@ -26,16 +26,16 @@ void add_estimator_flags(CLI::App* cmd, EstimatorFlags& f) {
   cmd->add_option("--reset-interval-s", f.reset_interval_s, "rkse: saturation reset interval T, s (0: every sample)")
       ->check(NonNegativeFinite)->capture_default_str();
   cmd->add_option("--reset-direction", f.direction, "rkse: reset direction H: paper (eq. 17-18), balanced, position")
-      ->check(CLI::IsMember(std::vector<std::string>(std::begin(studies::kResetDirectionNames), std::end(studies::kResetDirectionNames))))
+      ->check(CLI::IsMember(design::choice_names(design::kResetDirectionNames)))
       ->capture_default_str();
   cmd->add_option("--discrete-form", f.form,
                   "sse/rkse: current: predict with a_m, correct with the newest count (poles exp(lambda h)); paper: the "
                   "continuous estimator (15) over each period with the count held (docs/estimators.md)")
-      ->check(CLI::IsMember({"current", "paper"}))->capture_default_str();
+      ->check(CLI::IsMember(design::choice_names(design::kDiscreteFormNames)))->capture_default_str();
   cmd->add_option("--transition-reset", f.transition,
                   "rkse: transition reset (26): boundary (the paper's; default of the paper form) or if_outside (only an "
                   "estimate not yet in the new cell is moved; default of the current form)")
-      ->check(CLI::IsMember({"boundary", "if_outside"}));
+      ->check(CLI::IsMember(design::choice_names(design::kTransitionRuleNames)));
 }
 
 design::KinematicSpec spec_from(const EstimatorFlags& f, double step_s) {
@@ -46,7 +46,7 @@ design::KinematicSpec spec_from(const EstimatorFlags& f, double step_s) {
   s.ky = f.ky;
   s.step_s = step_s;
   s.reset_interval_s = f.reset_interval_s;
-  s.direction = studies::parse_reset_direction(f.direction).value_or(design::ResetDirection::paper_lyapunov);
+  s.direction = design::parse_reset_direction("reset_direction", f.direction);
   s.form = design::parse_form("discrete_form", f.form);
   if (!f.transition.empty()) s.transition = design::parse_transition("transition_reset", f.transition);
   return s;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "rkse/design/names.hpp"
 #include "rkse/detail/current_form.hpp"
 
 namespace rkse::design {
@@ -29,17 +30,17 @@ Eigen::Matrix2d error_matrix(const Eigen::Vector2d& l, double ky) {
   return a;
 }
 
-const char* form_name(DiscreteForm f) { return f == DiscreteForm::current ? "current" : "paper"; }
+const char* form_name(DiscreteForm f) { return choice_name(kDiscreteFormNames, f); }
 DiscreteForm parse_form(const std::string& parameter, const std::string& name) {
-  if (name == "current") return DiscreteForm::current;
-  if (name == "paper") return DiscreteForm::paper;
-  throw DesignError(parameter, "= '" + name + "': must be current or paper");
+  return require_choice(kDiscreteFormNames, parameter, name);
 }
-const char* transition_name(TransitionRule t) { return t == TransitionRule::if_outside ? "if_outside" : "boundary"; }
+const char* transition_name(TransitionRule t) { return choice_name(kTransitionRuleNames, t); }
 TransitionRule parse_transition(const std::string& parameter, const std::string& name) {
-  if (name == "boundary") return TransitionRule::boundary;
-  if (name == "if_outside") return TransitionRule::if_outside;
-  throw DesignError(parameter, "= '" + name + "': must be boundary or if_outside");
+  return require_choice(kTransitionRuleNames, parameter, name);
+}
+const char* reset_direction_name(ResetDirection d) { return choice_name(kResetDirectionNames, d); }
+ResetDirection parse_reset_direction(const std::string& parameter, const std::string& name) {
+  return require_choice(kResetDirectionNames, parameter, name);
 }
 
 TransitionRule default_transition(DiscreteForm form) {

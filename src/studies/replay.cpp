@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "rkse/design/errors.hpp"
+#include "rkse/design/names.hpp"
 #include "rkse/detail/count_delta.hpp"
 #include "rkse/io/errors.hpp"
 #include "rkse/io/format.hpp"
@@ -38,7 +39,7 @@ const Setting kSettings[] = {
     {"bandwidth_hz", kKinematic, [](const ReplayOptions& o) { return Json(o.spec.bandwidth_hz); }},
     {"zeta", kKinematic, [](const ReplayOptions& o) { return Json(o.spec.zeta); }},
     {"reset_interval_s", bit(EstimatorKind::rkse), [](const ReplayOptions& o) { return Json(o.spec.reset_interval_s); }},
-    {"reset_direction", bit(EstimatorKind::rkse), [](const ReplayOptions& o) { return Json(reset_direction_name(o.spec.direction)); }},
+    {"reset_direction", bit(EstimatorKind::rkse), [](const ReplayOptions& o) { return Json(design::reset_direction_name(o.spec.direction)); }},
     {"discrete_form", kKinematic, [](const ReplayOptions& o) { return Json(design::form_name(o.spec.form)); }},
     {"transition_reset", bit(EstimatorKind::rkse), [](const ReplayOptions& o) { return Json(design::transition_name(o.spec.transition.value_or(design::default_transition(o.spec.form)))); }},
     {"pll_bandwidth_hz", bit(EstimatorKind::pll), [](const ReplayOptions& o) { return Json(o.pll.bandwidth_hz); }},
@@ -46,7 +47,7 @@ const Setting kSettings[] = {
     {"accel_noise_psd", bit(EstimatorKind::kkf) | bit(EstimatorKind::pf),
      [](const ReplayOptions& o) { return Json(o.kalman.accel_noise_psd_m2ps3); }},
     {"kalman_mode", bit(EstimatorKind::kkf),
-     [](const ReplayOptions& o) { return Json(o.kalman.mode == KalmanGainMode::time_varying ? "time-varying" : "steady"); }},
+     [](const ReplayOptions& o) { return Json(design::choice_name(design::kKalmanModeNames, o.kalman.mode)); }},
     {"bias_state", bit(EstimatorKind::kkf), [](const ReplayOptions& o) { return Json(o.kalman.bias_state); }},
     {"particles", bit(EstimatorKind::pf), [](const ReplayOptions& o) { return Json(o.particles); }},
     {"seed", bit(EstimatorKind::pf), [](const ReplayOptions& o) { return Json(o.seed); }},
@@ -329,24 +330,7 @@ void run(E& est, const ReplayOptions& o, const design::KinematicSpec& spec, cons
   }
 }
 
-constexpr design::ResetDirection kResetDirections[] = {design::ResetDirection::paper_lyapunov,
-                                                      design::ResetDirection::balanced_lyapunov,
-                                                      design::ResetDirection::position_only};
-static_assert(std::size(kResetDirections) == std::size(kResetDirectionNames));
-
 }  // namespace
-
-const char* reset_direction_name(design::ResetDirection d) {
-  for (std::size_t i = 0; i < std::size(kResetDirections); ++i)
-    if (kResetDirections[i] == d) return kResetDirectionNames[i];
-  return "?";
-}
-
-std::optional<design::ResetDirection> parse_reset_direction(std::string_view name) {
-  for (std::size_t i = 0; i < std::size(kResetDirections); ++i)
-    if (name == kResetDirectionNames[i]) return kResetDirections[i];
-  return std::nullopt;
-}
 
 const std::vector<std::string>& replay_setting_names() {
   static const std::vector<std::string> names = [] {

@@ -31,13 +31,16 @@ enum class ResetDirection {
   position_only,
 };
 
-/// rkse::DiscreteForm and rkse::TransitionRule (kinematic_estimator.hpp) by name, for the CLI,
-/// scenario files and JSON: "paper" | "current", "boundary" | "if_outside". parse_* throw
+/// rkse::DiscreteForm, rkse::TransitionRule (kinematic_estimator.hpp) and ResetDirection by name,
+/// for the CLI, scenario files and JSON: "current" | "paper", "boundary" | "if_outside",
+/// "paper" | "balanced" | "position" (the tables of design/names.hpp). parse_* throw
 /// DesignError(parameter, ...) listing the accepted names.
 const char* form_name(DiscreteForm f);
 DiscreteForm parse_form(const std::string& parameter, const std::string& name);
 const char* transition_name(TransitionRule t);
 TransitionRule parse_transition(const std::string& parameter, const std::string& name);
+const char* reset_direction_name(ResetDirection d);
+ResetDirection parse_reset_direction(const std::string& parameter, const std::string& name);
 
 struct KinematicSpec {
   double bandwidth_hz = 30;     // f_n of eq. (33)

@@ -1,6 +1,6 @@
-// The names of the baselines' design choices, as the command line (`--kalman-mode steady`), the
-// Python module (`mode="steady"`) and reports spell them: one table per choice. (The kinematic
-// estimator's are elsewhere: design::parse_form / parse_transition, studies::parse_reset_direction.)
+// The names of the estimators' design choices, as the command line (`--kalman-mode steady`), the
+// Python module (`mode="steady"`), JSON and reports spell them: one table per choice.
+// (design::form_name / parse_form and the like in kinematic.hpp read these tables.)
 #pragma once
 #include <cstddef>
 #include <optional>
@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "rkse/design/baselines.hpp"
+#include "rkse/design/errors.hpp"
+#include "rkse/design/kinematic.hpp"
 
 namespace rkse::design {
 
@@ -18,6 +20,19 @@ struct NamedChoice {
   E value;
 };
 
+inline constexpr NamedChoice<DiscreteForm> kDiscreteFormNames[] = {
+    {"current", DiscreteForm::current},
+    {"paper", DiscreteForm::paper},
+};
+inline constexpr NamedChoice<TransitionRule> kTransitionRuleNames[] = {
+    {"boundary", TransitionRule::boundary},
+    {"if_outside", TransitionRule::if_outside},
+};
+inline constexpr NamedChoice<ResetDirection> kResetDirectionNames[] = {
+    {"paper", ResetDirection::paper_lyapunov},  // eq. (17)-(18)
+    {"balanced", ResetDirection::balanced_lyapunov},
+    {"position", ResetDirection::position_only},
+};
 inline constexpr NamedChoice<KalmanGainMode> kKalmanModeNames[] = {
     {"steady", KalmanGainMode::steady_state},
     {"time-varying", KalmanGainMode::time_varying},
@@ -57,6 +72,15 @@ std::string choice_list(const NamedChoice<E> (&table)[N]) {
   std::string s;
   for (const auto& c : table) s += (s.empty() ? "" : ", ") + std::string(c.name);
   return s;
+}
+
+/// The value called `name` in `table`, else DesignError(parameter, "= 'name': must be a, b or c").
+template <class E, std::size_t N>
+E require_choice(const NamedChoice<E> (&table)[N], const std::string& parameter, const std::string& name) {
+  if (auto v = parse_choice(table, name)) return *v;
+  std::string names;
+  for (std::size_t i = 0; i < N; ++i) names += (i == 0 ? "" : i + 1 == N ? " or " : ", ") + std::string(table[i].name);
+  throw DesignError(parameter, "= '" + name + "': must be " + names);
 }
 
 }  // namespace rkse::design

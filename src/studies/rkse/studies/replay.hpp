@@ -31,11 +31,6 @@ inline constexpr std::size_t kReadAheadRows = 10000;  // bound of the read-ahead
 inline constexpr double kConvergenceWindowS = 0.1;
 inline constexpr std::uint64_t kConvergenceMinRows = 16;
 
-/// RKSE reset directions by name (the flag --reset-direction): paper (eq. 17-18), balanced, position.
-inline constexpr const char* kResetDirectionNames[] = {"paper", "balanced", "position"};
-const char* reset_direction_name(design::ResetDirection d);
-std::optional<design::ResetDirection> parse_reset_direction(std::string_view name);
-
 struct ReplayOptions {
   std::string estimator = "rkse";   // sse | rkse | kkf | pll | diff | pf
   design::KinematicSpec spec;       // sse/rkse; resolution_um and ky for every estimator
