@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -176,7 +177,16 @@ void add_replay_command(CLI::App& app) {
       ->check(CLI::IsMember(design::choice_names(design::kKalmanModeNames)))->capture_default_str();
   cmd->add_flag("--bias-state", opt->kalman.bias_state, "kkf: estimate an accelerometer bias (3 states)");
   cmd->add_option("--particles", opt->particles, "pf: number of particles")->check(CLI::Range(1, 10000000))->capture_default_str();
-  cmd->add_option("--seed", opt->seed, "pf: random seed")->capture_default_str();
+  // CLI11 2.1 reads "-1" into an unsigned as 2^64 - 1 and saturates beyond it: refused here.
+  const CLI::Validator unsigned_int(
+      [](std::string& s) {
+        errno = 0;
+        const bool digits = !s.empty() && s.find_first_not_of("0123456789") == std::string::npos;
+        if (digits) std::strtoull(s.c_str(), nullptr, 10);
+        return digits && errno != ERANGE ? std::string() : "value " + s + " must be an integer from 0 to 2^64 - 1";
+      },
+      "an integer >= 0");
+  cmd->add_option("--seed", opt->seed, "pf: random seed, 0 to 2^64 - 1")->check(unsigned_int)->capture_default_str();
   cmd->add_option("--input", *input, "Input CSV (- for standard input)")->required();
   cmd->add_option("--output", *output,
                   "Output CSV t_s,y_hat_um,v_hat_mps (- for standard output: rows as they come in, for live data)")
