@@ -23,7 +23,8 @@ set_target_properties(rkse_py PROPERTIES OUTPUT_NAME _rkse LIBRARY_OUTPUT_DIRECT
 target_link_libraries(rkse_py PRIVATE rkse_studies rkse_sim rkse_pf rkse::design tomlplusplus::tomlplusplus rkse_warnings)
 # The static libraries linked into the extension must be position independent.
 set_target_properties(rkse_design rkse_io rkse_sim rkse_pf rkse_studies PROPERTIES POSITION_INDEPENDENT_CODE ON)
-add_custom_command(TARGET rkse_py POST_BUILD
-  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/rkse/__init__.py ${CMAKE_BINARY_DIR}/python/rkse/__init__.py)
+# Copied at configure time; an edit of __init__.py re-runs the configuration (a POST_BUILD copy
+# would miss an edit that does not rebuild the extension).
+configure_file(rkse/__init__.py ${CMAKE_BINARY_DIR}/python/rkse/__init__.py COPYONLY)
 install(TARGETS rkse_py LIBRARY DESTINATION ${RKSE_PYTHON_INSTALL_DIR}/rkse)
 install(FILES rkse/__init__.py DESTINATION ${RKSE_PYTHON_INSTALL_DIR}/rkse)

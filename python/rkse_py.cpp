@@ -10,6 +10,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -25,6 +26,7 @@
 #include "rkse/design/kinematic.hpp"
 #include "rkse/design/names.hpp"
 #include "rkse/io/errors.hpp"
+#include "rkse/io/sample_csv.hpp"
 #include "rkse/pf/any_estimator.hpp"
 #include "rkse/sensor_guard.hpp"
 #include "rkse/sim/output.hpp"
@@ -385,6 +387,103 @@ py::dict simulate(const py::handle& scenario, const py::object& seed) {
   return out;
 }
 
+// ---- replay --------------------------------------------------------------------------------
+// A keyword argument of replay() as the replay's options take it.
+rkse::studies::OptionValue option_value(const std::string& name, const py::handle& v) {
+  if (py::isinstance<py::bool_>(v)) return v.cast<bool>();
+  if (py::isinstance<py::int_>(v)) {
+    if (v.cast<py::int_>() >= py::int_(0)) {
+      try {
+        return v.cast<std::uint64_t>();
+      } catch (const py::cast_error&) {
+      }
+    } else {
+      try {
+        return v.cast<std::int64_t>();
+      } catch (const py::cast_error&) {
+      }
+    }
+    throw py::value_error(name + ": value " + std::string(py::str(v)) + " is out of the 64-bit range");
+  }
+  if (py::isinstance<py::float_>(v)) return v.cast<double>();
+  if (py::isinstance<py::str>(v)) return v.cast<std::string>();
+  if (py::hasattr(v, "dtype") && py::hasattr(v, "item") && py::getattr(v, "ndim", py::int_(1)).cast<int>() == 0)
+    return option_value(name, v.attr("item")());  // numpy scalar
+  throw py::type_error(name + ": must be a number, a string or a bool, got " +
+                       std::string(py::str(py::type::handle_of(v).attr("__name__"))));
+}
+
+// The estimates into arrays of the input's length (the source refuses a bad sample, so every
+// sample makes a row).
+struct ArraySink final : rkse::studies::EstimateSink {
+  ArraySink(double* y_out, double* v_out, std::uint32_t* status_out) : y(y_out), v(v_out), st(status_out) {}
+  void row(const rkse::io::Sample&, double y_hat, double v_hat, Status s) override {
+    y[k] = y_hat;
+    v[k] = v_hat;
+    st[k] = rkse::bits(s);
+    ++k;
+  }
+  double* y;
+  double* v;
+  std::uint32_t* st;
+  std::size_t k = 0;
+};
+
+py::dict replay(const py::handle& t_obj, const py::handle& y_obj, const py::handle& a_obj, const std::string& estimator,
+                const py::handle& y_true_obj, const py::handle& v_true_obj, const py::kwargs& kwargs) {
+  namespace studies = rkse::studies;
+  namespace io = rkse::io;
+  studies::ReplayOptions o;
+  o.estimator = estimator;
+  o.keyword_names = true;
+  const std::vector<std::string> names = studies::replay_option_names();
+  std::vector<std::pair<std::string, studies::OptionValue>> values;
+  for (const auto& [k, v] : kwargs) {
+    const std::string name = k.cast<std::string>();
+    if (std::find(names.begin(), names.end(), name) == names.end()) {
+      std::string list;
+      for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+      throw py::type_error("replay() got an unexpected keyword argument '" + name + "' (the settings: " + list + ")");
+    }
+    values.emplace_back(name, option_value(name, v));
+  }
+  studies::set_replay_options(o, values);
+  auto column = [](const py::handle& obj, const std::string& name, const char* unit) {
+    return vector_arg<double>(obj, name.c_str(), "iuf", (std::string("real numbers (") + unit + ")").c_str());
+  };
+  const auto t = column(t_obj, io::time_column(io::TimeUnit::s), "s");
+  const auto y = column(y_obj, io::position_column(io::PositionUnit::um), "um");
+  const auto a = column(a_obj, io::kAccelColumn, "m/s^2");
+  std::optional<py::array_t<double>> y_true, v_true;
+  if (!y_true_obj.is_none()) y_true = column(y_true_obj, io::truth_column(io::PositionUnit::um), "um");
+  if (!v_true_obj.is_none()) v_true = column(v_true_obj, io::kTrueVelocityColumn, "m/s");
+  const py::ssize_t n = t.shape(0);
+  const std::pair<std::string, const py::array_t<double>*> others[] = {
+      {io::position_column(io::PositionUnit::um), &y}, {io::kAccelColumn, &a},
+      {io::truth_column(io::PositionUnit::um), y_true ? &*y_true : nullptr}, {io::kTrueVelocityColumn, v_true ? &*v_true : nullptr}};
+  for (const auto& [name, arr] : others)
+    if (arr && arr->shape(0) != n)
+      throw py::value_error(name + ": " + std::to_string(arr->shape(0)) + " samples, t_s has " + std::to_string(n));
+  io::SampleArrays::Columns c;
+  c.t_s = t.data();
+  c.y_q_um = y.data();
+  c.a_m_mps2 = a.data();
+  c.y_true_um = y_true ? y_true->data() : nullptr;
+  c.v_true_mps = v_true ? v_true->data() : nullptr;
+  c.size = static_cast<std::size_t>(n);
+  io::SampleArrays source(c, o.spec.resolution_um, "resolution_um");
+  py::array_t<double> y_hat(n), v_hat(n);
+  py::array_t<std::uint32_t> status(n);
+  ArraySink sink(y_hat.mutable_data(), v_hat.mutable_data(), status.mutable_data());
+  studies::ReplaySummary sum;
+  {
+    py::gil_scoped_release nogil;
+    sum = studies::replay(o, source, sink);
+  }
+  const py::object summary = py::module_::import("json").attr("loads")(studies::summary_json(sum, o).dump());
+  return py::dict("y_hat_um"_a = y_hat, "v_hat_mps"_a = v_hat, "status"_a = status, "summary"_a = summary);
+}
+
 PyObject* new_error(py::module_& m, const char* name, const char* doc) {
   const std::string full = std::string("rkse.") + name;
   PyObject* t = PyErr_NewExceptionWithDoc(full.c_str(), doc, PyExc_ValueError, nullptr);
@@ -574,6 +673,18 @@ PYBIND11_MODULE(_rkse, m) {
   m.def(
       "scenario_toml", [](const py::handle& scenario) { return sim::scenario_to_toml(scenario_arg(scenario)); }, "scenario"_a,
       "Every parameter of a scenario (path or dict) as TOML, defaults filled in; raises ScenarioError.");
+  m.def("replay", &replay, "t_s"_a, "y_q_um"_a, "a_m_mps2"_a, "estimator"_a = rkse::studies::ReplayOptions{}.estimator,
+        py::kw_only(), "y_true_um"_a = py::none(), "v_true_mps"_a = py::none(),
+        "`rkse replay` on arrays, in C++ with the GIL released: the sample times t_s (s, strictly\n"
+        "increasing), the encoder positions y_q_um (um, whole resolution steps) and the measured\n"
+        "accelerations a_m_mps2 (m/s^2), optionally the truth y_true_um and v_true_mps. The settings\n"
+        "are the command line's flags with '_' (bandwidth_hz=..., pll_bandwidth_hz=..., step_s=...,\n"
+        "initial_v_mps=..., guard=True, guard_glitch_um=...; docs/estimators.md \"Replay\"), refused as\n"
+        "there: one the estimator does not use is an InputError (a ValueError) naming it. The period\n"
+        "is inferred from the times and the initial velocity fitted to the first transitions unless\n"
+        "given. Returns {'y_hat_um', 'v_hat_mps' (float64), 'status' (uint32, rkse.Status bits),\n"
+        "'summary' (the dict of `rkse replay --summary`)}; the estimates equal the command line's\n"
+        "output on the same data bit for bit.");
   m.def("simulate", &simulate, "scenario"_a, "seed"_a = py::none(),
         "Runs a scenario (TOML path or dict of sections, as rkse.load_scenario returns) with its own\n"
         "controller and returns its trace at the estimator samples as numpy arrays: t_s, y_um, v_mps,\n"

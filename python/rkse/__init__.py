@@ -8,6 +8,8 @@ The numbers come from the same C++ as the `rkse` command line (the extension rks
                               .init(count, a_m), .step(count, a_m, h_s=None), .y_um, .v_mps,
                               .status, .run(counts, a_m, t_s=None) over numpy arrays
   SensorGuard(estimator, ...) the same behind the sensor guard
+  replay(t_s, y_q_um, a_m_mps2, estimator="rkse", **settings)   `rkse replay` on arrays:
+                              estimates, status bits and the --summary dict
   simulate(scenario, seed=None)   a scenario's trace as numpy arrays
   load_scenario(scenario)     every parameter of a scenario (TOML path or dict) as a dict
   Status                      the status flags (enum.IntFlag)
@@ -40,6 +42,7 @@ from ._rkse import (
     design_kalman,
     design_kinematic,
     design_pll,
+    replay,
     simulate,
 )
 

@@ -134,6 +134,38 @@ std::optional<double> parse_finite(const std::string& text) {
   return v;
 }
 
+SampleRules::SampleRules(PositionUnit position, PositionUnit truth, double resolution_um, std::string resolution_setting)
+    : position_(position), truth_(truth), resolution_um_(resolution_um), resolution_setting_(std::move(resolution_setting)) {}
+
+std::optional<SampleRules::Fault> SampleRules::accept(double t, TimeUnit time_unit, double y, double a, double y_true,
+                                                      double v_true, Sample& out) {
+  const double t_s = t / per_second(time_unit);
+  if (last_t_ && !(t_s > *last_t_))
+    return Fault{Field::time, "time does not increase (previous row has " + format_double(last_t_raw_) + ")"};
+  const double res = resolution_um_;
+  double c = 0;
+  if (position_ == PositionUnit::counts) {
+    if (!is_on_grid(y, 1.0)) return Fault{Field::position, "not a whole number of counts"};
+    c = std::round(y);
+  } else {
+    const double y_um = position_ == PositionUnit::mm ? y * 1e3 : y;
+    if (!is_on_grid(y_um, res))
+      return Fault{Field::position, "not a whole number of resolution steps (" + std::to_string(res) + " um); does " +
+                                        resolution_setting_ + " match the data?"};
+    c = std::round(y_um / res);
+  }
+  if (!(std::fabs(c) < 9.0e18)) return Fault{Field::position, "count out of range"};
+  last_t_ = t_s;
+  last_t_raw_ = t;
+  out.t_s = t_s;
+  out.count = static_cast<Count>(c);
+  out.y_q_um = count_to_position(out.count, res);
+  out.a_m_mps2 = a;
+  out.y_true_um = truth_ == PositionUnit::um ? y_true : truth_ == PositionUnit::mm ? y_true * 1e3 : y_true * res;
+  out.v_true_mps = v_true;
+  return std::nullopt;
+}
+
 SampleReader::SampleReader(std::istream& in, std::string name, const SampleFormat& format)
     : in_(in), name_(std::move(name)), f_(format) {
   const std::string where = name_ + ":1: ";
@@ -167,6 +199,16 @@ SampleReader::SampleReader(std::istream& in, std::string name, const SampleForma
   const bool counts = position_unit_ == PositionUnit::counts || (has_y_true() && truth_unit_ == PositionUnit::counts);
   if (counts && !f_.resolution_given)
     throw InputError(where + "positions in counts need the encoder resolution: give --resolution-um");
+  rules_.emplace(position_unit_, truth_unit_, f_.resolution_um, "--resolution-um");
+}
+
+std::string SampleReader::time_field(std::uint64_t line) const {
+  return name_ + ":" + std::to_string(line) + ": field '" + time_column_name() + "': ";
+}
+
+std::string SampleReader::time_unit_hint() const {
+  return "; are the times in another unit? (--time-unit " + time_unit_choices() + ", now " +
+         std::string(unit_name(time_unit_)) + ")";
 }
 
 void SampleReader::bad(std::uint64_t line, const std::string& message) {
@@ -210,49 +252,49 @@ std::optional<Sample> SampleReader::next() {
     if (!number(col_t_, t) || !number(col_y_, y) || !number(col_a_, a)) continue;
     if (has_y_true() && !number(col_y_true_, yt)) continue;
     if (has_v_true() && !number(col_v_true_, vt)) continue;
-    const std::string& t_text = fields_[static_cast<std::size_t>(col_t_)];
-    const std::string& y_text = fields_[static_cast<std::size_t>(col_y_)];
-    const std::string& y_name = names_[static_cast<std::size_t>(col_y_)];
-    const double t_s = t / per_second(time_unit_);
-    if (last_t_ && !(t_s > *last_t_)) {
-      bad(line_, "field '" + time_column_name() + "' = " + quoted(t_text) +
-                     ": time does not increase (previous row has " + format_double(last_t_raw_) + ")");
-      continue;
-    }
-    const double res = f_.resolution_um;
-    double c = 0;
-    if (position_unit_ == PositionUnit::counts) {
-      if (!is_on_grid(y, 1.0)) {
-        bad(line_, "field '" + y_name + "' = " + quoted(y_text) + ": not a whole number of counts");
-        continue;
-      }
-      c = std::round(y);
-    } else {
-      const double y_um = position_unit_ == PositionUnit::mm ? y * 1e3 : y;
-      if (!is_on_grid(y_um, res)) {
-        bad(line_, "field '" + y_name + "' = " + quoted(y_text) + ": not a whole number of resolution steps (" +
-                       std::to_string(res) + " um); does --resolution-um match the data?");
-        continue;
-      }
-      c = std::round(y_um / res);
-    }
-    if (!(std::fabs(c) < 9.0e18)) {
-      bad(line_, "field '" + y_name + "' = " + quoted(y_text) + ": count out of range");
-      continue;
-    }
-    last_t_ = t_s;
-    last_t_raw_ = t;
     Sample s;
-    s.t_s = t_s;
-    s.count = static_cast<Count>(c);
-    s.y_q_um = count_to_position(s.count, res);
-    s.a_m_mps2 = a;
-    s.y_true_um = truth_unit_ == PositionUnit::um ? yt : truth_unit_ == PositionUnit::mm ? yt * 1e3 : yt * res;
-    s.v_true_mps = vt;
+    if (auto fault = rules_->accept(t, time_unit_, y, a, yt, vt, s)) {
+      const int col = fault->field == SampleRules::Field::time ? col_t_ : col_y_;
+      bad(line_, "field '" + names_[static_cast<std::size_t>(col)] + "' = " + quoted(fields_[static_cast<std::size_t>(col)]) +
+                     ": " + fault->reason);
+      continue;
+    }
     s.line = line_;
     return s;
   }
   return std::nullopt;
 }
+
+SampleArrays::SampleArrays(const Columns& columns, double resolution_um, std::string resolution_setting)
+    : c_(columns), rules_(PositionUnit::um, PositionUnit::um, resolution_um, std::move(resolution_setting)) {}
+
+std::optional<Sample> SampleArrays::next() {
+  if (k_ >= c_.size) return std::nullopt;
+  const std::size_t k = k_++;
+  const auto where = [k](const std::string& column, double x) {
+    return column + "[" + std::to_string(k) + "] = " + format_double(x) + ": ";
+  };
+  const double t = c_.t_s[k], y = c_.y_q_um[k], a = c_.a_m_mps2[k];
+  const double yt = c_.y_true_um ? c_.y_true_um[k] : 0, vt = c_.v_true_mps ? c_.v_true_mps[k] : 0;
+  const std::pair<std::string, double> values[] = {{time_column(TimeUnit::s), t}, {position_column(PositionUnit::um), y},
+                                                   {kAccelColumn, a}, {truth_column(PositionUnit::um), yt},
+                                                   {kTrueVelocityColumn, vt}};
+  if (!(std::isfinite(t) && std::isfinite(y) && std::isfinite(a) && std::isfinite(yt) && std::isfinite(vt)))
+    for (const auto& [column, x] : values)
+      if (!std::isfinite(x)) throw InputError(where(column, x) + "not a finite number");
+  Sample s;
+  if (auto fault = rules_.accept(t, TimeUnit::s, y, a, yt, vt, s)) {
+    const auto& [column, x] = values[fault->field == SampleRules::Field::time ? 0 : 1];
+    throw InputError(where(column, x) + fault->reason);
+  }
+  s.line = k;
+  return s;
+}
+
+std::string SampleArrays::time_field(std::uint64_t line) const {
+  return time_column(TimeUnit::s) + "[" + std::to_string(line) + "]: ";
+}
+
+std::string SampleArrays::time_unit_hint() const { return "; are the times in seconds?"; }
 
 }  // namespace rkse::io

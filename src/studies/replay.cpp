@@ -28,33 +28,92 @@ constexpr unsigned kKinematic = bit(EstimatorKind::sse) | bit(EstimatorKind::rks
 constexpr unsigned kAll = kKinematic | bit(EstimatorKind::kkf) | bit(EstimatorKind::pll) | bit(EstimatorKind::diff) |
                           bit(EstimatorKind::pf);
 
-// The one list of the replay's settings: which estimators use each, and its value for the
-// summary (nullptr: not an estimator setting, e.g. the initial state, reported on its own).
+// How a setting's value is checked (as the flag's CLI11 check) and what it holds.
+enum class Type { positive, non_negative, finite, choice, flag, particles, seed };
+
+// A value given by name (set_replay_options), checked against its Type.
+struct Given {
+  double x = 0;
+  std::uint64_t u = 0;
+  bool b = false;
+  std::string s;
+};
+using Setter = void (*)(ReplayOptions&, const Given&);
+using Choices = std::vector<std::string> (*)();
+
+// The one list of the replay's settings: which estimators use each, its value for the summary
+// (nullptr: not an estimator setting, e.g. the initial state, reported on its own), and how it
+// is set by name.
 struct Setting {
   const char* name;
   unsigned used_by;
   Json (*value)(const ReplayOptions&);
+  Type type;
+  Setter set;
+  Choices choices = nullptr;
 };
 const Setting kSettings[] = {
-    {"bandwidth_hz", kKinematic, [](const ReplayOptions& o) { return Json(o.spec.bandwidth_hz); }},
-    {"zeta", kKinematic, [](const ReplayOptions& o) { return Json(o.spec.zeta); }},
-    {"reset_interval_s", bit(EstimatorKind::rkse), [](const ReplayOptions& o) { return Json(o.spec.reset_interval_s); }},
-    {"reset_direction", bit(EstimatorKind::rkse), [](const ReplayOptions& o) { return Json(design::reset_direction_name(o.spec.direction)); }},
-    {"discrete_form", kKinematic, [](const ReplayOptions& o) { return Json(design::form_name(o.spec.form)); }},
-    {"transition_reset", bit(EstimatorKind::rkse), [](const ReplayOptions& o) { return Json(design::transition_name(o.spec.transition.value_or(design::default_transition(o.spec.form)))); }},
-    {"pll_bandwidth_hz", bit(EstimatorKind::pll), [](const ReplayOptions& o) { return Json(o.pll.bandwidth_hz); }},
-    {"diff_cutoff_hz", bit(EstimatorKind::diff), [](const ReplayOptions& o) { return Json(o.diff.cutoff_hz); }},
+    {"bandwidth_hz", kKinematic, [](const ReplayOptions& o) { return Json(o.spec.bandwidth_hz); }, Type::positive,
+     [](ReplayOptions& o, const Given& g) { o.spec.bandwidth_hz = g.x; }},
+    {"zeta", kKinematic, [](const ReplayOptions& o) { return Json(o.spec.zeta); }, Type::positive,
+     [](ReplayOptions& o, const Given& g) { o.spec.zeta = g.x; }},
+    {"reset_interval_s", bit(EstimatorKind::rkse), [](const ReplayOptions& o) { return Json(o.spec.reset_interval_s); },
+     Type::non_negative, [](ReplayOptions& o, const Given& g) { o.spec.reset_interval_s = g.x; }},
+    {"reset_direction", bit(EstimatorKind::rkse), [](const ReplayOptions& o) { return Json(design::reset_direction_name(o.spec.direction)); },
+     Type::choice, [](ReplayOptions& o, const Given& g) { o.spec.direction = design::parse_reset_direction("reset_direction", g.s); },
+     [] { return design::choice_names(design::kResetDirectionNames); }},
+    {"discrete_form", kKinematic, [](const ReplayOptions& o) { return Json(design::form_name(o.spec.form)); }, Type::choice,
+     [](ReplayOptions& o, const Given& g) { o.spec.form = design::parse_form("discrete_form", g.s); },
+     [] { return design::choice_names(design::kDiscreteFormNames); }},
+    {"transition_reset", bit(EstimatorKind::rkse),
+     [](const ReplayOptions& o) { return Json(design::transition_name(o.spec.transition.value_or(design::default_transition(o.spec.form)))); },
+     Type::choice, [](ReplayOptions& o, const Given& g) { o.spec.transition = design::parse_transition("transition_reset", g.s); },
+     [] { return design::choice_names(design::kTransitionRuleNames); }},
+    {"pll_bandwidth_hz", bit(EstimatorKind::pll), [](const ReplayOptions& o) { return Json(o.pll.bandwidth_hz); }, Type::positive,
+     [](ReplayOptions& o, const Given& g) { o.pll.bandwidth_hz = g.x; }},
+    {"diff_cutoff_hz", bit(EstimatorKind::diff), [](const ReplayOptions& o) { return Json(o.diff.cutoff_hz); }, Type::positive,
+     [](ReplayOptions& o, const Given& g) { o.diff.cutoff_hz = g.x; }},
     {"accel_noise_psd", bit(EstimatorKind::kkf) | bit(EstimatorKind::pf),
-     [](const ReplayOptions& o) { return Json(o.kalman.accel_noise_psd_m2ps3); }},
+     [](const ReplayOptions& o) { return Json(o.kalman.accel_noise_psd_m2ps3); }, Type::positive,
+     [](ReplayOptions& o, const Given& g) { o.kalman.accel_noise_psd_m2ps3 = g.x; }},
     {"kalman_mode", bit(EstimatorKind::kkf),
-     [](const ReplayOptions& o) { return Json(design::choice_name(design::kKalmanModeNames, o.kalman.mode)); }},
-    {"bias_state", bit(EstimatorKind::kkf), [](const ReplayOptions& o) { return Json(o.kalman.bias_state); }},
-    {"particles", bit(EstimatorKind::pf), [](const ReplayOptions& o) { return Json(o.particles); }},
-    {"seed", bit(EstimatorKind::pf), [](const ReplayOptions& o) { return Json(o.seed); }},
-    {"resolution_um", kAll, [](const ReplayOptions& o) { return Json(o.spec.resolution_um); }},
-    {"ky", kAll, [](const ReplayOptions& o) { return Json(o.spec.ky); }},
-    {"initial_y_um", kAll & ~bit(EstimatorKind::diff), nullptr},  // diff's position is the reading
-    {"initial_v_mps", kAll, nullptr},
+     [](const ReplayOptions& o) { return Json(design::choice_name(design::kKalmanModeNames, o.kalman.mode)); }, Type::choice,
+     [](ReplayOptions& o, const Given& g) { o.kalman.mode = design::require_choice(design::kKalmanModeNames, "kalman_mode", g.s); },
+     [] { return design::choice_names(design::kKalmanModeNames); }},
+    {"bias_state", bit(EstimatorKind::kkf), [](const ReplayOptions& o) { return Json(o.kalman.bias_state); }, Type::flag,
+     [](ReplayOptions& o, const Given& g) { o.kalman.bias_state = g.b; }},
+    {"particles", bit(EstimatorKind::pf), [](const ReplayOptions& o) { return Json(o.particles); }, Type::particles,
+     [](ReplayOptions& o, const Given& g) { o.particles = static_cast<std::int64_t>(g.u); }},
+    {"seed", bit(EstimatorKind::pf), [](const ReplayOptions& o) { return Json(o.seed); }, Type::seed,
+     [](ReplayOptions& o, const Given& g) { o.seed = g.u; }},
+    {"resolution_um", kAll, [](const ReplayOptions& o) { return Json(o.spec.resolution_um); }, Type::positive,
+     [](ReplayOptions& o, const Given& g) { o.spec.resolution_um = g.x; }},
+    {"ky", kAll, [](const ReplayOptions& o) { return Json(o.spec.ky); }, Type::positive,
+     [](ReplayOptions& o, const Given& g) { o.spec.ky = g.x; }},
+    {"initial_y_um", kAll & ~bit(EstimatorKind::diff), nullptr, Type::finite,  // diff's position is the reading
+     [](ReplayOptions& o, const Given& g) { o.initial_y_um = g.x; }},
+    {"initial_v_mps", kAll, nullptr, Type::finite, [](ReplayOptions& o, const Given& g) { o.initial_v_mps = g.x; }},
+};
+
+// The replay's other options (every estimator's): the period and the sensor guard.
+struct Option {
+  const char* name;
+  Type type;
+  Setter set;
+  bool needs_guard;
+};
+const Option kOptions[] = {
+    {"step_s", Type::positive, [](ReplayOptions& o, const Given& g) { o.step_s = g.x; }, false},
+    {"guard", Type::flag,
+     [](ReplayOptions& o, const Given& g) {
+       if (g.b) o.guard = standard_guard_config<double>();
+       else o.guard.reset();
+     },
+     false},
+    {"guard_glitch_um", Type::non_negative, [](ReplayOptions& o, const Given& g) { o.guard->glitch_threshold_um = g.x; }, true},
+    {"guard_accel_range_mps2", Type::non_negative, [](ReplayOptions& o, const Given& g) { o.guard->accel_range_mps2 = g.x; }, true},
+    {"guard_tracker_hz", Type::non_negative, [](ReplayOptions& o, const Given& g) { o.guard->encoder_accel_hz = g.x; }, true},
+    {"guard_bias_tau_s", Type::non_negative, [](ReplayOptions& o, const Given& g) { o.guard->bias_tau_s = g.x; }, true},
 };
 
 const Setting* find_setting(std::string_view name) {
@@ -63,9 +122,18 @@ const Setting* find_setting(std::string_view name) {
   return nullptr;
 }
 
-EstimatorKind kind_of(const std::string& name) {
-  const auto kind = pf::parse_estimator(name);
-  if (!kind) throw io::InputError("--estimator: '" + name + "' is not one of sse, rkse, kkf, pll, diff, pf");
+// An option as the messages name it: the flag (--step-s) or the keyword (step_s).
+std::string option_name(const ReplayOptions& o, std::string name) {
+  if (o.keyword_names) return name;
+  for (char& c : name)
+    if (c == '_') c = '-';
+  return "--" + name;
+}
+
+EstimatorKind kind_of(const ReplayOptions& o) {
+  const auto kind = pf::parse_estimator(o.estimator);
+  if (!kind)
+    throw io::InputError(option_name(o, "estimator") + ": '" + o.estimator + "' is not one of sse, rkse, kkf, pll, diff, pf");
   return *kind;
 }
 
@@ -124,12 +192,12 @@ std::string seconds(double s) {
 
 // The nominal period: --step-s or the median of the log's first intervals, checked against each
 // other and against a servo log's range.
-void choose_period(const std::vector<io::Sample>& ahead, const io::SampleReader& reader, double given_s,
+void choose_period(const std::vector<io::Sample>& ahead, const io::SampleSource& source, const ReplayOptions& o,
                    ReplaySummary& sum) {
-  const std::string where = reader.name() + ":" + std::to_string(ahead.empty() ? 1 : ahead.front().line) +
-                            ": field '" + reader.time_column_name() + "': ";
-  const std::string unit_hint = "; are the times in another unit? (--time-unit " + io::time_unit_choices() + ", now " +
-                                std::string(io::unit_name(reader.time_unit())) + ")";
+  const double given_s = o.step_s.value_or(0.0);
+  const std::string step_name = option_name(o, "step_s");
+  const std::string where = source.time_field(ahead.empty() ? 1 : ahead.front().line);
+  const std::string unit_hint = source.time_unit_hint();
   const std::string range = "outside " + seconds(kMinPeriodS) + " - " + seconds(kMaxPeriodS) + " for a servo log";
   if (ahead.size() >= 2) {
     std::vector<double> d;
@@ -148,13 +216,13 @@ void choose_period(const std::vector<io::Sample>& ahead, const io::SampleReader&
     const std::string log_period = "the log's sample period is " + seconds(median) + " (median of its first " +
                                    (d.size() == 1 ? std::string("interval)") : std::to_string(d.size()) + " intervals)");
     if (given_s > 0 && std::fabs(median - given_s) > kPeriodTolerance * given_s)
-      throw io::InputError(where + log_period + " but --step-s is " + seconds(given_s) + ": they differ by more than " +
+      throw io::InputError(where + log_period + " but " + step_name + " is " + seconds(given_s) + ": they differ by more than " +
                            io::format_double(kPeriodTolerance * 100) + " %" + unit_hint);
     if (!(median >= kMinPeriodS && median <= kMaxPeriodS)) throw io::InputError(where + log_period + ", " + range + unit_hint);
   }
   if (given_s > 0) {
     if (!(given_s >= kMinPeriodS && given_s <= kMaxPeriodS))
-      throw io::InputError("--step-s: " + seconds(given_s) + " is " + range);
+      throw io::InputError(step_name + ": " + seconds(given_s) + " is " + range);
     sum.step_s = given_s;
     sum.step_source = "--step-s";
   } else if (sum.log_step_s) {
@@ -242,10 +310,9 @@ class ExitWindow {
 
 template <class E>
 void run(E& est, const ReplayOptions& o, const design::KinematicSpec& spec, const std::vector<io::Sample>& ahead,
-         io::SampleReader& reader, std::ostream& out, std::ostream* trace, ReplaySummary& sum) {
+         io::SampleSource& source, EstimateSink& sink, ReplaySummary& sum) {
   bool first = true;
   double t_prev = 0;
-  std::string line;
   ExitWindow exits(static_cast<std::size_t>(std::ceil(kConvergenceWindowS / spec.step_s)));
   sim::ErrorAccumulator err_y, err_q, err_v;  // the project's one metric
   const double half_cell = 0.5 * spec.resolution_um * (1 + 1e-6);
@@ -276,35 +343,10 @@ void run(E& est, const ReplayOptions& o, const design::KinematicSpec& spec, cons
       err_q.add(s.t_s, s.y_q_um - s.y_true_um);
     }
     if (sum.has_v_truth) err_v.add(s.t_s, v - s.v_true_mps);
-    line.clear();
-    io::append_double(line, s.t_s);
-    line += ',';
-    io::append_double(line, y);
-    line += ',';
-    io::append_double(line, v);
-    line += '\n';
-    out << line;
-    if (o.flush_rows) out.flush();
-    if (trace) {
-      line.clear();
-      for (double x : {s.t_s, s.y_q_um, y, v}) {
-        io::append_double(line, x);
-        line += ',';
-      }
-      if (sum.has_truth) {
-        io::append_double(line, s.y_true_um);
-        line += ',';
-      }
-      if (sum.has_v_truth) {
-        io::append_double(line, s.v_true_mps);
-        line += ',';
-      }
-      line.back() = '\n';
-      *trace << line;
-    }
+    sink.row(s, y, v, st);
   };
   for (const io::Sample& s : ahead) emit(s);
-  while (auto s = reader.next()) emit(*s);
+  while (auto s = source.next()) emit(*s);
   if (sum.rows > 0 && sum.has_truth) {
     const sim::ErrorStats e = err_y.stats();
     sum.truth_rms_um = e.rms;
@@ -328,6 +370,108 @@ void run(E& est, const ReplayOptions& o, const design::KinematicSpec& spec, cons
           "larger than the encoder's own (Delta/sqrt(12)); check the initial state (--initial-v-mps) and the settings");
     }
   }
+}
+
+// What replay() checks before it reads a sample: the estimator's name, the resolution, the period.
+EstimatorKind check_options(const ReplayOptions& o) {
+  const EstimatorKind kind = kind_of(o);
+  design::require_positive("resolution_um", o.spec.resolution_um);
+  if (o.step_s) design::require_positive("step_s", *o.step_s);
+  return kind;
+}
+
+// rkse replay's output: the CSV t_s,y_hat_um,v_hat_mps and the plot's trace.
+class CsvSink final : public EstimateSink {
+ public:
+  CsvSink(std::ostream& out, std::ostream* trace, bool flush) : out_(out), trace_(trace), flush_(flush) {}
+  void start(const ReplaySummary& sum) override {
+    truth_ = sum.has_truth;
+    v_truth_ = sum.has_v_truth;
+    out_ << kEstimateHeader << '\n';
+    if (trace_)
+      *trace_ << "t_s,y_q_um,y_hat_um,v_hat_mps" << (truth_ ? ",y_true_um" : "") << (v_truth_ ? ",v_true_mps" : "") << '\n';
+  }
+  void row(const io::Sample& s, double y, double v, Status) override {
+    line_.clear();
+    io::append_double(line_, s.t_s);
+    line_ += ',';
+    io::append_double(line_, y);
+    line_ += ',';
+    io::append_double(line_, v);
+    line_ += '\n';
+    out_ << line_;
+    if (flush_) out_.flush();
+    if (trace_) {
+      line_.clear();
+      for (double x : {s.t_s, s.y_q_um, y, v}) {
+        io::append_double(line_, x);
+        line_ += ',';
+      }
+      if (truth_) {
+        io::append_double(line_, s.y_true_um);
+        line_ += ',';
+      }
+      if (v_truth_) {
+        io::append_double(line_, s.v_true_mps);
+        line_ += ',';
+      }
+      line_.back() = '\n';
+      *trace_ << line_;
+    }
+  }
+
+ private:
+  std::ostream& out_;
+  std::ostream* trace_;
+  bool flush_, truth_ = false, v_truth_ = false;
+  std::string line_;
+};
+
+// A value given by name, checked as the flag's check does (CLI11's messages: "value -1 must be a
+// finite number > 0").
+Given given(const std::string& label, Type type, const OptionValue& value, Choices choices) {
+  Given g;
+  const auto* text = std::get_if<std::string>(&value);
+  const auto* flag = std::get_if<bool>(&value);
+  const auto* i64 = std::get_if<std::int64_t>(&value);
+  const auto* u64 = std::get_if<std::uint64_t>(&value);
+  const auto* real = std::get_if<double>(&value);
+  const std::string shown = text ? "'" + *text + "'" : flag ? (*flag ? "true" : "false") : i64 ? std::to_string(*i64)
+                          : u64 ? std::to_string(*u64) : io::format_double(*real);
+  auto fail = [&](const std::string& why) { throw io::InputError(label + ": value " + shown + " " + why); };
+  switch (type) {
+    case Type::positive:
+    case Type::non_negative:
+    case Type::finite: {
+      if (!(i64 || u64 || real)) fail("is not a number");
+      g.x = i64 ? static_cast<double>(*i64) : u64 ? static_cast<double>(*u64) : *real;
+      if (!std::isfinite(g.x)) fail("must be a finite number");
+      if (type == Type::positive && !(g.x > 0)) fail("must be a finite number > 0");
+      if (type == Type::non_negative && !(g.x >= 0)) fail("must be a finite number >= 0");
+      break;
+    }
+    case Type::choice: {
+      const std::vector<std::string> names = choices();
+      std::string list;
+      for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+      if (!text || std::find(names.begin(), names.end(), *text) == names.end()) fail("is not one of " + list);
+      g.s = *text;
+      break;
+    }
+    case Type::flag:
+      if (!flag) fail("is not a boolean");
+      g.b = *flag;
+      break;
+    case Type::particles:
+    case Type::seed: {
+      if (!(i64 || u64)) fail("is not an integer");
+      if (i64 && *i64 < 0) fail("must be >= 0");
+      g.u = i64 ? static_cast<std::uint64_t>(*i64) : *u64;
+      if (type == Type::particles && !(g.u >= 1 && g.u <= 10000000)) fail("not in [1 - 10000000]");
+      break;
+    }
+  }
+  return g;
 }
 
 }  // namespace
@@ -356,34 +500,24 @@ std::string replay_setting_users(std::string_view name) {
   return users;
 }
 
-ReplaySummary replay(const ReplayOptions& o, std::istream& in, const std::string& in_name, std::ostream& out,
-                     std::ostream* trace) {
-  const EstimatorKind kind = kind_of(o.estimator);
+ReplaySummary replay(const ReplayOptions& o, io::SampleSource& source, EstimateSink& sink) {
+  const EstimatorKind kind = check_options(o);
   design::KinematicSpec spec = o.spec;
-  design::require_positive("resolution_um", spec.resolution_um);
-  if (o.step_s) design::require_positive("step_s", *o.step_s);
-  io::SampleFormat format;
-  format.time_unit = o.time_unit;
-  format.position_unit = o.position_unit;
-  format.resolution_um = spec.resolution_um;
-  format.resolution_given = o.resolution_given;
-  format.skip_bad_rows = o.skip_bad_rows;
-  io::SampleReader reader(in, in_name, format);
   ReplaySummary sum;
-  sum.time_unit = reader.time_unit();
-  sum.position_unit = reader.position_unit();
-  sum.has_truth = reader.has_y_true();
-  sum.has_v_truth = reader.has_v_true();
+  sum.time_unit = source.time_unit();
+  sum.position_unit = source.position_unit();
+  sum.has_truth = source.has_y_true();
+  sum.has_v_truth = source.has_v_true();
   // Read-ahead (bounded): the period from the first intervals, then the initial-velocity window.
   std::vector<io::Sample> ahead;
   auto read_ahead = [&] {
-    auto s = reader.next();
+    auto s = source.next();
     if (s) ahead.push_back(*s);
     return s.has_value();
   };
   while (ahead.size() <= static_cast<std::size_t>(kPeriodIntervals) && read_ahead()) {
   }
-  choose_period(ahead, reader, o.step_s.value_or(0.0), sum);
+  choose_period(ahead, source, o, sum);
   spec.step_s = sum.step_s;
   if (ahead.size() > static_cast<std::size_t>(kPeriodIntervals)) {
     while (ahead.size() < kReadAheadRows && ahead.back().t_s - ahead.front().t_s < kInitWindowS && read_ahead()) {
@@ -398,35 +532,74 @@ ReplaySummary replay(const ReplayOptions& o, std::istream& in, const std::string
   // pf: the particles' velocity spread covers the log's evidence: the distance from a given
   // initial velocity to the fitted one plus 3 standard deviations of the fit.
   const double pf_v_std = std::fabs(sum.initial_v_mps - fit.v_mps) + 3 * fit.std_mps;
-  out << kEstimateHeader << '\n';
-  if (trace) {
-    *trace << "t_s,y_q_um,y_hat_um,v_hat_mps" << (sum.has_truth ? ",y_true_um" : "") << (sum.has_v_truth ? ",v_true_mps" : "")
-           << '\n';
-  }
+  sink.start(sum);
   if (!ahead.empty()) {
     sum.initial_y_um = o.initial_y_um.value_or(ahead.front().y_q_um);
     pf::AnyEstimator<double> base = make_estimator(o, spec, kind, pf_v_std);
     if (const auto* p = std::get_if<pf::ParticleFilter<double>>(&base.variant()))
       sum.pf_initial_v_std_mps = p->coeffs().initial_v_std_mps;
     if (!o.guard) {
-      run(base, o, spec, ahead, reader, out, trace, sum);
+      run(base, o, spec, ahead, source, sink, sum);
     } else {
       GuardConfig<double> g = *o.guard;
       g.ky = spec.ky;
       g.delta_um = spec.resolution_um;
       g.step_s = spec.step_s;
       SensorGuard<pf::AnyEstimator<double>, double> est(std::move(base), g);
-      run(est, o, spec, ahead, reader, out, trace, sum);
+      run(est, o, spec, ahead, source, sink, sum);
     }
   }
-  sum.bad_rows = reader.bad_rows();
-  sum.first_bad = reader.first_bad();
+  sum.bad_rows = source.bad_rows();
+  sum.first_bad = source.first_bad();
   if (sum.refused_steps > 0)
     sum.warnings.push_back(std::to_string(sum.refused_steps) + " samples refused by the estimator (unusable period): " +
                            "it kept its state over them");
   if (sum.bad_rows > 0)
     sum.warnings.push_back(std::to_string(sum.bad_rows) + " bad rows skipped (first: " + sum.first_bad + ")");
   return sum;
+}
+
+ReplaySummary replay(const ReplayOptions& o, std::istream& in, const std::string& in_name, std::ostream& out,
+                     std::ostream* trace) {
+  check_options(o);  // before the header is read
+  io::SampleFormat format;
+  format.time_unit = o.time_unit;
+  format.position_unit = o.position_unit;
+  format.resolution_um = o.spec.resolution_um;
+  format.resolution_given = o.resolution_given;
+  format.skip_bad_rows = o.skip_bad_rows;
+  io::SampleReader reader(in, in_name, format);
+  CsvSink sink(out, trace, o.flush_rows);
+  return replay(o, reader, sink);
+}
+
+void set_replay_options(ReplayOptions& o, const std::vector<std::pair<std::string, OptionValue>>& values) {
+  const EstimatorKind kind = kind_of(o);
+  // The guard first: its settings need it.
+  for (int pass = 0; pass < 2; ++pass)
+    for (const auto& [name, value] : values) {
+      if ((name == "guard") != (pass == 0)) continue;
+      const std::string label = option_name(o, name);
+      const Setting* setting = find_setting(name);
+      const Option* option = nullptr;
+      for (const Option& op : kOptions)
+        if (name == op.name) option = &op;
+      if (!setting && !option) throw io::InputError(label + ": not a setting of the replay");
+      if (setting && !(setting->used_by & bit(kind)))
+        throw io::InputError(label + ": " + option_name(o, "estimator") + " " + o.estimator + " does not use it (a setting of " +
+                             replay_setting_users(name) + ")");
+      if (option && option->needs_guard && !o.guard)
+        throw io::InputError(label + ": needs " + option_name(o, "guard") + (o.keyword_names ? "=True" : ""));
+      const Type type = setting ? setting->type : option->type;
+      const Given g = given(label, type, value, setting ? setting->choices : nullptr);
+      (setting ? setting->set : option->set)(o, g);
+    }
+}
+
+std::vector<std::string> replay_option_names() {
+  std::vector<std::string> n = replay_setting_names();
+  for (const Option& op : kOptions) n.emplace_back(op.name);
+  return n;
 }
 
 Json summary_json(const ReplaySummary& s, const ReplayOptions& o) {

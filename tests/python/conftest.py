@@ -3,6 +3,7 @@
 import os
 import pathlib
 import subprocess
+import threading
 
 import pytest
 
@@ -23,6 +24,25 @@ def cli_error(*args):
     line = p.stderr.strip()
     assert line.startswith("rkse: error: ") and "\n" not in line, line
     return line[len("rkse: error: "):]
+
+
+def ticks_while(call, repeat):
+    """How often a Python loop goes round while another thread makes `call()` `repeat` times:
+    thousands when the call releases the GIL, a handful when it holds it."""
+    done = threading.Event()
+    ticks = 0
+
+    def work():
+        for _ in range(repeat):
+            call()
+        done.set()
+
+    th = threading.Thread(target=work)
+    th.start()
+    while not done.is_set():
+        ticks += 1
+    th.join()
+    return ticks
 
 
 @pytest.fixture(scope="session")

@@ -1,13 +1,12 @@
 # Estimator objects from Python: the reset of eq. (21), run() against a sample-by-sample loop and
 # against `rkse replay` on the same data (identical numbers), argument checking of the arrays.
 import re
-import threading
 
 import numpy as np
 import pytest
 
 import rkse
-from conftest import SOURCE_DIR, cli
+from conftest import SOURCE_DIR, cli, ticks_while
 
 DESIGNS = {
     "sse": lambda: rkse.Sse(rkse.design_kinematic()),
@@ -177,19 +176,7 @@ def test_run_releases_the_gil():
     counts = np.repeat(np.arange(n // 100, dtype=np.int64), 100)
     a_m = np.zeros(n)
     e = rkse.Rkse(rkse.design_kinematic())
-    done = threading.Event()
-    ticks = 0
-
-    def work():
-        for _ in range(5):
-            e.run(counts, a_m)
-        done.set()
-
-    th = threading.Thread(target=work)
-    th.start()
-    while not done.is_set():
-        ticks += 1
-    th.join()
+    ticks = ticks_while(lambda: e.run(counts, a_m), 5)
     assert ticks > 1000, ticks
 
 

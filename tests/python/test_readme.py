@@ -30,3 +30,6 @@ def test_readme_python_block():
     assert rms == np.sqrt(np.mean((out["y_hat_um"] - tr["y_um"]) ** 2))
     assert rms < np.sqrt(np.mean((tr["y_q_um"] - tr["y_um"]) ** 2))
     assert isinstance(ns["guarded"], rkse.SensorGuard) and ns["st"] == ns["kkf"].status
+    rep = ns["rep"]
+    assert rep["summary"]["rows"] == len(tr["t_s"]) == len(rep["y_hat_um"])
+    assert rep["summary"]["estimator"] == "kkf" and rep["summary"]["settings"]["accel_noise_psd"] == 7.3e-6

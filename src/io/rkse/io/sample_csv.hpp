@@ -1,5 +1,6 @@
 // Streaming reader for logs of encoder and accelerometer samples, one row per sample (rkse
-// replay's input; docs/estimators.md "Replay"). Columns are found by name in the header, in any
+// replay's input; docs/estimators.md "Replay"), and the same samples from arrays in memory
+// (SampleArrays, for the Python module): both are a SampleSource and obey SampleRules. Columns are found by name in the header, in any
 // order; other columns are ignored. A column's name carries its unit:
 //   time       t_s | t_ms | t_us                  (required, one of them)
 //   position   y_q_um | y_q_mm | y_q_counts        (required, one of them; counts need the resolution)
@@ -70,22 +71,69 @@ struct Sample {
   std::uint64_t line = 0;
 };
 
-class SampleReader {
+/// The rules of a sample, whatever its source (SampleReader, SampleArrays): times strictly
+/// increase; the position is a whole number of resolution steps (of counts, for counts) within 1e-6
+/// of a step and inside the count range.
+class SampleRules {
+ public:
+  /// resolution_setting names the resolution's setting in messages ("--resolution-um").
+  SampleRules(PositionUnit position, PositionUnit truth, double resolution_um, std::string resolution_setting);
+  enum class Field { time, position };
+  struct Fault {
+    Field field;
+    std::string reason;  // "time does not increase (previous row has 0.1)"
+  };
+  /// The sample of these values (t in `time_unit`, y in the position unit, y_true in the truth
+  /// unit), or why not. `out` is written and the time remembered only for a valid sample.
+  std::optional<Fault> accept(double t, TimeUnit time_unit, double y, double a, double y_true, double v_true, Sample& out);
+
+ private:
+  PositionUnit position_, truth_;
+  double resolution_um_;
+  std::string resolution_setting_;
+  std::optional<double> last_t_;
+  double last_t_raw_ = 0;
+};
+
+/// Where the replay's samples come from (studies::replay): a CSV log or arrays in memory.
+class SampleSource {
+ public:
+  virtual ~SampleSource() = default;
+  /// Next valid sample, or nullopt at the end. A bad one throws InputError naming it and its
+  /// field (or, where the source skips bad rows, is counted).
+  virtual std::optional<Sample> next() = 0;
+  virtual TimeUnit time_unit() const = 0;
+  virtual PositionUnit position_unit() const = 0;
+  virtual bool has_y_true() const = 0;
+  virtual bool has_v_true() const = 0;
+  /// The start of a message about the time of the sample at `line` (Sample::line):
+  /// "log.csv:12: field 't_s': ", "t_s[11]: ".
+  virtual std::string time_field(std::uint64_t line) const = 0;
+  /// The end of a message about an implausible period: which unit to check.
+  virtual std::string time_unit_hint() const = 0;
+  /// Bad rows skipped, and the first one's message.
+  virtual std::uint64_t bad_rows() const { return 0; }
+  virtual std::string first_bad() const { return {}; }
+};
+
+class SampleReader final : public SampleSource {
  public:
   /// Reads and checks the header. Throws InputError naming FILE:1.
   SampleReader(std::istream& in, std::string name, const SampleFormat& format);
   /// Next valid sample, or nullopt at the end of the input.
-  std::optional<Sample> next();
-  std::uint64_t bad_rows() const { return bad_rows_; }
+  std::optional<Sample> next() override;
+  std::uint64_t bad_rows() const override { return bad_rows_; }
   /// The first bad row's message (for the report when rows were skipped).
-  const std::string& first_bad() const { return first_bad_; }
+  std::string first_bad() const override { return first_bad_; }
   const std::string& name() const { return name_; }
-  TimeUnit time_unit() const { return time_unit_; }
-  PositionUnit position_unit() const { return position_unit_; }
+  TimeUnit time_unit() const override { return time_unit_; }
+  PositionUnit position_unit() const override { return position_unit_; }
   /// Header name of the time column (for messages about times).
   const std::string& time_column_name() const { return names_[col_t_]; }
-  bool has_y_true() const { return col_y_true_ >= 0; }
-  bool has_v_true() const { return col_v_true_ >= 0; }
+  bool has_y_true() const override { return col_y_true_ >= 0; }
+  bool has_v_true() const override { return col_v_true_ >= 0; }
+  std::string time_field(std::uint64_t line) const override;
+  std::string time_unit_hint() const override;
 
  private:
   void bad(std::uint64_t line, const std::string& message);
@@ -97,9 +145,37 @@ class SampleReader {
   std::vector<std::string> names_, fields_;
   int col_t_ = -1, col_y_ = -1, col_a_ = -1, col_y_true_ = -1, col_v_true_ = -1;
   std::uint64_t line_ = 0, bad_rows_ = 0, blank_first_ = 0, blank_count_ = 0;
-  std::optional<double> last_t_;
-  double last_t_raw_ = 0;
+  std::optional<SampleRules> rules_;
   std::string first_bad_, buf_;
+};
+
+/// Samples in memory, one array per column of the log (units s, um, m/s^2; the truth arrays
+/// optional): the Python module's rkse.replay. Every value must be finite; the samples obey
+/// SampleRules. A bad one throws InputError "y_q_um[12] = 3.5: not a whole number ...". Sample::line
+/// is the index. The arrays must outlive the object.
+class SampleArrays final : public SampleSource {
+ public:
+  struct Columns {
+    const double* t_s = nullptr;
+    const double* y_q_um = nullptr;
+    const double* a_m_mps2 = nullptr;
+    const double* y_true_um = nullptr;   // nullptr: no truth
+    const double* v_true_mps = nullptr;  // nullptr: no velocity truth
+    std::size_t size = 0;
+  };
+  SampleArrays(const Columns& columns, double resolution_um, std::string resolution_setting);
+  std::optional<Sample> next() override;
+  TimeUnit time_unit() const override { return TimeUnit::s; }
+  PositionUnit position_unit() const override { return PositionUnit::um; }
+  bool has_y_true() const override { return c_.y_true_um != nullptr; }
+  bool has_v_true() const override { return c_.v_true_mps != nullptr; }
+  std::string time_field(std::uint64_t line) const override;
+  std::string time_unit_hint() const override;
+
+ private:
+  Columns c_;
+  SampleRules rules_;
+  std::size_t k_ = 0;
 };
 
 /// Strict decimal parse of one field: the whole text must be a finite number.

@@ -1,6 +1,7 @@
 // Run any estimator of the project over a log of samples (rkse replay; docs/estimators.md
 // "Replay"). Streams: constant memory for any log size (a bounded read-ahead at the start infers
-// the sample period and the initial velocity).
+// the sample period and the initial velocity). One replay for every source and destination: a
+// CSV log to CSV (the command line) or arrays to arrays (the Python module's rkse.replay).
 #pragma once
 #include <cstdint>
 #include <istream>
@@ -9,6 +10,8 @@
 #include <ostream>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <variant>
 #include <vector>
 
 #include "rkse/design/baselines.hpp"
@@ -50,6 +53,8 @@ struct ReplayOptions {
   // Set: the estimator runs behind rkse::SensorGuard with these settings (k_y, Delta and the
   // nominal period are filled in from spec).
   std::optional<GuardConfig<double>> guard;
+  // Messages name the options as flags (--step-s) or, for the Python module, as keywords (step_s).
+  bool keyword_names = false;
 };
 
 struct ReplaySummary {
@@ -84,12 +89,38 @@ struct ReplaySummary {
 ReplaySummary replay(const ReplayOptions& options, std::istream& in, const std::string& in_name, std::ostream& out,
                      std::ostream* trace = nullptr);
 
+/// Where the estimates go: one row per sample, in order, after start().
+class EstimateSink {
+ public:
+  virtual ~EstimateSink() = default;
+  /// Once, before the first row: the summary so far (has_truth, has_v_truth, units).
+  virtual void start(const ReplaySummary&) {}
+  virtual void row(const io::Sample& sample, double y_hat_um, double v_hat_mps, Status status) = 0;
+};
+
+/// The replay over any source of samples. `source` must check its samples against
+/// options.spec.resolution_um (the CSV overload makes its reader so).
+ReplaySummary replay(const ReplayOptions& options, io::SampleSource& source, EstimateSink& sink);
+
 /// The settings of the replay's estimators, by name ("bandwidth_hz"; the flag is --bandwidth-hz).
 const std::vector<std::string>& replay_setting_names();
 /// Whether `estimator` uses setting `name` (false for unknown names).
 bool replay_setting_used(std::string_view name, std::string_view estimator);
 /// The estimators that use setting `name`, for messages: "sse, rkse".
 std::string replay_setting_users(std::string_view name);
+
+/// A value of a replay option given by name (the Python module's keyword arguments).
+using OptionValue = std::variant<bool, std::int64_t, std::uint64_t, double, std::string>;
+
+/// Sets options by name: every replay_setting_names() entry, and step_s, guard (a bool) and the
+/// guard's settings guard_glitch_um, guard_accel_range_mps2, guard_tracker_hz, guard_bias_tau_s
+/// (the flags' names with '_'), checked as the flags are: a number finite (> 0, >= 0 as the
+/// flag's check), a choice one of its names, particles in [1, 10^7]. A setting that
+/// options.estimator (set first) does not use, or a guard_* setting without guard = true, is
+/// refused as by the command line. Throws io::InputError "name: ..." naming the keyword.
+void set_replay_options(ReplayOptions& options, const std::vector<std::pair<std::string, OptionValue>>& values);
+/// The names set_replay_options accepts.
+std::vector<std::string> replay_option_names();
 
 /// The summary file of `rkse replay --summary` (docs/estimators.md "Replay": the schema).
 nlohmann::json summary_json(const ReplaySummary& summary, const ReplayOptions& options);

@@ -1,0 +1,276 @@
+# rkse.replay against `rkse replay` on the same data: the estimates to the last printed digit (the
+# CSV holds shortest round-trip decimals, parsed back they are the exact doubles), the --summary
+# JSON key for key, and the same refusals (a setting the estimator does not use, bad values, bad
+# samples) as the command line's exit code 2.
+import json
+
+import numpy as np
+import pytest
+
+import rkse
+from conftest import cli, ticks_while
+
+def flags(estimator, settings):
+    """The command line's flags for the keyword arguments of rkse.replay."""
+    out = ["--estimator", estimator]
+    for name, value in settings.items():
+        flag = "--" + name.replace("_", "-")
+        if value is True:
+            out.append(flag)
+        else:
+            out += [flag, repr(value) if isinstance(value, float) else str(value)]
+    return out
+
+
+def write_log(path, t, y_q, a_m, y_true=None, v_true=None):
+    cols = [("t_s", t), ("y_q_um", y_q), ("a_m_mps2", a_m)]
+    if y_true is not None:
+        cols.append(("y_true_um", y_true))
+    if v_true is not None:
+        cols.append(("v_true_mps", v_true))
+    with open(path, "w") as f:
+        f.write(",".join(n for n, _ in cols) + "\n")
+        for row in zip(*(c for _, c in cols)):
+            f.write(",".join(repr(float(x)) for x in row) + "\n")
+
+
+def cli_replay(tmp_path, estimator, settings, t, y_q, a_m, y_true=None, v_true=None):
+    """`rkse replay` on the arrays: (t, y_hat, v_hat) parsed back exactly, and the summary."""
+    write_log(tmp_path / "log.csv", t, y_q, a_m, y_true, v_true)
+    cli("replay", *flags(estimator, settings), "--input", tmp_path / "log.csv", "--output", tmp_path / "est.csv",
+        "--summary", tmp_path / "sum.json")
+    return read_estimates(tmp_path / "est.csv"), json.loads((tmp_path / "sum.json").read_text())
+
+
+def read_estimates(path):
+    """The command line's t_s,y_hat_um,v_hat_mps, each decimal parsed back to its exact double."""
+    lines = path.read_text().splitlines()
+    assert lines[0] == "t_s,y_hat_um,v_hat_mps"
+    return np.array([[float(x) for x in ln.split(",")] for ln in lines[1:]]).reshape(-1, 3)
+
+
+@pytest.fixture(scope="module")
+def moving():
+    """A log that starts in motion (3 Hz 2 mm + 40 Hz 100 um, 20 kHz, 10 um cells, accelerometer
+    noise 0.38 m/s^2), so the initial velocity is fitted to transitions; with its truth."""
+    t = 0.1 + np.arange(4000) * 5e-5
+    w1, w2 = 2 * np.pi * 3, 2 * np.pi * 40
+    y = 2000 * np.sin(w1 * t) + 100 * np.sin(w2 * t)  # um
+    v = (2000 * w1 * np.cos(w1 * t) + 100 * w2 * np.cos(w2 * t)) * 1e-6  # m/s
+    a = -(2000 * w1 ** 2 * np.sin(w1 * t) + 100 * w2 ** 2 * np.sin(w2 * t)) * 1e-6
+    a_m = a + 0.38 * np.random.default_rng(5).standard_normal(t.size)
+    return {"t_s": t, "y_q_um": np.round(y / 10) * 10, "a_m_mps2": a_m, "y_true_um": y, "v_true_mps": v}
+
+
+CASES = {
+    "sse": ("sse", {}),
+    "sse_50hz": ("sse", {"bandwidth_hz": 50.0, "zeta": 0.9}),
+    "rkse": ("rkse", {}),
+    "rkse_paper_form": ("rkse", {"discrete_form": "paper"}),
+    "rkse_current_boundary_balanced": ("rkse", {"discrete_form": "current", "transition_reset": "boundary",
+                                                "reset_direction": "balanced", "reset_interval_s": 0.001}),
+    "kkf": ("kkf", {}),
+    "kkf_tv_bias": ("kkf", {"kalman_mode": "time-varying", "bias_state": True, "accel_noise_psd": 2e-5}),
+    "pll": ("pll", {"pll_bandwidth_hz": 300.0}),
+    "diff": ("diff", {"diff_cutoff_hz": 400.0}),
+    "pf": ("pf", {"particles": 300, "seed": 7}),
+    "rkse_guard": ("rkse", {"guard": True, "guard_glitch_um": 25.0, "guard_tracker_hz": 200.0}),
+    "kkf_guard_bias": ("kkf", {"guard": True, "guard_bias_tau_s": 0.05, "guard_accel_range_mps2": 20.0}),
+    "rkse_given_start": ("rkse", {"step_s": 5e-05, "initial_v_mps": 0.01, "initial_y_um": 1234.5, "ky": 1e6}),
+}
+
+
+@pytest.mark.parametrize("truth", [False, True])
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_replay_is_rkse_replay(tmp_path, moving, case, truth):
+    estimator, settings = CASES[case]
+    d = moving
+    extra = {"y_true_um": d["y_true_um"], "v_true_mps": d["v_true_mps"]} if truth else {}
+    rows, summary = cli_replay(tmp_path, estimator, settings, d["t_s"], d["y_q_um"], d["a_m_mps2"],
+                               extra.get("y_true_um"), extra.get("v_true_mps"))
+    r = rkse.replay(d["t_s"], d["y_q_um"], d["a_m_mps2"], estimator, **extra, **settings)
+    np.testing.assert_array_equal(rows[:, 0], d["t_s"])
+    np.testing.assert_array_equal(r["y_hat_um"], rows[:, 1])
+    np.testing.assert_array_equal(r["v_hat_mps"], rows[:, 2])
+    assert r["summary"] == summary
+    assert ("truth" in summary) == truth
+    if "initial_v_mps" not in settings:
+        assert summary["initial"]["transitions"] >= 2 and summary["initial"]["v_mps"] != 0  # fitted
+    # The status bits are the core's: RKSE's resets and the guard's actions are counted from them.
+    st = r["status"]
+    assert st.dtype == np.uint32 and st.shape == d["t_s"].shape
+    count = lambda flag: int(np.count_nonzero(st & flag))  # noqa: E731
+    assert count(rkse.Status.TRANSITION_RESET) == summary["transition_resets"]
+    assert count(rkse.Status.SATURATION_RESET) == summary["saturation_resets"]
+    assert count(rkse.Status.REDISCRETIZED) == summary["off_nominal_periods"]
+    assert count(rkse.Status.ENCODER_GLITCH) == summary["guard"]["glitches"]
+
+
+def test_glitches_are_held_back_as_by_the_cli(tmp_path, moving):
+    # A log with encoder glitches (+/- 8 cells for one sample): the guard's work is visible and
+    # the same on both sides.
+    d = moving
+    y = d["y_q_um"].copy()
+    y[[100, 700, 1300]] += np.array([80.0, -80.0, 80.0])
+    settings = {"guard": True}
+    rows, summary = cli_replay(tmp_path, "rkse", settings, d["t_s"], y, d["a_m_mps2"])
+    r = rkse.replay(d["t_s"], y, d["a_m_mps2"], "rkse", **settings)
+    assert summary["guard"]["glitches"] == 3 and r["summary"] == summary
+    np.testing.assert_array_equal(r["y_hat_um"], rows[:, 1])
+    np.testing.assert_array_equal(r["v_hat_mps"], rows[:, 2])
+
+
+# A valid value of every estimator setting.
+VALUES = {"bandwidth_hz": 40.0, "zeta": 0.8, "reset_interval_s": 0.001, "reset_direction": "balanced",
+          "discrete_form": "paper", "transition_reset": "boundary", "pll_bandwidth_hz": 300.0,
+          "diff_cutoff_hz": 500.0, "accel_noise_psd": 1e-05, "kalman_mode": "time-varying", "bias_state": True,
+          "particles": 50, "seed": 3, "resolution_um": 10.0, "ky": 1000000.0, "initial_y_um": 20.0,
+          "initial_v_mps": 0.01}
+
+
+@pytest.mark.parametrize("estimator", ["sse", "rkse", "kkf", "pll", "diff", "pf"])
+def test_settings_are_used_or_refused_as_by_the_cli(tmp_path, moving, estimator):
+    # The command line decides which settings an estimator takes; rkse.replay takes the same ones
+    # (with the same result) and refuses the others, naming the keyword.
+    d = {k: v[:200] for k, v in moving.items()}
+    for name, value in VALUES.items():
+        p = cli("replay", *flags(estimator, {name: value}), "--input", write_small(tmp_path, d), "--output",
+                tmp_path / "est.csv", check=False)
+        if p.returncode == 2:
+            assert f"--{name.replace('_', '-')}: --estimator {estimator} does not use it" in p.stderr, p.stderr
+            with pytest.raises(ValueError, match=f"^{name}: estimator {estimator} does not use it \\(a setting of "):
+                rkse.replay(d["t_s"], d["y_q_um"], d["a_m_mps2"], estimator, **{name: value})
+        else:
+            assert p.returncode == 0, p.stderr
+            rows = read_estimates(tmp_path / "est.csv")
+            r = rkse.replay(d["t_s"], d["y_q_um"], d["a_m_mps2"], estimator, **{name: value})
+            np.testing.assert_array_equal(r["y_hat_um"], rows[:, 1])
+            np.testing.assert_array_equal(r["v_hat_mps"], rows[:, 2])
+
+
+def write_small(tmp_path, d):
+    path = tmp_path / "small.csv"
+    if not path.exists():
+        write_log(path, d["t_s"], d["y_q_um"], d["a_m_mps2"])
+    return path
+
+
+BAD = [  # (estimator, settings, the Python message)
+    ("rkse", {"bandwidth_hz": -1.0}, "bandwidth_hz: value -1 must be a finite number > 0"),
+    ("rkse", {"bandwidth_hz": 0.0}, "bandwidth_hz: value 0 must be a finite number > 0"),
+    ("rkse", {"zeta": float("inf")}, "zeta: value inf must be a finite number"),
+    ("rkse", {"reset_interval_s": -0.001}, "reset_interval_s: value -0.001 must be a finite number >= 0"),
+    ("rkse", {"discrete_form": "tustin"}, "discrete_form: value 'tustin' is not one of current, paper"),
+    ("rkse", {"reset_direction": "sideways"}, "reset_direction: value 'sideways' is not one of paper, balanced, position"),
+    ("rkse", {"transition_reset": "never"}, "transition_reset: value 'never' is not one of boundary, if_outside"),
+    ("kkf", {"kalman_mode": "adaptive"}, "kalman_mode: value 'adaptive' is not one of steady, time-varying"),
+    ("kkf", {"bias_state": 1}, "bias_state: value 1 is not a boolean"),
+    ("kkf", {"accel_noise_psd": 0.0}, "accel_noise_psd: value 0 must be a finite number > 0"),
+    ("pll", {"pll_bandwidth_hz": -5.0}, "pll_bandwidth_hz: value -5 must be a finite number > 0"),
+    ("diff", {"diff_cutoff_hz": 0.0}, "diff_cutoff_hz: value 0 must be a finite number > 0"),
+    ("pf", {"particles": 0}, r"particles: value 0 not in \[1 - 10000000\]"),
+    ("pf", {"particles": 20000000}, r"particles: value 20000000 not in \[1 - 10000000\]"),
+    ("pf", {"particles": 50.0}, "particles: value 50 is not an integer"),
+    ("pf", {"seed": -1}, "seed: value -1 must be >= 0"),
+    ("rkse", {"resolution_um": 0.0}, "resolution_um: value 0 must be a finite number > 0"),
+    ("rkse", {"ky": -1.0}, "ky: value -1 must be a finite number > 0"),
+    ("rkse", {"step_s": 0.0}, "step_s: value 0 must be a finite number > 0"),
+    ("rkse", {"step_s": 1e-4}, r"t_s\[0\]: the log's sample period is 5e-05 s \(median of its first 64 intervals\) but "
+                               r"step_s is 0.0001 s: they differ by more than 1 %; are the times in seconds\?"),
+    ("rkse", {"initial_v_mps": float("nan")}, "initial_v_mps: value nan must be a finite number"),
+    ("rkse", {"guard_glitch_um": 20.0}, "guard_glitch_um: needs guard=True"),
+    ("rkse", {"guard": True, "guard_glitch_um": -1.0}, "guard_glitch_um: value -1 must be a finite number >= 0"),
+    ("rkse", {"resolution_um": 3.0}, r"y_q_um\[0\] = \S+: not a whole number of resolution steps \(3.000000 um\); "
+                                     "does resolution_um match the data\\?"),
+    ("pll", {"pll_bandwidth_hz": 2000.0}, "pll_bandwidth_hz: "),  # k_p h >= 1: the design refuses it
+]
+
+
+@pytest.mark.parametrize("estimator,settings,message", BAD, ids=[f"{e}-{'-'.join(s)}-{i}" for i, (e, s, _) in enumerate(BAD)])
+def test_bad_settings_are_refused_by_both(tmp_path, moving, estimator, settings, message):
+    d = {k: v[:200] for k, v in moving.items()}
+    p = cli("replay", *flags(estimator, settings), "--input", write_small(tmp_path, d), "--output",
+            tmp_path / "est.csv", check=False)
+    assert p.returncode == 2, p.stderr
+    assert not (tmp_path / "est.csv").exists()
+    with pytest.raises(ValueError, match=f"^{message}") as err:
+        rkse.replay(d["t_s"], d["y_q_um"], d["a_m_mps2"], estimator, **settings)
+    assert "\n" not in str(err.value)
+
+
+def test_bad_samples_are_named_by_index(tmp_path, moving):
+    d = {k: v[:200].copy() for k, v in moving.items()}
+
+    def both(column, k, value, reason):
+        bad = {n: d[n].copy() for n in ("t_s", "y_q_um", "a_m_mps2")}
+        bad[column][k] = value
+        path = tmp_path / f"bad_{column}.csv"
+        write_log(path, bad["t_s"], bad["y_q_um"], bad["a_m_mps2"])
+        p = cli("replay", "--input", path, "--output", tmp_path / "est.csv", check=False)
+        assert p.returncode == 2 and f"{path}:{k + 2}: field '{column}'" in p.stderr and reason in p.stderr, p.stderr
+        with pytest.raises(rkse.InputError, match=f"^{column}\\[{k}\\] = .*: {reason}"):
+            rkse.replay(bad["t_s"], bad["y_q_um"], bad["a_m_mps2"])
+
+    both("y_q_um", 150, d["y_q_um"][150] + 2.5, "not a whole number of resolution steps")
+    both("t_s", 120, d["t_s"][119], r"time does not increase")
+    with pytest.raises(rkse.InputError, match=r"^a_m_mps2\[7\] = nan: not a finite number$"):
+        a = d["a_m_mps2"].copy()
+        a[7] = np.nan
+        rkse.replay(d["t_s"], d["y_q_um"], a)
+    with pytest.raises(rkse.InputError, match=r"^v_true_mps\[3\] = inf: not a finite number$"):
+        v = d["v_true_mps"].copy()
+        v[3] = np.inf
+        rkse.replay(d["t_s"], d["y_q_um"], d["a_m_mps2"], v_true_mps=v)
+
+
+def test_array_arguments(tmp_path, moving):
+    d = {k: v[:300] for k, v in moving.items()}
+    ref = rkse.replay(d["t_s"], d["y_q_um"], d["a_m_mps2"])
+    # Non-contiguous views, lists, float32 positions (whole steps of 10 um are exact): converted.
+    t2 = np.repeat(d["t_s"], 2)[::2]
+    assert not t2.flags.c_contiguous
+    for args in [(t2, d["y_q_um"], d["a_m_mps2"]), (list(d["t_s"]), list(d["y_q_um"]), list(d["a_m_mps2"])),
+                 (d["t_s"], d["y_q_um"].astype(np.float32), d["a_m_mps2"]),
+                 (d["t_s"], d["y_q_um"].astype(np.int64), d["a_m_mps2"])]:
+        out = rkse.replay(*args)
+        np.testing.assert_array_equal(out["y_hat_um"], ref["y_hat_um"])
+        assert out["summary"] == ref["summary"]
+    with pytest.raises(ValueError, match="^y_q_um: 299 samples, t_s has 300$"):
+        rkse.replay(d["t_s"], d["y_q_um"][1:], d["a_m_mps2"])
+    with pytest.raises(ValueError, match="^y_true_um: 2 samples, t_s has 300$"):
+        rkse.replay(d["t_s"], d["y_q_um"], d["a_m_mps2"], y_true_um=[0.0, 1.0])
+    with pytest.raises(ValueError, match=r"^t_s: must be 1-D, got shape \(2, 150\)$"):
+        rkse.replay(d["t_s"].reshape(2, 150), d["y_q_um"], d["a_m_mps2"])
+    with pytest.raises(TypeError, match="^a_m_mps2: must be an array of real numbers"):
+        rkse.replay(d["t_s"], d["y_q_um"], np.array(["x"] * 300))
+    with pytest.raises(TypeError, match="^replay\\(\\) got an unexpected keyword argument 'bandwidth'"):
+        rkse.replay(d["t_s"], d["y_q_um"], d["a_m_mps2"], bandwidth=30.0)
+    with pytest.raises(TypeError, match="^bandwidth_hz: must be a number, a string or a bool, got list$"):
+        rkse.replay(d["t_s"], d["y_q_um"], d["a_m_mps2"], bandwidth_hz=[30.0])
+    with pytest.raises(ValueError, match="^bandwidth_hz: value 'fast' is not a number$"):
+        rkse.replay(d["t_s"], d["y_q_um"], d["a_m_mps2"], bandwidth_hz="fast")
+    with pytest.raises(ValueError, match="^estimator: 'ekf' is not one of sse, rkse, kkf, pll, diff, pf$"):
+        rkse.replay(d["t_s"], d["y_q_um"], d["a_m_mps2"], "ekf")
+    # numpy scalars are their values; 2**64 is out of range.
+    out = rkse.replay(d["t_s"], d["y_q_um"], d["a_m_mps2"], "pf", particles=np.int32(40), seed=np.uint64(2 ** 63 + 1))
+    assert out["summary"]["settings"]["particles"] == 40 and out["summary"]["settings"]["seed"] == 2 ** 63 + 1
+    with pytest.raises(ValueError, match="^seed: value 18446744073709551616 is out of the 64-bit range$"):
+        rkse.replay(d["t_s"], d["y_q_um"], d["a_m_mps2"], "pf", seed=2 ** 64)
+
+
+def test_empty_and_single_sample_logs_are_as_the_cli(tmp_path, moving):
+    d = moving
+    for n in (0, 1):
+        rows, summary = cli_replay(tmp_path, "rkse", {}, d["t_s"][:n], d["y_q_um"][:n], d["a_m_mps2"][:n])
+        r = rkse.replay(d["t_s"][:n], d["y_q_um"][:n], d["a_m_mps2"][:n])
+        assert r["y_hat_um"].shape == (n,) and r["summary"] == summary
+        np.testing.assert_array_equal(r["y_hat_um"], rows[:, 1])
+
+
+def test_replay_releases_the_gil():
+    # While one thread is inside replay(), another runs Python code.
+    t = np.arange(1_000_000) * 5e-5
+    y = np.round(1000 * np.sin(2 * np.pi * 3 * t) / 10) * 10
+    a = -(2 * np.pi * 3) ** 2 * 1e-3 * np.sin(2 * np.pi * 3 * t)
+    ticks = ticks_while(lambda: rkse.replay(t, y, a), 3)
+    assert ticks > 1000, ticks
