@@ -13,8 +13,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <fstream>
 #include <limits>
 #include <optional>
+#include <type_traits>
 #include <sstream>
 #include <string>
 #include <toml++/toml.h>
@@ -484,6 +486,61 @@ py::dict replay(const py::handle& t_obj, const py::handle& y_obj, const py::hand
   return py::dict("y_hat_um"_a = y_hat, "v_hat_mps"_a = v_hat, "status"_a = status, "summary"_a = summary);
 }
 
+// A log read by rkse replay's reader (the same columns, units and checks) into arrays.
+py::dict read_log(const py::handle& path_obj, const std::optional<std::string>& time_unit,
+                  const std::optional<std::string>& position_unit, const std::optional<double>& resolution_um,
+                  bool skip_bad_rows) {
+  namespace io = rkse::io;
+  if (!py::isinstance<py::str>(path_obj) && !py::hasattr(path_obj, "__fspath__"))
+    throw py::type_error("path: must be a path (str, os.PathLike), got " +
+                         std::string(py::str(py::type::handle_of(path_obj).attr("__name__"))));
+  const std::string path = py::module_::import("os").attr("fspath")(path_obj).cast<std::string>();
+  io::SampleFormat f;
+  if (time_unit) {
+    f.time_unit = io::parse_time_unit(*time_unit);
+    if (!f.time_unit) throw py::value_error("time_unit: '" + *time_unit + "' is not one of " + io::time_unit_choices());
+  }
+  if (position_unit) {
+    f.position_unit = io::parse_position_unit(*position_unit);
+    if (!f.position_unit)
+      throw py::value_error("position_unit: '" + *position_unit + "' is not one of " + io::position_unit_choices());
+  }
+  if (resolution_um) design::require_positive("resolution_um", *resolution_um);
+  f.resolution_um = resolution_um.value_or(f.resolution_um);
+  f.resolution_given = resolution_um.has_value();
+  f.skip_bad_rows = skip_bad_rows;
+  std::vector<double> t, y, a, yt, vt;
+  std::vector<Count> count;
+  bool has_y_true = false, has_v_true = false;
+  std::uint64_t bad_rows = 0;
+  {
+    py::gil_scoped_release nogil;
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw io::InputError("path: cannot open '" + path + "'");
+    io::SampleReader reader(in, path, f);
+    has_y_true = reader.has_y_true();
+    has_v_true = reader.has_v_true();
+    while (auto s = reader.next()) {
+      t.push_back(s->t_s);
+      y.push_back(s->y_q_um);
+      count.push_back(s->count);
+      a.push_back(s->a_m_mps2);
+      if (has_y_true) yt.push_back(s->y_true_um);
+      if (has_v_true) vt.push_back(s->v_true_mps);
+    }
+    bad_rows = reader.bad_rows();
+  }
+  auto array = [](const auto& v) {
+    using T = typename std::decay_t<decltype(v)>::value_type;
+    return py::array_t<T>(static_cast<py::ssize_t>(v.size()), v.data());
+  };
+  py::dict out("t_s"_a = array(t), "y_q_um"_a = array(y), "count"_a = array(count), "a_m_mps2"_a = array(a));
+  if (has_y_true) out["y_true_um"] = array(yt);
+  if (has_v_true) out["v_true_mps"] = array(vt);
+  out["bad_rows"] = bad_rows;
+  return out;
+}
+
 PyObject* new_error(py::module_& m, const char* name, const char* doc) {
   const std::string full = std::string("rkse.") + name;
   PyObject* t = PyErr_NewExceptionWithDoc(full.c_str(), doc, PyExc_ValueError, nullptr);
@@ -685,6 +742,13 @@ PYBIND11_MODULE(_rkse, m) {
         "given. Returns {'y_hat_um', 'v_hat_mps' (float64), 'status' (uint32, rkse.Status bits),\n"
         "'summary' (the dict of `rkse replay --summary`)}; the estimates equal the command line's\n"
         "output on the same data bit for bit.");
+  m.def("read_log", &read_log, "path"_a, py::kw_only(), "time_unit"_a = py::none(), "position_unit"_a = py::none(),
+        "resolution_um"_a = py::none(), "skip_bad_rows"_a = false,
+        "A log as `rkse replay` reads it (the same reader: columns by name in any order, units from\n"
+        "the names or time_unit s|ms|us and position_unit um|mm|counts, counts need resolution_um;\n"
+        "docs/estimators.md \"Replay\"), GIL released. Returns {'t_s' (s), 'y_q_um' (um), 'count'\n"
+        "(int64), 'a_m_mps2', and 'y_true_um', 'v_true_mps' when the log has them, 'bad_rows'}. A bad\n"
+        "row raises InputError 'FILE:LINE: field ...' unless skip_bad_rows (then counted).");
   m.def("simulate", &simulate, "scenario"_a, "seed"_a = py::none(),
         "Runs a scenario (TOML path or dict of sections, as rkse.load_scenario returns) with its own\n"
         "controller and returns its trace at the estimator samples as numpy arrays: t_s, y_um, v_mps,\n"

@@ -10,6 +10,7 @@ The numbers come from the same C++ as the `rkse` command line (the extension rks
   SensorGuard(estimator, ...) the same behind the sensor guard
   replay(t_s, y_q_um, a_m_mps2, estimator="rkse", **settings)   `rkse replay` on arrays:
                               estimates, status bits and the --summary dict
+  read_log(path, ...)         a log as `rkse replay` reads it, as arrays
   simulate(scenario, seed=None)   a scenario's trace as numpy arrays
   load_scenario(scenario)     every parameter of a scenario (TOML path or dict) as a dict
   Status                      the status flags (enum.IntFlag)
@@ -42,6 +43,7 @@ from ._rkse import (
     design_kalman,
     design_kinematic,
     design_pll,
+    read_log,
     replay,
     simulate,
 )

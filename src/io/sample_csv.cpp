@@ -271,22 +271,22 @@ SampleArrays::SampleArrays(const Columns& columns, double resolution_um, std::st
 std::optional<Sample> SampleArrays::next() {
   if (k_ >= c_.size) return std::nullopt;
   const std::size_t k = k_++;
-  const auto where = [k](const std::string& column, double x) {
-    return column + "[" + std::to_string(k) + "] = " + format_double(x) + ": ";
-  };
   const double t = c_.t_s[k], y = c_.y_q_um[k], a = c_.a_m_mps2[k];
   const double yt = c_.y_true_um ? c_.y_true_um[k] : 0, vt = c_.v_true_mps ? c_.v_true_mps[k] : 0;
-  const std::pair<std::string, double> values[] = {{time_column(TimeUnit::s), t}, {position_column(PositionUnit::um), y},
-                                                   {kAccelColumn, a}, {truth_column(PositionUnit::um), yt},
-                                                   {kTrueVelocityColumn, vt}};
+  // The message (built only for a bad sample): "y_q_um[12] = 3.5: why".
+  const auto fail = [&](int column, const std::string& why) {
+    const std::pair<std::string, double> values[] = {{time_column(TimeUnit::s), t}, {position_column(PositionUnit::um), y},
+                                                     {kAccelColumn, a}, {truth_column(PositionUnit::um), yt},
+                                                     {kTrueVelocityColumn, vt}};
+    for (int i = 0; i < 5; ++i)
+      if (column == i || (column < 0 && !std::isfinite(values[i].second)))
+        throw InputError(values[i].first + "[" + std::to_string(k) + "] = " + format_double(values[i].second) + ": " + why);
+  };
   if (!(std::isfinite(t) && std::isfinite(y) && std::isfinite(a) && std::isfinite(yt) && std::isfinite(vt)))
-    for (const auto& [column, x] : values)
-      if (!std::isfinite(x)) throw InputError(where(column, x) + "not a finite number");
+    fail(-1, "not a finite number");
   Sample s;
-  if (auto fault = rules_.accept(t, TimeUnit::s, y, a, yt, vt, s)) {
-    const auto& [column, x] = values[fault->field == SampleRules::Field::time ? 0 : 1];
-    throw InputError(where(column, x) + fault->reason);
-  }
+  if (auto fault = rules_.accept(t, TimeUnit::s, y, a, yt, vt, s))
+    fail(fault->field == SampleRules::Field::time ? 0 : 1, fault->reason);
   s.line = k;
   return s;
 }

@@ -274,3 +274,38 @@ def test_replay_releases_the_gil():
     a = -(2 * np.pi * 3) ** 2 * 1e-3 * np.sin(2 * np.pi * 3 * t)
     ticks = ticks_while(lambda: rkse.replay(t, y, a), 3)
     assert ticks > 1000, ticks
+
+
+def test_read_log_reads_as_rkse_replay_does(tmp_path, moving):
+    # A log in ms and mm, with a byte-order mark, CRLF line ends, spaces, an extra column and the
+    # columns in another order: read_log gives the samples in s and um, and the replay of those
+    # arrays equals `rkse replay` on the file.
+    d = {k: v[:500] for k, v in moving.items()}
+    path = tmp_path / "drive.csv"
+    with open(path, "w", newline="") as f:
+        f.write("\ufeffa_m_mps2, t_ms ,note,y_q_mm,v_true_mps\r\n")
+        for t, y, a, v in zip(d["t_s"], d["y_q_um"], d["a_m_mps2"], d["v_true_mps"]):
+            f.write(f"{a!r}, {t * 1e3!r} ,x,{y / 1e3!r},{v!r}\r\n")
+    log = rkse.read_log(path)
+    assert sorted(log) == ["a_m_mps2", "bad_rows", "count", "t_s", "v_true_mps", "y_q_um"] and log["bad_rows"] == 0
+    np.testing.assert_allclose(log["t_s"], d["t_s"], rtol=1e-15)
+    np.testing.assert_array_equal(log["y_q_um"], d["y_q_um"])
+    np.testing.assert_array_equal(log["count"], (d["y_q_um"] / 10).astype(np.int64))
+    np.testing.assert_array_equal(log["a_m_mps2"], d["a_m_mps2"])
+    cli("replay", "--input", path, "--output", tmp_path / "est.csv")
+    rows = read_estimates(tmp_path / "est.csv")
+    r = rkse.replay(log["t_s"], log["y_q_um"], log["a_m_mps2"], v_true_mps=log["v_true_mps"])
+    np.testing.assert_array_equal(r["y_hat_um"], rows[:, 1])
+    np.testing.assert_array_equal(r["v_hat_mps"], rows[:, 2])
+    # Counts need the resolution; bad rows are named by file and line, or skipped and counted.
+    path.write_text("t_s,y_q_counts,a_m_mps2\n0,0,0\n5e-5,1,0\n1e-4,x,0\n1.5e-4,2,0\n")
+    with pytest.raises(rkse.InputError, match="^.*drive.csv:1: positions in counts need the encoder resolution"):
+        rkse.read_log(path)
+    with pytest.raises(rkse.InputError, match="^.*drive.csv:4: field 'y_q_counts' = 'x': not a finite number$"):
+        rkse.read_log(path, resolution_um=4.0)
+    log = rkse.read_log(path, resolution_um=4.0, skip_bad_rows=True)
+    assert log["bad_rows"] == 1 and log["y_q_um"].tolist() == [0.0, 4.0, 8.0] and log["count"].tolist() == [0, 1, 2]
+    with pytest.raises(ValueError, match=r"^time_unit: 'min' is not one of s\|ms\|us$"):
+        rkse.read_log(path, time_unit="min")
+    with pytest.raises(rkse.InputError, match="^path: cannot open '/nonexistent/log.csv'$"):
+        rkse.read_log("/nonexistent/log.csv")
