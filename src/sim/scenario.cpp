@@ -7,48 +7,16 @@
 #include <functional>
 #include <map>
 #include <sstream>
-#include <toml++/toml.h>
 #include <utility>
 #include <vector>
 
 #include "rkse/io/format.hpp"
+#include "rkse/sim/toml_keys.hpp"
 
 namespace rkse::sim {
 namespace {
 
-enum class Check { finite, positive, non_negative };
-enum class Kind { real, integer, boolean, choice, text, seed };
-
-struct Field {
-  Field(std::string sec, std::string k, Kind kd) : section(std::move(sec)), key(std::move(k)), kind(kd) {}
-  std::string section, key;
-  Kind kind;
-  double* d = nullptr;
-  int* i = nullptr;
-  bool* b = nullptr;
-  std::string* str = nullptr;
-  std::uint64_t* u = nullptr;
-  Check check = Check::finite;
-  std::vector<std::string> choices;
-  std::function<void(int)> set_choice;
-  std::function<int()> get_choice;
-  std::string dotted() const { return section + "." + key; }
-};
-
-template <class E>
-Field choice(const std::string& sec, const std::string& key, E* e, std::vector<std::string> names) {
-  Field f{sec, key, Kind::choice};
-  f.choices = std::move(names);
-  f.set_choice = [e](int k) { *e = static_cast<E>(k); };
-  f.get_choice = [e]() { return static_cast<int>(*e); };
-  return f;
-}
-Field real(const std::string& sec, const std::string& key, double* d, Check c) {
-  Field f{sec, key, Kind::real};
-  f.d = d;
-  f.check = c;
-  return f;
-}
+using namespace toml_keys;
 
 std::vector<Field> fields(Scenario& s) {
   using C = Check;
@@ -167,33 +135,6 @@ std::vector<Field> fields(Scenario& s) {
   return v;
 }
 
-std::string node_text(const toml::node& n) {
-  if (n.is_table()) return "<table>";
-  if (n.is_array()) return "<array>";
-  if (auto x = n.as_floating_point()) return io::format_double(x->get());
-  if (auto x = n.as_integer()) return std::to_string(x->get());
-  if (auto x = n.as_boolean()) return x->get() ? "true" : "false";
-  if (auto x = n.as_string()) {
-    std::string t = "\"" + x->get() + "\"";
-    for (char& ch : t)
-      if (ch == '\n' || ch == '\r') ch = ' ';
-    return t;
-  }
-  return "<date/time>";
-}
-
-const char* type_name(Kind k) {
-  switch (k) {
-    case Kind::real: return "a number";
-    case Kind::integer: return "an integer";
-    case Kind::boolean: return "a boolean";
-    case Kind::choice: return "a string";
-    case Kind::text: return "a string";
-    case Kind::seed: return "an integer";
-  }
-  return "a value";
-}
-
 // The [[fault]] keys: the one value key of each kind (nullptr: none), and the field of every
 // number-valued key ("counts" is the integer one).
 const char* fault_value_key(FaultKind k) {
@@ -217,115 +158,23 @@ double FaultParams::*fault_real_field(const std::string& key) {
   return nullptr;
 }
 
-class Loader {
+class Loader : public KeyLoader {
  public:
-  explicit Loader(std::string source) : src_(std::move(source)) {}
-
-  [[noreturn]] void fail(int line, const std::string& key, const std::string& value, const std::string& why) const {
-    std::string msg = src_ + ":" + (line > 0 ? std::to_string(line) + ":" : std::string()) + " key '" + key + "'";
-    if (!value.empty()) msg += " = " + value;
-    msg += ": " + why;
-    throw ScenarioError(msg, src_, line, key);
-  }
-
-  // TOML 1.0 forbids control characters other than tab (and CR/LF as line ends) everywhere.
-  // toml++ 3.3 asserts on some control characters inside table headers and reaches
-  // __builtin_unreachable on some non-ASCII text in bare keys and in strings (all found by
-  // tests/fuzz; regression tests in tests/sim), so control characters are rejected everywhere and
-  // non-ASCII text everywhere but in comments (where "um" may be written "\u00b5m"), with the
-  // line, before the parser sees them. Scenario keys and values are ASCII.
-  void reject_unsafe_bytes(std::string_view text) const {
-    enum class In { code, comment, basic, literal, ml_basic, ml_literal } in = In::code;
-    int line = 1;
-    for (std::size_t i = 0; i < text.size(); ++i) {
-      const auto b = static_cast<unsigned char>(text[i]);
-      const bool multiline = in == In::ml_basic || in == In::ml_literal;
-      if ((b < 0x20 && b != '\t' && b != '\r' && b != '\n') || b == 0x7f) {
-        char hex[8];
-        std::snprintf(hex, sizeof hex, "0x%02x", b);
-        throw ScenarioError(src_ + ":" + std::to_string(line) + ": control character " + hex + " is not allowed in TOML", src_,
-                            line, "");
-      }
-      if (b == '\n') {
-        ++line;
-        if (!multiline) in = In::code;
-        continue;
-      }
-      const auto starts = [&](const char* tok) { return text.substr(i, std::strlen(tok)) == tok; };
-      if (b >= 0x80 && in != In::comment)
-        throw ScenarioError(src_ + ":" + std::to_string(line) + ": non-ASCII character outside a comment (scenario files are ASCII)",
-                            src_, line, "");
-      switch (in) {
-        case In::code:
-          if (b == '#') in = In::comment;
-          else if (starts("\"\"\"")) { in = In::ml_basic; i += 2; }
-          else if (starts("\'\'\'")) { in = In::ml_literal; i += 2; }
-          else if (b == '"') in = In::basic;
-          else if (b == '\'') in = In::literal;
-          break;
-        case In::comment: break;
-        case In::basic:
-          if (b == '\\') ++i;
-          else if (b == '"') in = In::code;
-          break;
-        case In::literal:
-          if (b == '\'') in = In::code;
-          break;
-        case In::ml_basic:
-          if (b == '\\') ++i;
-          else if (starts("\"\"\"")) { in = In::code; i += 2; }
-          break;
-        case In::ml_literal:
-          if (starts("\'\'\'")) { in = In::code; i += 2; }
-          break;
-      }
-    }
-  }
+  using KeyLoader::KeyLoader;
 
   Scenario load(std::string_view text) {
-    reject_unsafe_bytes(text);
-    toml::table root;
-    try {
-      root = toml::parse(text, src_);
-    } catch (const toml::parse_error& e) {
-      const int line = static_cast<int>(e.source().begin.line);
-      std::string desc(e.description());
-      for (char& ch : desc)
-        if (ch == '\n') ch = ' ';
-      throw ScenarioError(src_ + ":" + std::to_string(line) + ": TOML parse error: " + desc, src_, line, "");
-    }
+    const toml::table root = parse(text);
     Scenario s;
-    std::vector<Field> table = fields(s);
-    std::map<std::string, const Field*> by_key;
-    std::map<std::string, bool> sections;
-    for (const Field& f : table) {
-      by_key[f.dotted()] = &f;
-      sections[f.section] = true;
-    }
-    std::map<std::string, int> noise_keys;
-    for (auto&& [sec_key, sec_node] : root) {
-      const std::string sec(sec_key.str());
-      const int sec_line = static_cast<int>(sec_node.source().begin.line);
-      if (sec == "fault") {
-        load_faults(sec_node, s);
-        continue;
-      }
-      if (!sections.count(sec)) fail(sec_line, sec, node_text(sec_node), "unknown section or key");
-      const toml::table* tbl = sec_node.as_table();
-      if (!tbl) fail(sec_line, sec, node_text(sec_node), "must be a table [" + sec + "]");
-      for (auto&& [k, node] : *tbl) {
-        const std::string dotted = sec + "." + std::string(k.str());
-        const int line = static_cast<int>(node.source().begin.line);
-        auto it = by_key.find(dotted);
-        if (it == by_key.end()) fail(line, dotted, node_text(node), "unknown key");
-        set(*it->second, node, dotted, line);
-        lines_[dotted] = line;
-        if (dotted == "accelerometer.noise_variance_mps2sq" || dotted == "accelerometer.noise_psd_mps2sq_per_hz" ||
-            dotted == "accelerometer.noise_asd_umps2_per_rthz")
-          noise_keys[dotted] = line;
-      }
-    }
+    KeyLoader::load(root, fields(s), [&](const std::string& sec, const toml::node& node) {
+      if (sec != "fault") return false;
+      load_faults(node, s);
+      return true;
+    });
     // The noise form is the one key given among the three.
+    std::map<std::string, int> noise_keys;
+    for (const char* k : {"accelerometer.noise_variance_mps2sq", "accelerometer.noise_psd_mps2sq_per_hz",
+                          "accelerometer.noise_asd_umps2_per_rthz"})
+      if (line(k) > 0) noise_keys[k] = line(k);
     if (noise_keys.size() > 1) {
       auto it = noise_keys.begin();
       for (auto j = noise_keys.begin(); j != noise_keys.end(); ++j)
@@ -339,14 +188,11 @@ class Loader {
     try {
       validate(s);
     } catch (const ConfigError& e) {
-      auto it = lines_.find(e.parameter());
-      if (it == lines_.end() && e.parameter().rfind("fault[", 0) == 0) {
-        // A [[fault]] key that was not given: report it at its table.
-        auto tbl = lines_.find(e.parameter().substr(0, e.parameter().find(']') + 1));
-        fail(tbl == lines_.end() ? 0 : tbl->second, e.parameter(), e.value() + " (not given)", e.reason());
-      }
-      if (it == lines_.end()) fail(0, e.parameter(), e.value() + " (default)", e.reason());
-      fail(it->second, e.parameter(), e.value(), e.reason());
+      const int at = line(e.parameter());
+      if (at == 0 && e.parameter().rfind("fault[", 0) == 0)  // a [[fault]] key that was not given: at its table
+        fail(line(e.parameter().substr(0, e.parameter().find(']') + 1)), e.parameter(), e.value() + " (not given)", e.reason());
+      if (at == 0) fail(0, e.parameter(), e.value() + " (default)", e.reason());
+      fail(at, e.parameter(), e.value(), e.reason());
     }
     return s;
   }
@@ -361,7 +207,7 @@ class Loader {
       const toml::table& t = *(*arr)[i].as_table();
       const std::string name = "fault[" + std::to_string(i + 1) + "]";
       const int tline = static_cast<int>(t.source().begin.line);
-      lines_[name] = tline;
+      record(name, tline);
       FaultParams f;
       const toml::node* kind = t.get("kind");
       std::string list;
@@ -381,7 +227,7 @@ class Loader {
         const std::string key(k.str());
         const std::string dotted = name + "." + key;
         const int line = static_cast<int>(v.source().begin.line);
-        lines_[dotted] = line;
+        record(dotted, line);
         if (key == "kind") continue;
         const std::string text = node_text(v);
         double x = 0;
@@ -408,71 +254,6 @@ class Loader {
     }
   }
   static constexpr int kKinds = kFaultKinds;
-
-  void set(const Field& f, const toml::node& node, const std::string& key, int line) const {
-    const std::string text = node_text(node);
-    const std::string wrong = std::string("must be ") + type_name(f.kind);
-    switch (f.kind) {
-      case Kind::real: {
-        double x;
-        if (auto fp = node.as_floating_point()) x = fp->get();
-        else if (auto in = node.as_integer()) x = static_cast<double>(in->get());
-        else fail(line, key, text, wrong);
-        check(f, x, key, text, line);
-        *f.d = x;
-        break;
-      }
-      case Kind::integer: {
-        auto in = node.as_integer();
-        if (!in) fail(line, key, text, wrong);
-        const std::int64_t x = in->get();
-        if (x < -1000000 || x > 1000000) fail(line, key, text, "out of range");
-        check(f, static_cast<double>(x), key, text, line);
-        *f.i = static_cast<int>(x);
-        break;
-      }
-      case Kind::seed: {
-        auto in = node.as_integer();
-        if (!in) fail(line, key, text, wrong);
-        if (in->get() < 0) fail(line, key, text, "must be >= 0");
-        *f.u = static_cast<std::uint64_t>(in->get());
-        break;
-      }
-      case Kind::boolean: {
-        auto b = node.as_boolean();
-        if (!b) fail(line, key, text, wrong);
-        *f.b = b->get();
-        break;
-      }
-      case Kind::text: {
-        auto t = node.as_string();
-        if (!t) fail(line, key, text, wrong);
-        *f.str = t->get();
-        break;
-      }
-      case Kind::choice: {
-        auto t = node.as_string();
-        std::string list;
-        for (const auto& c : f.choices) list += (list.empty() ? "" : ", ") + ("\"" + c + "\"");
-        if (!t) fail(line, key, text, "must be one of " + list);
-        for (std::size_t i = 0; i < f.choices.size(); ++i)
-          if (f.choices[i] == t->get()) {
-            f.set_choice(static_cast<int>(i));
-            return;
-          }
-        fail(line, key, text, "must be one of " + list);
-      }
-    }
-  }
-
-  void check(const Field& f, double x, const std::string& key, const std::string& text, int line) const {
-    if (!std::isfinite(x)) fail(line, key, text, "must be finite");
-    if (f.check == Check::positive && !(x > 0)) fail(line, key, text, "must be > 0");
-    if (f.check == Check::non_negative && !(x >= 0)) fail(line, key, text, "must be >= 0");
-  }
-
-  std::string src_;
-  std::map<std::string, int> lines_;
 };
 
 std::string quote(const std::string& s) {
@@ -533,6 +314,7 @@ std::string scenario_to_toml(const Scenario& s_in) {
       case Kind::boolean: os << (*f.b ? "true" : "false"); break;
       case Kind::text: os << quote(*f.str); break;
       case Kind::choice: os << quote(f.choices.at(static_cast<std::size_t>(f.get_choice()))); break;
+      case Kind::complex_list: break;  // (no scenario key is one)
     }
     os << "\n";
   }

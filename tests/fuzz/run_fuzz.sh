@@ -23,7 +23,7 @@ clang++ -fsanitize=fuzzer "$probe.cpp" -o "$probe" 2>/dev/null || { echo "no lib
 for t in "${targets[@]}"; do
   case $t in
     sample_csv) clang++ "${flags[@]}" "$src/tests/fuzz/fuzz_sample_csv.cpp" "$src/src/io/sample_csv.cpp" -o "$work/fuzz_sample_csv" ;;
-    scenario) clang++ "${flags[@]}" "$src/tests/fuzz/fuzz_scenario.cpp" "$src/src/sim/scenario.cpp" "$src/src/sim/params.cpp" \
+    scenario) clang++ "${flags[@]}" "$src/tests/fuzz/fuzz_scenario.cpp" "$src/src/sim/scenario.cpp" "$src/src/sim/toml_keys.cpp" "$src/src/sim/params.cpp" \
                 -o "$work/fuzz_scenario" ;;
     estimator_step)
       # The design code only computes the coefficients once, before any input is read: it is built
