@@ -15,6 +15,7 @@
 #include "rkse/io/emit_c.hpp"
 #include "rkse/io/errors.hpp"
 #include "rkse/io/format.hpp"
+#include "rkse/sim/stage.hpp"
 
 namespace rkse::cli {
 
@@ -149,20 +150,50 @@ void add_design_command(CLI::App& app) {
   auto* emit_opt = cmd->add_option("--emit-c", *emit, "Write the servo's coefficients as a C header for firmware (T_s = --step-s x --estimator-ratio)");
   cmd->add_flag("--float", *use_float, "With --emit-c: float coefficients (rkse_f_servo_coeffs)")->needs(emit_opt);
   cmd->add_option("--experiment", *experiment, "With --emit-c: a (accel DOB + RKSE) or b (position DOB + SSE)")
-      ->check(CLI::IsMember({"a", "b"}))->capture_default_str()->needs(emit_opt);
+      ->check(CLI::IsMember(design::choice_names(design::kExperimentNames)))->capture_default_str()->needs(emit_opt);
   cmd->add_option("--estimator-ratio", *ratio, "With --emit-c: estimator ticks per controller tick N")
       ->check(CLI::Range(1, 1000))->capture_default_str()->needs(emit_opt);
-  cmd->callback([flags, step_s, json, emit, use_float, experiment, ratio] {
+  auto c_name = std::make_shared<std::string>("rkse_design");
+  cmd->add_option("--c-name", *c_name,
+                  "With --emit-c: the C name of the coefficients, NAME_servo, and the prefix of the macros (one per axis)")
+      ->capture_default_str()->needs(emit_opt);
+  auto stage = std::make_shared<std::string>();
+  cmd->add_option("--stage", *stage,
+                  "With --emit-c: the servo of your own stage from a TOML stage file (mass, force constant, resolution, "
+                  "periods, IMP poles, DOB, estimator; docs/target.md) instead of the paper's with the flags")
+      ->needs(emit_opt);
+  cmd->callback([cmd, flags, step_s, json, emit, use_float, experiment, ratio, c_name, stage] {
     if (emit->empty()) return print_design(design::design_kinematic(spec_from(*flags, *step_s)), *json);
-    design::ServoSpec s;
-    s.experiment = *experiment == "b" ? design::Experiment::b : design::Experiment::a;
-    s.estimator = spec_from(*flags, *step_s);
-    s.estimator_ratio = *ratio;
-    s.step_s = *step_s * *ratio;
+    std::string provenance;
+    design::ServoDesign d;
+    if (!stage->empty()) {
+      // The stage file describes the whole servo: a flag beside it would be ignored.
+      for (const CLI::Option* op : cmd->get_options())
+        if (op->count() > 0 && !op->get_lnames().empty() && op->get_lnames().front() != "emit-c" &&
+            op->get_lnames().front() != "float" && op->get_lnames().front() != "stage" &&
+            op->get_lnames().front() != "c-name")
+          throw io::InputError("--" + op->get_lnames().front() + ": not with --stage (the stage file sets the servo)");
+      d = sim::design_stage_file(*stage);
+      provenance = "rkse design --emit-c --stage " + *stage;
+    } else {
+      design::ServoSpec s;
+      s.experiment = design::require_choice(design::kExperimentNames, "experiment", *experiment);
+      s.estimator = spec_from(*flags, *step_s);
+      s.estimator_ratio = *ratio;
+      s.step_s = *step_s * *ratio;
+      try {
+        d = design::design_servo(s);
+      } catch (const design::DesignError& e) {  // the estimator's flags are its fields: --bandwidth-hz
+        const std::string prefix = "estimator.";
+        if (e.parameter().rfind(prefix, 0) != 0) throw;
+        throw design::DesignError(e.parameter().substr(prefix.size()), std::string(e.what()).substr(e.parameter().size() + 2));
+      }
+      provenance = "rkse design --emit-c: experiment " + *experiment + ", --step-s " + io::format_double(*step_s) +
+                   ", --estimator-ratio " + std::to_string(*ratio);
+    }
+    if (!io::is_c_identifier(*c_name)) throw io::InputError("--c-name: '" + *c_name + "' is not a C identifier");
     io::AtomicFile out(*emit);
-    io::emit_c_header(design::design_servo(s), *use_float, out.stream(), "rkse_design",
-                      "rkse design --emit-c: experiment " + *experiment + ", --step-s " + io::format_double(*step_s) +
-                          ", --estimator-ratio " + std::to_string(*ratio));
+    io::emit_c_header(d, *use_float, out.stream(), *c_name, provenance);
     out.commit();
   });
 }

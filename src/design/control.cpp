@@ -18,6 +18,23 @@ void require_plant(const PlantNominal& p) {
   require_positive("ky", p.ky);
 }
 
+// A part's design error under the ServoSpec field it comes from: what design_servo copies into
+// the part from the servo's own fields (the period, the drive limit, the plant, the resolution)
+// keeps the servo's name, the rest gets the part's ("imp.poles", "accel_dob.bandwidth_hz").
+template <class F>
+auto servo_part(const std::string& part, F&& design) {
+  try {
+    return design();
+  } catch (const DesignError& e) {
+    const std::string& p = e.parameter();
+    std::string name = part + "." + p;
+    if (p == "step_s" || p == "u_limit_v") name = p;
+    else if (p == "kf_n_per_v" || p == "mass_kg" || p == "ky") name = "plant." + p;
+    else if (p == "resolution_um") name = "estimator.resolution_um";
+    throw DesignError(name, std::string(e.what()).substr(p.size() + 2));
+  }
+}
+
 void require_below_nyquist(const std::string& name, double value, double freq_hz, double step_s) {
   const double nyquist = 0.5 / step_s;
   if (!(freq_hz < nyquist))
@@ -232,7 +249,10 @@ ImpDesign design_imp(const ImpSpec& spec) {
 // ---- servo --------------------------------------------------------------------------------
 
 ServoDesign design_servo(const ServoSpec& spec) {
-  require_plant(spec.plant);
+  servo_part("plant", [&] {
+    require_plant(spec.plant);
+    return 0;
+  });
   require_positive("step_s", spec.step_s);
   if (spec.estimator_ratio < 1)
     throw DesignError("estimator_ratio", "= " + std::to_string(spec.estimator_ratio) + ": must be >= 1 (estimator period = step_s / estimator_ratio)");
@@ -247,8 +267,8 @@ ServoDesign design_servo(const ServoSpec& spec) {
   s.estimator.step_s = spec.step_s / spec.estimator_ratio;
   s.estimator.b = spec.experiment == Experiment::a ? 1.0 : spec.plant.kf_n_per_v / spec.plant.mass_kg;  // eq. (14) / (37)
 
-  d.estimator = design_kinematic(s.estimator);
-  d.imp = design_imp(s.imp);
+  d.estimator = servo_part("estimator", [&] { return design_kinematic(s.estimator); });
+  d.imp = servo_part("imp", [&] { return design_imp(s.imp); });
   auto& c = d.coeffs;
   c.estimator = d.estimator.coeffs;
   c.imp = d.imp.coeffs;
@@ -257,13 +277,13 @@ ServoDesign design_servo(const ServoSpec& spec) {
   require_finite("encoder_offset_um", spec.encoder_offset_um);
   c.encoder_offset_um = spec.encoder_offset_um;
   if (spec.experiment == Experiment::a) {
-    d.accel_dob = design_accel_dob(s.accel_dob);
+    d.accel_dob = servo_part("accel_dob", [&] { return design_accel_dob(s.accel_dob); });
     c.dob = DobKind::acceleration;
     c.accel_dob = d.accel_dob.coeffs;
     c.reset_mode = ResetMode::reset;
     c.estimator_input = EstimatorInput::acceleration;
   } else {
-    d.position_dob = design_position_dob(s.position_dob);
+    d.position_dob = servo_part("position_dob", [&] { return design_position_dob(s.position_dob); });
     c.dob = DobKind::position;
     c.position_dob = d.position_dob.coeffs;
     c.reset_mode = ResetMode::none;

@@ -7,6 +7,7 @@ add_library(rkse_sim STATIC
   faults.cpp
   scenario.cpp
   toml_keys.cpp
+  stage.cpp
   output.cpp)
 target_include_directories(rkse_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rkse_sim

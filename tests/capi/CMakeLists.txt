@@ -17,8 +17,32 @@ add_custom_command(OUTPUT ${RKSE_CAPI_HEADERS}
   DEPENDS rkse_capi_gen_headers
   COMMENT "Emitting the C API test headers")
 
+# Stage files through the command line (rkse design --emit-c --stage): tests/capi/stage_{a,b}.toml,
+# whose ServoSpecs capi_test.cpp writes out again, and the documented example scenarios/stage_example.toml.
+set(RKSE_STAGE_HEADERS)
+foreach(stage a b example)
+  if(stage STREQUAL "example")
+    set(file ${PROJECT_SOURCE_DIR}/scenarios/stage_example.toml)
+  else()
+    set(file ${CMAKE_CURRENT_SOURCE_DIR}/stage_${stage}.toml)
+  endif()
+  foreach(scalar d f)
+    set(name rkse_ctest_stage_${stage}_${scalar})
+    set(float_flag)
+    if(scalar STREQUAL "f")
+      set(float_flag --float)
+    endif()
+    add_custom_command(OUTPUT ${RKSE_CAPI_GEN}/${name}.h
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${RKSE_CAPI_GEN}
+      COMMAND rkse design --emit-c ${RKSE_CAPI_GEN}/${name}.h --c-name ${name} ${float_flag} --stage ${file}
+      DEPENDS rkse ${file}
+      COMMENT "rkse design --emit-c --stage ${file} (${scalar})")
+    list(APPEND RKSE_STAGE_HEADERS ${RKSE_CAPI_GEN}/${name}.h)
+  endforeach()
+endforeach()
+
 # The C side: strict C99, warnings are errors whatever RKSE_WERROR says (it is test code).
-add_library(rkse_capi_c_side STATIC capi_c_side.c ${RKSE_CAPI_HEADERS})
+add_library(rkse_capi_c_side STATIC capi_c_side.c ${RKSE_CAPI_HEADERS} ${RKSE_STAGE_HEADERS})
 set_target_properties(rkse_capi_c_side PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_include_directories(rkse_capi_c_side PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/include PRIVATE ${RKSE_CAPI_GEN})
 target_compile_options(rkse_capi_c_side PRIVATE -Wall -Wextra -Wpedantic -Werror)

@@ -7,11 +7,23 @@
 #include "rkse_ctest_a_f.h"
 #include "rkse_ctest_b_d.h"
 #include "rkse_ctest_b_f.h"
+#include "rkse_ctest_stage_a_d.h"
+#include "rkse_ctest_stage_a_f.h"
+#include "rkse_ctest_stage_b_d.h"
+#include "rkse_ctest_stage_b_f.h"
+#include "rkse_ctest_stage_example_d.h"
+#include "rkse_ctest_stage_example_f.h"
 
 const rkse_f_servo_coeffs* ctest_coeffs_a_f(void) { return &rkse_ctest_a_f_servo; }
 const rkse_d_servo_coeffs* ctest_coeffs_a_d(void) { return &rkse_ctest_a_d_servo; }
 const rkse_f_servo_coeffs* ctest_coeffs_b_f(void) { return &rkse_ctest_b_f_servo; }
 const rkse_d_servo_coeffs* ctest_coeffs_b_d(void) { return &rkse_ctest_b_d_servo; }
+const rkse_f_servo_coeffs* ctest_coeffs_stage_a_f(void) { return &rkse_ctest_stage_a_f_servo; }
+const rkse_d_servo_coeffs* ctest_coeffs_stage_a_d(void) { return &rkse_ctest_stage_a_d_servo; }
+const rkse_f_servo_coeffs* ctest_coeffs_stage_b_f(void) { return &rkse_ctest_stage_b_f_servo; }
+const rkse_d_servo_coeffs* ctest_coeffs_stage_b_d(void) { return &rkse_ctest_stage_b_d_servo; }
+const rkse_f_servo_coeffs* ctest_coeffs_stage_example_f(void) { return &rkse_ctest_stage_example_f_servo; }
+const rkse_d_servo_coeffs* ctest_coeffs_stage_example_d(void) { return &rkse_ctest_stage_example_d_servo; }
 
 size_t ctest_sizeof_f_servo(void) { return sizeof(rkse_f_servo); }
 size_t ctest_sizeof_d_servo(void) { return sizeof(rkse_d_servo); }

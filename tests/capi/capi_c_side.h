@@ -16,6 +16,13 @@ const rkse_f_servo_coeffs* ctest_coeffs_a_f(void);
 const rkse_d_servo_coeffs* ctest_coeffs_a_d(void);
 const rkse_f_servo_coeffs* ctest_coeffs_b_f(void);
 const rkse_d_servo_coeffs* ctest_coeffs_b_d(void);
+/* ... and of `rkse design --emit-c --stage` on tests/capi/stage_{a,b}.toml, scenarios/stage_example.toml. */
+const rkse_f_servo_coeffs* ctest_coeffs_stage_a_f(void);
+const rkse_d_servo_coeffs* ctest_coeffs_stage_a_d(void);
+const rkse_f_servo_coeffs* ctest_coeffs_stage_b_f(void);
+const rkse_d_servo_coeffs* ctest_coeffs_stage_b_d(void);
+const rkse_f_servo_coeffs* ctest_coeffs_stage_example_f(void);
+const rkse_d_servo_coeffs* ctest_coeffs_stage_example_d(void);
 
 /* sizeof of the C objects as C sees them. */
 size_t ctest_sizeof_f_servo(void);

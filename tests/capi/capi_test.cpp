@@ -100,6 +100,32 @@ TEST(EmittedHeader, DoubleAndFloatRoundTripToTheDesignsBits) {
   EXPECT_EQ(ctest_coeffs_a_d()->estimator_ratio, 4);  // the multi-rate path is exercised below
 }
 
+TEST(EmittedHeader, StageFileGivesTheCoefficientsOfItsServoSpec) {
+  // rkse design --emit-c --stage on tests/capi/stage_{a,b}.toml (no paper value in either)
+  // against design_servo of the same ServoSpecs written out in spec.hpp.
+  const design::ServoDesign a = design::design_servo(rkse::capi_test::stage_a_spec());
+  const design::ServoDesign b = design::design_servo(rkse::capi_test::stage_b_spec());
+  expect_same(*ctest_coeffs_stage_a_d(), a.coeffs);
+  expect_same(*ctest_coeffs_stage_a_f(), design::to_float(a.coeffs));
+  expect_same(*ctest_coeffs_stage_b_d(), b.coeffs);
+  expect_same(*ctest_coeffs_stage_b_f(), design::to_float(b.coeffs));
+  // The settings reached the coefficients (not the paper's): a few read back directly.
+  EXPECT_EQ(ctest_coeffs_stage_a_d()->estimator_ratio, 3);
+  EXPECT_EQ(ctest_coeffs_stage_a_d()->accel_dob.mass_kg, 0.85);
+  EXPECT_EQ(ctest_coeffs_stage_a_d()->estimator.delta_um, 0.5);
+  EXPECT_EQ(ctest_coeffs_stage_a_d()->encoder_offset_um, -2.25);
+  EXPECT_EQ(ctest_coeffs_stage_a_d()->imp.u_limit_v, 7.5);
+  EXPECT_EQ(ctest_coeffs_stage_a_d()->estimator.form, RKSE_FORM_PAPER);
+  EXPECT_EQ(ctest_coeffs_stage_b_d()->dob, RKSE_DOB_POSITION);
+  EXPECT_EQ(ctest_coeffs_stage_b_d()->position_dob.delta_um, 2.0);
+  // The documented example (scenarios/stage_example.toml, docs/target.md) compiles as C and is
+  // the stage it describes.
+  EXPECT_EQ(ctest_coeffs_stage_example_d()->step_s, 1e-4);
+  EXPECT_EQ(ctest_coeffs_stage_example_d()->estimator_ratio, 2);
+  EXPECT_EQ(ctest_coeffs_stage_example_d()->estimator.delta_um, 1.0);
+  EXPECT_EQ(ctest_coeffs_stage_example_f()->accel_dob.kf_n_per_v, 20.0f);
+}
+
 TEST(EmittedHeader, RejectsBadNamesAndKeepsIntegersAsFloatingLiterals) {
   std::ostringstream out;
   EXPECT_THROW(rkse::io::emit_c_header(da(), true, out, "9bad"), std::invalid_argument);

@@ -95,4 +95,30 @@ TEST(ControlDesign, ServoWiresExpAAndExpB) {
   expect_error([&] { design::design_servo(s); }, "estimator_ratio", "0");
 }
 
+TEST(ControlDesign, ServoErrorsNameTheServoSpecField) {
+  // A part's error under the ServoSpec field the value came from (what stage files map to keys).
+  auto with = [](auto change) {
+    design::ServoSpec s;
+    change(s);
+    return [s] { design::design_servo(s); };
+  };
+  expect_error(with([](design::ServoSpec& s) { s.plant.mass_kg = -1; }), "plant.mass_kg", "-1");
+  expect_error(with([](design::ServoSpec& s) { s.accel_dob.bandwidth_hz = 3000; }), "accel_dob.bandwidth_hz", "Nyquist");
+  expect_error(with([](design::ServoSpec& s) { s.imp.poles[0] = {5, 88.9}; }), "imp.poles", "not stable");
+  expect_error(with([](design::ServoSpec& s) { s.imp.w0_rad_s = 20000; }), "imp.w0_rad_s", "20000");
+  expect_error(with([](design::ServoSpec& s) { s.estimator.zeta = 0; }), "estimator.zeta", "0");
+  expect_error(with([](design::ServoSpec& s) { s.estimator.reset_interval_s = 7.5e-5; }), "estimator.reset_interval_s", "multiple");
+  expect_error(with([](design::ServoSpec& s) { s.u_limit_v = 0; }), "u_limit_v", "0");  // copied into the IMP's
+  expect_error(with([](design::ServoSpec& s) {
+                 s.experiment = design::Experiment::b;
+                 s.position_dob.tau_s = 1e-5;
+               }),
+               "position_dob.tau_s", "1e-05");
+  expect_error(with([](design::ServoSpec& s) {
+                 s.experiment = design::Experiment::b;
+                 s.estimator.resolution_um = 0;
+               }),
+               "estimator.resolution_um", "0");  // the estimator's, which the position DOB takes too
+}
+
 }  // namespace

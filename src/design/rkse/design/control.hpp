@@ -154,7 +154,8 @@ struct ServoDesign {
 
 /// Exp A: acceleration DOB, RKSE with b = 1 (ResetMode::reset). Exp B: position DOB, SSE with
 /// b = k_f/M and u_c as input (ResetMode::none). Throws DesignError naming the offending value
-/// (estimator_ratio >= 1; parts as above).
+/// (estimator_ratio >= 1; parts as above) by its ServoSpec field: "step_s", "u_limit_v",
+/// "plant.mass_kg", "estimator.bandwidth_hz", "imp.poles", "accel_dob.bandwidth_hz" ...
 ServoDesign design_servo(const ServoSpec& spec);
 
 AccelDobCoeffs<float> to_float(const AccelDobCoeffs<double>& c);

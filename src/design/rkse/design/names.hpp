@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "rkse/design/baselines.hpp"
+#include "rkse/design/control.hpp"
 #include "rkse/design/errors.hpp"
 #include "rkse/design/kinematic.hpp"
 
@@ -32,6 +33,18 @@ inline constexpr NamedChoice<ResetDirection> kResetDirectionNames[] = {
     {"paper", ResetDirection::paper_lyapunov},  // eq. (17)-(18)
     {"balanced", ResetDirection::balanced_lyapunov},
     {"position", ResetDirection::position_only},
+};
+inline constexpr NamedChoice<Experiment> kExperimentNames[] = {
+    {"a", Experiment::a},  // acceleration DOB + RKSE on a_m
+    {"b", Experiment::b},  // position DOB + SSE on u_c
+};
+inline constexpr NamedChoice<AccelDobDiscretisation> kAccelDobDiscretisationNames[] = {
+    {"integrator_zoh", AccelDobDiscretisation::integrator_zoh},
+    {"pole_matched", AccelDobDiscretisation::pole_matched},
+};
+inline constexpr NamedChoice<ImpDiscretisation> kImpDiscretisationNames[] = {
+    {"exact_poles", ImpDiscretisation::exact_poles},
+    {"emulation", ImpDiscretisation::emulation},
 };
 inline constexpr NamedChoice<KalmanGainMode> kKalmanModeNames[] = {
     {"steady", KalmanGainMode::steady_state},

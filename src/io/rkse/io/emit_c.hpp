@@ -86,14 +86,15 @@ inline const char* choice_symbol(TransitionRule t) {
   return t == TransitionRule::if_outside ? "RKSE_TRANSITION_IF_OUTSIDE" : "RKSE_TRANSITION_BOUNDARY";
 }
 
-inline bool is_identifier(const std::string& s) {
+}  // namespace detail_emit
+
+/// Whether `s` is a C identifier (letters, digits, '_', not starting with a digit).
+inline bool is_c_identifier(const std::string& s) {
   if (s.empty() || (s[0] >= '0' && s[0] <= '9')) return false;
   for (char c : s)
     if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_')) return false;
   return true;
 }
-
-}  // namespace detail_emit
 
 /// Writes a C header defining `static const rkse_f_servo_coeffs <name>_servo` (use_float) or
 /// `rkse_d_servo_coeffs` with the design's coefficients (the estimator's Phi, Gamma, H, L inside
@@ -103,7 +104,7 @@ inline bool is_identifier(const std::string& s) {
 /// name or a non-finite coefficient.
 inline void emit_c_header(const design::ServoDesign& d, bool use_float, std::ostream& out,
                           const std::string& name = "rkse_design", const std::string& provenance = "") {
-  if (!detail_emit::is_identifier(name)) throw std::invalid_argument("emit_c_header: name '" + name + "' is not a C identifier");
+  if (!is_c_identifier(name)) throw std::invalid_argument("emit_c_header: name '" + name + "' is not a C identifier");
   if (provenance.find("*/") != std::string::npos) throw std::invalid_argument("emit_c_header: provenance contains '*/'");
   std::string upper = name;
   for (char& c : upper)
