@@ -30,6 +30,7 @@
 #include "rkse/io/errors.hpp"
 #include "rkse/io/sample_csv.hpp"
 #include "rkse/pf/any_estimator.hpp"
+#include "rkse/pf/design.hpp"
 #include "rkse/sensor_guard.hpp"
 #include "rkse/sim/output.hpp"
 #include "rkse/sim/scenario.hpp"
@@ -235,6 +236,9 @@ struct Pll : Estimator {
   using Estimator::Estimator;
 };
 struct Diff : Estimator {
+  using Estimator::Estimator;
+};
+struct Pf : Estimator {
   using Estimator::Estimator;
 };
 
@@ -677,9 +681,9 @@ PYBIND11_MODULE(_rkse, m) {
       "The diff design: finite difference through a first-order low-pass of corner cutoff_hz.");
 
   // Estimators (double core objects). The base class Estimator has the methods.
-  py::class_<Estimator> est(m, "Estimator", "An estimator of the real-time core (double); made by Sse, Rkse, Kkf, Pll or Diff");
+  py::class_<Estimator> est(m, "Estimator", "An estimator of the project (double); made by Sse, Rkse, Kkf, Pll, Diff or Pf");
   bind_stepper(est);
-  est.def_property_readonly("name", [](const Estimator& e) { return std::string(e.e.name()); }, "sse, rkse, kkf, pll or diff");
+  est.def_property_readonly("name", [](const Estimator& e) { return std::string(e.e.name()); }, "sse, rkse, kkf, pll, diff or pf");
   using KD = design::KinematicDesign;
   bind_estimator<Sse, KD>(m, "Sse", "Standard state estimator, eq. (15)-(16)", [](const KD& d) { return AnyEstimator::sse(d.coeffs); });
   bind_estimator<Rkse, KD>(m, "Rkse", "Reset kinematic state estimator, eq. (17)-(28)",
@@ -690,6 +694,30 @@ PYBIND11_MODULE(_rkse, m) {
                                          [](const design::PllDesign& d) { return AnyEstimator::pll(d.coeffs); });
   bind_estimator<Diff, design::DiffDesign>(m, "Diff", "Encoder differentiator (a_m is ignored)",
                                            [](const design::DiffDesign& d) { return AnyEstimator::diff(d.coeffs); });
+  const rkse::pf::PfCoeffs<double> pf0;
+  py::class_<Pf, Estimator>(m, "Pf",
+                            "Particle filter (reference, not real-time): the kkf's noise model (a 2-state KalmanDesign), N\n"
+                            "particles, a seed (deterministic for it), the particles' initial velocity spread (m/s; None:\n"
+                            "the design's initial_v_std_mps; the "
+                            "position spread is the encoder's cell) and the likelihood's roll-off outside the cell as a\n"
+                            "fraction of Delta (None: pf_coeffs' 0.01). `rkse replay --estimator pf` widens the velocity spread to cover the log's\n"
+                            "fitted velocity (docs/estimators.md, Initial state).")
+      .def(py::init([](const design::KalmanDesign& d, std::int64_t particles, std::uint64_t seed,
+                       const std::optional<double>& v_std, const std::optional<double>& soft) {
+             if (d.spec.bias_state) throw py::value_error("design: the particle filter has no bias state (bias_state=False)");
+             rkse::pf::PfCoeffs<double> c =
+                 soft ? rkse::pf::pf_coeffs(d, particles, seed, *soft) : rkse::pf::pf_coeffs(d, particles, seed);
+             if (v_std) {
+               design::require_positive("initial_v_std_mps", *v_std);
+               c.initial_v_std_mps = *v_std;
+             }
+             return Pf(AnyEstimator::pf(c), d.spec.ky, d.spec.resolution_um, d.spec.step_s);
+           }),
+           "design"_a, py::kw_only(), "particles"_a = pf0.particles, "seed"_a = pf0.seed,
+           "initial_v_std_mps"_a = py::none(), "soft_fraction"_a = py::none())
+      .def_property_readonly("particles", [](const Pf& p) {
+        return std::get<rkse::pf::ParticleFilter<double>>(p.e.variant()).coeffs().particles;
+      });
 
   const auto g0 = rkse::standard_guard_config<double>();
   py::class_<Guard> guard(m, "SensorGuard",

@@ -4,7 +4,8 @@ The numbers come from the same C++ as the `rkse` command line (the extension rks
 
   design_kinematic(...)       SSE/RKSE design, as `rkse design --json`
   design_kalman / design_pll / design_diff    the baselines' designs
-  Sse, Rkse, Kkf, Pll, Diff   estimators of the real-time core (double), made from a design:
+  Sse, Rkse, Kkf, Pll, Diff   estimators of the real-time core (double), made from a design
+  Pf(kalman_design, particles=, seed=)   the particle filter (reference), the same way:
                               .init(count, a_m), .step(count, a_m, h_s=None), .y_um, .v_mps,
                               .status, .run(counts, a_m, t_s=None) over numpy arrays
   SensorGuard(estimator, ...) the same behind the sensor guard
@@ -33,6 +34,7 @@ from ._rkse import (
     KalmanDesign,
     KinematicDesign,
     Kkf,
+    Pf,
     Pll,
     PllDesign,
     Rkse,

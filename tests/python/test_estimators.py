@@ -19,6 +19,7 @@ DESIGNS = {
     "pll": lambda: rkse.Pll(rkse.design_pll()),
     "diff": lambda: rkse.Diff(rkse.design_diff()),
     "rkse_guarded": lambda: rkse.SensorGuard(rkse.Rkse(rkse.design_kinematic())),
+    "pf": lambda: rkse.Pf(rkse.design_kalman(), particles=200, seed=3),
 }
 
 
@@ -115,6 +116,7 @@ REPLAY_FLAGS = {
     "kkf_bias": ["--estimator", "kkf", "--bias-state"], "kkf_tv": ["--estimator", "kkf", "--kalman-mode", "time-varying"],
     "pll": ["--estimator", "pll"], "diff": ["--estimator", "diff"],
     "rkse_guarded": ["--estimator", "rkse", "--guard"],
+    "pf": ["--estimator", "pf", "--particles", "200", "--seed", "3"],  # the log starts at rest: the same spread
 }
 
 
@@ -195,6 +197,24 @@ def test_guard_holds_back_a_glitch():
     # Persisting for reanchor_samples (3) samples: taken as real.
     g.step(50, 0.0)
     assert g.step(50, 0.0) & rkse.Status.ENCODER_REANCHORED and g.accepted_count == 50
+
+
+def test_pf_arguments_and_seed():
+    d = rkse.design_kalman()
+    p = rkse.Pf(d, particles=64, seed=9)
+    assert p.name == "pf" and p.particles == 64
+    counts, a_m = np.repeat(np.arange(40, dtype=np.int64), 25), np.zeros(1000)
+    same = rkse.Pf(d, particles=64, seed=9).run(counts, a_m)
+    other = rkse.Pf(d, particles=64, seed=10).run(counts, a_m)
+    np.testing.assert_array_equal(p.run(counts, a_m)["y_hat_um"], same["y_hat_um"])  # deterministic for a seed
+    assert not np.array_equal(same["y_hat_um"], other["y_hat_um"])
+    with pytest.raises(rkse.DesignError) as err:
+        rkse.Pf(d, particles=0)
+    assert err.value.parameter == "particles"
+    with pytest.raises(rkse.DesignError, match="^initial_v_std_mps: "):
+        rkse.Pf(d, initial_v_std_mps=-1.0)
+    with pytest.raises(ValueError, match="no bias state"):
+        rkse.Pf(rkse.design_kalman(bias_state=True))
 
 
 def test_guard_arguments():
