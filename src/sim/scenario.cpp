@@ -122,14 +122,21 @@ std::vector<Field> fields(Scenario& s) {
   }
   v.push_back(real("estimator", "bandwidth_hz", &s.estimator.bandwidth_hz, C::positive));
   v.push_back(real("estimator", "zeta", &s.estimator.zeta, C::positive));
-  // The names in the order of the enumerators (rkse::DiscreteForm, rkse::TransitionRule).
-  v.push_back(choice("estimator", "discrete_form", &s.estimator.form, {"paper", "current"}));
+  v.push_back(choice("estimator", "discrete_form", &s.estimator.form, design::kDiscreteFormNames));
   {
+    // "form_default" (the form's own), then the names of design::kTransitionRuleNames.
     Field f{"estimator", "transition_reset", Kind::choice};
-    f.choices = {"form_default", "boundary", "if_outside"};  // 1 + the enumerator
+    f.choices = design::choice_names(design::kTransitionRuleNames);
+    f.choices.insert(f.choices.begin(), "form_default");
     auto* t = &s.estimator.transition;
-    f.set_choice = [t](int k) { *t = k == 0 ? std::nullopt : std::optional<TransitionRule>(static_cast<TransitionRule>(k - 1)); };
-    f.get_choice = [t]() { return t->has_value() ? 1 + static_cast<int>(**t) : 0; };
+    f.set_choice = [t](int k) {
+      *t = k == 0 ? std::nullopt : std::optional<TransitionRule>(design::kTransitionRuleNames[k - 1].value);
+    };
+    f.get_choice = [t]() {
+      for (std::size_t k = 0; t->has_value() && k < std::size(design::kTransitionRuleNames); ++k)
+        if (design::kTransitionRuleNames[k].value == **t) return static_cast<int>(k + 1);
+      return 0;
+    };
     v.push_back(f);
   }
   return v;
