@@ -10,10 +10,13 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <fstream>
 #include <limits>
 #include <optional>
+#include <type_traits>
 #include <sstream>
 #include <string>
 #include <toml++/toml.h>
@@ -25,7 +28,9 @@
 #include "rkse/design/kinematic.hpp"
 #include "rkse/design/names.hpp"
 #include "rkse/io/errors.hpp"
+#include "rkse/io/sample_csv.hpp"
 #include "rkse/pf/any_estimator.hpp"
+#include "rkse/pf/design.hpp"
 #include "rkse/sensor_guard.hpp"
 #include "rkse/sim/output.hpp"
 #include "rkse/sim/scenario.hpp"
@@ -76,13 +81,6 @@ void translate(std::exception_ptr p) {
 }
 
 // ---- arguments -----------------------------------------------------------------------------
-template <class It>
-std::string join(It first, It last) {
-  std::string s;
-  for (; first != last; ++first) s += (s.empty() ? "" : ", ") + std::string(*first);
-  return s;
-}
-
 template <class E, std::size_t N>
 E choice(const design::NamedChoice<E> (&table)[N], const std::string& parameter, const std::string& name) {
   if (auto v = design::parse_choice(table, name)) return *v;
@@ -134,7 +132,7 @@ py::array_t<std::complex<double>> complex_array(const std::vector<std::complex<d
 py::dict spec_dict(const design::KinematicSpec& s) {
   return py::dict("bandwidth_hz"_a = s.bandwidth_hz, "zeta"_a = s.zeta, "resolution_um"_a = s.resolution_um,
                   "step_s"_a = s.step_s, "ky"_a = s.ky, "reset_interval_s"_a = s.reset_interval_s,
-                  "reset_direction"_a = rkse::studies::reset_direction_name(s.direction), "discrete_form"_a = design::form_name(s.form),
+                  "reset_direction"_a = design::reset_direction_name(s.direction), "discrete_form"_a = design::form_name(s.form),
                   "transition_reset"_a = design::transition_name(s.transition.value_or(design::default_transition(s.form))));
 }
 py::dict spec_dict(const design::KalmanSpec& s) {
@@ -238,6 +236,9 @@ struct Pll : Estimator {
   using Estimator::Estimator;
 };
 struct Diff : Estimator {
+  using Estimator::Estimator;
+};
+struct Pf : Estimator {
   using Estimator::Estimator;
 };
 
@@ -392,6 +393,158 @@ py::dict simulate(const py::handle& scenario, const py::object& seed) {
   return out;
 }
 
+// ---- replay --------------------------------------------------------------------------------
+// A keyword argument of replay() as the replay's options take it.
+rkse::studies::OptionValue option_value(const std::string& name, const py::handle& v) {
+  if (py::isinstance<py::bool_>(v)) return v.cast<bool>();
+  if (py::isinstance<py::int_>(v)) {
+    if (v.cast<py::int_>() >= py::int_(0)) {
+      try {
+        return v.cast<std::uint64_t>();
+      } catch (const py::cast_error&) {
+      }
+    } else {
+      try {
+        return v.cast<std::int64_t>();
+      } catch (const py::cast_error&) {
+      }
+    }
+    throw py::value_error(name + ": value " + std::string(py::str(v)) + " is out of the 64-bit range");
+  }
+  if (py::isinstance<py::float_>(v)) return v.cast<double>();
+  if (py::isinstance<py::str>(v)) return v.cast<std::string>();
+  if (py::hasattr(v, "dtype") && py::hasattr(v, "item") && py::getattr(v, "ndim", py::int_(1)).cast<int>() == 0)
+    return option_value(name, v.attr("item")());  // numpy scalar
+  throw py::type_error(name + ": must be a number, a string or a bool, got " +
+                       std::string(py::str(py::type::handle_of(v).attr("__name__"))));
+}
+
+// The estimates into arrays of the input's length (the source refuses a bad sample, so every
+// sample makes a row).
+struct ArraySink final : rkse::studies::EstimateSink {
+  ArraySink(double* y_out, double* v_out, std::uint32_t* status_out) : y(y_out), v(v_out), st(status_out) {}
+  void row(const rkse::io::Sample&, double y_hat, double v_hat, Status s) override {
+    y[k] = y_hat;
+    v[k] = v_hat;
+    st[k] = rkse::bits(s);
+    ++k;
+  }
+  double* y;
+  double* v;
+  std::uint32_t* st;
+  std::size_t k = 0;
+};
+
+py::dict replay(const py::handle& t_obj, const py::handle& y_obj, const py::handle& a_obj, const std::string& estimator,
+                const py::handle& y_true_obj, const py::handle& v_true_obj, const py::kwargs& kwargs) {
+  namespace studies = rkse::studies;
+  namespace io = rkse::io;
+  studies::ReplayOptions o;
+  o.estimator = estimator;
+  o.keyword_names = true;
+  const std::vector<std::string> names = studies::replay_option_names();
+  std::vector<std::pair<std::string, studies::OptionValue>> values;
+  for (const auto& [k, v] : kwargs) {
+    const std::string name = k.cast<std::string>();
+    if (std::find(names.begin(), names.end(), name) == names.end()) {
+      std::string list;
+      for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+      throw py::type_error("replay() got an unexpected keyword argument '" + name + "' (the settings: " + list + ")");
+    }
+    values.emplace_back(name, option_value(name, v));
+  }
+  studies::set_replay_options(o, values);
+  auto column = [](const py::handle& obj, const std::string& name, const char* unit) {
+    return vector_arg<double>(obj, name.c_str(), "iuf", (std::string("real numbers (") + unit + ")").c_str());
+  };
+  const auto t = column(t_obj, io::time_column(io::TimeUnit::s), "s");
+  const auto y = column(y_obj, io::position_column(io::PositionUnit::um), "um");
+  const auto a = column(a_obj, io::kAccelColumn, "m/s^2");
+  std::optional<py::array_t<double>> y_true, v_true;
+  if (!y_true_obj.is_none()) y_true = column(y_true_obj, io::truth_column(io::PositionUnit::um), "um");
+  if (!v_true_obj.is_none()) v_true = column(v_true_obj, io::kTrueVelocityColumn, "m/s");
+  const py::ssize_t n = t.shape(0);
+  const std::pair<std::string, const py::array_t<double>*> others[] = {
+      {io::position_column(io::PositionUnit::um), &y}, {io::kAccelColumn, &a},
+      {io::truth_column(io::PositionUnit::um), y_true ? &*y_true : nullptr}, {io::kTrueVelocityColumn, v_true ? &*v_true : nullptr}};
+  for (const auto& [name, arr] : others)
+    if (arr && arr->shape(0) != n)
+      throw py::value_error(name + ": " + std::to_string(arr->shape(0)) + " samples, t_s has " + std::to_string(n));
+  io::SampleArrays::Columns c;
+  c.t_s = t.data();
+  c.y_q_um = y.data();
+  c.a_m_mps2 = a.data();
+  c.y_true_um = y_true ? y_true->data() : nullptr;
+  c.v_true_mps = v_true ? v_true->data() : nullptr;
+  c.size = static_cast<std::size_t>(n);
+  io::SampleArrays source(c, o.spec.resolution_um, "resolution_um");
+  py::array_t<double> y_hat(n), v_hat(n);
+  py::array_t<std::uint32_t> status(n);
+  ArraySink sink(y_hat.mutable_data(), v_hat.mutable_data(), status.mutable_data());
+  studies::ReplaySummary sum;
+  {
+    py::gil_scoped_release nogil;
+    sum = studies::replay(o, source, sink);
+  }
+  const py::object summary = py::module_::import("json").attr("loads")(studies::summary_json(sum, o).dump());
+  return py::dict("y_hat_um"_a = y_hat, "v_hat_mps"_a = v_hat, "status"_a = status, "summary"_a = summary);
+}
+
+// A log read by rkse replay's reader (the same columns, units and checks) into arrays.
+py::dict read_log(const py::handle& path_obj, const std::optional<std::string>& time_unit,
+                  const std::optional<std::string>& position_unit, const std::optional<double>& resolution_um,
+                  bool skip_bad_rows) {
+  namespace io = rkse::io;
+  if (!py::isinstance<py::str>(path_obj) && !py::hasattr(path_obj, "__fspath__"))
+    throw py::type_error("path: must be a path (str, os.PathLike), got " +
+                         std::string(py::str(py::type::handle_of(path_obj).attr("__name__"))));
+  const std::string path = py::module_::import("os").attr("fspath")(path_obj).cast<std::string>();
+  io::SampleFormat f;
+  if (time_unit) {
+    f.time_unit = io::parse_time_unit(*time_unit);
+    if (!f.time_unit) throw py::value_error("time_unit: '" + *time_unit + "' is not one of " + io::time_unit_choices());
+  }
+  if (position_unit) {
+    f.position_unit = io::parse_position_unit(*position_unit);
+    if (!f.position_unit)
+      throw py::value_error("position_unit: '" + *position_unit + "' is not one of " + io::position_unit_choices());
+  }
+  if (resolution_um) design::require_positive("resolution_um", *resolution_um);
+  f.resolution_um = resolution_um.value_or(f.resolution_um);
+  f.resolution_given = resolution_um.has_value();
+  f.skip_bad_rows = skip_bad_rows;
+  std::vector<double> t, y, a, yt, vt;
+  std::vector<Count> count;
+  bool has_y_true = false, has_v_true = false;
+  std::uint64_t bad_rows = 0;
+  {
+    py::gil_scoped_release nogil;
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw io::InputError("path: cannot open '" + path + "'");
+    io::SampleReader reader(in, path, f);
+    has_y_true = reader.has_y_true();
+    has_v_true = reader.has_v_true();
+    while (auto s = reader.next()) {
+      t.push_back(s->t_s);
+      y.push_back(s->y_q_um);
+      count.push_back(s->count);
+      a.push_back(s->a_m_mps2);
+      if (has_y_true) yt.push_back(s->y_true_um);
+      if (has_v_true) vt.push_back(s->v_true_mps);
+    }
+    bad_rows = reader.bad_rows();
+  }
+  auto array = [](const auto& v) {
+    using T = typename std::decay_t<decltype(v)>::value_type;
+    return py::array_t<T>(static_cast<py::ssize_t>(v.size()), v.data());
+  };
+  py::dict out("t_s"_a = array(t), "y_q_um"_a = array(y), "count"_a = array(count), "a_m_mps2"_a = array(a));
+  if (has_y_true) out["y_true_um"] = array(yt);
+  if (has_v_true) out["v_true_mps"] = array(vt);
+  out["bad_rows"] = bad_rows;
+  return out;
+}
+
 PyObject* new_error(py::module_& m, const char* name, const char* doc) {
   const std::string full = std::string("rkse.") + name;
   PyObject* t = PyErr_NewExceptionWithDoc(full.c_str(), doc, PyExc_ValueError, nullptr);
@@ -443,18 +596,14 @@ PYBIND11_MODULE(_rkse, m) {
         s.resolution_um = resolution_um;
         s.step_s = step_s;
         s.ky = ky;
-        const auto d = rkse::studies::parse_reset_direction(direction);
-        if (!d)
-          throw py::value_error("reset_direction: '" + direction + "' is not one of " +
-                                join(std::begin(rkse::studies::kResetDirectionNames), std::end(rkse::studies::kResetDirectionNames)));
-        s.direction = *d;
+        s.direction = choice(design::kResetDirectionNames, "reset_direction", direction);
         s.reset_interval_s = reset_interval_s;
         s.form = design::parse_form("discrete_form", form);
         if (transition) s.transition = design::parse_transition("transition_reset", *transition);
         return design::design_kinematic(s);
       },
       py::kw_only(), "bandwidth_hz"_a = k0.bandwidth_hz, "zeta"_a = k0.zeta, "resolution_um"_a = k0.resolution_um,
-      "step_s"_a = k0.step_s, "ky"_a = k0.ky, "reset_direction"_a = rkse::studies::reset_direction_name(k0.direction),
+      "step_s"_a = k0.step_s, "ky"_a = k0.ky, "reset_direction"_a = design::reset_direction_name(k0.direction),
       "reset_interval_s"_a = k0.reset_interval_s, "discrete_form"_a = design::form_name(k0.form),
       "transition_reset"_a = py::none(),
       "The SSE/RKSE design, as `rkse design`: reset_direction paper (eq. 17-18), balanced or position;\n"
@@ -532,9 +681,9 @@ PYBIND11_MODULE(_rkse, m) {
       "The diff design: finite difference through a first-order low-pass of corner cutoff_hz.");
 
   // Estimators (double core objects). The base class Estimator has the methods.
-  py::class_<Estimator> est(m, "Estimator", "An estimator of the real-time core (double); made by Sse, Rkse, Kkf, Pll or Diff");
+  py::class_<Estimator> est(m, "Estimator", "An estimator of the project (double); made by Sse, Rkse, Kkf, Pll, Diff or Pf");
   bind_stepper(est);
-  est.def_property_readonly("name", [](const Estimator& e) { return std::string(e.e.name()); }, "sse, rkse, kkf, pll or diff");
+  est.def_property_readonly("name", [](const Estimator& e) { return std::string(e.e.name()); }, "sse, rkse, kkf, pll, diff or pf");
   using KD = design::KinematicDesign;
   bind_estimator<Sse, KD>(m, "Sse", "Standard state estimator, eq. (15)-(16)", [](const KD& d) { return AnyEstimator::sse(d.coeffs); });
   bind_estimator<Rkse, KD>(m, "Rkse", "Reset kinematic state estimator, eq. (17)-(28)",
@@ -545,6 +694,30 @@ PYBIND11_MODULE(_rkse, m) {
                                          [](const design::PllDesign& d) { return AnyEstimator::pll(d.coeffs); });
   bind_estimator<Diff, design::DiffDesign>(m, "Diff", "Encoder differentiator (a_m is ignored)",
                                            [](const design::DiffDesign& d) { return AnyEstimator::diff(d.coeffs); });
+  const rkse::pf::PfCoeffs<double> pf0;
+  py::class_<Pf, Estimator>(m, "Pf",
+                            "Particle filter (reference, not real-time): the kkf's noise model (a 2-state KalmanDesign), N\n"
+                            "particles, a seed (deterministic for it), the particles' initial velocity spread (m/s; None:\n"
+                            "the design's initial_v_std_mps; the "
+                            "position spread is the encoder's cell) and the likelihood's roll-off outside the cell as a\n"
+                            "fraction of Delta (None: pf_coeffs' 0.01). `rkse replay --estimator pf` widens the velocity spread to cover the log's\n"
+                            "fitted velocity (docs/estimators.md, Initial state).")
+      .def(py::init([](const design::KalmanDesign& d, std::int64_t particles, std::uint64_t seed,
+                       const std::optional<double>& v_std, const std::optional<double>& soft) {
+             if (d.spec.bias_state) throw py::value_error("design: the particle filter has no bias state (bias_state=False)");
+             rkse::pf::PfCoeffs<double> c =
+                 soft ? rkse::pf::pf_coeffs(d, particles, seed, *soft) : rkse::pf::pf_coeffs(d, particles, seed);
+             if (v_std) {
+               design::require_positive("initial_v_std_mps", *v_std);
+               c.initial_v_std_mps = *v_std;
+             }
+             return Pf(AnyEstimator::pf(c), d.spec.ky, d.spec.resolution_um, d.spec.step_s);
+           }),
+           "design"_a, py::kw_only(), "particles"_a = pf0.particles, "seed"_a = pf0.seed,
+           "initial_v_std_mps"_a = py::none(), "soft_fraction"_a = py::none())
+      .def_property_readonly("particles", [](const Pf& p) {
+        return std::get<rkse::pf::ParticleFilter<double>>(p.e.variant()).coeffs().particles;
+      });
 
   const auto g0 = rkse::standard_guard_config<double>();
   py::class_<Guard> guard(m, "SensorGuard",
@@ -585,6 +758,25 @@ PYBIND11_MODULE(_rkse, m) {
   m.def(
       "scenario_toml", [](const py::handle& scenario) { return sim::scenario_to_toml(scenario_arg(scenario)); }, "scenario"_a,
       "Every parameter of a scenario (path or dict) as TOML, defaults filled in; raises ScenarioError.");
+  m.def("replay", &replay, "t_s"_a, "y_q_um"_a, "a_m_mps2"_a, "estimator"_a = rkse::studies::ReplayOptions{}.estimator,
+        py::kw_only(), "y_true_um"_a = py::none(), "v_true_mps"_a = py::none(),
+        "`rkse replay` on arrays, in C++ with the GIL released: the sample times t_s (s, strictly\n"
+        "increasing), the encoder positions y_q_um (um, whole resolution steps) and the measured\n"
+        "accelerations a_m_mps2 (m/s^2), optionally the truth y_true_um and v_true_mps. The settings\n"
+        "are the command line's flags with '_' (bandwidth_hz=..., pll_bandwidth_hz=..., step_s=...,\n"
+        "initial_v_mps=..., guard=True, guard_glitch_um=...; docs/estimators.md \"Replay\"), refused as\n"
+        "there: one the estimator does not use is an InputError (a ValueError) naming it. The period\n"
+        "is inferred from the times and the initial velocity fitted to the first transitions unless\n"
+        "given. Returns {'y_hat_um', 'v_hat_mps' (float64), 'status' (uint32, rkse.Status bits),\n"
+        "'summary' (the dict of `rkse replay --summary`)}; the estimates equal the command line's\n"
+        "output on the same data bit for bit.");
+  m.def("read_log", &read_log, "path"_a, py::kw_only(), "time_unit"_a = py::none(), "position_unit"_a = py::none(),
+        "resolution_um"_a = py::none(), "skip_bad_rows"_a = false,
+        "A log as `rkse replay` reads it (the same reader: columns by name in any order, units from\n"
+        "the names or time_unit s|ms|us and position_unit um|mm|counts, counts need resolution_um;\n"
+        "docs/estimators.md \"Replay\"), GIL released. Returns {'t_s' (s), 'y_q_um' (um), 'count'\n"
+        "(int64), 'a_m_mps2', and 'y_true_um', 'v_true_mps' when the log has them, 'bad_rows'}. A bad\n"
+        "row raises InputError 'FILE:LINE: field ...' unless skip_bad_rows (then counted).");
   m.def("simulate", &simulate, "scenario"_a, "seed"_a = py::none(),
         "Runs a scenario (TOML path or dict of sections, as rkse.load_scenario returns) with its own\n"
         "controller and returns its trace at the estimator samples as numpy arrays: t_s, y_um, v_mps,\n"

@@ -4,10 +4,14 @@ The numbers come from the same C++ as the `rkse` command line (the extension rks
 
   design_kinematic(...)       SSE/RKSE design, as `rkse design --json`
   design_kalman / design_pll / design_diff    the baselines' designs
-  Sse, Rkse, Kkf, Pll, Diff   estimators of the real-time core (double), made from a design:
+  Sse, Rkse, Kkf, Pll, Diff   estimators of the real-time core (double), made from a design
+  Pf(kalman_design, particles=, seed=)   the particle filter (reference), the same way:
                               .init(count, a_m), .step(count, a_m, h_s=None), .y_um, .v_mps,
                               .status, .run(counts, a_m, t_s=None) over numpy arrays
   SensorGuard(estimator, ...) the same behind the sensor guard
+  replay(t_s, y_q_um, a_m_mps2, estimator="rkse", **settings)   `rkse replay` on arrays:
+                              estimates, status bits and the --summary dict
+  read_log(path, ...)         a log as `rkse replay` reads it, as arrays
   simulate(scenario, seed=None)   a scenario's trace as numpy arrays
   load_scenario(scenario)     every parameter of a scenario (TOML path or dict) as a dict
   Status                      the status flags (enum.IntFlag)
@@ -30,6 +34,7 @@ from ._rkse import (
     KalmanDesign,
     KinematicDesign,
     Kkf,
+    Pf,
     Pll,
     PllDesign,
     Rkse,
@@ -40,6 +45,8 @@ from ._rkse import (
     design_kalman,
     design_kinematic,
     design_pll,
+    read_log,
+    replay,
     simulate,
 )
 
