@@ -14,11 +14,13 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "rkse/pf/particle_filter.hpp"
 #include "rkse/sim/random.hpp"
 #include "rkse/design/baselines.hpp"
+#include "rkse/design/crossing.hpp"
 #include "rkse/design/kinematic.hpp"
 #include "rkse/diff_estimator.hpp"
 #include "rkse/estimator_bank.hpp"
@@ -233,6 +235,23 @@ void register_bank_kernels() {
                                  [k](benchmark::State& st) { BM_KinematicBankKernel<double, N, rkse::ResetMode::reset>(st, &kernels[k]); });
 }
 
+// rkse_ct: the accelerometer noise of the input, first-order hold (its default).
+template <class S>
+void BM_Crossing(benchmark::State& state) {
+  design::CrossingSpec s;
+  s.accel_noise_psd_m2ps3 = design::accel_psd_from_sample_std(kSigma, kStep);
+  s.resolution_um = kDelta;
+  s.step_s = kStep;
+  const rkse::CrossingCoeffs<double> c = design::design_crossing(s).coeffs;
+  if constexpr (std::is_same<S, float>::value) {
+    rkse::CrossingEstimator<float> e(design::to_float(c));
+    run<S>(state, e);
+  } else {
+    rkse::CrossingEstimator<double> e(c);
+    run<S>(state, e);
+  }
+}
+
 using rkse::KalmanGainMode;
 [[maybe_unused]] const int registered = [] {
   benchmark::RegisterBenchmark("BM_Step/sse/float", BM_Sse<float>);
@@ -248,6 +267,8 @@ using rkse::KalmanGainMode;
   benchmark::RegisterBenchmark("BM_Step/rkse_guarded/double", BM_RkseGuarded<double, false>);
   benchmark::RegisterBenchmark("BM_Step/rkse_guarded_tracker/float", BM_RkseGuarded<float, true>);
   benchmark::RegisterBenchmark("BM_Step/rkse_guarded_tracker/double", BM_RkseGuarded<double, true>);
+  benchmark::RegisterBenchmark("BM_Step/rkse_ct/float", BM_Crossing<float>);
+  benchmark::RegisterBenchmark("BM_Step/rkse_ct/double", BM_Crossing<double>);
   benchmark::RegisterBenchmark("BM_Step/kkf/float", BM_Kkf<float, 2, KalmanGainMode::steady_state>);
   benchmark::RegisterBenchmark("BM_Step/kkf/double", BM_Kkf<double, 2, KalmanGainMode::steady_state>);
   benchmark::RegisterBenchmark("BM_Step/kkf_tv/float", BM_Kkf<float, 2, KalmanGainMode::time_varying>);

@@ -15,6 +15,7 @@
 #include <string>
 
 #include "rkse/design/baselines.hpp"
+#include "rkse/design/crossing.hpp"
 #include "rkse/design/kinematic.hpp"
 #include "rkse/diff_estimator.hpp"
 #include "rkse/estimator_bank.hpp"
@@ -199,6 +200,11 @@ int main(int argc, char** argv) {
     }
     using KE = rkse::KinematicEstimator<double>;
     rkse::SensorGuard<KE, double> e(KE(design::design_kinematic(ks).coeffs, rkse::ResetMode::reset), g);
+    run_steps(e, n);
+  } else if (!std::strcmp(which, "rkse_ct")) {
+    design::CrossingSpec cs;
+    cs.accel_noise_psd_m2ps3 = kk.accel_noise_psd_m2ps3;
+    rkse::CrossingEstimator<double> e(design::design_crossing(cs).coeffs);
     run_steps(e, n);
   } else if (!std::strcmp(which, "kkf")) {
     rkse::Kkf<double> e(design::design_kalman(kk).coeffs);

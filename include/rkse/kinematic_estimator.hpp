@@ -251,7 +251,9 @@ class KinematicEstimator {
       // Current form: the correction's share of the jump (k1 j Delta, k2 j Delta) comes with it.
       const S jump = detail::count_delta<S>(count, prev);
       y_ -= jump * t.jump_y;
-      v_ += jump * t.jump_v;  // jump_v = 0 in the paper form
+      // (jump_v = 0 in the paper form; the test keeps the compiler from making the whole re-anchor
+      // branch-free, which computes count_delta on every sample: 61 instead of 50 per SSE step.)
+      if (c_.form == DiscreteForm::current) v_ += jump * t.jump_v;
       count_ = count;
       if (mode_ == ResetMode::reset) {
         // eq. (26): reset to the boundary crossed last. For a one-level change this is the

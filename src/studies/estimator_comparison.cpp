@@ -10,7 +10,9 @@
 #include <stdexcept>
 #include <thread>
 
+#include "rkse/crossing_estimator.hpp"
 #include "rkse/design/baselines.hpp"
+#include "rkse/design/crossing.hpp"
 #include "rkse/design/kinematic.hpp"
 #include "rkse/design/names.hpp"
 #include "rkse/diff_estimator.hpp"
@@ -64,7 +66,7 @@ bool parse_r(const std::string& name, const std::string& prefix, double& r_um) {
 const std::vector<std::string>& estimator_order() {
   static const std::vector<std::string> names{"sse",           "sse_current",           "rkse",
                                               "rkse_current",  "rkse_current_boundary", "rkse_balanced",
-                                              "rkse_balanced_current", "kkf", "kkf_tv", "pll", "diff", "pf"};
+                                              "rkse_balanced_current", "rkse_ct", "kkf", "kkf_tv", "pll", "diff", "pf"};
   return names;
 }
 
@@ -98,13 +100,14 @@ struct Candidate {
 // kinematic ones in one KinematicBank, the steady-state Kalman filters in one KalmanBank, the
 // rest (time-varying Kalman, pll, diff) as objects.
 struct Bank {
-  std::vector<Candidate> cand;  // kin, then kkf (steady, then time-varying), then pll, then diff
+  std::vector<Candidate> cand;  // kin, then kkf (steady, then time-varying), then pll, then diff, then rkse_ct
   std::vector<EstimatorCoeffs<double>> kin_c;
   std::vector<ResetMode> kin_mode;
   std::vector<KalmanCoeffs<double>> kkf_c;     // steady-state gain: the KalmanBank's lanes
   std::vector<KalmanCoeffs<double>> kkf_tv_c;  // time-varying gain
   std::vector<PllCoeffs<double>> pll_c;
   std::vector<DiffCoeffs<double>> diff_c;
+  std::vector<CrossingCoeffs<double>> ct_c;
   design::KalmanDesign true_kalman;  // the true noise model (for pf)
   double q_true = 0;
 };
@@ -199,6 +202,23 @@ Bank make_bank(const ComparisonConfig& cfg, const sim::Scenario& s) {
     b.cand.push_back({"diff", fc, {{"cutoff_hz", fc}, {"grid_hz", grid_json(cfg.diff_cutoffs_hz)},
                                    {"note", "position = y_q for every cutoff; the cutoff is chosen by the velocity RMS"}}});
   }
+  // rkse_ct: its one parameter is the accelerometer noise density it assumes, as kkf's.
+  for (double ratio : cfg.crossing_noise_ratios) {
+    design::CrossingSpec cs;
+    cs.accel_noise_psd_m2ps3 = ratio * b.q_true;
+    cs.noise_model = noise_model(s);
+    cs.resolution_um = delta;
+    cs.step_s = h;
+    const design::CrossingDesign d = design::design_crossing(cs);
+    b.ct_c.push_back(d.coeffs);
+    b.cand.push_back({"rkse_ct", ratio,
+                      {{"accel_noise_psd_m2ps3", cs.accel_noise_psd_m2ps3},
+                       {"ratio_to_true", ratio},
+                       {"input_hold", cs.input_hold == CrossingInput::foh ? "foh" : "zoh"},
+                       {"initial_v_std_mps", cs.initial_v_std_mps},
+                       {"r_min_um2", d.coeffs.r_min_um2},
+                       {"ratio_grid", grid_json(cfg.crossing_noise_ratios)}}});
+  }
   return b;
 }
 
@@ -231,6 +251,8 @@ JobOut run_bank_job(const sim::Scenario& s, const Bank& b, const sim::TimeWindow
   for (const auto& c : b.pll_c) pll.emplace_back(c);
   std::vector<DiffEstimator<double>> diff;
   for (const auto& c : b.diff_c) diff.emplace_back(c);
+  std::vector<CrossingEstimator<double>> ct;
+  for (const auto& c : b.ct_c) ct.emplace_back(c);
   const std::size_t n = b.cand.size(), nk = b.kin_c.size(), nq = b.kkf_c.size();
   sim::ErrorBank ay(w, n), av(w, n);
   std::vector<double> ey(n), ev(n);
@@ -256,6 +278,7 @@ JobOut run_bank_job(const sim::Scenario& s, const Bank& b, const sim::TimeWindow
     step_all(kkf_tv);
     step_all(pll);
     step_all(diff);
+    step_all(ct);
     first = false;
     if (!w.contains(smp.t_s)) return;
     // e = y - y_hat, y_hat = count * Delta + offset as the objects' y_um() forms it.
@@ -279,6 +302,7 @@ JobOut run_bank_job(const sim::Scenario& s, const Bank& b, const sim::TimeWindow
     errors_of(kkf_tv);
     errors_of(pll);
     errors_of(diff);
+    errors_of(ct);
     ay.add(smp.t_s, ey.data());
     av.add(smp.t_s, ev.data());
     qy.add(smp.t_s, smp.y_um - smp.y_q_um);
@@ -375,6 +399,9 @@ ComparisonConfig default_comparison_config() {
   // The time-varying filter (a scalar object: ~2.5x the steady-state step) on a grid a third as
   // dense: its gain reaches the steady state within milliseconds, so it lands where kkf does.
   c.kkf_tv_noise_ratios = log_grid(1e-6, 1e4, 1);
+  // rkse_ct: at a high rate the assumed density cancels from its gains (P grows in proportion to
+  // it between crossings), at a drive's rate a fast vibration wants ~1e2 (the held input's lag).
+  c.crossing_noise_ratios = log_grid(1e-2, 1e4, 2);
   return c;
 }
 
@@ -493,6 +520,7 @@ ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
   if (cfg.diff_cutoffs_hz.empty()) cfg.diff_cutoffs_hz = def.diff_cutoffs_hz;
   if (cfg.kkf_noise_ratios.empty()) cfg.kkf_noise_ratios = def.kkf_noise_ratios;
   if (cfg.kkf_tv_noise_ratios.empty()) cfg.kkf_tv_noise_ratios = def.kkf_tv_noise_ratios;
+  if (cfg.crossing_noise_ratios.empty()) cfg.crossing_noise_ratios = def.crossing_noise_ratios;
   if (cfg.scenarios.empty() || cfg.seeds < 1 || cfg.tuning_seeds < 1 || cfg.pf_seeds < 0 || cfg.pf_seeds > cfg.seeds)
     throw std::invalid_argument("estimator comparison: need scenarios, seeds >= 1, tuning_seeds >= 1 and 0 <= pf_seeds <= seeds");
   if (!(cfg.window.end_s > cfg.window.begin_s && cfg.window.begin_s >= 0 && std::isfinite(cfg.window.end_s)))
@@ -648,6 +676,9 @@ StepCost step_cost(const std::string& estimator, std::int64_t pf_particles) {
                                  {"rkse_balanced", 8.8, 67.5}, {"sse_current", 6.0, 49.9},
                                  {"rkse_current", 6.0, 65.8},  {"rkse_current_boundary", 6.0, 65.8},
                                  {"rkse_balanced_current", 6.0, 65.8},
+                                 // rkse_ct: BM_Step/rkse_ct/double and callgrind-steps.sh rkse_ct, 2026-12-15
+                                 // (load ~3; rkse_current 5.9 ns / 66.7 in the same runs).
+                                 {"rkse_ct", 5.6, 95.7},
                                  {"kkf", 7.8, 64.5},          {"kkf_tv", 17.7, 162.5},
                                  {"pll", 4.8, 31.5},          {"diff", 3.2, 19.0}};
   for (const C& c : kCosts)

@@ -58,7 +58,7 @@ ComparisonResult* EstimatorComparison::result_ = nullptr;
 TEST_F(EstimatorComparison, EveryEstimatorHasOneRowWithFiniteMetrics) {
   const auto m = by_name(*result_);
   for (const char* name : {"sse", "sse_current", "rkse", "rkse_current", "rkse_current_boundary", "rkse_balanced",
-                           "rkse_balanced_current", "kkf", "kkf_tv", "pll", "diff", "pf"}) {
+                           "rkse_balanced_current", "rkse_ct", "kkf", "kkf_tv", "pll", "diff", "pf"}) {
     ASSERT_EQ(m.count(name), 1u) << name;
     const ComparisonRow& r = m.at(name);
     EXPECT_EQ(r.scenario, "table3_r50");
@@ -68,7 +68,7 @@ TEST_F(EstimatorComparison, EveryEstimatorHasOneRowWithFiniteMetrics) {
     EXPECT_LE(r.rms_seeds.min, r.rms_um + 1e-12) << name;
     EXPECT_GE(r.rms_seeds.max, r.rms_um - 1e-12) << name;
   }
-  EXPECT_EQ(result_->rows.size(), 12u);
+  EXPECT_EQ(result_->rows.size(), 13u);
   ASSERT_EQ(result_->scenarios.size(), 1u);
   EXPECT_TRUE(result_->scenarios[0].runs_ok);
 }
@@ -85,6 +85,14 @@ TEST_F(EstimatorComparison, EveryEstimatorBeatsTheQuantizerExceptDiffWhichIsIt) 
       EXPECT_LT(r.rms_um, q) << r.estimator;
     }
   }
+}
+
+// The crossing-time RKSE uses what a count change says about the crossing instant and the speed
+// (docs/estimators.md): on the same data it is well ahead of the RKSE with the paper's H.
+TEST_F(EstimatorComparison, CrossingTimeRkseBeatsTheFixedDirectionRkse) {
+  const auto m = by_name(*result_);
+  EXPECT_LT(m.at("rkse_ct").rms_um, 0.8 * m.at("rkse_current").rms_um);
+  EXPECT_LT(m.at("rkse_ct").rms_um, 0.8 * m.at("rkse").rms_um);
 }
 
 TEST_F(EstimatorComparison, AccelerometerEstimatorsBeatEncoderOnlyOnes) {

@@ -67,6 +67,7 @@ struct ComparisonConfig {
   std::vector<double> diff_cutoffs_hz;      // diff low-pass corner grid (empty: default)
   std::vector<double> kkf_noise_ratios;     // assumed q_a / true q_a (empty: default)
   std::vector<double> kkf_tv_noise_ratios;  // the same for kkf_tv (empty: default, coarser)
+  std::vector<double> crossing_noise_ratios;  // rkse_ct's assumed q_a / true q_a (empty: default)
   std::int64_t pf_particles = 1000;         // one count (no choice on the data it is reported on)
   double pf_warm_up_s = 0.02;               // pf starts this long before the window (see the .cpp)
   bool kkf_time_varying = true;             // also the time-varying kkf (row kkf_tv)
