@@ -31,6 +31,8 @@
 #include "rkse/detail/count_delta.hpp"
 #include "rkse/detail/current_form.hpp"
 #include "rkse/detail/expm_zoh.hpp"
+#include "rkse/detail/field_list.hpp"
+#include "rkse/detail/period.hpp"
 #include "rkse/estimator_fields.h"
 #include "rkse/quantizer.hpp"
 #include "rkse/status.hpp"
@@ -63,56 +65,89 @@ enum class TransitionRule : std::uint8_t {
 /// rkse/estimator_fields.h. Units: um, m/s, s.
 template <class S>
 struct EstimatorCoeffs {
-#define RKSE_FIELD_SCALAR(name, def, doc) S name = S(def);
-#define RKSE_FIELD_VECTOR(name, n, doc) S name[n] = {};
-#define RKSE_FIELD_MATRIX(name, n, doc) S name[n][n] = {{1, 0}, {0, 1}};
-#define RKSE_FIELD_CHOICE(name, type, def, doc) type name = type::def;
-  RKSE_ESTIMATOR_COEFF_FIELDS(RKSE_FIELD_SCALAR, RKSE_FIELD_VECTOR, RKSE_FIELD_MATRIX, RKSE_FIELD_CHOICE)
-#undef RKSE_FIELD_SCALAR
-#undef RKSE_FIELD_VECTOR
-#undef RKSE_FIELD_MATRIX
-#undef RKSE_FIELD_CHOICE
-  static_assert(sizeof(phi) == 4 * sizeof(S), "the MATRIX default above is written for 2 x 2");
+  RKSE_DETAIL_FIELD_MEMBERS(RKSE_ESTIMATOR_COEFF_FIELDS)
+  static_assert(sizeof(phi) == 4 * sizeof(S), "the MATRIX default of detail/field_list.hpp is written for 2 x 2");
 };
 
-/// Calls f(name, value) for every scalar of c (arrays element by element) and
+/// for_each_coeff(c, f, g): f(name, value) for every scalar of c (arrays element by element) and
 /// g(name, choice_value_as_unsigned) for every enumeration, in the order of the field list.
-template <class S, class F, class G>
-void for_each_coeff(const EstimatorCoeffs<S>& c, F&& f, G&& g) {
-#define RKSE_FIELD_SCALAR(name, def, doc) f(#name, c.name);
-#define RKSE_FIELD_VECTOR(name, n, doc) \
-  for (int i = 0; i < n; ++i) f(#name, c.name[i]);
-#define RKSE_FIELD_MATRIX(name, n, doc) \
-  for (int i = 0; i < n; ++i)           \
-    for (int j = 0; j < n; ++j) f(#name, c.name[i][j]);
-#define RKSE_FIELD_CHOICE(name, type, def, doc) g(#name, static_cast<unsigned>(c.name));
-  RKSE_ESTIMATOR_COEFF_FIELDS(RKSE_FIELD_SCALAR, RKSE_FIELD_VECTOR, RKSE_FIELD_MATRIX, RKSE_FIELD_CHOICE)
-#undef RKSE_FIELD_SCALAR
-#undef RKSE_FIELD_VECTOR
-#undef RKSE_FIELD_MATRIX
-#undef RKSE_FIELD_CHOICE
-}
-
-/// Copies every field of `from` into `to` (any two structs with the field list's names, e.g. the
-/// C and C++ coefficients, or double and float), converting scalars and enumerations.
-template <class To, class From, class ToScalar>
-void copy_coeff_fields(To& to, const From& from) noexcept {
-#define RKSE_FIELD_SCALAR(name, def, doc) to.name = static_cast<ToScalar>(from.name);
-#define RKSE_FIELD_VECTOR(name, n, doc) \
-  for (int i = 0; i < n; ++i) to.name[i] = static_cast<ToScalar>(from.name[i]);
-#define RKSE_FIELD_MATRIX(name, n, doc) \
-  for (int i = 0; i < n; ++i)           \
-    for (int j = 0; j < n; ++j) to.name[i][j] = static_cast<ToScalar>(from.name[i][j]);
-#define RKSE_FIELD_CHOICE(name, type, def, doc) to.name = static_cast<decltype(to.name)>(from.name);
-  RKSE_ESTIMATOR_COEFF_FIELDS(RKSE_FIELD_SCALAR, RKSE_FIELD_VECTOR, RKSE_FIELD_MATRIX, RKSE_FIELD_CHOICE)
-#undef RKSE_FIELD_SCALAR
-#undef RKSE_FIELD_VECTOR
-#undef RKSE_FIELD_MATRIX
-#undef RKSE_FIELD_CHOICE
-}
+/// copy_coeff_fields<To, From, ToScalar>(to, from): every field of `from` into `to` (any two
+/// structs with the field list's names, e.g. the C and C++ coefficients, or double and float).
+RKSE_DETAIL_FIELD_FUNCTIONS(RKSE_ESTIMATOR_COEFF_FIELDS, EstimatorCoeffs, for_each_coeff, copy_coeff_fields)
 
 /// Which estimator: SSE (no resets) or RKSE (resets (26) and (27)).
 enum class ResetMode : std::uint8_t { none = 0, reset = 1 };
+
+namespace detail {
+
+/// One period's transition of the kinematic estimator: x(k) = phi x(k-1) + gamma u(k-1) relative
+/// to the previous count, and what a count jump of one level does to the offset
+/// (jump_y = (1 - k1) Delta) and to the velocity (jump_v = k2 Delta).
+template <class S>
+struct KinematicTransition {
+  S phi[2][2];
+  S gamma[2];
+  S jump_y, jump_v;
+};
+
+/// The coefficients KinematicEstimator::configure accepts: all finite, enumerations in range,
+/// h > 0, Delta > 0, k_y > 0, T >= 0, h1 = 1, and K = 0 in the paper form.
+template <class S>
+inline bool kinematic_coeffs_valid(const EstimatorCoeffs<S>& c) noexcept {
+  bool ok = true;
+  for_each_coeff(c, [&ok](const char*, S x) { ok = ok && std::isfinite(x); }, [](const char*, unsigned) {});
+  ok = ok && (c.form == DiscreteForm::paper || c.form == DiscreteForm::current);
+  ok = ok && (c.transition == TransitionRule::boundary || c.transition == TransitionRule::if_outside);
+  ok = ok && c.step_s > 0 && c.delta_um > 0 && c.ky > 0 && c.reset_interval_s >= 0 && c.h1 == S(1);
+  return ok && (c.form == DiscreteForm::current || (c.k1 == 0 && c.k2 == 0));
+}
+
+/// The transition over the nominal period, from the design-time coefficients.
+template <class S>
+inline KinematicTransition<S> nominal_transition(const EstimatorCoeffs<S>& c) noexcept {
+  return {{{c.phi[0][0], c.phi[0][1]}, {c.phi[1][0], c.phi[1][1]}},
+          {c.gamma_u[0], c.gamma_u[1]},
+          (S(1) - c.k1) * c.delta_um,
+          c.k2 * c.delta_um};
+}
+
+/// The transition over an arbitrary period h (s), recomputed exactly for the coefficients' form.
+template <class S>
+inline KinematicTransition<S> transition_over(const EstimatorCoeffs<S>& c, S h_s) noexcept {
+  KinematicTransition<S> t;
+  if (c.form == DiscreteForm::current) {
+    S k[2];
+    current_form_kinematic(c.l1, c.l2, c.ky, c.b, h_s, t.phi, t.gamma, k);
+    t.jump_y = (S(1) - k[0]) * c.delta_um;
+    t.jump_v = k[1] * c.delta_um;
+  } else {
+    zoh_kinematic(c.l1, c.l2, c.ky, c.b, h_s, t.phi, t.gamma);
+    t.jump_y = c.delta_um;
+    t.jump_v = 0;
+  }
+  return t;
+}
+
+/// When the saturation reset (27) is due: the clock since the last one has reached T, with a
+/// relative 1e-6 allowance for the rounding of the clock's sum of periods.
+template <class S>
+constexpr S saturation_due_s(S reset_interval_s) noexcept {
+  return reset_interval_s * S(1 - 1e-6);
+}
+
+/// The saturation reset's clock: advances `since_s` by the period h and returns whether the reset
+/// (27) is due in this sample (always for T = 0: every sample). due_s = saturation_due_s(T).
+template <class S>
+inline bool saturation_clock(S& since_s, S h_s, S interval_s, S due_s) noexcept {
+  if (!(interval_s > 0)) return true;
+  since_s += h_s;
+  if (!(since_s >= due_s)) return false;
+  since_s -= interval_s;
+  if (!(since_s >= 0 && since_s < due_s)) since_s = 0;  // h > T: restart the clock
+  return true;
+}
+
+}  // namespace detail
 
 template <class S>
 class KinematicEstimator {
@@ -128,19 +163,11 @@ class KinematicEstimator {
     c_ = c;
     mode_ = mode;
     initialized_ = false;
-    valid_ = true;
-    for_each_coeff(c, [this](const char*, S x) { valid_ = valid_ && std::isfinite(x); }, [](const char*, unsigned) {});
-    valid_ = valid_ && (c.form == DiscreteForm::paper || c.form == DiscreteForm::current);
-    valid_ = valid_ && (c.transition == TransitionRule::boundary || c.transition == TransitionRule::if_outside);
-    valid_ = valid_ && c.step_s > 0 && c.delta_um > 0 && c.ky > 0 && c.reset_interval_s >= 0 && c.h1 == S(1);
-    valid_ = valid_ && (c.form == DiscreteForm::current || (c.k1 == 0 && c.k2 == 0));
+    valid_ = detail::kinematic_coeffs_valid(c);
     half_ = S(0.5) * c.delta_um;
     to_boundary_ = c.transition == TransitionRule::boundary;
-    reset_due_s_ = c.reset_interval_s * S(1 - 1e-6);
-    nominal_ = {{{c.phi[0][0], c.phi[0][1]}, {c.phi[1][0], c.phi[1][1]}},
-                {c.gamma_u[0], c.gamma_u[1]},
-                (S(1) - c.k1) * c.delta_um,
-                c.k2 * c.delta_um};
+    reset_due_s_ = detail::saturation_due_s(c.reset_interval_s);
+    nominal_ = detail::nominal_transition(c);
     return valid_ ? Status::ok : Status::invalid_config;
   }
 
@@ -166,18 +193,8 @@ class KinematicEstimator {
   /// One sample after an arbitrary period h (s); Phi, Gamma (and K) are recomputed when h differs.
   Status step(Count count, S u, S h_s) noexcept {
     if (!(std::isfinite(h_s) && h_s > 0)) return Status::step_rejected;
-    if (std::fabs(h_s - c_.step_s) <= S(1e-6) * c_.step_s) return step(count, u);
-    Transition t;
-    if (c_.form == DiscreteForm::current) {
-      S k[2];
-      detail::current_form_kinematic(c_.l1, c_.l2, c_.ky, c_.b, h_s, t.phi, t.gamma, k);
-      t.jump_y = (S(1) - k[0]) * c_.delta_um;
-      t.jump_v = k[1] * c_.delta_um;
-    } else {
-      detail::zoh_kinematic(c_.l1, c_.l2, c_.ky, c_.b, h_s, t.phi, t.gamma);
-      t.jump_y = c_.delta_um;
-      t.jump_v = 0;
-    }
+    if (detail::is_nominal_period(h_s, c_.step_s)) return step(count, u);
+    const Transition t = detail::transition_over(c_, h_s);
     return advance(count, u, h_s, t, Status::rediscretized);
   }
 
@@ -188,6 +205,15 @@ class KinematicEstimator {
     if (!std::isfinite(u)) return Status::input_rejected;
     u_held_ = u;
     return Status::ok;
+  }
+
+  /// The saturation reset (27) now, at the current sample, whatever the reset clock says: with it
+  /// right after init() the first reset falls at t = 0 (k = 0 in eq. (22)) instead of at T.
+  /// RKSE only (an SSE returns ok and does nothing); the reset clock is not moved.
+  Status saturate_now() noexcept {
+    if (!valid_) return Status::invalid_config;
+    if (mode_ != ResetMode::reset || !initialized_) return Status::ok;
+    return clamp_to_cell() ? Status::saturation_reset : Status::ok;
   }
 
   /// Moves the anchor count by dc, the rest of the state untouched: the estimate shifts by
@@ -205,14 +231,7 @@ class KinematicEstimator {
   ResetMode mode() const noexcept { return mode_; }
 
  private:
-  // One period's transition: x(k) = phi x(k-1) + gamma u(k-1) relative to the previous count, and
-  // what a count jump of one level does to the offset (jump_y = (1 - k1) Delta) and to the
-  // velocity (jump_v = k2 Delta).
-  struct Transition {
-    S phi[2][2];
-    S gamma[2];
-    S jump_y, jump_v;
-  };
+  using Transition = detail::KinematicTransition<S>;
 
   Status advance(Count count, S u, S h, const Transition& t, Status st) noexcept {
     if (!valid_) return Status::invalid_config;
@@ -232,7 +251,9 @@ class KinematicEstimator {
       // Current form: the correction's share of the jump (k1 j Delta, k2 j Delta) comes with it.
       const S jump = detail::count_delta<S>(count, prev);
       y_ -= jump * t.jump_y;
-      v_ += jump * t.jump_v;  // jump_v = 0 in the paper form
+      // (jump_v = 0 in the paper form; the test keeps the compiler from making the whole re-anchor
+      // branch-free, which computes count_delta on every sample: 61 instead of 50 per SSE step.)
+      if (c_.form == DiscreteForm::current) v_ += jump * t.jump_v;
       count_ = count;
       if (mode_ == ResetMode::reset) {
         // eq. (26): reset to the boundary crossed last. For a one-level change this is the
@@ -253,24 +274,8 @@ class KinematicEstimator {
     }
     if (mode_ == ResetMode::reset) {
       // eq. (27) with (24): every reset interval T, clamp y_hat to within Delta/2 of y_q.
-      bool due = true;
-      if (c_.reset_interval_s > 0) {
-        since_sat_s_ += h;
-        due = since_sat_s_ >= reset_due_s_;
-        if (due) {
-          since_sat_s_ -= c_.reset_interval_s;
-          if (!(since_sat_s_ >= 0 && since_sat_s_ < reset_due_s_)) since_sat_s_ = 0;  // h > T: restart the clock
-        }
-      }
-      if (due) {
-        const S sat = y_ > half_ ? half_ : (y_ < -half_ ? -half_ : y_);
-        const S r = y_ - sat;
-        if (r != 0) {
-          y_ = sat;
-          v_ -= c_.h2 * r;
-          st |= Status::saturation_reset;
-        }
-      }
+      const bool due = detail::saturation_clock(since_sat_s_, h, c_.reset_interval_s, reset_due_s_);
+      if (due && clamp_to_cell()) st |= Status::saturation_reset;
     }
     // Never emit NaN/Inf: a non-finite state can only come from overflow of absurd inputs; fall
     // back to the encoder reading at rest and say so.
@@ -280,6 +285,16 @@ class KinematicEstimator {
       st |= Status::input_rejected;
     }
     return st;
+  }
+
+  // eq. (27) with (24): y_hat clamped to within Delta/2 of y_q, v moved along H; true if it acted.
+  bool clamp_to_cell() noexcept {
+    const S sat = y_ > half_ ? half_ : (y_ < -half_ ? -half_ : y_);
+    const S r = y_ - sat;
+    if (r == 0) return false;
+    y_ = sat;
+    v_ -= c_.h2 * r;
+    return true;
   }
 
   EstimatorCoeffs<S> c_{};

@@ -11,11 +11,12 @@
 #include "cli_common.hpp"
 #include "rkse/design/control.hpp"
 #include "rkse/design/kinematic.hpp"
+#include "rkse/design/names.hpp"
 #include "rkse/io/atomic_file.hpp"
 #include "rkse/io/emit_c.hpp"
 #include "rkse/io/errors.hpp"
 #include "rkse/io/format.hpp"
-#include "rkse/studies/replay.hpp"
+#include "rkse/sim/stage.hpp"
 
 namespace rkse::cli {
 
@@ -27,16 +28,16 @@ void add_estimator_flags(CLI::App* cmd, EstimatorFlags& f) {
   cmd->add_option("--reset-interval-s", f.reset_interval_s, "rkse: saturation reset interval T, s (0: every sample)")
       ->check(NonNegativeFinite)->capture_default_str();
   cmd->add_option("--reset-direction", f.direction, "rkse: reset direction H: paper (eq. 17-18), balanced, position")
-      ->check(CLI::IsMember(std::vector<std::string>(std::begin(studies::kResetDirectionNames), std::end(studies::kResetDirectionNames))))
+      ->check(CLI::IsMember(design::choice_names(design::kResetDirectionNames)))
       ->capture_default_str();
   cmd->add_option("--discrete-form", f.form,
                   "sse/rkse: current: predict with a_m, correct with the newest count (poles exp(lambda h)); paper: the "
                   "continuous estimator (15) over each period with the count held (docs/estimators.md)")
-      ->check(CLI::IsMember({"current", "paper"}))->capture_default_str();
+      ->check(CLI::IsMember(design::choice_names(design::kDiscreteFormNames)))->capture_default_str();
   cmd->add_option("--transition-reset", f.transition,
                   "rkse: transition reset (26): boundary (the paper's; default of the paper form) or if_outside (only an "
                   "estimate not yet in the new cell is moved; default of the current form)")
-      ->check(CLI::IsMember({"boundary", "if_outside"}));
+      ->check(CLI::IsMember(design::choice_names(design::kTransitionRuleNames)));
 }
 
 design::KinematicSpec spec_from(const EstimatorFlags& f, double step_s) {
@@ -47,7 +48,7 @@ design::KinematicSpec spec_from(const EstimatorFlags& f, double step_s) {
   s.ky = f.ky;
   s.step_s = step_s;
   s.reset_interval_s = f.reset_interval_s;
-  s.direction = studies::parse_reset_direction(f.direction).value_or(design::ResetDirection::paper_lyapunov);
+  s.direction = design::parse_reset_direction("reset_direction", f.direction);
   s.form = design::parse_form("discrete_form", f.form);
   if (!f.transition.empty()) s.transition = design::parse_transition("transition_reset", f.transition);
   return s;
@@ -71,7 +72,7 @@ void add_guard_flags(CLI::App* cmd, GuardFlags& f, const std::string& what) {
   f.dropout = cmd->add_option("--guard-dropout-samples", f.dropout_samples,
                               "guard: identical a_m samples taken as a dropout (default: derived from the noise and the ADC "
                               "step; 0: off)")
-                  ->check(CLI::Range(0, 1000000))->needs(on);
+                  ->check(CLI::Range(0, studies::kMaxDropoutSamples))->needs(on);
   f.tracker = cmd->add_option("--guard-tracker-hz", f.tracker_hz,
                               "guard: encoder-only acceleration tracker, Hz (the accelerometer fallback; default 250, at most "
                               "a quarter of the sample rate; 0: off)")
@@ -190,31 +191,68 @@ void add_design_command(CLI::App& app) {
   auto* emit_opt = cmd->add_option("--emit-c", *emit, "Write the servo's coefficients as a C header for firmware (T_s = --step-s x --estimator-ratio)");
   cmd->add_flag("--float", *use_float, "With --emit-c: float coefficients (rkse_f_servo_coeffs)")->needs(emit_opt);
   cmd->add_option("--experiment", *experiment, "With --emit-c: a (accel DOB + RKSE) or b (position DOB + SSE)")
-      ->check(CLI::IsMember({"a", "b"}))->capture_default_str()->needs(emit_opt);
+      ->check(CLI::IsMember(design::choice_names(design::kExperimentNames)))->capture_default_str()->needs(emit_opt);
   cmd->add_option("--estimator-ratio", *ratio, "With --emit-c: estimator ticks per controller tick N")
       ->check(CLI::Range(1, 1000))->capture_default_str()->needs(emit_opt);
+  auto c_name = std::make_shared<std::string>("rkse_design");
+  cmd->add_option("--c-name", *c_name,
+                  "With --emit-c: the C name of the coefficients, NAME_servo, and the prefix of the macros (one per axis)")
+      ->capture_default_str()->needs(emit_opt);
+  auto stage = std::make_shared<std::string>();
+  cmd->add_option("--stage", *stage,
+                  "With --emit-c: the servo of your own stage from a TOML stage file (mass, force constant, resolution, "
+                  "periods, IMP poles, DOB, estimator; docs/target.md) instead of the paper's with the flags")
+      ->needs(emit_opt);
   auto guard = std::make_shared<GuardFlags>();
   add_guard_flags(cmd, *guard,
                   "With --emit-c: also the sensor guard's configuration for the estimator (<name>_guard; needs "
-                  "--guard-accel-noise-mps2; docs/estimators.md, sensor faults)");
-  cmd->callback([flags, step_s, json, emit, use_float, experiment, ratio, guard] {
+                  "--guard-accel-noise-mps2; with --stage too; docs/estimators.md, sensor faults)");
+  cmd->callback([cmd, flags, step_s, json, emit, use_float, experiment, ratio, c_name, stage, guard] {
     if (guard->on && emit->empty()) throw io::InputError("--guard: needs --emit-c (the guard's configuration is emitted with the servo's)");
     if (emit->empty()) return print_design(design::design_kinematic(spec_from(*flags, *step_s)), *json);
     if (guard->on && !guard->noise->count())
       throw io::InputError("--guard-accel-noise-mps2: needed with --guard (the std of one accelerometer sample's noise, m/s^2)");
-    design::ServoSpec s;
-    s.experiment = *experiment == "b" ? design::Experiment::b : design::Experiment::a;
-    s.estimator = spec_from(*flags, *step_s);
-    s.estimator_ratio = *ratio;
-    s.step_s = *step_s * *ratio;
-    const design::ServoDesign sd = design::design_servo(s);
+    std::string provenance;
+    design::ServoDesign d;
+    if (!stage->empty()) {
+      // The stage file describes the whole servo: a flag beside it would be ignored. The guard's
+      // flags describe the sensors, which the stage file does not: they go with it.
+      for (const CLI::Option* op : cmd->get_options()) {
+        if (op->count() == 0 || op->get_lnames().empty()) continue;
+        const std::string& name = op->get_lnames().front();
+        if (name != "emit-c" && name != "float" && name != "stage" && name != "c-name" && name.rfind("guard", 0) != 0)
+          throw io::InputError("--" + name + ": not with --stage (the stage file sets the servo)");
+      }
+      d = sim::design_stage_file(*stage);
+      provenance = "rkse design --emit-c --stage " + *stage;
+    } else {
+      design::ServoSpec s;
+      s.experiment = design::require_choice(design::kExperimentNames, "experiment", *experiment);
+      s.estimator = spec_from(*flags, *step_s);
+      s.estimator_ratio = *ratio;
+      s.step_s = *step_s * *ratio;
+      try {
+        d = design::design_servo(s);
+      } catch (const design::DesignError& e) {  // the estimator's flags are its fields: --bandwidth-hz
+        const std::string prefix = "estimator.";
+        if (e.parameter().rfind(prefix, 0) != 0) throw;
+        throw design::DesignError(e.parameter().substr(prefix.size()), std::string(e.what()).substr(e.parameter().size() + 2));
+      }
+      provenance = "rkse design --emit-c: experiment " + *experiment + ", --step-s " + io::format_double(*step_s) +
+                   ", --estimator-ratio " + std::to_string(*ratio);
+    }
+    if (!io::is_c_identifier(*c_name)) throw io::InputError("--c-name: '" + *c_name + "' is not a C identifier");
+    // The guard of the servo's estimator (its Delta, period and k_y), the tracker's default as
+    // rkse replay's.
     std::optional<design::GuardDesign> gd;
-    if (guard->on) gd = studies::design_guard_flags(guard_spec_from(*guard), sd.coeffs.estimator);
+    if (guard->on) {
+      design::GuardSpec g = guard_spec_from(*guard);
+      if (!guard->tracker->count()) g.tracker_hz = studies::default_tracker_hz(d.coeffs.estimator.step_s);
+      gd = studies::design_guard_flags(g, d.coeffs.estimator);
+      provenance += ", --guard";
+    }
     io::AtomicFile out(*emit);
-    io::emit_c_header(sd, *use_float, out.stream(), "rkse_design",
-                      "rkse design --emit-c: experiment " + *experiment + ", --step-s " + io::format_double(*step_s) +
-                          ", --estimator-ratio " + std::to_string(*ratio) + (guard->on ? ", --guard" : ""),
-                      gd ? &gd->config : nullptr);
+    io::emit_c_header(d, *use_float, out.stream(), *c_name, provenance, gd ? &gd->config : nullptr);
     out.commit();
   });
 }

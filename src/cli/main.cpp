@@ -8,8 +8,11 @@
 #include "rkse/io/errors.hpp"
 #include "rkse/sim/params.hpp"
 #include "rkse/sim/scenario.hpp"
+#include "rkse/version.h"
 
 #include <cmath>
+#include <cstdlib>
+#include <system_error>
 
 namespace rkse::cli {
 
@@ -41,12 +44,21 @@ const CLI::Validator PositiveFinite = number_check([](double v) { return std::is
 const CLI::Validator NonNegativeFinite = number_check([](double v) { return std::isfinite(v) && v >= 0; }, "a finite number >= 0");
 const CLI::Validator Finite = number_check([](double v) { return std::isfinite(v) != 0; }, "a finite number");
 
+std::filesystem::path data_dir() {
+  if (const char* d = std::getenv("RKSE_DATA_DIR"); d && *d) return d;
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) return {};
+  return exe.parent_path().parent_path() / "share" / "rkse";
+}
+
 }  // namespace rkse::cli
 
 int main(int argc, char** argv) {
   CLI::App app{"rkse: reset kinematic state estimation with an accelerometer and a coarse encoder (Zheng & Fu 2009)"};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "Help for every subcommand");
+  app.set_version_flag("--version", "rkse " RKSE_VERSION_STRING, "Print the version and exit");
   rkse::cli::add_design_command(app);
   rkse::cli::add_replay_command(app);
   rkse::cli::add_reproduce_command(app);
@@ -66,6 +78,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::cerr << "rkse: error: " << e.what() << '\n';

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -16,6 +17,7 @@
 
 #include "cli_common.hpp"
 #include "design_cmd.hpp"
+#include "rkse/design/names.hpp"
 #include "rkse/io/atomic_file.hpp"
 #include "rkse/io/errors.hpp"
 #include "rkse/studies/replay.hpp"
@@ -30,16 +32,6 @@ namespace fs = std::filesystem;
 
 constexpr const char* kPython = "/usr/bin/python3";  // Debian's, which sees python3-matplotlib
 constexpr const char* kPlotScript = "plot_replay.py";
-
-// Where rkse finds its data files: $RKSE_DATA_DIR, else <prefix>/share/rkse beside the executable's
-// <prefix>/bin (the build tree and an installation have the same layout).
-fs::path data_dir() {
-  if (const char* d = std::getenv("RKSE_DATA_DIR"); d && *d) return d;
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (ec) return {};
-  return exe.parent_path().parent_path() / "share" / "rkse";
-}
 
 // Runs argv[0] with the arguments, standard output discarded and standard error to `log` (or
 // discarded); returns its exit status (-1 when it could not be started or did not exit).
@@ -172,10 +164,19 @@ void add_log_flags(CLI::App* cmd, LogFlags& f, const std::vector<std::string>& e
                   "kkf/pf: accelerometer white-noise density q_a (two-sided), (m/s^2)^2/Hz; from a datasheet's n ug/sqrt(Hz): "
                   "(n * 9.80665e-6)^2 / 2")->check(PositiveFinite)->capture_default_str();
   cmd->add_option("--kalman-mode", f.kalman_mode, "kkf: steady (DARE gain) or time-varying")
-      ->check(CLI::IsMember({"steady", "time-varying"}))->capture_default_str();
+      ->check(CLI::IsMember(design::choice_names(design::kKalmanModeNames)))->capture_default_str();
   cmd->add_flag("--bias-state", opt->kalman.bias_state, "kkf: estimate an accelerometer bias (3 states)");
   cmd->add_option("--particles", opt->particles, "pf: number of particles")->check(CLI::Range(1, 10000000))->capture_default_str();
-  cmd->add_option("--seed", opt->seed, "pf: random seed")->capture_default_str();
+  // CLI11 2.1 reads "-1" into an unsigned as 2^64 - 1 and saturates beyond it: refused here.
+  const CLI::Validator unsigned_int(
+      [](std::string& s) {
+        errno = 0;
+        const bool digits = !s.empty() && s.find_first_not_of("0123456789") == std::string::npos;
+        if (digits) std::strtoull(s.c_str(), nullptr, 10);
+        return digits && errno != ERANGE ? std::string() : "value " + s + " must be an integer from 0 to 2^64 - 1";
+      },
+      "an integer >= 0");
+  cmd->add_option("--seed", opt->seed, "pf: random seed, 0 to 2^64 - 1")->check(unsigned_int)->capture_default_str();
   cmd->add_option("--input", f.input, "Input CSV (- for standard input)")->required();
   cmd->add_option("--step-s", f.step_s, "Nominal sample period, s (default: the log's, the median of its first intervals)")
       ->check(PositiveFinite);
@@ -200,7 +201,7 @@ studies::ReplayOptions options_from(const LogFlags& f) {
       throw io::InputError("--" + op->get_lnames().front() + ": --estimator " + o.estimator +
                            " does not use it (a setting of " + studies::replay_setting_users(s) + ")");
   }
-  o.kalman.mode = f.kalman_mode == "time-varying" ? KalmanGainMode::time_varying : KalmanGainMode::steady_state;
+  o.kalman.mode = design::parse_choice(design::kKalmanModeNames, f.kalman_mode).value_or(KalmanGainMode::steady_state);
   o.spec = spec_from(f.estimator, 0);
   if (f.cmd->get_option("--step-s")->count()) o.step_s = f.step_s;
   o.resolution_given = f.cmd->get_option("--resolution-um")->count() > 0;

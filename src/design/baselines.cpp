@@ -6,7 +6,6 @@ namespace rkse::design {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
-
 }  // namespace
 
 double accel_psd_from_sample_std(double sigma_mps2, double step_s) {

@@ -4,14 +4,20 @@
 #include <atomic>
 #include <cmath>
 #include <filesystem>
+#include <memory>
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
 
+#include "rkse/crossing_estimator.hpp"
 #include "rkse/design/baselines.hpp"
+#include "rkse/design/crossing.hpp"
 #include "rkse/design/kinematic.hpp"
+#include "rkse/design/names.hpp"
 #include "rkse/diff_estimator.hpp"
+#include "rkse/estimator_bank.hpp"
+#include "rkse/estimators/registry.hpp"
 #include "rkse/io/atomic_file.hpp"
 #include "rkse/io/format.hpp"
 #include "rkse/kalman_estimator.hpp"
@@ -22,6 +28,7 @@
 #include "rkse/sim/simulator.hpp"
 #include "rkse/studies/estimation_study.hpp"
 #include "rkse/studies/progress.hpp"
+#include "rkse/studies/report_kit.hpp"
 
 namespace rkse::studies {
 
@@ -29,20 +36,17 @@ using nlohmann::json;
 
 namespace {
 
-constexpr double kResetIntervalS = 50e-6;  // Section V.C: saturation resets every 50 us
 constexpr std::uint64_t kPfSeedOffset = 0x5eed0000;  // pf generator seed = noise seed + this
+constexpr std::uint64_t kReportSeedOffset = 1000;     // report seeds: first_seed + this + k
 
 // The calibrated reading of docs/reproduction.md ("The reading"), with the estimators started at
 // [y_q(0); 0] and the metrics over the steady-state window.
+// The study's reading with the comparison's own start and windows: every estimator from
+// [y_q(0); 0], scored after the start-up transient.
 Reading comparison_reading(const ComparisonConfig& cfg) {
-  Reading r;
-  r.name = "comparison";
-  r.noise_period_s = 1e-6;
-  r.estimator_period_s = 1e-6;
-  r.accel_filter_order = 0;
-  r.pid_bandwidth_hz = 100;
-  r.pid_period_s = 50e-6;
+  Reading r = cfg.reading;
   r.init_zero = false;
+  r.first_reset_at_zero = false;  // (a reset at t = 0 does nothing from y_q(0))
   r.rms_window = cfg.window;
   r.max_window = cfg.window;
   return r;
@@ -62,7 +66,7 @@ bool parse_r(const std::string& name, const std::string& prefix, double& r_um) {
 const std::vector<std::string>& estimator_order() {
   static const std::vector<std::string> names{"sse",           "sse_current",           "rkse",
                                               "rkse_current",  "rkse_current_boundary", "rkse_balanced",
-                                              "rkse_balanced_current", "kkf", "kkf_tv", "pll", "diff", "pf"};
+                                              "rkse_balanced_current", "rkse_ct", "kkf", "kkf_tv", "pll", "diff", "pf"};
   return names;
 }
 
@@ -84,7 +88,7 @@ bool real_rate_only(const std::string& base) {
 }
 
 // The saturation reset interval T: the paper's 50 us where the estimator runs faster, else every sample.
-double reset_interval(double h) { return h < kResetIntervalS * (1 - 1e-9) ? kResetIntervalS : 0.0; }
+double reset_interval(double h) { return h < kPaperResetIntervalS * (1 - 1e-9) ? kPaperResetIntervalS : 0.0; }
 
 struct Candidate {
   std::string estimator;
@@ -92,15 +96,18 @@ struct Candidate {
   json tuning;
 };
 
-// Every grid point of every real-time estimator for one scenario, stepped by one simulation.
+// Every grid point of every real-time estimator for one scenario, stepped by one simulation: the
+// kinematic ones in one KinematicBank, the steady-state Kalman filters in one KalmanBank, the
+// rest (time-varying Kalman, pll, diff) as objects.
 struct Bank {
-  std::vector<Candidate> cand;  // kin, then kkf, then pll, then diff (the order of the vectors below)
+  std::vector<Candidate> cand;  // kin, then kkf (steady, then time-varying), then pll, then diff, then rkse_ct
   std::vector<EstimatorCoeffs<double>> kin_c;
   std::vector<ResetMode> kin_mode;
-  std::vector<KalmanCoeffs<double>> kkf_c;
-  std::vector<KalmanGainMode> kkf_mode;
+  std::vector<KalmanCoeffs<double>> kkf_c;     // steady-state gain: the KalmanBank's lanes
+  std::vector<KalmanCoeffs<double>> kkf_tv_c;  // time-varying gain
   std::vector<PllCoeffs<double>> pll_c;
   std::vector<DiffCoeffs<double>> diff_c;
+  std::vector<CrossingCoeffs<double>> ct_c;
   design::KalmanDesign true_kalman;  // the true noise model (for pf)
   double q_true = 0;
 };
@@ -118,30 +125,18 @@ design::AccelNoiseModel noise_model(const sim::Scenario& s) {
 
 json grid_json(const std::vector<double>& g) { return {{"min", g.front()}, {"max", g.back()}, {"points", g.size()}}; }
 
+const char* direction_name(design::ResetDirection d) {
+  return d == design::ResetDirection::balanced_lyapunov ? "balanced_lyapunov"
+         : d == design::ResetDirection::position_only  ? "position_only"
+                                                        : "paper_lyapunov";
+}
+
 Bank make_bank(const ComparisonConfig& cfg, const sim::Scenario& s) {
   Bank b;
   const double h = s.loop.estimator_period_s, delta = s.encoder.resolution_um;
-  struct Kin {
-    const char* name;
-    ResetMode mode;
-    design::ResetDirection dir;
-    const char* dir_name;
-    DiscreteForm form;
-    std::optional<TransitionRule> transition;
-  };
-  using DF = DiscreteForm;
-  const std::optional<TransitionRule> by_form;  // the form's default
   const double T = reset_interval(h);
-  for (const Kin& k :
-       {Kin{"sse", ResetMode::none, design::ResetDirection::paper_lyapunov, "none", DF::paper, by_form},
-        Kin{"sse_current", ResetMode::none, design::ResetDirection::paper_lyapunov, "none", DF::current, by_form},
-        Kin{"rkse", ResetMode::reset, design::ResetDirection::paper_lyapunov, "paper_lyapunov", DF::paper, by_form},
-        Kin{"rkse_current", ResetMode::reset, design::ResetDirection::paper_lyapunov, "paper_lyapunov", DF::current, by_form},
-        Kin{"rkse_current_boundary", ResetMode::reset, design::ResetDirection::paper_lyapunov, "paper_lyapunov", DF::current,
-            TransitionRule::boundary},
-        Kin{"rkse_balanced", ResetMode::reset, design::ResetDirection::balanced_lyapunov, "balanced_lyapunov", DF::paper, by_form},
-        Kin{"rkse_balanced_current", ResetMode::reset, design::ResetDirection::balanced_lyapunov, "balanced_lyapunov",
-            DF::current, by_form}}) {
+  for (const estimators::Kind& k : estimators::kinds()) {
+    if (k.family != estimators::Family::kinematic) continue;
     for (double bw : cfg.bandwidths_hz) {
       design::KinematicSpec spec;
       spec.bandwidth_hz = bw;
@@ -149,18 +144,15 @@ Bank make_bank(const ComparisonConfig& cfg, const sim::Scenario& s) {
       spec.resolution_um = delta;
       spec.step_s = h;
       spec.reset_interval_s = T;
-      spec.direction = k.dir;
-      spec.form = k.form;
-      spec.transition = k.transition;
-      const design::KinematicDesign d = design::design_kinematic(spec);
+      const design::KinematicDesign d = design::design_kinematic(estimators::kinematic_spec(k, spec));
       b.kin_c.push_back(d.coeffs);
       b.kin_mode.push_back(k.mode);
       json t = {{"bandwidth_hz", bw}, {"zeta", s.estimator.zeta}, {"grid_hz", grid_json(cfg.bandwidths_hz)}};
-      if (k.form == DF::current) t["discrete_form"] = "current";  // (absent: the paper's form)
+      if (k.form == DiscreteForm::current) t["discrete_form"] = "current";  // (absent: the paper's form)
       if (k.mode == ResetMode::reset) {
-        t["reset_direction"] = k.dir_name;
+        t["reset_direction"] = direction_name(k.direction);
         t["reset_interval_s"] = T;
-        if (k.form == DF::current) t["transition_reset"] = design::transition_name(*d.spec.transition);
+        if (k.form == DiscreteForm::current) t["transition_reset"] = design::transition_name(*d.spec.transition);
       }
       b.cand.push_back({k.name, bw, t});
     }
@@ -175,16 +167,15 @@ Bank make_bank(const ComparisonConfig& cfg, const sim::Scenario& s) {
   std::vector<KalmanGainMode> modes{KalmanGainMode::steady_state};
   if (cfg.kkf_time_varying) modes.push_back(KalmanGainMode::time_varying);
   for (KalmanGainMode mode : modes)
-    for (double ratio : cfg.kkf_noise_ratios) {
+    for (double ratio : mode == KalmanGainMode::steady_state ? cfg.kkf_noise_ratios : cfg.kkf_tv_noise_ratios) {
       ks.accel_noise_psd_m2ps3 = ratio * b.q_true;
       ks.mode = mode;
-      b.kkf_c.push_back(design::design_kalman(ks).coeffs);
-      b.kkf_mode.push_back(mode);
+      (mode == KalmanGainMode::steady_state ? b.kkf_c : b.kkf_tv_c).push_back(design::design_kalman(ks).coeffs);
       b.cand.push_back({mode == KalmanGainMode::steady_state ? "kkf" : "kkf_tv", ratio,
                         {{"accel_noise_psd_m2ps3", ks.accel_noise_psd_m2ps3},
                          {"ratio_to_true", ratio},
                          {"true_accel_noise_psd_m2ps3", b.q_true},
-                         {"noise_model", ks.noise_model == design::AccelNoiseModel::held_per_sample ? "held_per_sample" : "white"},
+                         {"noise_model", design::choice_name(design::kAccelNoiseModelNames, ks.noise_model)},
                          {"measurement_noise_um2", delta * delta / 12},
                          {"gain", mode == KalmanGainMode::steady_state ? "steady_state" : "time_varying"},
                          {"ratio_grid", grid_json(cfg.kkf_noise_ratios)}}});
@@ -211,6 +202,23 @@ Bank make_bank(const ComparisonConfig& cfg, const sim::Scenario& s) {
     b.cand.push_back({"diff", fc, {{"cutoff_hz", fc}, {"grid_hz", grid_json(cfg.diff_cutoffs_hz)},
                                    {"note", "position = y_q for every cutoff; the cutoff is chosen by the velocity RMS"}}});
   }
+  // rkse_ct: its one parameter is the accelerometer noise density it assumes, as kkf's.
+  for (double ratio : cfg.crossing_noise_ratios) {
+    design::CrossingSpec cs;
+    cs.accel_noise_psd_m2ps3 = ratio * b.q_true;
+    cs.noise_model = noise_model(s);
+    cs.resolution_um = delta;
+    cs.step_s = h;
+    const design::CrossingDesign d = design::design_crossing(cs);
+    b.ct_c.push_back(d.coeffs);
+    b.cand.push_back({"rkse_ct", ratio,
+                      {{"accel_noise_psd_m2ps3", cs.accel_noise_psd_m2ps3},
+                       {"ratio_to_true", ratio},
+                       {"input_hold", cs.input_hold == CrossingInput::foh ? "foh" : "zoh"},
+                       {"initial_v_std_mps", cs.initial_v_std_mps},
+                       {"r_min_um2", d.coeffs.r_min_um2},
+                       {"ratio_grid", grid_json(cfg.crossing_noise_ratios)}}});
+  }
   return b;
 }
 
@@ -225,61 +233,88 @@ struct JobOut {
   bool ok = true;
 };
 
-// Steps every estimator of `v` with the sample and adds its errors to acc[offset + i].
-template <class E>
-void drive(std::vector<E>& v, const sim::Sample& smp, bool first, bool in_window, std::vector<sim::ErrorAccumulator>& ay,
-           std::vector<sim::ErrorAccumulator>& av, std::size_t offset) {
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    E& e = v[i];
-    if (first) e.init(smp.count, smp.a_m_mps2);  // [y_q(0); 0]
-    else e.step(smp.count, smp.a_m_mps2);
-    if (in_window) {
-      ay[offset + i].add(smp.t_s, smp.y_um - e.y_um());
-      av[offset + i].add(smp.t_s, smp.v_mps - static_cast<double>(e.v_mps()));
-    }
-  }
-}
-
 Stats to_stats(const sim::ErrorAccumulator& y, const sim::ErrorAccumulator& v) {
   const sim::ErrorStats sy = y.stats(), sv = v.stats();
   return {sy.rms * sy.rms, sy.max_abs, sv.rms * sv.rms};
 }
 
 JobOut run_bank_job(const sim::Scenario& s, const Bank& b, const sim::TimeWindow& w) {
-  std::vector<KinematicEstimator<double>> kin;
-  for (std::size_t i = 0; i < b.kin_c.size(); ++i) kin.emplace_back(b.kin_c[i], b.kin_mode[i]);
-  std::vector<Kkf<double>> kkf;
-  for (const auto& c : b.kkf_c) kkf.emplace_back(c);
+  auto kin = std::make_unique<KinematicBank<double, 1024>>();
+  for (std::size_t i = 0; i < b.kin_c.size(); ++i)
+    if (kin->add(b.kin_c[i], b.kin_mode[i]) != Status::ok) throw std::invalid_argument("estimator comparison: kinematic bank full or refused");
+  auto kkf = std::make_unique<KalmanBank<double, 128>>();
+  for (const auto& c : b.kkf_c)
+    if (kkf->add(c) != Status::ok) throw std::invalid_argument("estimator comparison: Kalman bank full or refused");
+  std::vector<Kkf<double>> kkf_tv;
+  for (const auto& c : b.kkf_tv_c) kkf_tv.emplace_back(c);
   std::vector<PllEstimator<double>> pll;
   for (const auto& c : b.pll_c) pll.emplace_back(c);
   std::vector<DiffEstimator<double>> diff;
   for (const auto& c : b.diff_c) diff.emplace_back(c);
-  const std::size_t n = b.cand.size();
-  std::vector<sim::ErrorAccumulator> ay(n, sim::ErrorAccumulator(w)), av = ay;
+  std::vector<CrossingEstimator<double>> ct;
+  for (const auto& c : b.ct_c) ct.emplace_back(c);
+  const std::size_t n = b.cand.size(), nk = b.kin_c.size(), nq = b.kkf_c.size();
+  sim::ErrorBank ay(w, n), av(w, n);
+  std::vector<double> ey(n), ev(n);
   sim::ErrorAccumulator qy(w), qv(w);
   double max_v = 0;
   bool first = true;
+  const double delta = s.encoder.resolution_um;
   const sim::Simulator simulator(s);
   const sim::RunResult run = simulator.run([&](const sim::Sample& smp) {
-    const bool in = w.contains(smp.t_s);
-    std::size_t off = 0;
-    drive(kin, smp, first, in, ay, av, off);
-    off += kin.size();
-    drive(kkf, smp, first, in, ay, av, off);
-    off += kkf.size();
-    drive(pll, smp, first, in, ay, av, off);
-    off += pll.size();
-    drive(diff, smp, first, in, ay, av, off);
-    first = false;
-    if (in) {
-      qy.add(smp.t_s, smp.y_um - smp.y_q_um);
-      max_v = std::max(max_v, std::fabs(smp.v_mps));
+    if (first) {  // [y_q(0); 0]
+      kin->init(smp.count, smp.a_m_mps2);
+      kkf->init(smp.count, smp.a_m_mps2);
+    } else {
+      kin->step(smp.count, smp.a_m_mps2);
+      kkf->step(smp.count, smp.a_m_mps2);
     }
+    auto step_all = [&](auto& v) {
+      for (auto& e : v) {
+        if (first) e.init(smp.count, smp.a_m_mps2);
+        else e.step(smp.count, smp.a_m_mps2);
+      }
+    };
+    step_all(kkf_tv);
+    step_all(pll);
+    step_all(diff);
+    step_all(ct);
+    first = false;
+    if (!w.contains(smp.t_s)) return;
+    // e = y - y_hat, y_hat = count * Delta + offset as the objects' y_um() forms it.
+    std::size_t j = 0;
+    const double ck = static_cast<double>(kin->count()) * delta, cq = static_cast<double>(kkf->count()) * delta;
+    for (std::size_t i = 0; i < nk; ++i, ++j) {
+      ey[j] = smp.y_um - (ck + kin->y_offsets_um()[i]);
+      ev[j] = smp.v_mps - kin->velocities_mps()[i];
+    }
+    for (std::size_t i = 0; i < nq; ++i, ++j) {
+      ey[j] = smp.y_um - (cq + kkf->y_offset_um(i));
+      ev[j] = smp.v_mps - static_cast<double>(kkf->v_mps(i));
+    }
+    auto errors_of = [&](const auto& v) {
+      for (const auto& e : v) {
+        ey[j] = smp.y_um - e.y_um();
+        ev[j] = smp.v_mps - static_cast<double>(e.v_mps());
+        ++j;
+      }
+    };
+    errors_of(kkf_tv);
+    errors_of(pll);
+    errors_of(diff);
+    errors_of(ct);
+    ay.add(smp.t_s, ey.data());
+    av.add(smp.t_s, ev.data());
+    qy.add(smp.t_s, smp.y_um - smp.y_q_um);
+    max_v = std::max(max_v, std::fabs(smp.v_mps));
   });
   JobOut out;
-  out.max_speed_mps = max_v;
-  for (std::size_t i = 0; i < n; ++i) out.est.push_back(to_stats(ay[i], av[i]));
+  for (std::size_t i = 0; i < n; ++i) {
+    const sim::ErrorStats sy = ay.stats(i), sv = av.stats(i);
+    out.est.push_back({sy.rms * sy.rms, sy.max_abs, sv.rms * sv.rms});
+  }
   out.quantizer = to_stats(qy, qv);
+  out.max_speed_mps = max_v;
   out.ok = run.ok();
   return out;
 }
@@ -320,20 +355,7 @@ JobOut run_pf_job(const sim::Scenario& s, const Bank& b, std::int64_t particles,
   return out;
 }
 
-SeedSpread spread(const std::vector<double>& rms) {
-  SeedSpread s;
-  if (rms.empty()) return s;
-  s.min = *std::min_element(rms.begin(), rms.end());
-  s.max = *std::max_element(rms.begin(), rms.end());
-  for (double x : rms) s.mean += x;
-  s.mean /= static_cast<double>(rms.size());
-  double v = 0;
-  for (double x : rms) v += (x - s.mean) * (x - s.mean);
-  s.std = rms.size() > 1 ? std::sqrt(v / static_cast<double>(rms.size() - 1)) : 0.0;
-  return s;
-}
 
-json spread_json(const SeedSpread& s) { return {{"mean", s.mean}, {"std", s.std}, {"min", s.min}, {"max", s.max}}; }
 
 // Pools the per-seed stats of one candidate.
 ComparisonRow pool(const std::vector<const Stats*>& per_seed) {
@@ -349,7 +371,7 @@ ComparisonRow pool(const std::vector<const Stats*>& per_seed) {
   const double n = static_cast<double>(per_seed.size());
   r.rms_um = std::sqrt(ms_y / n);
   r.rms_v_mps = std::sqrt(ms_v / n);
-  r.rms_seeds = spread(rms);
+  r.rms_seeds = spread_of(rms);
   r.seeds = static_cast<int>(per_seed.size());
   return r;
 }
@@ -374,7 +396,24 @@ ComparisonConfig default_comparison_config() {
   c.pll_bandwidths_hz = log_grid(3, 3000, 8);
   c.diff_cutoffs_hz = log_grid(3, 3000, 8);
   c.kkf_noise_ratios = log_grid(1e-6, 1e4, 3);  // up to 1e4: a fast vibration at 4 kHz wants > 1e2
+  // The time-varying filter (a scalar object: ~2.5x the steady-state step) on a grid a third as
+  // dense: its gain reaches the steady state within milliseconds, so it lands where kkf does.
+  c.kkf_tv_noise_ratios = log_grid(1e-6, 1e4, 1);
+  // rkse_ct: at a high rate the assumed density cancels from its gains (P grows in proportion to
+  // it between crossings), at a drive's rate a fast vibration wants ~1e2 (the held input's lag).
+  c.crossing_noise_ratios = log_grid(1e-2, 1e4, 2);
   return c;
+}
+
+Reading default_reading() {
+  Reading r;
+  r.noise_period_s = 1e-6;
+  r.accel_clip = true;
+  r.estimator_period_s = 1e-6;
+  r.accel_filter_order = 0;
+  r.pid_bandwidth_hz = 100;
+  r.pid_period_s = 50e-6;
+  return r;
 }
 
 std::vector<std::string> default_scenarios() {
@@ -388,6 +427,8 @@ std::vector<std::string> default_scenarios() {
     for (const std::string& r : rates) v.push_back(std::string(b) + "@" + r);
   return v;
 }
+
+std::uint64_t report_seed(const ComparisonConfig& cfg, int k) { return cfg.first_seed + kReportSeedOffset + static_cast<std::uint64_t>(k); }
 
 sim::TimeWindow scenario_window(const ComparisonConfig& cfg, const std::string& name) {
   return real_rate_only(split_rate(name).first) ? sim::TimeWindow{0.1, 0.5} : cfg.window;
@@ -466,6 +507,8 @@ sim::Scenario comparison_scenario(const ComparisonConfig& cfg, const std::string
     s.accelerometer.noise_variance_mps2sq = density / h;
   }
   s.loop.duration_s = w.end_s + s.loop.estimator_period_s;  // its last sample is simulated
+  // Each seed its own encoder alignment (where a reversal falls in its cell).
+  s.encoder.offset_um = cfg.random_alignment ? alignment_offset_um(seed, s.encoder.resolution_um) : 0.0;
   return s;
 }
 
@@ -476,68 +519,49 @@ ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
   if (cfg.pll_bandwidths_hz.empty()) cfg.pll_bandwidths_hz = def.pll_bandwidths_hz;
   if (cfg.diff_cutoffs_hz.empty()) cfg.diff_cutoffs_hz = def.diff_cutoffs_hz;
   if (cfg.kkf_noise_ratios.empty()) cfg.kkf_noise_ratios = def.kkf_noise_ratios;
-  if (cfg.scenarios.empty() || cfg.seeds < 1 || cfg.pf_seeds < 0 || cfg.pf_seeds > cfg.seeds)
-    throw std::invalid_argument("estimator comparison: need scenarios, seeds >= 1 and 0 <= pf_seeds <= seeds");
+  if (cfg.kkf_tv_noise_ratios.empty()) cfg.kkf_tv_noise_ratios = def.kkf_tv_noise_ratios;
+  if (cfg.crossing_noise_ratios.empty()) cfg.crossing_noise_ratios = def.crossing_noise_ratios;
+  if (cfg.scenarios.empty() || cfg.seeds < 1 || cfg.tuning_seeds < 1 || cfg.pf_seeds < 0 || cfg.pf_seeds > cfg.seeds)
+    throw std::invalid_argument("estimator comparison: need scenarios, seeds >= 1, tuning_seeds >= 1 and 0 <= pf_seeds <= seeds");
   if (!(cfg.window.end_s > cfg.window.begin_s && cfg.window.begin_s >= 0 && std::isfinite(cfg.window.end_s)))
     throw std::invalid_argument("estimator comparison: the window must be finite with end > begin >= 0");
   if (!(cfg.pf_warm_up_s >= 0 && std::isfinite(cfg.pf_warm_up_s)))
     throw std::invalid_argument("estimator comparison: pf_warm_up_s must be finite and >= 0");
-  for (std::int64_t n : cfg.pf_particles)
-    if (n < 1) throw std::invalid_argument("estimator comparison: pf particle counts must be >= 1");
-  if (cfg.pf_seeds == 0) cfg.pf_particles.clear();
+  if (cfg.pf_particles < 1) throw std::invalid_argument("estimator comparison: pf_particles must be >= 1");
 
-  const std::size_t n_sc = cfg.scenarios.size(), n_seed = static_cast<std::size_t>(cfg.seeds);
-  const std::size_t n_pf = cfg.pf_particles.size(), n_pf_seed = static_cast<std::size_t>(cfg.pf_seeds);
+  const std::size_t n_sc = cfg.scenarios.size(), n_tune = static_cast<std::size_t>(cfg.tuning_seeds),
+                    n_rep = static_cast<std::size_t>(cfg.seeds), n_pf_seed = static_cast<std::size_t>(cfg.pf_seeds);
+  const bool pf_on = n_pf_seed > 0;
   std::vector<Bank> banks;
   for (const std::string& name : cfg.scenarios) banks.push_back(make_bank(cfg, comparison_scenario(cfg, name, cfg.first_seed)));
 
-  // Jobs: pf first (the longest, largest particle count first), then the banks.
+  // Jobs: pf first (the longest), then the banks on the tuning seeds and on the report seeds.
+  // Seeds: tuning first_seed + k, report first_seed + kReportSeedOffset + k (the pf's are the
+  // report seeds').
   struct Job {
-    std::size_t sc, seed, pf;  // pf == n_pf: bank job
+    std::size_t sc;
+    std::uint64_t seed;
+    bool pf;
   };
   std::vector<Job> jobs;
-  std::vector<std::size_t> pf_order(n_pf);
-  for (std::size_t i = 0; i < n_pf; ++i) pf_order[i] = i;
-  std::stable_sort(pf_order.begin(), pf_order.end(),
-                   [&](std::size_t a, std::size_t b) { return cfg.pf_particles[a] > cfg.pf_particles[b]; });
-  for (std::size_t p : pf_order)
+  auto report_seed_k = [&](std::size_t k) { return report_seed(cfg, static_cast<int>(k)); };
+  if (pf_on)
     for (std::size_t sc = 0; sc < n_sc; ++sc)
-      for (std::size_t k = 0; k < n_pf_seed; ++k) jobs.push_back({sc, k, p});
-  for (std::size_t sc = 0; sc < n_sc; ++sc)
-    for (std::size_t k = 0; k < n_seed; ++k) jobs.push_back({sc, k, n_pf});
-
-  std::vector<JobOut> out(jobs.size());
-  std::vector<std::string> errors(jobs.size());
-  std::atomic<std::size_t> next{0};
-  Progress progress("estimator comparison", static_cast<std::int64_t>(jobs.size()), cfg.quiet);
-  auto worker = [&] {
-    for (std::size_t j = next++; j < jobs.size(); j = next++) {
-      const Job& job = jobs[j];
-      try {
-        const sim::Scenario s = comparison_scenario(cfg, cfg.scenarios[job.sc], cfg.first_seed + job.seed);
-        const sim::TimeWindow w = scenario_window(cfg, cfg.scenarios[job.sc]);
-        out[j] = job.pf == n_pf ? run_bank_job(s, banks[job.sc], w)
-                                : run_pf_job(s, banks[job.sc], cfg.pf_particles[job.pf], w, cfg.pf_warm_up_s);
-      } catch (const std::exception& e) {
-        errors[j] = e.what();
-      }
-      progress.tick();
-    }
-  };
-  unsigned threads = cfg.threads ? cfg.threads : std::max(1u, std::thread::hardware_concurrency());
-  threads = static_cast<unsigned>(std::min<std::size_t>(threads, jobs.size()));
-  std::vector<std::thread> pool_threads;
-  for (unsigned t = 1; t < threads; ++t) pool_threads.emplace_back(worker);
-  worker();
-  for (auto& t : pool_threads) t.join();
-  for (const std::string& e : errors)
-    if (!e.empty()) throw std::runtime_error(e);
-
-  // Gather in a fixed order: job index -> (scenario, seed, pf).
-  auto find_job = [&](std::size_t sc, std::size_t seed, std::size_t p) -> const JobOut& {
-    for (std::size_t j = 0; j < jobs.size(); ++j)
-      if (jobs[j].sc == sc && jobs[j].seed == seed && jobs[j].pf == p) return out[j];
-    throw std::logic_error("estimator comparison: job not found");
+      for (std::size_t k = 0; k < n_pf_seed; ++k) jobs.push_back({sc, report_seed_k(k), true});
+  const std::size_t first_bank = jobs.size();
+  for (std::size_t sc = 0; sc < n_sc; ++sc) {
+    for (std::size_t k = 0; k < n_tune; ++k) jobs.push_back({sc, cfg.first_seed + k, false});
+    for (std::size_t k = 0; k < n_rep; ++k) jobs.push_back({sc, report_seed_k(k), false});
+  }
+  const std::vector<JobOut> out = run_jobs(jobs.size(), RunOptions{cfg.threads, cfg.quiet}, "estimator comparison", [&](std::size_t j) {
+    const Job& job = jobs[j];
+    const sim::Scenario s = comparison_scenario(cfg, cfg.scenarios[job.sc], job.seed);
+    const sim::TimeWindow w = scenario_window(cfg, cfg.scenarios[job.sc]);
+    return job.pf ? run_pf_job(s, banks[job.sc], cfg.pf_particles, w, cfg.pf_warm_up_s) : run_bank_job(s, banks[job.sc], w);
+  });
+  auto pf_job = [&](std::size_t sc, std::size_t k) -> const JobOut& { return out[sc * n_pf_seed + k]; };
+  auto bank_job = [&](std::size_t sc, std::size_t k, bool tuning) -> const JobOut& {
+    return out[first_bank + sc * (n_tune + n_rep) + (tuning ? k : n_tune + k)];
   };
 
   ComparisonResult res;
@@ -548,15 +572,19 @@ ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
     ScenarioSummary sum;
     sum.name = cfg.scenarios[sc];
     double q_ms = 0;
-    std::vector<const JobOut*> bank_jobs;
-    for (std::size_t k = 0; k < n_seed; ++k) {
-      bank_jobs.push_back(&find_job(sc, k, n_pf));
-      q_ms += bank_jobs.back()->quantizer.ms_y;
-      sum.quantizer_max_um = std::max(sum.quantizer_max_um, bank_jobs.back()->quantizer.max_y);
-      sum.max_speed_mps = std::max(sum.max_speed_mps, bank_jobs.back()->max_speed_mps);
-      sum.runs_ok = sum.runs_ok && bank_jobs.back()->ok;
+    std::vector<const JobOut*> tune_jobs, rep_jobs;
+    for (std::size_t k = 0; k < n_tune; ++k) tune_jobs.push_back(&bank_job(sc, k, true));
+    for (std::size_t k = 0; k < n_rep; ++k) {
+      rep_jobs.push_back(&bank_job(sc, k, false));
+      q_ms += rep_jobs.back()->quantizer.ms_y;
+      sum.quantizer_max_um = std::max(sum.quantizer_max_um, rep_jobs.back()->quantizer.max_y);
     }
-    sum.quantizer_rms_um = std::sqrt(q_ms / static_cast<double>(n_seed));
+    for (const JobOut* j : tune_jobs) sum.runs_ok = sum.runs_ok && j->ok;
+    for (const JobOut* j : rep_jobs) {
+      sum.max_speed_mps = std::max(sum.max_speed_mps, j->max_speed_mps);
+      sum.runs_ok = sum.runs_ok && j->ok;
+    }
+    sum.quantizer_rms_um = std::sqrt(q_ms / static_cast<double>(n_rep));
     sum.max_counts_per_sample = sum.max_speed_mps * 1e6 /* um per m */ * s0.loop.estimator_period_s / s0.encoder.resolution_um;
     const sim::TimeWindow win = scenario_window(cfg, sum.name);
     sum.description = {{"resolution_um", s0.encoder.resolution_um},
@@ -581,10 +609,11 @@ ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
       for (std::size_t i = 0; i < b.cand.size(); ++i)
         if (b.cand[i].estimator == name) idx.push_back(i);
       if (idx.empty()) continue;
+      // Chosen on the tuning seeds, reported on the report seeds.
       std::vector<ComparisonRow> pooled;
       for (std::size_t i : idx) {
         std::vector<const Stats*> ps;
-        for (const JobOut* j : bank_jobs) ps.push_back(&j->est[i]);
+        for (const JobOut* j : tune_jobs) ps.push_back(&j->est[i]);
         pooled.push_back(pool(ps));
       }
       // diff's position is y_q whatever the corner: choose the corner by the velocity RMS.
@@ -594,41 +623,32 @@ ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
         const double a = by_v ? pooled[k].rms_v_mps : pooled[k].rms_um, bb = by_v ? pooled[best].rms_v_mps : pooled[best].rms_um;
         if (a < bb) best = k;
       }
-      ComparisonRow row = pooled[best];
+      std::vector<const Stats*> ps;
+      for (const JobOut* j : rep_jobs) ps.push_back(&j->est[idx[best]]);
+      ComparisonRow row = pool(ps);
+      row.rms_um_tuning = pooled[best].rms_um;
       row.scenario = sum.name;
       row.estimator = name;
       row.tuning = b.cand[idx[best]].tuning;
       row.at_grid_edge = best == 0 || best + 1 == pooled.size();
       res.rows.push_back(row);
     }
-    // pf: the particle count with the smallest RMS; every count's spread in the tuning.
-    if (n_pf > 0) {
-      std::vector<ComparisonRow> pooled;
-      json by_n = json::array();
-      for (std::size_t p = 0; p < n_pf; ++p) {
-        std::vector<const Stats*> ps;
-        for (std::size_t k = 0; k < n_pf_seed; ++k) ps.push_back(&find_job(sc, k, p).est[0]);
-        pooled.push_back(pool(ps));
-        by_n.push_back({{"particles", cfg.pf_particles[p]},
-                        {"rms_um", pooled.back().rms_um},
-                        {"max_um", pooled.back().max_um},
-                        {"rms_v_mps", pooled.back().rms_v_mps},
-                        {"rms_um_over_seeds", spread_json(pooled.back().rms_seeds)}});
-      }
-      std::size_t best = 0;
-      for (std::size_t p = 1; p < n_pf; ++p)
-        if (pooled[p].rms_um < pooled[best].rms_um) best = p;
-      ComparisonRow row = pooled[best];
+    // pf: one particle count, not chosen on the data it is reported on.
+    if (pf_on) {
+      std::vector<const Stats*> ps;
+      for (std::size_t k = 0; k < n_pf_seed; ++k) ps.push_back(&pf_job(sc, k).est[0]);
+      ComparisonRow row = pool(ps);
+      row.rms_um_tuning = std::numeric_limits<double>::quiet_NaN();
       row.scenario = sum.name;
       row.estimator = "pf";
-      row.tuning = {{"particles", cfg.pf_particles[best]},
+      row.tuning = {{"particles", cfg.pf_particles},
                     {"accel_noise_psd_m2ps3", b.q_true},
                     {"soft_fraction", 0.01},
                     {"resample_fraction", 0.5},
                     {"start_s", std::max(0.0, win.begin_s - cfg.pf_warm_up_s)},
                     {"started_from", "state of a steady-state kkf with the true noise model"},
                     {"seed", "noise seed + " + std::to_string(kPfSeedOffset)},
-                    {"by_particles", by_n}};
+                    {"converged", "not shown: a particle filter at this count is an upper bound on the floor"}};
       row.at_grid_edge = false;
       res.rows.push_back(row);
     }
@@ -656,6 +676,9 @@ StepCost step_cost(const std::string& estimator, std::int64_t pf_particles) {
                                  {"rkse_balanced", 8.8, 67.5}, {"sse_current", 6.0, 49.9},
                                  {"rkse_current", 6.0, 65.8},  {"rkse_current_boundary", 6.0, 65.8},
                                  {"rkse_balanced_current", 6.0, 65.8},
+                                 // rkse_ct: BM_Step/rkse_ct/double and callgrind-steps.sh rkse_ct, 2026-12-15
+                                 // (load ~3; rkse_current 5.9 ns / 66.7 in the same runs).
+                                 {"rkse_ct", 5.6, 95.7},
                                  {"kkf", 7.8, 64.5},          {"kkf_tv", 17.7, 162.5},
                                  {"pll", 4.8, 31.5},          {"diff", 3.2, 19.0}};
   for (const C& c : kCosts)
@@ -678,12 +701,13 @@ json to_json(const ComparisonResult& r) {
     rows.push_back({{"scenario", row.scenario},
                     {"estimator", row.estimator},
                     {"rms_um", row.rms_um},
+                    {"rms_um_tuning", report::num(row.rms_um_tuning)},
                     {"max_um", row.max_um},
                     {"rms_v_mps", row.rms_v_mps},
                     {"tuning", row.tuning},
                     {"tuning_at_grid_edge", row.at_grid_edge},
                     {"seeds", row.seeds},
-                    {"rms_um_over_seeds", spread_json(row.rms_seeds)},
+                    {"rms_um_over_seeds", report::spread_json(row.rms_seeds)},
                     {"cost", cost}});
   }
   json sc = json::array();
@@ -696,29 +720,35 @@ json to_json(const ComparisonResult& r) {
                   {"simulation_ok", s.runs_ok},
                   {"setup", s.description}});
   const ComparisonConfig& c = r.config;
-  json pfn = json::array();
-  for (std::int64_t n : c.pf_particles) pfn.push_back(n);
+  const Reading rd = comparison_reading(c);
   return {{"rows", rows},
           {"scenarios", sc},
           {"window_s", {c.window.begin_s, c.window.end_s}},
+          {"tuning_seeds", c.tuning_seeds},
           {"seeds", c.seeds},
           {"pf_seeds", c.pf_seeds},
           {"first_seed", c.first_seed},
-          {"pf_particles", pfn},
+          {"first_report_seed", c.first_seed + kReportSeedOffset},
+          {"pf_particles", c.pf_particles},
+          {"encoder_alignment", c.random_alignment ? "offset uniform in [0, Delta) per seed" : "none"},
           {"estimator_initial_state", "y_q(0), v = 0"},
-          {"selection", "per estimator the grid point with the smallest RMS(e_y) pooled over seeds (diff: smallest velocity RMS)"},
-          {"reading", "estimators every 1 us, saturation resets every 50 us, a_m noise 7.3 (m/s^2)^2 per 1 us draw, "
-                      "no sensor filter, PID 100 Hz every 50 us on the true position; <name>@<k>k: estimators and a_m "
-                      "samples at k kHz, the same noise density (variance 7.3e-6 / h per sample), saturation resets "
-                      "every sample"}};
+          {"selection", "per estimator the grid point with the smallest RMS(e_y) pooled over the tuning seeds (diff: "
+                        "smallest velocity RMS); rms_um etc. on the report seeds, rms_um_tuning on the tuning seeds"},
+          {"reading", rd.name() + "; the estimators every " + report::fmt_g(rd.estimator_period_s * 1e6) +
+                          " us with saturation resets every 50 us; <name>@<k>k: estimators and a_m samples at k kHz, the "
+                          "same noise density (variance x noise period / h per sample), saturation resets every sample"}};
 }
 
 void write_comparison_markdown(const ComparisonResult& r, std::ostream& md) {
   const ComparisonConfig& c = r.config;
-  md << "\n## Estimators on the same data (issue 6)\n\n"
+  const Reading rd = comparison_reading(c);
+  md << "\n## Estimators on the same data\n\n"
      << "Every estimator on the same simulated runs, each at its own best tuning. Setup: the Section V.C stage in the "
-     << "calibrated reading (estimators stepped every 1 us, saturation resets every 50 us, a_m noise 7.3 (m/s^2)^2 per "
-     << "1 us draw, no sensor filter, PID at 100 Hz every 50 us on the true position). Unlike Table III, every estimator "
+     << "stored reading (" << rd.name() << ": estimators stepped every " << fmt_g(rd.estimator_period_s * 1e6)
+     << " us, saturation resets every " << fmt_g(kPaperResetIntervalS * 1e6) << " us, a_m noise of variance "
+     << fmt_g(c.base.accelerometer.white_variance_mps2sq()) << " (m/s^2)^2 per " << fmt_g(rd.noise_period_s * 1e6)
+     << " us draw, PID at " << fmt_g(rd.pid_bandwidth_hz) << " Hz every " << fmt_g(rd.pid_period_s * 1e6)
+     << " us on the true position). Unlike Table III, every estimator "
      << "starts at [y_q(0); 0] and the metrics are taken over the **steady-state window t in [" << c.window.begin_s << ", "
      << c.window.end_s << ") s**, after the start-up transient, so they say how good each estimator is in operation. "
      << "(The paper's Table III window, the first 0.1 s from a zero initial state, mostly measures convergence from a "
@@ -735,12 +765,16 @@ void write_comparison_markdown(const ComparisonResult& r, std::ostream& md) {
      << "started " << fmt_g(c.pf_warm_up_s * 1e3) << " ms before the window from the state of a steady-state kkf with the "
      << "true noise model (the pf costs O(N) per 1 us sample; started cold at t = 0 like the others it does worse in the "
      << "window, e.g. 0.615 instead of 0.478 um at N = 1000 on table3_r50 seed 1: with so few particles its cloud does not "
-     << "recover fully from the start-up within 0.1 s); particle counts";
-  for (std::int64_t n : c.pf_particles) md << " " << n;
-  md << ", " << c.pf_seeds << " seeds each; the row shows the best count, the spread over seeds is in brackets "
-     << "(min-max of the per-seed RMS). Tunings marked * lie on the edge of their grid. pll and diff see only the encoder, "
-     << "and the trajectory does not depend on the accelerometer noise (the PID acts on the true position), so every "
-     << "seed gives them the same data and their spread is zero.\n\n";
+     << "recover fully from the start-up within 0.1 s); " << c.pf_particles << " particles on " << c.pf_seeds
+     << " of the report seeds (one count, not chosen on these data; not shown to be converged: an upper bound on the floor). "
+     << "Tunings marked * lie on the edge of their grid.\n\n"
+     << "**Fair by construction:** each estimator's tuning is chosen on " << c.tuning_seeds << " tuning seeds (" << c.first_seed
+     << ".." << c.first_seed + static_cast<std::uint64_t>(c.tuning_seeds) - 1 << ") and every figure below is measured on "
+     << c.seeds << " other seeds (" << c.first_seed + kReportSeedOffset << ".."
+     << c.first_seed + kReportSeedOffset + static_cast<std::uint64_t>(c.seeds) - 1 << "); every seed has its own noise and its own "
+     << "encoder alignment (the encoder counts y + offset, offset uniform in the cell), so no estimator is favoured by "
+     << "reversals that the scenarios' round numbers put at cell centres. The reading: " << comparison_reading(c).name()
+     << " (docs/reproduction.md, \"The reading\").\n\n";
 
   // Summary: RMS(e_y) per scenario (rows) and estimator (columns).
   auto find_row = [&](const std::string& sc, const std::string& est) -> const ComparisonRow* {
@@ -781,6 +815,9 @@ void write_comparison_markdown(const ComparisonResult& r, std::ostream& md) {
     }
     md << " " << fmt(s.quantizer_rms_um, 3) << " |\n";
   }
+  md << "\n![RMS against speed](fig_rates.png)\n\n*RMS(e_y) / Delta against |v| h / Delta, the encoder cells moved per "
+     << "estimator sample, over every scenario above, one point per scenario, rate and "
+     << "estimator (scenarios that never move a cell per sample are drawn at 0.001; data: rates.csv).*\n";
   md << "\nCost per step (double): ";
   for (const std::string& c : cols) {
     std::int64_t pf_n = 0;
@@ -826,10 +863,7 @@ void write_comparison_markdown(const ComparisonResult& r, std::ostream& md) {
       else if (row.estimator == "diff")
         tuning = "f_c " + fmt_g(t.value("cutoff_hz", 0.0)) + " Hz";
       else if (row.estimator == "pf") {
-        tuning = "N = " + std::to_string(t.value("particles", std::int64_t{0})) + "; by N:";
-        for (const json& b : t.at("by_particles"))
-          tuning += " " + std::to_string(b.value("particles", std::int64_t{0})) + ": " + fmt(b.value("rms_um", 0.0), 3) + " (" +
-                    fmt(b.at("rms_um_over_seeds").value("min", 0.0), 3) + "-" + fmt(b.at("rms_um_over_seeds").value("max", 0.0), 3) + ")";
+        tuning = "N = " + std::to_string(t.value("particles", std::int64_t{0})) + " (not swept)";
       }
       if (row.at_grid_edge) tuning += " *";
       const std::int64_t n = row.estimator == "pf" ? t.value("particles", std::int64_t{0}) : 0;

@@ -35,19 +35,19 @@ std::uint64_t bits_of(T x) {
 // ---- coefficients from the emitted headers equal the design's bits -------------------------
 template <class CE, class S>
 void expect_same(const CE& c, const rkse::EstimatorCoeffs<S>& r) {
-  EXPECT_BITEQ(c.ky, r.ky);
-  EXPECT_BITEQ(c.b, r.b);
-  EXPECT_BITEQ(c.l1, r.l1);
-  EXPECT_BITEQ(c.l2, r.l2);
-  EXPECT_BITEQ(c.h1, r.h1);
-  EXPECT_BITEQ(c.h2, r.h2);
-  EXPECT_BITEQ(c.delta_um, r.delta_um);
-  EXPECT_BITEQ(c.step_s, r.step_s);
-  for (int i = 0; i < 2; ++i) {
-    for (int j = 0; j < 2; ++j) EXPECT_BITEQ(c.phi[i][j], r.phi[i][j]);
-    EXPECT_BITEQ(c.gamma_u[i], r.gamma_u[i]);
-  }
-  EXPECT_BITEQ(c.reset_interval_s, r.reset_interval_s);
+  // Every field of the one field list (rkse/estimator_fields.h), by name in both structs.
+#define RKSE_T_SCALAR(f, def, doc) EXPECT_BITEQ(c.f, r.f);
+#define RKSE_T_VECTOR(f, n, doc) \
+  for (int i = 0; i < n; ++i) EXPECT_BITEQ(c.f[i], r.f[i]);
+#define RKSE_T_MATRIX(f, n, doc) \
+  for (int i = 0; i < n; ++i)    \
+    for (int j = 0; j < n; ++j) EXPECT_BITEQ(c.f[i][j], r.f[i][j]);
+#define RKSE_T_CHOICE(f, type, def, doc) EXPECT_EQ(static_cast<unsigned>(c.f), static_cast<unsigned>(r.f));
+  RKSE_ESTIMATOR_COEFF_FIELDS(RKSE_T_SCALAR, RKSE_T_VECTOR, RKSE_T_MATRIX, RKSE_T_CHOICE)
+#undef RKSE_T_SCALAR
+#undef RKSE_T_VECTOR
+#undef RKSE_T_MATRIX
+#undef RKSE_T_CHOICE
 }
 template <class CS, class S>
 void expect_same(const CS& c, const rkse::ServoCoeffs<S>& r) {
@@ -79,6 +79,7 @@ void expect_same(const CS& c, const rkse::ServoCoeffs<S>& r) {
   EXPECT_BITEQ(c.imp.step_s, r.imp.step_s);
   EXPECT_BITEQ(c.step_s, r.step_s);
   EXPECT_EQ(c.estimator_ratio, r.estimator_ratio);
+  EXPECT_BITEQ(c.encoder_offset_um, r.encoder_offset_um);
 }
 
 const design::ServoDesign& da() {
@@ -98,6 +99,54 @@ TEST(EmittedHeader, DoubleAndFloatRoundTripToTheDesignsBits) {
   expect_same(*ctest_coeffs_a_f(), design::to_float(da().coeffs));
   expect_same(*ctest_coeffs_b_f(), design::to_float(db().coeffs));
   EXPECT_EQ(ctest_coeffs_a_d()->estimator_ratio, 4);  // the multi-rate path is exercised below
+}
+
+TEST(EmittedHeader, StageFileGivesTheCoefficientsOfItsServoSpec) {
+  // rkse design --emit-c --stage on tests/capi/stage_{a,b}.toml (no paper value in either)
+  // against design_servo of the same ServoSpecs written out in spec.hpp.
+  const design::ServoDesign a = design::design_servo(rkse::capi_test::stage_a_spec());
+  const design::ServoDesign b = design::design_servo(rkse::capi_test::stage_b_spec());
+  expect_same(*ctest_coeffs_stage_a_d(), a.coeffs);
+  expect_same(*ctest_coeffs_stage_a_f(), design::to_float(a.coeffs));
+  expect_same(*ctest_coeffs_stage_b_d(), b.coeffs);
+  expect_same(*ctest_coeffs_stage_b_f(), design::to_float(b.coeffs));
+  // The settings reached the coefficients (not the paper's): a few read back directly.
+  EXPECT_EQ(ctest_coeffs_stage_a_d()->estimator_ratio, 3);
+  EXPECT_EQ(ctest_coeffs_stage_a_d()->accel_dob.mass_kg, 0.85);
+  EXPECT_EQ(ctest_coeffs_stage_a_d()->estimator.delta_um, 0.5);
+  EXPECT_EQ(ctest_coeffs_stage_a_d()->encoder_offset_um, -2.25);
+  EXPECT_EQ(ctest_coeffs_stage_a_d()->imp.u_limit_v, 7.5);
+  EXPECT_EQ(ctest_coeffs_stage_a_d()->estimator.form, RKSE_FORM_PAPER);
+  EXPECT_EQ(ctest_coeffs_stage_b_d()->dob, RKSE_DOB_POSITION);
+  EXPECT_EQ(ctest_coeffs_stage_b_d()->position_dob.delta_um, 2.0);
+  // The documented example (scenarios/stage_example.toml, docs/target.md) compiles as C and is
+  // the stage it describes.
+  EXPECT_EQ(ctest_coeffs_stage_example_d()->step_s, 1e-4);
+  EXPECT_EQ(ctest_coeffs_stage_example_d()->estimator_ratio, 2);
+  EXPECT_EQ(ctest_coeffs_stage_example_d()->estimator.delta_um, 1.0);
+  EXPECT_EQ(ctest_coeffs_stage_example_f()->accel_dob.kf_n_per_v, 20.0f);
+}
+
+TEST(EmittedHeader, StageFileWithTheGuardOfItsEstimator) {
+  // --stage with --guard: the guard designed for the stage's estimator (Delta 0.5 um, h = T_s/3),
+  // against design_guard of the written-out specs, double and float, field by field.
+  const design::ServoDesign a = design::design_servo(rkse::capi_test::stage_a_spec());
+  const rkse::GuardConfig<double> d = design::design_guard(rkse::capi_test::stage_a_guard_spec(), a.coeffs.estimator).config;
+  const rkse::GuardConfig<float> f = design::to_float(d);
+  const rkse_d_guard_config& ed = *ctest_guard_stage_a_d();
+  const rkse_f_guard_config& ef = *ctest_guard_stage_a_f();
+#define RKSE_EXPECT_FIELD(name, def, doc) \
+  EXPECT_BITEQ(ed.name, d.name) << #name; \
+  EXPECT_BITEQ(ef.name, f.name) << #name;
+#define RKSE_EXPECT_INTEGER(name, def, doc) \
+  EXPECT_EQ(ed.name, d.name) << #name;      \
+  EXPECT_EQ(ef.name, f.name) << #name;
+  RKSE_GUARD_CONFIG_FIELDS(RKSE_EXPECT_FIELD, RKSE_EXPECT_INTEGER)
+#undef RKSE_EXPECT_FIELD
+#undef RKSE_EXPECT_INTEGER
+  EXPECT_EQ(ed.encoder_check, 1);
+  EXPECT_GT(ed.tracker_alpha, 0.0);  // the tracker's default, as rkse replay's
+  EXPECT_EQ(ed.edge_allowance_um, 0.125);  // Delta/4 of the stage's 0.5 um encoder
 }
 
 TEST(EmittedHeader, RejectsBadNamesAndKeepsIntegersAsFloatingLiterals) {

@@ -135,6 +135,7 @@ struct ServoSpec {
   PlantNominal plant{};
   double step_s = 2e-4;      // T_s; overrides the parts' step_s
   int estimator_ratio = 1;   // N: estimator period T = step_s / N
+  double encoder_offset_um = 0;  // the encoder counts y + this; y_r in the frame of y (ServoCoeffs)
   double u_limit_v = 10;     // overrides imp.u_limit_v
   KinematicSpec estimator{}; // bandwidth, zeta, resolution, reset interval; b and step_s are set here
   AccelDobSpec accel_dob{};
@@ -153,7 +154,8 @@ struct ServoDesign {
 
 /// Exp A: acceleration DOB, RKSE with b = 1 (ResetMode::reset). Exp B: position DOB, SSE with
 /// b = k_f/M and u_c as input (ResetMode::none). Throws DesignError naming the offending value
-/// (estimator_ratio >= 1; parts as above).
+/// (estimator_ratio >= 1; parts as above) by its ServoSpec field: "step_s", "u_limit_v",
+/// "plant.mass_kg", "estimator.bandwidth_hz", "imp.poles", "accel_dob.bandwidth_hz" ...
 ServoDesign design_servo(const ServoSpec& spec);
 
 AccelDobCoeffs<float> to_float(const AccelDobCoeffs<double>& c);

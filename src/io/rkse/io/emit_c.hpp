@@ -87,14 +87,15 @@ inline const char* choice_symbol(TransitionRule t) {
   return t == TransitionRule::if_outside ? "RKSE_TRANSITION_IF_OUTSIDE" : "RKSE_TRANSITION_BOUNDARY";
 }
 
-inline bool is_identifier(const std::string& s) {
+}  // namespace detail_emit
+
+/// Whether `s` is a C identifier (letters, digits, '_', not starting with a digit).
+inline bool is_c_identifier(const std::string& s) {
   if (s.empty() || (s[0] >= '0' && s[0] <= '9')) return false;
   for (char c : s)
     if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_')) return false;
   return true;
 }
-
-}  // namespace detail_emit
 
 /// Writes a C header defining `static const rkse_f_servo_coeffs <name>_servo` (use_float) or
 /// `rkse_d_servo_coeffs` with the design's coefficients (the estimator's Phi, Gamma, H, L inside
@@ -107,7 +108,7 @@ inline bool is_identifier(const std::string& s) {
 inline void emit_c_header(const design::ServoDesign& d, bool use_float, std::ostream& out,
                           const std::string& name = "rkse_design", const std::string& provenance = "",
                           const GuardConfig<double>* guard = nullptr) {
-  if (!detail_emit::is_identifier(name)) throw std::invalid_argument("emit_c_header: name '" + name + "' is not a C identifier");
+  if (!is_c_identifier(name)) throw std::invalid_argument("emit_c_header: name '" + name + "' is not a C identifier");
   if (provenance.find("*/") != std::string::npos) throw std::invalid_argument("emit_c_header: provenance contains '*/'");
   std::string upper = name;
   for (char& c : upper)
@@ -181,6 +182,7 @@ inline void emit_c_header(const design::ServoDesign& d, bool use_float, std::ost
   w.close();
   w.scalar("step_s", c.step_s);
   w.integer("estimator_ratio", c.estimator_ratio);
+  w.scalar("encoder_offset_um", c.encoder_offset_um);
   out << "};\n";
   if (guard != nullptr) {
     out << "\n/* The sensor guard of .estimator (rkse::design::design_guard; docs/estimators.md \"Sensor faults\"). */\n"

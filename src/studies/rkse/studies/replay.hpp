@@ -1,6 +1,7 @@
 // Run any estimator of the project over a log of samples (rkse replay; docs/estimators.md
 // "Replay"). Streams: constant memory for any log size (a bounded read-ahead at the start infers
-// the sample period and the initial velocity).
+// the sample period and the initial velocity). One replay for every source and destination: a
+// CSV log to CSV (the command line) or arrays to arrays (the Python module's rkse.replay).
 #pragma once
 #include <cstdint>
 #include <istream>
@@ -9,6 +10,8 @@
 #include <ostream>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <variant>
 #include <vector>
 
 #include "rkse/design/baselines.hpp"
@@ -36,11 +39,6 @@ inline constexpr std::size_t kNoiseRows = 2000;
 inline constexpr double kConvergenceWindowS = 0.1;
 inline constexpr std::uint64_t kConvergenceMinRows = 16;
 
-/// RKSE reset directions by name (the flag --reset-direction): paper (eq. 17-18), balanced, position.
-inline constexpr const char* kResetDirectionNames[] = {"paper", "balanced", "position"};
-const char* reset_direction_name(design::ResetDirection d);
-std::optional<design::ResetDirection> parse_reset_direction(std::string_view name);
-
 struct ReplayOptions {
   std::string estimator = "rkse";   // sse | rkse | kkf | pll | diff | pf
   design::KinematicSpec spec;       // sse/rkse; resolution_um and ky for every estimator
@@ -67,17 +65,26 @@ struct ReplayOptions {
     std::optional<double> tracker_hz;  // default: 250 Hz, at most 0.25 / h
   };
   std::optional<Guard> guard;
+  // Messages name the options as flags (--step-s) or, for the Python module, as keywords (step_s).
+  bool keyword_names = false;
 };
 
 /// The default encoder-only tracker of `rkse replay --guard`: 250 Hz, at most a quarter of the rate.
 double default_tracker_hz(double step_s);
 
+/// The longest dropout run --guard-dropout-samples (guard_dropout_samples) takes.
+inline constexpr int kMaxDropoutSamples = 1000000;
+
 /// rkse::design::design_guard with its errors under the names of the --guard-* flags
-/// ("guard_tracker_hz" for tracker_hz, ...).
-design::GuardDesign design_guard_flags(const design::GuardSpec& spec, double delta_um, double step_s, double ky);
+/// ("guard_tracker_hz" for tracker_hz, "guard_glitch_um" for edge_allowance_um,
+/// "guard_dropout_samples" for accel_stuck_samples), or of the flags with another prefix
+/// (rkse.SensorGuard's keywords: "" gives "glitch_um").
+design::GuardDesign design_guard_flags(const design::GuardSpec& spec, double delta_um, double step_s, double ky,
+                                       const std::string& prefix = "guard_");
 template <class Coeffs>
-design::GuardDesign design_guard_flags(const design::GuardSpec& spec, const Coeffs& c) {
-  return design_guard_flags(spec, static_cast<double>(c.delta_um), static_cast<double>(c.step_s), static_cast<double>(c.ky));
+design::GuardDesign design_guard_flags(const design::GuardSpec& spec, const Coeffs& c, const std::string& prefix = "guard_") {
+  return design_guard_flags(spec, static_cast<double>(c.delta_um), static_cast<double>(c.step_s), static_cast<double>(c.ky),
+                            prefix);
 }
 
 /// The accelerometer's white-noise std from the second differences of a_m (robust: 1.4826
@@ -123,6 +130,19 @@ struct ReplaySummary {
 ReplaySummary replay(const ReplayOptions& options, std::istream& in, const std::string& in_name, std::ostream& out,
                      std::ostream* trace = nullptr);
 
+/// Where the estimates go: one row per sample, in order, after start().
+class EstimateSink {
+ public:
+  virtual ~EstimateSink() = default;
+  /// Once, before the first row: the summary so far (has_truth, has_v_truth, units).
+  virtual void start(const ReplaySummary&) {}
+  virtual void row(const io::Sample& sample, double y_hat_um, double v_hat_mps, Status status) = 0;
+};
+
+/// The replay over any source of samples. `source` must check its samples against
+/// options.spec.resolution_um (the CSV overload makes its reader so).
+ReplaySummary replay(const ReplayOptions& options, io::SampleSource& source, EstimateSink& sink);
+
 /// A log read whole into memory (rkse tune): its rows, and in `start` what the replay finds at its
 /// start (period, units, truth columns, initial state; rows, bad_rows); spec has the period.
 /// The same reading and checks as replay(); throws as replay() does.
@@ -143,6 +163,21 @@ const std::vector<std::string>& replay_setting_names();
 bool replay_setting_used(std::string_view name, std::string_view estimator);
 /// The estimators that use setting `name`, for messages: "sse, rkse".
 std::string replay_setting_users(std::string_view name);
+
+/// A value of a replay option given by name (the Python module's keyword arguments).
+using OptionValue = std::variant<bool, std::int64_t, std::uint64_t, double, std::string>;
+
+/// Sets options by name: every replay_setting_names() entry, and step_s, guard (a bool) and the
+/// guard's settings guard_glitch_um, guard_accel_noise_mps2, guard_adc_step_mps2,
+/// guard_accel_bias_mps2, guard_accel_range_mps2, guard_dropout_samples, guard_tracker_hz,
+/// guard_bias_tau_s (the --guard-* flags' names with '_', the same meanings), checked as the
+/// flags are: a number finite (> 0, >= 0 as the flag's check), a choice one of its names,
+/// particles in [1, 10^7], a dropout run 0 or in [2, 10^6]. A setting that options.estimator
+/// (set first) does not use, or a guard_* setting without guard = true, is refused as by the
+/// command line. Throws io::InputError "name: ..." naming the keyword.
+void set_replay_options(ReplayOptions& options, const std::vector<std::pair<std::string, OptionValue>>& values);
+/// The names set_replay_options accepts.
+std::vector<std::string> replay_option_names();
 
 /// The summary file of `rkse replay --summary` (docs/estimators.md "Replay": the schema).
 nlohmann::json summary_json(const ReplaySummary& summary, const ReplayOptions& options);
