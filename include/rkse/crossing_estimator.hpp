@@ -19,9 +19,15 @@
 //             by P_yw / P_yy times the same amount (the estimate-projection of constrained
 //             Kalman filtering); P is kept.
 //
-// Bounded covariance: between crossings P grows (the accelerometer's noise integrated); P_ww is
-// capped at p_ww_max and P_yy at p_yy_max (P_yw scaled to keep the correlation), so a stage at
-// rest for hours neither overflows nor loses the filter. Anchoring as kinematic_estimator.hpp.
+//   in cell (P_yy above p_yy_max = Delta^2 / 12, the largest variance a density inside the cell can
+//             have) the cell is applied as a measurement of its centre, with the R that brings
+//             P_yy back to Delta^2 / 12: a stage resting in a cell is estimated near the cell's
+//             middle instead of where its integrated accelerometer noise pushes it.
+//
+// Bounded covariance: between crossings P grows (the accelerometer's noise integrated); P_yy is
+// held at Delta^2 / 12 by the cell, P_ww capped at p_ww_max (P_yw scaled to keep the
+// correlation), so a stage at rest for hours neither overflows nor loses the filter. Anchoring as
+// kinematic_estimator.hpp.
 #pragma once
 #include <cmath>
 #include <cstdint>
@@ -105,7 +111,7 @@ inline bool crossing_coeffs_valid(const CrossingCoeffs<S>& c) noexcept {
   ok = ok && (c.input_hold == CrossingInput::zoh || c.input_hold == CrossingInput::foh);
   ok = ok && c.ky > 0 && c.delta_um > 0 && c.step_s > 0 && c.q_w >= 0 && c.r_min_um2 > 0 && c.p_yy_max > 0 &&
        c.p_ww_max > 0 && (c.noise_held == 0 || c.noise_held == 1);
-  return ok && psd3(c.q) && psd3(c.p0);
+  return ok && c.edge_std_s >= 0 && psd3(c.q) && psd3(c.p0);
 }
 
 }  // namespace detail
@@ -151,14 +157,24 @@ class CrossingEstimator {
   }
 
   /// One sample at the nominal period.
-  Status step(Count count, S a_m) noexcept { return advance(count, a_m, nominal_, Status::ok); }
+  Status step(Count count, S a_m) noexcept { return advance(count, a_m, nominal_, kNoEdge, Status::ok); }
 
   /// One sample after an arbitrary period h (s): input columns and Q recomputed in closed form.
-  Status step(Count count, S a_m, S h_s) noexcept {
+  Status step(Count count, S a_m, S h_s) noexcept { return step_edge(count, a_m, kNoEdge, h_s); }
+
+  /// One sample with the time of the latest count change, edge_age_s = t_k - t_edge (clamped to
+  /// [0, h]; non-finite or negative: no edge time). A count change is then the measurement
+  /// y(t_edge) = b: y_k - tau w_k + k_y a tau^2 / 2 = b, H = [1, -tau], with the variance
+  /// (w edge_std)^2 + r_min of the capture's timing error, instead of the crossing's uniform
+  /// uncertainty over the period.
+  Status step_edge(Count count, S a_m, S edge_age_s) noexcept {
+    return advance(count, a_m, nominal_, edge_age_s, Status::ok);
+  }
+  Status step_edge(Count count, S a_m, S edge_age_s, S h_s) noexcept {
     if (!(std::isfinite(h_s) && h_s > 0)) return Status::step_rejected;
-    if (detail::is_nominal_period(h_s, c_.step_s)) return step(count, a_m);
+    if (detail::is_nominal_period(h_s, c_.step_s)) return advance(count, a_m, nominal_, edge_age_s, Status::ok);
     const Period p = detail::crossing_period(h_s, c_.ky, c_.q_w, c_.noise_held > S(0.5), c_.input_hold);
-    return advance(count, a_m, p, Status::rediscretized);
+    return advance(count, a_m, p, edge_age_s, Status::rediscretized);
   }
 
   /// Moves the anchor count by dc, the rest of the state untouched (see KinematicEstimator).
@@ -175,8 +191,9 @@ class CrossingEstimator {
 
  private:
   using Period = detail::CrossingPeriod<S>;
+  static constexpr S kNoEdge = S(-1);
 
-  Status advance(Count count, S a_m, const Period& p, Status st) noexcept {
+  Status advance(Count count, S a_m, const Period& p, S edge_age_s, Status st) noexcept {
     if (!valid_) return Status::invalid_config;
     if (!initialized_) return init(count, a_m) | Status::not_initialized;
     S a_new = a_held_;  // a non-finite a_m(k): a_m(k-1) continues
@@ -195,28 +212,45 @@ class CrossingEstimator {
       p_[1] *= std::sqrt(c_.p_ww_max / p_[2]);
       p_[2] = c_.p_ww_max;
     }
-    if (p_[0] > c_.p_yy_max) {
-      p_[1] *= std::sqrt(c_.p_yy_max / p_[0]);
-      p_[0] = c_.p_yy_max;
-    }
     if (count != count_) {
       const S jump = detail::count_delta<S>(count, count_);
       y_ -= jump * c_.delta_um;
       count_ = count;
-      // The crossing as a measurement of y: the stage is 0 .. m past the boundary crossed last.
       const bool up = jump > 0;
-      const S m = std::fmin(std::fabs(w_) * h, c_.delta_um);
-      const S z = up ? m / 2 - half_ : half_ - m / 2;
-      const S r = m * m / 12 + c_.r_min_um2;
-      const S s = p_[0] + r;  // > 0: r_min > 0, P_yy >= 0
-      const S k0 = p_[0] / s, k1 = p_[1] / s;
-      const S nu = z - y_;
-      y_ += k0 * nu;
-      w_ += k1 * nu;
-      // P = (I - K H) P in the form without cancellation: P_yy R / S, P_yw R / S.
-      p_[2] -= k1 * p_[1];
-      p_[0] *= r / s;
-      p_[1] *= r / s;
+      const S b = up ? -half_ : half_;
+      if (edge_age_s >= 0 && edge_age_s <= S(1e30)) {  // false for NaN and kNoEdge
+        // y(t_edge) = b, propagated: H = [1, -tau], z = b - k_y a tau^2 / 2.
+        const S tau = edge_age_s < h ? edge_age_s : h;
+        const S z = b - S(0.5) * c_.ky * a_new * tau * tau;
+        const S ew = w_ * c_.edge_std_s;
+        const S r = ew * ew + c_.r_min_um2;
+        const S ph0 = p_[0] - tau * p_[1], ph1 = p_[1] - tau * p_[2];  // P H^T
+        const S s = ph0 - tau * ph1 + r;  // H P H^T + R > 0
+        const S k0 = ph0 / s, k1 = ph1 / s;
+        const S nu = z - (y_ - tau * w_);
+        y_ += k0 * nu;
+        w_ += k1 * nu;
+        p_[0] -= k0 * ph0;  // P = P - K H P (H P = (P H^T)^T)
+        p_[1] -= k0 * ph1;
+        p_[2] -= k1 * ph1;
+        if (!(p_[0] >= 0)) p_[0] = 0;  // rounding: keep P positive semidefinite
+        if (!(p_[2] >= 0)) p_[2] = 0;
+        if (p_[1] * p_[1] > p_[0] * p_[2]) p_[1] = p_[1] > 0 ? std::sqrt(p_[0] * p_[2]) : -std::sqrt(p_[0] * p_[2]);
+      } else {
+        // The crossing as a measurement of y: the stage is 0 .. m past the boundary crossed last.
+        const S m = std::fmin(std::fabs(w_) * h, c_.delta_um);
+        const S z = up ? b + m / 2 : b - m / 2;
+        const S r = m * m / 12 + c_.r_min_um2;
+        const S s = p_[0] + r;  // > 0: r_min > 0, P_yy >= 0
+        const S k0 = p_[0] / s, k1 = p_[1] / s;
+        const S nu = z - y_;
+        y_ += k0 * nu;
+        w_ += k1 * nu;
+        // P = (I - K H) P in the form without cancellation: P_yy R / S, P_yw R / S.
+        p_[2] -= k1 * p_[1];
+        p_[0] *= r / s;
+        p_[1] *= r / s;
+      }
       st |= Status::transition_reset;
       if (std::fabs(jump) > S(1.5)) st |= Status::multi_level_jump;
     }
@@ -227,6 +261,20 @@ class CrossingEstimator {
       w_ += g * (bound - y_);
       y_ = bound;
       st |= Status::saturation_reset;
+    }
+    if (p_[0] > c_.p_yy_max) {
+      // The cell as a measurement: a density inside the cell has a variance of at most
+      // Delta^2 / 12 (p_yy_max); past it, the centre y = 0 is applied as a measurement with the R
+      // that brings P_yy back to p_yy_max, R = P_yy p_yy_max / (P_yy - p_yy_max).
+      const S r = p_[0] * c_.p_yy_max / (p_[0] - c_.p_yy_max);
+      const S s = p_[0] + r;
+      const S k1 = p_[1] / s;
+      const S nu = -y_;
+      y_ += (p_[0] / s) * nu;
+      w_ += k1 * nu;
+      p_[2] -= k1 * p_[1];
+      p_[1] *= r / s;
+      p_[0] = c_.p_yy_max;
     }
     bool finite = std::isfinite(y_) && std::isfinite(w_);
     for (int i = 0; i < 3; ++i) finite = finite && std::isfinite(p_[i]);

@@ -52,9 +52,10 @@
   VECTOR(gamma_prev, 2, "input column of k_y a_m(k-1) over the nominal h, [y; w]")                 \
   VECTOR(gamma_new, 2, "input column of k_y a_m(k) over the nominal h (0 for the ZOH input)")       \
   VECTOR(p0, 3, "covariance at init: [P_yy, P_yw, P_ww]")                                           \
-  SCALAR(p_yy_max, 1e12, "cap on P_yy, um^2 (P_yw scaled with it, the correlation kept)")            \
+  SCALAR(p_yy_max, 100.0 / 12, "largest P_yy, um^2 (Delta^2/12): beyond it the cell is a measurement")\
   SCALAR(p_ww_max, 1e16, "cap on P_ww, um^2/s^2 (no less certain of the speed than the prior)")      \
   SCALAR(r_min_um2, 1e-4, "variance floor of a crossing measurement (boundary placement), um^2")     \
+  SCALAR(edge_std_s, 0, "std of an edge timestamp's error (capture clock period / sqrt(12)), s")     \
   CHOICE(input_hold, CrossingInput, foh, "RKSE_INPUT_HOLD_ZOH or RKSE_INPUT_HOLD_FOH")
 
 #endif /* RKSE_ESTIMATOR_FIELDS_H */

@@ -188,14 +188,25 @@ class KinematicEstimator {
   }
 
   /// One sample at the nominal period.
-  Status step(Count count, S u) noexcept { return advance(count, u, c_.step_s, nominal_, Status::ok); }
+  Status step(Count count, S u) noexcept { return advance(count, u, c_.step_s, nominal_, kNoEdge, Status::ok); }
 
   /// One sample after an arbitrary period h (s); Phi, Gamma (and K) are recomputed when h differs.
-  Status step(Count count, S u, S h_s) noexcept {
+  Status step(Count count, S u, S h_s) noexcept { return step_edge(count, u, kNoEdge, h_s); }
+
+  /// One sample with the time of the latest count change (rkse_edge, docs/estimators.md "Edge
+  /// timestamps"): edge_age_s = t_k - t_edge, the capture unit's time of the edge before this
+  /// sample. When the count changed in this sample, the transition reset (26) puts y_hat on the
+  /// boundary propagated from the edge to t_k, b + k_y (v_hat tau - a tau^2 / 2) with
+  /// tau = edge_age_s (clamped to [0, h]) and a = b u(k-1), instead of on the boundary itself;
+  /// whatever the transition rule. A non-finite or negative age is no edge time (the plain step).
+  Status step_edge(Count count, S u, S edge_age_s) noexcept {
+    return advance(count, u, c_.step_s, nominal_, edge_age_s, Status::ok);
+  }
+  Status step_edge(Count count, S u, S edge_age_s, S h_s) noexcept {
     if (!(std::isfinite(h_s) && h_s > 0)) return Status::step_rejected;
-    if (detail::is_nominal_period(h_s, c_.step_s)) return step(count, u);
+    if (detail::is_nominal_period(h_s, c_.step_s)) return advance(count, u, c_.step_s, nominal_, edge_age_s, Status::ok);
     const Transition t = detail::transition_over(c_, h_s);
-    return advance(count, u, h_s, t, Status::rediscretized);
+    return advance(count, u, h_s, t, edge_age_s, Status::rediscretized);
   }
 
   /// Replace the held input u(k) of the current sample (for an input known only after the step,
@@ -233,7 +244,9 @@ class KinematicEstimator {
  private:
   using Transition = detail::KinematicTransition<S>;
 
-  Status advance(Count count, S u, S h, const Transition& t, Status st) noexcept {
+  static constexpr S kNoEdge = S(-1);
+
+  Status advance(Count count, S u, S h, const Transition& t, S edge_age_s, Status st) noexcept {
     if (!valid_) return Status::invalid_config;
     if (!initialized_) return init(count, u) | Status::not_initialized;
     // Propagation over [t_{k-1}, t_k] with u(k-1) held and y_q relative to the previous count
@@ -242,6 +255,7 @@ class KinematicEstimator {
     const S v = t.phi[1][0] * y_ + t.phi[1][1] * v_ + t.gamma[1] * u_held_;
     y_ = y;
     v_ = v;
+    const S u_prev = u_held_;
     if (std::isfinite(u)) u_held_ = u;
     else st |= Status::input_rejected;
     const Count prev = count_;
@@ -262,9 +276,14 @@ class KinematicEstimator {
         // +Delta/2 going down. y_hat is set to the boundary exactly (h1 = 1), v moves along H.
         // TransitionRule::if_outside moves only an estimate still on the old side of it.
         const bool up = count > prev;
-        const S boundary = up ? -half_ : half_;
+        S boundary = up ? -half_ : half_;
+        const bool edge = edge_age_s >= 0 && edge_age_s <= S(1e30);  // false for NaN and kNoEdge
+        if (edge) {
+          const S tau = edge_age_s < h ? edge_age_s : h;
+          boundary += c_.ky * tau * (v_ - S(0.5) * c_.b * u_prev * tau);
+        }
         const S r = y_ - boundary;
-        if (to_boundary_ || (up ? r < 0 : r > 0)) {
+        if (edge || to_boundary_ || (up ? r < 0 : r > 0)) {
           v_ -= c_.h2 * r;
           y_ = boundary;
           st |= Status::transition_reset;

@@ -10,7 +10,7 @@ CrossingDesign design_crossing(const CrossingSpec& spec) {
   require_positive("step_s", spec.step_s);
   require_positive("ky", spec.ky);
   require_positive("initial_v_std_mps", spec.initial_v_std_mps);
-  require_positive("max_y_std_cells", spec.max_y_std_cells);
+  require_nonnegative("edge_resolution_s", spec.edge_resolution_s);
   if (!std::isfinite(spec.initial_y_std_um)) throw DesignError("initial_y_std_um", "must be finite");
   if (!std::isfinite(spec.boundary_std_um)) throw DesignError("boundary_std_um", "must be finite");
   if (spec.boundary_std_um == 0) throw DesignError("boundary_std_um", "must be > 0 (or < 0 for the default)");
@@ -66,10 +66,10 @@ CrossingDesign design_crossing(const CrossingSpec& spec) {
   c.p0[1] = 0;
   c.p0[2] = w_std * w_std;
   c.p_ww_max = w_std * w_std;
-  const double y_max = spec.max_y_std_cells * spec.resolution_um;
-  c.p_yy_max = y_max * y_max;
+  c.p_yy_max = spec.resolution_um * spec.resolution_um / 12;
   const double b_std = spec.boundary_std_um < 0 ? 1e-3 * spec.resolution_um : spec.boundary_std_um;
   c.r_min_um2 = b_std * b_std;
+  c.edge_std_s = spec.edge_resolution_s / std::sqrt(12.0);
   return d;
 }
 

@@ -92,6 +92,8 @@ void validate(const Scenario& s) {
 
   positive("encoder.resolution_um", s.encoder.resolution_um);
   finite("encoder.offset_um", s.encoder.offset_um);
+  non_negative("encoder.edge_resolution_s", s.encoder.edge_resolution_s);
+  non_negative("encoder.edge_latency_s", s.encoder.edge_latency_s);
 
   const auto& l = s.loop;
   positive("loop.step_s", l.step_s);

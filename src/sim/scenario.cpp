@@ -61,6 +61,13 @@ std::vector<Field> fields(Scenario& s) {
   v.push_back(real("disturbance", "bandwidth_hz", &d.bandwidth_hz, C::positive));
   v.push_back(real("encoder", "resolution_um", &s.encoder.resolution_um, C::positive));
   v.push_back(real("encoder", "offset_um", &s.encoder.offset_um, C::finite));
+  {
+    Field e{"encoder", "edge_capture", Kind::boolean};
+    e.b = &s.encoder.edge_capture;
+    v.push_back(e);
+  }
+  v.push_back(real("encoder", "edge_resolution_s", &s.encoder.edge_resolution_s, C::non_negative));
+  v.push_back(real("encoder", "edge_latency_s", &s.encoder.edge_latency_s, C::non_negative));
   auto& a = s.accelerometer;
   v.push_back(real("accelerometer", "noise_variance_mps2sq", &a.noise_variance_mps2sq, C::non_negative));
   v.push_back(real("accelerometer", "noise_psd_mps2sq_per_hz", &a.noise_psd_mps2sq_per_hz, C::non_negative));

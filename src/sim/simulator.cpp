@@ -1,6 +1,7 @@
 #include "rkse/sim/simulator.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace rkse::sim {
 
@@ -44,6 +45,18 @@ RunResult Simulator::run(const EstimatorCallback& on_estimator, const Controller
     return total_steps_;
   };
   std::int64_t next_est = schedule();
+  // Edge capture: a second encoder follows the position every plant step; at a count change the
+  // crossing instant of the last boundary crossed is interpolated within the step (the position
+  // is linear over 1 us to well below a nanometre), rounded up to the capture clock, delayed.
+  const bool edges = s_.encoder.edge_capture;
+  const double off = s_.encoder.offset_um, delta = s_.encoder.resolution_um;
+  const double cap_res = s_.encoder.edge_resolution_s, cap_lat = s_.encoder.edge_latency_s;
+  Encoder edge_encoder(s_.encoder);
+  double y_prev = plant.y_um() + off;
+  Count edge_count = edge_encoder.count(y_prev);
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  double edge_new = kNaN, edge_old = kNaN;  // the latest capture and the one before it
+  auto edge_at = [&](double t_s) { return edge_new <= t_s ? edge_new : edge_old; };
   std::int64_t k = 0;
   while (k < total_steps_) {
     const bool est = k == next_est, ctl = k == next_ctl;
@@ -67,6 +80,7 @@ RunResult Simulator::run(const EstimatorCallback& on_estimator, const Controller
       smp.stuck = plant.stuck();
       smp.estimator_tick = est;
       smp.controller_tick = ctl;
+      if (edges) smp.t_edge_s = edge_at(smp.t_s);
       if (est) {
         smp.h_s = last_est < 0 ? static_cast<double>(n_est_) * h : static_cast<double>(k - last_est) * h;
         if (accel.saturated()) ++res.accel_saturated_samples;
@@ -100,6 +114,19 @@ RunResult Simulator::run(const EstimatorCallback& on_estimator, const Controller
       d = dist.next(static_cast<double>(k) * h);
       plant.step(f_amp - d, h);
       accel.step(plant.mean_a_mps2());
+      if (edges) {
+        const double y1 = plant.y_um() + off;
+        const Count c1 = edge_encoder.count(y1);
+        if (c1 != edge_count) {
+          const double b = (static_cast<double>(c1) + (y1 > y_prev ? -0.5 : 0.5)) * delta;
+          const double f = y1 != y_prev ? std::fmin(1.0, std::fmax(0.0, (b - y_prev) / (y1 - y_prev))) : 1.0;
+          const double t = (static_cast<double>(k) + f) * h;
+          edge_old = edge_at(static_cast<double>(k + 1) * h);
+          edge_new = (cap_res > 0 ? std::ceil(t / cap_res) * cap_res : t) + cap_lat;
+          edge_count = c1;
+        }
+        y_prev = y1;
+      }
       const double y = plant.y_m();
       if (!(y >= y_lo && y <= y_hi)) {  // leaving the travel is an error, never a clamp
         res.travel_limit_exceeded = true;

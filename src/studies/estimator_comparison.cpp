@@ -38,6 +38,7 @@ namespace {
 
 constexpr std::uint64_t kPfSeedOffset = 0x5eed0000;  // pf generator seed = noise seed + this
 constexpr std::uint64_t kReportSeedOffset = 1000;     // report seeds: first_seed + this + k
+constexpr double kEdgeResolutionS = 1e-6;             // the edge capture's clock period
 
 // The calibrated reading of docs/reproduction.md ("The reading"), with the estimators started at
 // [y_q(0); 0] and the metrics over the steady-state window.
@@ -66,7 +67,7 @@ bool parse_r(const std::string& name, const std::string& prefix, double& r_um) {
 const std::vector<std::string>& estimator_order() {
   static const std::vector<std::string> names{"sse",           "sse_current",           "rkse",
                                               "rkse_current",  "rkse_current_boundary", "rkse_balanced",
-                                              "rkse_balanced_current", "rkse_ct", "kkf", "kkf_tv", "pll", "diff", "pf"};
+                                              "rkse_balanced_current", "rkse_edge", "rkse_ct", "rkse_ct_edge", "kkf", "kkf_tv", "pll", "diff", "pf"};
   return names;
 }
 
@@ -100,7 +101,9 @@ struct Candidate {
 // kinematic ones in one KinematicBank, the steady-state Kalman filters in one KalmanBank, the
 // rest (time-varying Kalman, pll, diff) as objects.
 struct Bank {
-  std::vector<Candidate> cand;  // kin, then kkf (steady, then time-varying), then pll, then diff, then rkse_ct
+  // kin (bank), kkf (steady, then time-varying), pll, diff, crossing (rkse_ct, rkse_ct_edge),
+  // then the kinematic ones that step with edge times (objects)
+  std::vector<Candidate> cand;
   std::vector<EstimatorCoeffs<double>> kin_c;
   std::vector<ResetMode> kin_mode;
   std::vector<KalmanCoeffs<double>> kkf_c;     // steady-state gain: the KalmanBank's lanes
@@ -108,6 +111,8 @@ struct Bank {
   std::vector<PllCoeffs<double>> pll_c;
   std::vector<DiffCoeffs<double>> diff_c;
   std::vector<CrossingCoeffs<double>> ct_c;
+  std::vector<bool> ct_edge;  // per ct_c: steps with the edge times
+  std::vector<EstimatorCoeffs<double>> kin_edge_c;  // kinematic lanes with edge times (RKSE)
   design::KalmanDesign true_kalman;  // the true noise model (for pf)
   double q_true = 0;
 };
@@ -135,8 +140,9 @@ Bank make_bank(const ComparisonConfig& cfg, const sim::Scenario& s) {
   Bank b;
   const double h = s.loop.estimator_period_s, delta = s.encoder.resolution_um;
   const double T = reset_interval(h);
+  auto kinematic_candidates = [&](bool edge) {
   for (const estimators::Kind& k : estimators::kinds()) {
-    if (k.family != estimators::Family::kinematic) continue;
+    if (k.family != estimators::Family::kinematic || k.edge != edge) continue;
     for (double bw : cfg.bandwidths_hz) {
       design::KinematicSpec spec;
       spec.bandwidth_hz = bw;
@@ -145,18 +151,25 @@ Bank make_bank(const ComparisonConfig& cfg, const sim::Scenario& s) {
       spec.step_s = h;
       spec.reset_interval_s = T;
       const design::KinematicDesign d = design::design_kinematic(estimators::kinematic_spec(k, spec));
-      b.kin_c.push_back(d.coeffs);
-      b.kin_mode.push_back(k.mode);
+      if (edge) {
+        b.kin_edge_c.push_back(d.coeffs);
+      } else {
+        b.kin_c.push_back(d.coeffs);
+        b.kin_mode.push_back(k.mode);
+      }
       json t = {{"bandwidth_hz", bw}, {"zeta", s.estimator.zeta}, {"grid_hz", grid_json(cfg.bandwidths_hz)}};
       if (k.form == DiscreteForm::current) t["discrete_form"] = "current";  // (absent: the paper's form)
       if (k.mode == ResetMode::reset) {
         t["reset_direction"] = direction_name(k.direction);
         t["reset_interval_s"] = T;
         if (k.form == DiscreteForm::current) t["transition_reset"] = design::transition_name(*d.spec.transition);
+        if (edge) t["edge_resolution_s"] = s.encoder.edge_resolution_s;
       }
       b.cand.push_back({k.name, bw, t});
     }
   }
+  };
+  kinematic_candidates(false);
   b.q_true = true_accel_psd(s);
   design::KalmanSpec ks;
   ks.noise_model = noise_model(s);
@@ -202,23 +215,30 @@ Bank make_bank(const ComparisonConfig& cfg, const sim::Scenario& s) {
     b.cand.push_back({"diff", fc, {{"cutoff_hz", fc}, {"grid_hz", grid_json(cfg.diff_cutoffs_hz)},
                                    {"note", "position = y_q for every cutoff; the cutoff is chosen by the velocity RMS"}}});
   }
-  // rkse_ct: its one parameter is the accelerometer noise density it assumes, as kkf's.
-  for (double ratio : cfg.crossing_noise_ratios) {
-    design::CrossingSpec cs;
-    cs.accel_noise_psd_m2ps3 = ratio * b.q_true;
-    cs.noise_model = noise_model(s);
-    cs.resolution_um = delta;
-    cs.step_s = h;
-    const design::CrossingDesign d = design::design_crossing(cs);
-    b.ct_c.push_back(d.coeffs);
-    b.cand.push_back({"rkse_ct", ratio,
-                      {{"accel_noise_psd_m2ps3", cs.accel_noise_psd_m2ps3},
-                       {"ratio_to_true", ratio},
-                       {"input_hold", cs.input_hold == CrossingInput::foh ? "foh" : "zoh"},
-                       {"initial_v_std_mps", cs.initial_v_std_mps},
-                       {"r_min_um2", d.coeffs.r_min_um2},
-                       {"ratio_grid", grid_json(cfg.crossing_noise_ratios)}}});
+  // rkse_ct, rkse_ct_edge: their one parameter is the accelerometer noise density they assume, as kkf's.
+  for (const estimators::Kind& k : estimators::kinds()) {
+    if (k.family != estimators::Family::crossing) continue;
+    for (double ratio : cfg.crossing_noise_ratios) {
+      design::CrossingSpec cs;
+      cs.accel_noise_psd_m2ps3 = ratio * b.q_true;
+      cs.noise_model = noise_model(s);
+      cs.resolution_um = delta;
+      cs.step_s = h;
+      if (k.edge) cs.edge_resolution_s = s.encoder.edge_resolution_s;
+      const design::CrossingDesign d = design::design_crossing(cs);
+      b.ct_c.push_back(d.coeffs);
+      b.ct_edge.push_back(k.edge);
+      json t = {{"accel_noise_psd_m2ps3", cs.accel_noise_psd_m2ps3},
+                {"ratio_to_true", ratio},
+                {"input_hold", cs.input_hold == CrossingInput::foh ? "foh" : "zoh"},
+                {"initial_v_std_mps", cs.initial_v_std_mps},
+                {"r_min_um2", d.coeffs.r_min_um2},
+                {"ratio_grid", grid_json(cfg.crossing_noise_ratios)}};
+      if (k.edge) t["edge_resolution_s"] = cs.edge_resolution_s;
+      b.cand.push_back({k.name, ratio, t});
+    }
   }
+  kinematic_candidates(true);
   return b;
 }
 
@@ -253,6 +273,8 @@ JobOut run_bank_job(const sim::Scenario& s, const Bank& b, const sim::TimeWindow
   for (const auto& c : b.diff_c) diff.emplace_back(c);
   std::vector<CrossingEstimator<double>> ct;
   for (const auto& c : b.ct_c) ct.emplace_back(c);
+  std::vector<KinematicEstimator<double>> kin_edge;
+  for (const auto& c : b.kin_edge_c) kin_edge.emplace_back(c, ResetMode::reset);
   const std::size_t n = b.cand.size(), nk = b.kin_c.size(), nq = b.kkf_c.size();
   sim::ErrorBank ay(w, n), av(w, n);
   std::vector<double> ey(n), ev(n);
@@ -278,7 +300,17 @@ JobOut run_bank_job(const sim::Scenario& s, const Bank& b, const sim::TimeWindow
     step_all(kkf_tv);
     step_all(pll);
     step_all(diff);
-    step_all(ct);
+    // Edge times: the age of the latest capture (NaN, none yet: the plain step).
+    const double edge_age = smp.t_s - smp.t_edge_s;
+    for (std::size_t i = 0; i < ct.size(); ++i) {
+      if (first) ct[i].init(smp.count, smp.a_m_mps2);
+      else if (b.ct_edge[i]) ct[i].step_edge(smp.count, smp.a_m_mps2, edge_age);
+      else ct[i].step(smp.count, smp.a_m_mps2);
+    }
+    for (auto& e : kin_edge) {
+      if (first) e.init(smp.count, smp.a_m_mps2);
+      else e.step_edge(smp.count, smp.a_m_mps2, edge_age);
+    }
     first = false;
     if (!w.contains(smp.t_s)) return;
     // e = y - y_hat, y_hat = count * Delta + offset as the objects' y_um() forms it.
@@ -303,6 +335,7 @@ JobOut run_bank_job(const sim::Scenario& s, const Bank& b, const sim::TimeWindow
     errors_of(pll);
     errors_of(diff);
     errors_of(ct);
+    errors_of(kin_edge);
     ay.add(smp.t_s, ey.data());
     av.add(smp.t_s, ev.data());
     qy.add(smp.t_s, smp.y_um - smp.y_q_um);
@@ -507,6 +540,11 @@ sim::Scenario comparison_scenario(const ComparisonConfig& cfg, const std::string
     s.accelerometer.noise_variance_mps2sq = density / h;
   }
   s.loop.duration_s = w.end_s + s.loop.estimator_period_s;  // its last sample is simulated
+  // Edge times for rkse_edge and rkse_ct_edge: a timer capture at 1 us, no latency (nothing else
+  // reads them; the data is the same bit for bit with the capture off).
+  s.encoder.edge_capture = true;
+  s.encoder.edge_resolution_s = kEdgeResolutionS;
+  s.encoder.edge_latency_s = 0;
   // Each seed its own encoder alignment (where a reversal falls in its cell).
   s.encoder.offset_um = cfg.random_alignment ? alignment_offset_um(seed, s.encoder.resolution_um) : 0.0;
   return s;

@@ -138,6 +138,15 @@ struct EigenCrossing {
       const Eigen::Vector2d d = p.col(0) / p(0, 0) * (b - x(0));
       x += d;
     }
+    if (p(0, 0) > c.p_yy_max) {
+      // The cell centre as a measurement whose R leaves P_yy = p_yy_max afterwards.
+      const double r = p(0, 0) * c.p_yy_max / (p(0, 0) - c.p_yy_max);
+      const Eigen::RowVector2d hm(1, 0);
+      const Eigen::Vector2d k = p * hm.transpose() / (hm * p * hm.transpose() + r);
+      x += k * (0 - x(0));
+      const Eigen::Matrix2d ikh = Eigen::Matrix2d::Identity() - k * hm;
+      p = ikh * p * ikh.transpose() + r * k * k.transpose();
+    }
   }
 };
 
@@ -145,7 +154,7 @@ TEST(CrossingEstimator, EqualsAMatrixImplementationOfTheSameFilter) {
   for (CrossingInput in : {CrossingInput::foh, CrossingInput::zoh}) {
     const double h = 125e-6, delta = 10;
     design::CrossingDesign d = make(h, delta, in);
-    d.coeffs.p_ww_max = d.coeffs.p_yy_max = 1e300;  // the reference has no caps
+    d.coeffs.p_ww_max = 1e300;  // the reference has no cap on P_ww
     CrossingEstimator<double> e(d.coeffs);
     EigenCrossing ref;
     ref.c = d.coeffs;
@@ -249,6 +258,46 @@ TEST(CrossingEstimator, StaysInTheCellAndBounded) {
   EXPECT_LE(e.p(1) * e.p(1), e.p(0) * e.p(2) * (1 + 1e-9));
 }
 
+// A stage at rest inside a cell with a noisy accelerometer: what the data says is "somewhere in the
+// cell", whose best estimate is the centre with the uniform's error Delta / sqrt(12). The cell
+// measurement holds the estimate near it (P_yy <= Delta^2 / 12); without it the integrated noise
+// pushes the estimate against a bound of the cell.
+TEST(CrossingEstimator, AtRestTheCellHoldsTheEstimateNearItsCentre) {
+  const double h = 100e-6, delta = 10;
+  const design::CrossingDesign d = make(h, delta, CrossingInput::foh, 7.3e-6);
+  auto mean_square = [&](bool cell) {
+    rkse::CrossingCoeffs<double> c = d.coeffs;
+    if (!cell) c.p_yy_max = 1e300;
+    Rng rng{21};
+    double ms = 0;
+    int n = 0;
+    const double sigma = std::sqrt(7.3e-6 / h);  // the held sample noise of that density
+    for (int run = 0; run < 40; ++run) {
+      const double y_true = delta * (run + 0.5) / 40 - delta / 2;  // uniform over the cell
+      CrossingEstimator<double> e(c);
+      e.init(0, 0);
+      for (int k = 0; k < 20000; ++k) {
+        // three uniforms on [-1, 1) sum to variance 1: approximately normal, variance sigma^2
+        const double a = sigma * (rng.uniform() + rng.uniform() + rng.uniform());
+        e.step(0, a);
+        if (k >= 10000) {
+          ms += (e.y_um() - y_true) * (e.y_um() - y_true);
+          ++n;
+        }
+      }
+      if (cell) {
+        EXPECT_LE(e.p(0), delta * delta / 12 * (1 + 1e-12));
+      }
+    }
+    return ms / n;
+  };
+  const double with_cell = mean_square(true), without = mean_square(false);
+  // Measured: 10.3 um^2 with the cell (1.23 x the centre's 8.33; the noise still moves the
+  // estimate inside the cell), 28.3 without (3.4 x).
+  EXPECT_LT(with_cell, 1.3 * delta * delta / 12);
+  EXPECT_GT(without, 2 * with_cell);
+}
+
 TEST(CrossingEstimator, FloatFollowsDouble) {
   const double h = 100e-6, delta = 10;
   const design::CrossingDesign d = make(h, delta);
@@ -274,7 +323,7 @@ TEST(CrossingEstimator, FloatFollowsDouble) {
 TEST(CrossingEstimator, OffNominalPeriodAndBadInput) {
   const double h = 100e-6;
   design::CrossingDesign d = make(h, 10, CrossingInput::zoh, 7.3e-6, design::AccelNoiseModel::white);
-  d.coeffs.p_ww_max = d.coeffs.p_yy_max = 1e300;  // no cap acting on either path
+  d.coeffs.p_ww_max = d.coeffs.p_yy_max = 1e300;  // neither the cap nor the cell acting on either path
   // One step of 2h with a held input is two steps of h (exact discretisation, white-noise Q).
   CrossingEstimator<double> one(d.coeffs), two(d.coeffs);
   one.init(0, 1.5, 0.5, 0.001);

@@ -58,7 +58,7 @@ ComparisonResult* EstimatorComparison::result_ = nullptr;
 TEST_F(EstimatorComparison, EveryEstimatorHasOneRowWithFiniteMetrics) {
   const auto m = by_name(*result_);
   for (const char* name : {"sse", "sse_current", "rkse", "rkse_current", "rkse_current_boundary", "rkse_balanced",
-                           "rkse_balanced_current", "rkse_ct", "kkf", "kkf_tv", "pll", "diff", "pf"}) {
+                           "rkse_balanced_current", "rkse_edge", "rkse_ct", "rkse_ct_edge", "kkf", "kkf_tv", "pll", "diff", "pf"}) {
     ASSERT_EQ(m.count(name), 1u) << name;
     const ComparisonRow& r = m.at(name);
     EXPECT_EQ(r.scenario, "table3_r50");
@@ -68,7 +68,7 @@ TEST_F(EstimatorComparison, EveryEstimatorHasOneRowWithFiniteMetrics) {
     EXPECT_LE(r.rms_seeds.min, r.rms_um + 1e-12) << name;
     EXPECT_GE(r.rms_seeds.max, r.rms_um - 1e-12) << name;
   }
-  EXPECT_EQ(result_->rows.size(), 13u);
+  EXPECT_EQ(result_->rows.size(), 15u);
   ASSERT_EQ(result_->scenarios.size(), 1u);
   EXPECT_TRUE(result_->scenarios[0].runs_ok);
 }

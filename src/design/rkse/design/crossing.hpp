@@ -17,7 +17,8 @@ struct CrossingSpec {
   double initial_v_std_mps = 0.1;          // prior speed std: P0_ww, and the cap of P_ww
   double initial_y_std_um = -1;            // P0_yy std; < 0: Delta / sqrt(12) (uniform in the cell)
   double boundary_std_um = -1;             // std of where a boundary lies (r_min); < 0: 1e-3 Delta
-  double max_y_std_cells = 1e4;            // cap of P_yy: (this * Delta)^2
+  double edge_resolution_s = 0;            // capture clock period of the edge times (step_edge); the
+                                           // timing error is uniform over it: edge_std = this / sqrt(12)
 };
 
 struct CrossingDesign {
@@ -30,7 +31,7 @@ struct CrossingDesign {
 };
 
 /// Throws DesignError naming the parameter: accel_noise_psd_m2ps3, resolution_um, step_s, ky,
-/// initial_v_std_mps, max_y_std_cells > 0; input_hold and noise_model known.
+/// initial_v_std_mps > 0, edge_resolution_s >= 0; input_hold and noise_model known.
 CrossingDesign design_crossing(const CrossingSpec& spec);
 
 CrossingCoeffs<float> to_float(const CrossingCoeffs<double>& c);

@@ -28,6 +28,7 @@ struct Kind {
   std::optional<TransitionRule> transition;  // kinematic RKSE; empty: the form's default
   design::ResetDirection direction;          // kinematic RKSE
   KalmanGainMode gain;                       // kalman
+  bool edge;                                 // kinematic, crossing: steps with the encoder's edge times
   const char* what;                          // a line for reports
 };
 

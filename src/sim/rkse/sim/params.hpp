@@ -88,6 +88,12 @@ struct EncoderParams {
   /// reversal at a given plant position falls elsewhere in its cell. Every Sample position (y_um,
   /// y_q_um) is in this encoder frame; references, the plant's state and the travel are not.
   double offset_um = 0.0;
+  /// Edge timestamps (a timer capture of the last count change, issue 17): Sample::t_edge_s is
+  /// the capture of the latest count change, the crossing instant (interpolated within the 1 us
+  /// plant step) rounded up to the capture clock's period and delayed by the latency.
+  bool edge_capture = false;
+  double edge_resolution_s = 1e-6;  // capture clock period; 0 = the exact crossing instant
+  double edge_latency_s = 0.0;      // constant delay of the capture
 };
 
 /// How the accelerometer's white noise is specified; all three map to (variance, noise period).

@@ -42,6 +42,10 @@ struct Sample {
   double h_s = 0;           // estimator ticks: time since the previous estimator sample (the
                             // nominal T at the first); other ticks: 0
   std::uint32_t faults = 0; // fault_bit() of every [[fault]] that acted on this sample
+  /// encoder.edge_capture: the captured time of the latest count change at or before t_s (NaN
+  /// before the first, or with the capture off). A capture later than t_s (latency) is not yet
+  /// readable: the previous one is reported.
+  double t_edge_s = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct RunResult {
