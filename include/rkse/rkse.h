@@ -57,6 +57,9 @@ typedef uint32_t rkse_status_t;
 #define RKSE_DOB_POSITION 2u        /* eq. (51), Exp B */
 #define RKSE_INPUT_ACCELERATION 0u  /* estimator driven by a_m (b = 1) */
 #define RKSE_INPUT_CONTROL 1u       /* model-based SSE driven by u_c (b = k_f/M) */
+/** edge_age_s of the *_step_edge calls when the capture unit has no edge time (any negative or
+ * non-finite value means the same): the plain step. */
+#define RKSE_NO_EDGE (-1.0)
 
 /* ---- storage sizes of the objects (bytes; 8-byte aligned). Same on 32- and 64-bit targets. ---- */
 #define RKSE_F_ESTIMATOR_STORAGE_BYTES 144
@@ -65,12 +68,14 @@ typedef uint32_t rkse_status_t;
 #define RKSE_F_IMP_STORAGE_BYTES 104
 #define RKSE_F_SERVO_STORAGE_BYTES 704
 #define RKSE_F_GUARD_STORAGE_BYTES 272
+#define RKSE_F_CROSSING_STORAGE_BYTES 160
 #define RKSE_D_ESTIMATOR_STORAGE_BYTES 272
 #define RKSE_D_ACCEL_DOB_STORAGE_BYTES 72
 #define RKSE_D_POSITION_DOB_STORAGE_BYTES 256
 #define RKSE_D_IMP_STORAGE_BYTES 192
 #define RKSE_D_SERVO_STORAGE_BYTES 1344
 #define RKSE_D_GUARD_STORAGE_BYTES 480
+#define RKSE_D_CROSSING_STORAGE_BYTES 296
 
 /* ---- hardware counter unwrapping ------------------------------------------------------------ */
 /** The 64-bit count whose low 16 bits are `raw` and that is nearest to previous_count: a 16-bit
@@ -107,6 +112,14 @@ static inline int64_t rkse_unwrap_counter32(int64_t previous_count, uint32_t raw
 typedef struct rkse_f_estimator_coeffs {
   RKSE_ESTIMATOR_COEFF_FIELDS(RKSE_C_F_SCALAR, RKSE_C_F_VECTOR, RKSE_C_F_MATRIX, RKSE_C_CHOICE)
 } rkse_f_estimator_coeffs;
+
+/** Coefficients of the crossing-time estimator rkse_ct (CrossingCoeffs<float>,
+ * crossing_estimator.hpp; from rkse::design::design_crossing): the fields of
+ * RKSE_CROSSING_COEFF_FIELDS in rkse/estimator_fields.h, in its order, as float (input_hold as
+ * uint8_t, RKSE_INPUT_HOLD_ZOH or RKSE_INPUT_HOLD_FOH). */
+typedef struct rkse_f_crossing_coeffs {
+  RKSE_CROSSING_COEFF_FIELDS(RKSE_C_F_SCALAR, RKSE_C_F_VECTOR, RKSE_C_F_MATRIX, RKSE_C_CHOICE)
+} rkse_f_crossing_coeffs;
 
 /** Coefficients of the acceleration DOB, eq. (8) (AccelDobCoeffs<float>). */
 typedef struct rkse_f_accel_dob_coeffs {
@@ -175,6 +188,10 @@ typedef struct rkse_f_guard {
   uint32_t magic;
   union { unsigned char bytes[RKSE_F_GUARD_STORAGE_BYTES]; int64_t align_i; double align_d; } storage;
 } rkse_f_guard;
+typedef struct rkse_f_crossing {
+  uint32_t magic;
+  union { unsigned char bytes[RKSE_F_CROSSING_STORAGE_BYTES]; int64_t align_i; double align_d; } storage;
+} rkse_f_crossing;
 /** Settings of the sensor guard (GuardConfig, sensor_guard.hpp, docs/estimators.md "Sensor
  * faults"); 0 switches a check off. k_y, Delta and the nominal period come from the estimator. */
 typedef struct rkse_f_guard_config {
@@ -210,12 +227,39 @@ rkse_status_t rkse_f_estimator_init(rkse_f_estimator* e, int64_t count, float u0
 rkse_status_t rkse_f_estimator_step(rkse_f_estimator* e, int64_t count, float u);
 /** One sample after an arbitrary period h_s (Phi, Gamma recomputed when h_s is off-nominal). */
 rkse_status_t rkse_f_estimator_step_h(rkse_f_estimator* e, int64_t count, float u, float h_s);
+/** One sample with the age of the latest encoder edge, edge_age_s = t_k - t_edge (s; a timer
+ * capture's time of the last count change; RKSE_NO_EDGE if none): on a count change the
+ * transition reset puts y_hat on the boundary propagated from the edge (rkse_edge,
+ * docs/estimators.md "Edge timestamps"). rkse_f_estimator_step_edge_h: after a period h_s. */
+rkse_status_t rkse_f_estimator_step_edge(rkse_f_estimator* e, int64_t count, float u, float edge_age_s);
+rkse_status_t rkse_f_estimator_step_edge_h(rkse_f_estimator* e, int64_t count, float u, float edge_age_s,
+                                            float h_s);
 /** Replaces the held input of the current sample. */
 rkse_status_t rkse_f_estimator_hold_input(rkse_f_estimator* e, float u);
 /** Back to not initialised (the next step initialises at its count); coefficients kept. */
 rkse_status_t rkse_f_estimator_reset(rkse_f_estimator* e);
 /** Copies the estimate to *out (all zero and RKSE_STATUS_INVALID_CONFIG if not configured). */
 rkse_status_t rkse_f_estimator_get(const rkse_f_estimator* e, rkse_f_estimate* out);
+
+/* -- crossing-time estimator rkse_ct (CrossingEstimator, docs/estimators.md "Beyond the paper") -- */
+/** Constructs the estimator in e and installs c (RKSE_STATUS_INVALID_CONFIG for bad coefficients). */
+rkse_status_t rkse_f_crossing_configure(rkse_f_crossing* e, const rkse_f_crossing_coeffs* c);
+/** State at t_0: count, a_m(0) (m/s^2), offset from count*Delta (um), velocity (m/s); P = P0. */
+rkse_status_t rkse_f_crossing_init(rkse_f_crossing* e, int64_t count, float a_m0, float y_offset_um, float v_mps);
+/** One sample at the nominal period: count and a_m (m/s^2) of sample k. */
+rkse_status_t rkse_f_crossing_step(rkse_f_crossing* e, int64_t count, float a_m_mps2);
+/** One sample after an arbitrary period h_s (input columns and Q recomputed when off-nominal). */
+rkse_status_t rkse_f_crossing_step_h(rkse_f_crossing* e, int64_t count, float a_m_mps2, float h_s);
+/** With the age of the latest edge (rkse_ct_edge): the count change measures y(t_edge) = boundary. */
+rkse_status_t rkse_f_crossing_step_edge(rkse_f_crossing* e, int64_t count, float a_m_mps2, float edge_age_s);
+rkse_status_t rkse_f_crossing_step_edge_h(rkse_f_crossing* e, int64_t count, float a_m_mps2, float edge_age_s,
+                                           float h_s);
+/** Back to not initialised (the next step initialises at its count); coefficients kept. */
+rkse_status_t rkse_f_crossing_reset(rkse_f_crossing* e);
+/** Copies the estimate to *out (all zero and RKSE_STATUS_INVALID_CONFIG if not configured). */
+rkse_status_t rkse_f_crossing_get(const rkse_f_crossing* e, rkse_f_estimate* out);
+/** The covariance after the last step: i = 0 P_yy (um^2), 1 P_yw (um^2/s), 2 P_ww (um^2/s^2); 0 otherwise. */
+float rkse_f_crossing_covariance(const rkse_f_crossing* e, int i);
 
 /* -- SSE / RKSE behind the sensor guard (SensorGuard<KinematicEstimator>) -- */
 /** Constructs the guarded estimator: c and mode as rkse_f_estimator_configure, g the guard. */
@@ -288,6 +332,14 @@ typedef struct rkse_d_estimator_coeffs {
   RKSE_ESTIMATOR_COEFF_FIELDS(RKSE_C_D_SCALAR, RKSE_C_D_VECTOR, RKSE_C_D_MATRIX, RKSE_C_CHOICE)
 } rkse_d_estimator_coeffs;
 
+/** Coefficients of the crossing-time estimator rkse_ct (CrossingCoeffs<double>,
+ * crossing_estimator.hpp; from rkse::design::design_crossing): the fields of
+ * RKSE_CROSSING_COEFF_FIELDS in rkse/estimator_fields.h, in its order, as double (input_hold as
+ * uint8_t, RKSE_INPUT_HOLD_ZOH or RKSE_INPUT_HOLD_FOH). */
+typedef struct rkse_d_crossing_coeffs {
+  RKSE_CROSSING_COEFF_FIELDS(RKSE_C_D_SCALAR, RKSE_C_D_VECTOR, RKSE_C_D_MATRIX, RKSE_C_CHOICE)
+} rkse_d_crossing_coeffs;
+
 /** Coefficients of the acceleration DOB, eq. (8) (AccelDobCoeffs<double>). */
 typedef struct rkse_d_accel_dob_coeffs {
   double kf_n_per_v; /* k_f, N/V */
@@ -355,6 +407,10 @@ typedef struct rkse_d_guard {
   uint32_t magic;
   union { unsigned char bytes[RKSE_D_GUARD_STORAGE_BYTES]; int64_t align_i; double align_d; } storage;
 } rkse_d_guard;
+typedef struct rkse_d_crossing {
+  uint32_t magic;
+  union { unsigned char bytes[RKSE_D_CROSSING_STORAGE_BYTES]; int64_t align_i; double align_d; } storage;
+} rkse_d_crossing;
 /** Settings of the sensor guard (GuardConfig, sensor_guard.hpp, docs/estimators.md "Sensor
  * faults"); 0 switches a check off. k_y, Delta and the nominal period come from the estimator. */
 typedef struct rkse_d_guard_config {
@@ -390,12 +446,39 @@ rkse_status_t rkse_d_estimator_init(rkse_d_estimator* e, int64_t count, double u
 rkse_status_t rkse_d_estimator_step(rkse_d_estimator* e, int64_t count, double u);
 /** One sample after an arbitrary period h_s (Phi, Gamma recomputed when h_s is off-nominal). */
 rkse_status_t rkse_d_estimator_step_h(rkse_d_estimator* e, int64_t count, double u, double h_s);
+/** One sample with the age of the latest encoder edge, edge_age_s = t_k - t_edge (s; a timer
+ * capture's time of the last count change; RKSE_NO_EDGE if none): on a count change the
+ * transition reset puts y_hat on the boundary propagated from the edge (rkse_edge,
+ * docs/estimators.md "Edge timestamps"). rkse_d_estimator_step_edge_h: after a period h_s. */
+rkse_status_t rkse_d_estimator_step_edge(rkse_d_estimator* e, int64_t count, double u, double edge_age_s);
+rkse_status_t rkse_d_estimator_step_edge_h(rkse_d_estimator* e, int64_t count, double u, double edge_age_s,
+                                            double h_s);
 /** Replaces the held input of the current sample. */
 rkse_status_t rkse_d_estimator_hold_input(rkse_d_estimator* e, double u);
 /** Back to not initialised (the next step initialises at its count); coefficients kept. */
 rkse_status_t rkse_d_estimator_reset(rkse_d_estimator* e);
 /** Copies the estimate to *out (all zero and RKSE_STATUS_INVALID_CONFIG if not configured). */
 rkse_status_t rkse_d_estimator_get(const rkse_d_estimator* e, rkse_d_estimate* out);
+
+/* -- crossing-time estimator rkse_ct (CrossingEstimator, docs/estimators.md "Beyond the paper") -- */
+/** Constructs the estimator in e and installs c (RKSE_STATUS_INVALID_CONFIG for bad coefficients). */
+rkse_status_t rkse_d_crossing_configure(rkse_d_crossing* e, const rkse_d_crossing_coeffs* c);
+/** State at t_0: count, a_m(0) (m/s^2), offset from count*Delta (um), velocity (m/s); P = P0. */
+rkse_status_t rkse_d_crossing_init(rkse_d_crossing* e, int64_t count, double a_m0, double y_offset_um, double v_mps);
+/** One sample at the nominal period: count and a_m (m/s^2) of sample k. */
+rkse_status_t rkse_d_crossing_step(rkse_d_crossing* e, int64_t count, double a_m_mps2);
+/** One sample after an arbitrary period h_s (input columns and Q recomputed when off-nominal). */
+rkse_status_t rkse_d_crossing_step_h(rkse_d_crossing* e, int64_t count, double a_m_mps2, double h_s);
+/** With the age of the latest edge (rkse_ct_edge): the count change measures y(t_edge) = boundary. */
+rkse_status_t rkse_d_crossing_step_edge(rkse_d_crossing* e, int64_t count, double a_m_mps2, double edge_age_s);
+rkse_status_t rkse_d_crossing_step_edge_h(rkse_d_crossing* e, int64_t count, double a_m_mps2, double edge_age_s,
+                                           double h_s);
+/** Back to not initialised (the next step initialises at its count); coefficients kept. */
+rkse_status_t rkse_d_crossing_reset(rkse_d_crossing* e);
+/** Copies the estimate to *out (all zero and RKSE_STATUS_INVALID_CONFIG if not configured). */
+rkse_status_t rkse_d_crossing_get(const rkse_d_crossing* e, rkse_d_estimate* out);
+/** The covariance after the last step: i = 0 P_yy (um^2), 1 P_yw (um^2/s), 2 P_ww (um^2/s^2); 0 otherwise. */
+double rkse_d_crossing_covariance(const rkse_d_crossing* e, int i);
 
 /* -- SSE / RKSE behind the sensor guard (SensorGuard<KinematicEstimator>) -- */
 /** Constructs the guarded estimator: c and mode as rkse_d_estimator_configure, g the guard. */

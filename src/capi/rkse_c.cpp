@@ -10,6 +10,7 @@
 #include <new>
 #include <type_traits>
 
+#include "rkse/crossing_estimator.hpp"
 #include "rkse/disturbance_observer.hpp"
 #include "rkse/imp_controller.hpp"
 #include "rkse/kinematic_estimator.hpp"
@@ -43,6 +44,9 @@ static_assert(RKSE_DOB_NONE == static_cast<unsigned>(rkse::DobKind::none) &&
                   RKSE_DOB_ACCELERATION == static_cast<unsigned>(rkse::DobKind::acceleration) &&
                   RKSE_DOB_POSITION == static_cast<unsigned>(rkse::DobKind::position),
               "DOB kinds");
+static_assert(RKSE_INPUT_HOLD_ZOH == static_cast<unsigned>(rkse::CrossingInput::zoh) &&
+                  RKSE_INPUT_HOLD_FOH == static_cast<unsigned>(rkse::CrossingInput::foh),
+              "input holds");
 static_assert(RKSE_INPUT_ACCELERATION == static_cast<unsigned>(rkse::EstimatorInput::acceleration) &&
                   RKSE_INPUT_CONTROL == static_cast<unsigned>(rkse::EstimatorInput::control),
               "estimator inputs");
@@ -77,6 +81,12 @@ template <class S, class C>
 rkse::EstimatorCoeffs<S> estimator_coeffs(const C& c) noexcept {
   rkse::EstimatorCoeffs<S> r;
   rkse::copy_coeff_fields<rkse::EstimatorCoeffs<S>, C, S>(r, c);  // the field list of estimator_fields.h
+  return r;
+}
+template <class S, class C>
+rkse::CrossingCoeffs<S> crossing_coeffs(const C& c) noexcept {
+  rkse::CrossingCoeffs<S> r;
+  rkse::copy_crossing_fields<rkse::CrossingCoeffs<S>, C, S>(r, c);  // RKSE_CROSSING_COEFF_FIELDS
   return r;
 }
 template <class S, class C>
@@ -143,8 +153,9 @@ rkse_status_t estimator_configure(H* h, const C* c, std::uint8_t mode) noexcept 
   if (mode != RKSE_RESET_NONE && mode != RKSE_RESET) return kInvalid;  // stays unconfigured (valid() false)
   return rkse::bits(e->configure(estimator_coeffs<S>(*c), static_cast<rkse::ResetMode>(mode)));
 }
-template <class S, class E>
-void fill_estimate(const rkse::KinematicEstimator<S>* e, E* out) noexcept {
+// Any estimator with count(), y_offset_um(), v_mps(), y_um(), initialized() (kinematic, crossing).
+template <class S, class Est, class E>
+void fill_estimate(const Est* e, E* out) noexcept {
   if (e == nullptr) {
     out->count = 0;
     out->y_offset_um = 0;
@@ -158,6 +169,19 @@ void fill_estimate(const rkse::KinematicEstimator<S>* e, E* out) noexcept {
   out->v_mps = e->v_mps();
   out->y_um = e->y_um();
   out->initialized = e->initialized() ? 1 : 0;
+}
+template <class S, class H, class C>
+rkse_status_t crossing_configure(H* h, const C* c) noexcept {
+  if (h == nullptr) return kInvalid;
+  auto* e = construct<rkse::CrossingEstimator<S>>(h);
+  return c ? rkse::bits(e->configure(crossing_coeffs<S>(*c))) : kInvalid;  // without c: refuses every step
+}
+template <class S, class H>
+rkse_status_t crossing_reset(H* h) noexcept {
+  auto* e = object<rkse::CrossingEstimator<S>>(h);
+  if (e == nullptr) return kInvalid;
+  const rkse::CrossingCoeffs<S> c = e->coeffs();
+  return rkse::bits(e->configure(c));
 }
 template <class S, class H>
 rkse_status_t estimator_reset(H* h) noexcept {
@@ -216,7 +240,43 @@ rkse_status_t position_dob_reset(H* h) noexcept {
   static_assert(fits<rkse::ImpController<S>, rkse_##P##_imp>(), "IMP storage");                            \
   static_assert(fits<rkse::Servo<S>, rkse_##P##_servo>(), "servo storage");                                \
   static_assert(fits<Guarded<S>, rkse_##P##_guard>(), "guard storage");                                    \
+  static_assert(fits<rkse::CrossingEstimator<S>, rkse_##P##_crossing>(), "crossing storage");              \
   extern "C" {                                                                                             \
+  rkse_status_t rkse_##P##_crossing_configure(rkse_##P##_crossing* e, const rkse_##P##_crossing_coeffs* c) { \
+    return crossing_configure<S>(e, c);                                                                    \
+  }                                                                                                        \
+  rkse_status_t rkse_##P##_crossing_init(rkse_##P##_crossing* e, int64_t count, S a_m0, S y_offset_um, S v_mps) { \
+    auto* o = object<rkse::CrossingEstimator<S>>(e);                                                       \
+    return o ? rkse::bits(o->init(count, a_m0, y_offset_um, v_mps)) : kInvalid;                            \
+  }                                                                                                        \
+  rkse_status_t rkse_##P##_crossing_step(rkse_##P##_crossing* e, int64_t count, S a_m_mps2) {              \
+    auto* o = object<rkse::CrossingEstimator<S>>(e);                                                       \
+    return o ? rkse::bits(o->step(count, a_m_mps2)) : kInvalid;                                            \
+  }                                                                                                        \
+  rkse_status_t rkse_##P##_crossing_step_h(rkse_##P##_crossing* e, int64_t count, S a_m_mps2, S h_s) {     \
+    auto* o = object<rkse::CrossingEstimator<S>>(e);                                                       \
+    return o ? rkse::bits(o->step(count, a_m_mps2, h_s)) : kInvalid;                                       \
+  }                                                                                                        \
+  rkse_status_t rkse_##P##_crossing_step_edge(rkse_##P##_crossing* e, int64_t count, S a_m_mps2, S age_s) { \
+    auto* o = object<rkse::CrossingEstimator<S>>(e);                                                       \
+    return o ? rkse::bits(o->step_edge(count, a_m_mps2, age_s)) : kInvalid;                                \
+  }                                                                                                        \
+  rkse_status_t rkse_##P##_crossing_step_edge_h(rkse_##P##_crossing* e, int64_t count, S a_m_mps2, S age_s, \
+                                                S h_s) {                                                   \
+    auto* o = object<rkse::CrossingEstimator<S>>(e);                                                       \
+    return o ? rkse::bits(o->step_edge(count, a_m_mps2, age_s, h_s)) : kInvalid;                           \
+  }                                                                                                        \
+  rkse_status_t rkse_##P##_crossing_reset(rkse_##P##_crossing* e) { return crossing_reset<S>(e); }         \
+  rkse_status_t rkse_##P##_crossing_get(const rkse_##P##_crossing* e, rkse_##P##_estimate* out) {          \
+    if (out == nullptr) return kInvalid;                                                                   \
+    const auto* o = object<rkse::CrossingEstimator<S>>(e);                                                 \
+    fill_estimate<S>(o, out);                                                                              \
+    return o && o->valid() ? RKSE_STATUS_OK : kInvalid;                                                    \
+  }                                                                                                        \
+  S rkse_##P##_crossing_covariance(const rkse_##P##_crossing* e, int i) {                                  \
+    const auto* o = object<rkse::CrossingEstimator<S>>(e);                                                 \
+    return o && i >= 0 && i < 3 ? o->p(i) : S(0);                                                          \
+  }                                                                                                        \
   rkse_status_t rkse_##P##_guard_configure(rkse_##P##_guard* e, const rkse_##P##_estimator_coeffs* c,      \
                                            uint8_t mode, const rkse_##P##_guard_config* g) {               \
     return guard_configure<S>(e, c, mode, g);                                                              \
@@ -268,6 +328,15 @@ rkse_status_t position_dob_reset(H* h) noexcept {
   rkse_status_t rkse_##P##_estimator_step_h(rkse_##P##_estimator* e, int64_t count, S u, S h_s) {          \
     auto* o = object<rkse::KinematicEstimator<S>>(e);                                                      \
     return o ? rkse::bits(o->step(count, u, h_s)) : kInvalid;                                              \
+  }                                                                                                        \
+  rkse_status_t rkse_##P##_estimator_step_edge(rkse_##P##_estimator* e, int64_t count, S u, S age_s) {    \
+    auto* o = object<rkse::KinematicEstimator<S>>(e);                                                      \
+    return o ? rkse::bits(o->step_edge(count, u, age_s)) : kInvalid;                                       \
+  }                                                                                                        \
+  rkse_status_t rkse_##P##_estimator_step_edge_h(rkse_##P##_estimator* e, int64_t count, S u, S age_s,     \
+                                                 S h_s) {                                                  \
+    auto* o = object<rkse::KinematicEstimator<S>>(e);                                                      \
+    return o ? rkse::bits(o->step_edge(count, u, age_s, h_s)) : kInvalid;                                  \
   }                                                                                                        \
   rkse_status_t rkse_##P##_estimator_hold_input(rkse_##P##_estimator* e, S u) {                            \
     auto* o = object<rkse::KinematicEstimator<S>>(e);                                                      \
