@@ -147,9 +147,15 @@ def fig_rates(out):
     styles = (("quantizer_rms_um", "raw encoder", "k", "x"), ("sse_rms_um", "sse (paper form)", "r", "v"),
               ("rkse_rms_um", "rkse (paper form)", "m", "s"), ("kkf_rms_um", "kkf", "g", "^"),
               ("sse_current_rms_um", "sse (current form)", "orange", "D"),
-              ("rkse_current_rms_um", "rkse (current form)", "b", "o"))
+              ("rkse_current_rms_um", "rkse (current form)", "b", "o"),
+              ("rkse_edge_rms_um", "rkse_edge (edge times)", "c", "P"),
+              ("rkse_ct_rms_um", "rkse_ct (crossing time)", "purple", "*"),
+              ("rkse_ct_edge_rms_um", "rkse_ct_edge", "brown", "X"),
+              ("bayes_rms_um", "bayes (reference)", "k", "_"))
     floor = 1e-3  # the 1 us scenarios move < 0.01 cells per sample: drawn at this abscissa
     for key, label, color, marker in styles:
+        if key not in rows[0]:
+            continue  # an older rates.csv without this estimator
         pts = sorted((max(float(r["cells_per_sample"]), floor), float(r[key]) / float(r["resolution_um"]))
                      for r in rows if r[key])
         ax.loglog([p[0] for p in pts], [p[1] for p in pts], linestyle="none", marker=marker, color=color,

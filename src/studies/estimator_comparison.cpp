@@ -921,7 +921,8 @@ void write_comparison_outputs(const ComparisonResult& r, const std::string& dir,
   // rates.csv (the figure fig_rates.png of scripts/plot_reproduction.py): per scenario the cells
   // moved per sample, Delta and the RMS of the estimators compared there.
   {
-    const std::vector<std::string> est{"sse", "sse_current", "rkse", "rkse_current", "kkf"};
+    const std::vector<std::string> est{"sse",     "sse_current", "rkse",         "rkse_current",
+                                        "rkse_edge", "rkse_ct",    "rkse_ct_edge", "kkf"};
     io::AtomicFile c((std::filesystem::path(dir) / "rates.csv").string());
     c.stream() << "scenario,cells_per_sample,resolution_um";
     for (const std::string& e : est) c.stream() << "," << e << "_rms_um";
