@@ -10,7 +10,9 @@
 #include <Eigen/Dense>
 
 #include "alloc_guard.hpp"
+#include "rkse/crossing_estimator.hpp"
 #include "rkse/design/baselines.hpp"
+#include "rkse/design/crossing.hpp"
 #include "rkse/design/guard.hpp"
 #include "rkse/design/kinematic.hpp"
 #include "rkse/kalman_estimator.hpp"
@@ -129,6 +131,55 @@ TEST(SensorGuard, PersistentMiscountIsReanchored) {
   EXPECT_EQ(r.glitches, 2);  // held back twice before the third inconsistent sample re-anchors
   // After re-anchoring the estimate follows the (shifted) encoder again.
   EXPECT_LT(r.max_err_guarded, 8.0);
+}
+
+// The crossing-time RKSE (rkse_ct) behind the guard: the guard wraps any estimator with the
+// core's step interface and shift_count. On clean data nothing is flagged and the guarded
+// estimate is the bare one bit for bit; one-sample glitches are held back, so the guarded error
+// stays that of the clean run while the bare estimator measures the wrong cell. (The guard has
+// no step_edge: the edge-time kinds rkse_edge and rkse_ct_edge are not guarded.)
+TEST(SensorGuard, CrossingEstimatorBehindTheGuard) {
+  using Ct = rkse::CrossingEstimator<double>;
+  const Ct proto(rkse::design::design_crossing(rkse::design::CrossingSpec{}).coeffs);  // Delta 10 um, h 50 us
+  const rkse::GuardConfig<double> cfg = rkse::design::design_guard(spec(), proto.coeffs()).config;
+  const Trajectory t = sinusoid(20000);
+  std::vector<Count> glitched = t.c;
+  for (int k : {6000, 9000, 13000}) glitched[k] += 6;
+  const double w = 2 * kPi * 10;
+  double clean_err = 0;
+  const std::vector<Count>* runs[] = {&t.c, &glitched};
+  for (const std::vector<Count>* c : runs) {
+    rkse::SensorGuard<Ct, double> g(proto, cfg);
+    Ct plain = proto;
+    g.init((*c)[0], t.a[0], t.y[0] - (*c)[0] * 10.0, 100e-6 * w);
+    plain.init((*c)[0], t.a[0], t.y[0] - (*c)[0] * 10.0, 100e-6 * w);
+    int glitches = 0, other = 0;
+    double err_g = 0, err_p = 0;
+    for (size_t k = 1; k < c->size(); ++k) {
+      const Status st = g.step((*c)[k], t.a[k]);
+      plain.step((*c)[k], t.a[k]);
+      glitches += rkse::has(st, Status::encoder_glitch);
+      other += rkse::has(st, Status::encoder_reanchored) + rkse::has(st, Status::encoder_stuck) +
+               rkse::has(st, Status::accel_stuck) + rkse::has(st, Status::accel_saturated);
+      if (c == &t.c) {
+        ASSERT_EQ(g.y_um(), plain.y_um()) << k;
+      }
+      if (k > 4000) {
+        err_g = std::max(err_g, std::fabs(g.y_um() - t.y[k]));
+        err_p = std::max(err_p, std::fabs(plain.y_um() - t.y[k]));
+      }
+    }
+    EXPECT_EQ(other, 0);
+    if (c == &t.c) {
+      EXPECT_EQ(glitches, 0);
+      EXPECT_LT(err_g, 5.0);  // within half a cell
+      clean_err = err_g;
+    } else {
+      EXPECT_EQ(glitches, 3);
+      EXPECT_LE(err_g, clean_err + 1.0);
+      EXPECT_GT(err_p, 20.0);
+    }
+  }
 }
 
 TEST(SensorGuard, AccelerometerDropoutAndSaturationAreFlagged) {
