@@ -162,8 +162,9 @@ class CrossingEstimator {
   /// One sample after an arbitrary period h (s): input columns and Q recomputed in closed form.
   Status step(Count count, S a_m, S h_s) noexcept { return step_edge(count, a_m, kNoEdge, h_s); }
 
-  /// One sample with the time of the latest count change, edge_age_s = t_k - t_edge (clamped to
-  /// [0, h]; non-finite or negative: no edge time). A count change is then the measurement
+  /// One sample with the time of the latest count change, edge_age_s = t_k - t_edge (non-finite,
+  /// negative or beyond the period: no edge time, see detail::edge_in_period). A count change is
+  /// then the measurement
   /// y(t_edge) = b: y_k - tau w_k + k_y a tau^2 / 2 = b, H = [1, -tau], with the variance
   /// (w edge_std)^2 + r_min of the capture's timing error, instead of the crossing's uniform
   /// uncertainty over the period.
@@ -218,9 +219,9 @@ class CrossingEstimator {
       count_ = count;
       const bool up = jump > 0;
       const S b = up ? -half_ : half_;
-      if (edge_age_s >= 0 && edge_age_s <= S(1e30)) {  // false for NaN and kNoEdge
+      S tau = 0;
+      if (detail::edge_in_period(edge_age_s, h, tau)) {
         // y(t_edge) = b, propagated: H = [1, -tau], z = b - k_y a tau^2 / 2.
-        const S tau = edge_age_s < h ? edge_age_s : h;
         const S z = b - S(0.5) * c_.ky * a_new * tau * tau;
         const S ew = w_ * c_.edge_std_s;
         const S r = ew * ew + c_.r_min_um2;

@@ -197,8 +197,9 @@ class KinematicEstimator {
   /// timestamps"): edge_age_s = t_k - t_edge, the capture unit's time of the edge before this
   /// sample. When the count changed in this sample, the transition reset (26) puts y_hat on the
   /// boundary propagated from the edge to t_k, b + k_y (v_hat tau - a tau^2 / 2) with
-  /// tau = edge_age_s (clamped to [0, h]) and a = b u(k-1), instead of on the boundary itself;
-  /// whatever the transition rule. A non-finite or negative age is no edge time (the plain step).
+  /// tau = edge_age_s and a = b u(k-1), instead of on the boundary itself; whatever the
+  /// transition rule. A non-finite or negative age, or one beyond the period (a capture that
+  /// missed this edge and still holds an older one), is no edge time: the plain step.
   Status step_edge(Count count, S u, S edge_age_s) noexcept {
     return advance(count, u, c_.step_s, nominal_, edge_age_s, Status::ok);
   }
@@ -277,11 +278,9 @@ class KinematicEstimator {
         // TransitionRule::if_outside moves only an estimate still on the old side of it.
         const bool up = count > prev;
         S boundary = up ? -half_ : half_;
-        const bool edge = edge_age_s >= 0 && edge_age_s <= S(1e30);  // false for NaN and kNoEdge
-        if (edge) {
-          const S tau = edge_age_s < h ? edge_age_s : h;
-          boundary += c_.ky * tau * (v_ - S(0.5) * c_.b * u_prev * tau);
-        }
+        S tau = 0;
+        const bool edge = detail::edge_in_period(edge_age_s, h, tau);
+        if (edge) boundary += c_.ky * tau * (v_ - S(0.5) * c_.b * u_prev * tau);
         const S r = y_ - boundary;
         if (edge || to_boundary_ || (up ? r < 0 : r > 0)) {
           v_ -= c_.h2 * r;

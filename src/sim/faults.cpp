@@ -92,4 +92,10 @@ std::int64_t FaultInjector::estimator_tick(std::int64_t m, std::uint32_t& bits) 
   return tick < 0 ? 0 : tick;
 }
 
+bool FaultInjector::capture_missed(double t) const noexcept {
+  for (const Active& f : faults_)
+    if (f.p.kind == FaultKind::edge_missed && in_window(f, t)) return true;
+  return false;
+}
+
 }  // namespace rkse::sim

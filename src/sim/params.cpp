@@ -40,6 +40,7 @@ const char* fault_name(FaultKind k) noexcept {
     case FaultKind::late_sample: return "late_sample";
     case FaultKind::missing_samples: return "missing_samples";
     case FaultKind::jitter: return "jitter";
+    case FaultKind::edge_missed: return "edge_missed";
   }
   return "unknown";
 }
@@ -150,7 +151,7 @@ void validate(const Scenario& s) {
     const bool window_needed = ft.kind == FaultKind::encoder_stuck || ft.kind == FaultKind::accel_saturation ||
                                ft.kind == FaultKind::accel_stuck || ft.kind == FaultKind::accel_zero ||
                                ft.kind == FaultKind::accel_nonfinite || ft.kind == FaultKind::missing_samples ||
-                               ft.kind == FaultKind::jitter;
+                               ft.kind == FaultKind::jitter || ft.kind == FaultKind::edge_missed;
     if (window_needed && !(ft.duration_s > 0))
       fail(n + "duration_s", ft.duration_s, std::string("must be > 0 for kind \"") + fault_name(ft.kind) + "\"");
     switch (ft.kind) {
@@ -176,6 +177,10 @@ void validate(const Scenario& s) {
           fail(n + "jitter_s", ft.jitter_s, "must be shorter than half of loop.estimator_period_s = " + io::format_double(l.estimator_period_s));
         break;
       }
+      case FaultKind::edge_missed:
+        if (!s.encoder.edge_capture)
+          throw ConfigError(n + "kind", "\"edge_missed\"", "needs encoder.edge_capture = true (there is no capture to miss)");
+        break;
       default: break;
     }
   }

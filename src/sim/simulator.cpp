@@ -57,6 +57,7 @@ RunResult Simulator::run(const EstimatorCallback& on_estimator, const Controller
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   double edge_new = kNaN, edge_old = kNaN;  // the latest capture and the one before it
   auto edge_at = [&](double t_s) { return edge_new <= t_s ? edge_new : edge_old; };
+  std::uint32_t edge_missed_bits = 0;  // a capture missed since the last sample (fault edge_missed)
   std::int64_t k = 0;
   while (k < total_steps_) {
     const bool est = k == next_est, ctl = k == next_ctl;
@@ -80,7 +81,11 @@ RunResult Simulator::run(const EstimatorCallback& on_estimator, const Controller
       smp.stuck = plant.stuck();
       smp.estimator_tick = est;
       smp.controller_tick = ctl;
-      if (edges) smp.t_edge_s = edge_at(smp.t_s);
+      if (edges) {
+        smp.t_edge_s = edge_at(smp.t_s);
+        smp.faults |= edge_missed_bits;
+        edge_missed_bits = 0;
+      }
       if (est) {
         smp.h_s = last_est < 0 ? static_cast<double>(n_est_) * h : static_cast<double>(k - last_est) * h;
         if (accel.saturated()) ++res.accel_saturated_samples;
@@ -121,8 +126,12 @@ RunResult Simulator::run(const EstimatorCallback& on_estimator, const Controller
           const double b = (static_cast<double>(c1) + (y1 > y_prev ? -0.5 : 0.5)) * delta;
           const double f = y1 != y_prev ? std::fmin(1.0, std::fmax(0.0, (b - y_prev) / (y1 - y_prev))) : 1.0;
           const double t = (static_cast<double>(k) + f) * h;
-          edge_old = edge_at(static_cast<double>(k + 1) * h);
-          edge_new = (cap_res > 0 ? std::ceil(t / cap_res) * cap_res : t) + cap_lat;
+          if (!faults.empty() && faults.capture_missed(t)) {
+            edge_missed_bits = fault_bit(FaultKind::edge_missed);  // the register keeps its old capture
+          } else {
+            edge_old = edge_at(static_cast<double>(k + 1) * h);
+            edge_new = (cap_res > 0 ? std::ceil(t / cap_res) * cap_res : t) + cap_lat;
+          }
           edge_count = c1;
         }
         y_prev = y1;

@@ -8,8 +8,11 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <type_traits>
 
+#include "rkse/crossing_estimator.hpp"
 #include "rkse/design/baselines.hpp"
+#include "rkse/design/crossing.hpp"
 #include "rkse/design/kinematic.hpp"
 #include "rkse/io/atomic_file.hpp"
 #include "rkse/kalman_estimator.hpp"
@@ -62,6 +65,7 @@ std::vector<Case> cases(const FaultStudyConfig& cfg) {
   p = f(K::jitter, 0.02);
   p.jitter_s = 15e-6;
   v.push_back({"jitter", p});
+  v.push_back({"edge_missed", f(K::edge_missed, 0.02)});
   // Saturation where it happens in a drive: a fast move (+-60 m/s^2) through the sensor's own
   // 39.2 m/s^2 range, from t0 on. No [[fault]] table: the simulator's accelerometer clips.
   Case move{"accel_saturation_fast_move", f(K::accel_saturation, 0.01), true};
@@ -77,11 +81,15 @@ struct Bank {
   std::vector<std::function<double()>> y;
 };
 
+// edge: the estimator takes the age of the latest encoder edge (step_edge; NaN before the first).
 template <class E>
-void add(Bank& b, const std::string& name, std::shared_ptr<E> e) {
+void add(Bank& b, const std::string& name, std::shared_ptr<E> e, bool edge = false) {
   b.names.push_back(name);
-  b.step.push_back([e](const sim::Sample& s, bool first) {
-    return first ? e->init(s.count, s.a_m_mps2, 0, 0) : e->step(s.count, s.a_m_mps2, s.h_s);
+  b.step.push_back([e, edge](const sim::Sample& s, bool first) {
+    if (first) return e->init(s.count, s.a_m_mps2, 0, 0);
+    if constexpr (std::is_same<E, KinematicEstimator<double>>::value || std::is_same<E, CrossingEstimator<double>>::value)
+      if (edge) return e->step_edge(s.count, s.a_m_mps2, s.t_s - s.t_edge_s, s.h_s);
+    return e->step(s.count, s.a_m_mps2, s.h_s);
   });
   b.y.push_back([e] { return e->y_um(); });
 }
@@ -111,6 +119,9 @@ std::vector<FaultRow> run_fault_study(const FaultStudyConfig& cfg) {
   sine.accelerometer.noise_variance_mps2sq = 7.3 * 1e-6 / 50e-6;
   sine.accelerometer.filter_order = 0;
   sine.faults.clear();
+  // Edge capture on (1 us clock): it changes nothing else in the run (tests/sim/test_edges.cpp).
+  sine.encoder.edge_capture = true;
+  sine.encoder.edge_resolution_s = 1e-6;
   // The fast move: 4 mm at up to 0.5 m/s and 60 m/s^2 (jerk 6e5 m/s^3), starting at the onset.
   sim::Scenario move = sine;
   move.reference.kind = sim::ReferenceKind::point_to_point;
@@ -137,6 +148,18 @@ std::vector<FaultRow> run_fault_study(const FaultStudyConfig& cfg) {
   kk.resolution_um = delta;
   kk.accel_noise_psd_m2ps3 = design::accel_psd_from_sample_std(std::sqrt(sine.accelerometer.noise_variance_mps2sq), T);
   const auto kal = design::design_kalman(kk).coeffs;
+  // The edge-timestamp estimators: the current form's RKSE (rkse_edge) and the crossing-time
+  // estimator (rkse_ct_edge) with the same noise density as kkf.
+  design::KinematicSpec ke = ks;
+  ke.form = DiscreteForm::current;
+  ke.transition = TransitionRule::if_outside;
+  const auto kin_edge = design::design_kinematic(ke).coeffs;
+  design::CrossingSpec cs;
+  cs.step_s = T;
+  cs.resolution_um = delta;
+  cs.accel_noise_psd_m2ps3 = kk.accel_noise_psd_m2ps3;
+  cs.edge_resolution_s = sine.encoder.edge_resolution_s;
+  const auto crossing = design::design_crossing(cs).coeffs;
   // The guard knows the range of the simulated sensor (accelerometer.range_mps2), not an
   // injected lower clip level.
   const auto bank = [&](double range_mps2) {
@@ -151,6 +174,8 @@ std::vector<FaultRow> run_fault_study(const FaultStudyConfig& cfg) {
     add(b, "rkse_guarded_bias", std::make_shared<SensorGuard<KE, double>>(KE(kin, ResetMode::reset), gb));
     add(b, "kkf", std::make_shared<Kkf<double>>(kal));
     add(b, "kkf_guarded", std::make_shared<SensorGuard<Kkf<double>, double>>(Kkf<double>(kal), g));
+    add(b, "rkse_edge", std::make_shared<KE>(kin_edge, ResetMode::reset), true);
+    add(b, "rkse_ct_edge", std::make_shared<CrossingEstimator<double>>(crossing), true);
     return b;
   };
   const auto simulate = [&](const sim::Scenario& sc) {
@@ -254,12 +279,15 @@ void write_fault_outputs(const std::vector<FaultRow>& rows, const FaultStudyConf
      << "lost for good; encoder stuck 20 ms; accelerometer clipped at 0.2 m/s^2 (half the sinusoid's peak; a drop of "
      << "the range the guard does not know of) for 20 ms, "
      << "stuck or zero for 20 ms, NaN/Inf for 5 ms, bias +0.5 m/s^2 for good; one sample 30 us late; 1 ms of samples "
-     << "missing; +-15 us jitter for 20 ms. `accel_saturation_fast_move`: a 4 mm point-to-point move at 60 m/s^2 "
+     << "missing; +-15 us jitter for 20 ms; the edge capture missing every edge for 20 ms (`edge_missed`: the "
+     << "estimators with edge times fall back to the plain transition reset when the capture is older than the period). "
+     << "`accel_saturation_fast_move`: a 4 mm point-to-point move at 60 m/s^2 "
      << "(jerk 6e5 m/s^3) through the sensor's own 39.2 m/s^2 range (clean: a sensor that does not clip). `_guarded`: "
      << "the estimator behind `rkse::SensorGuard` (glitch threshold three cells, re-anchor after 3 samples, dropout after 20 "
      << "identical a_m, the sensor's range, encoder-only acceleration tracker at " << cfg.encoder_accel_hz
      << " Hz as the fallback); `rkse_guarded_bias` adds the bias estimate (time constant " << cfg.bias_tau_s
-     << " s). Data: faults.json.\n\n"
+     << " s). `rkse_edge`, `rkse_ct_edge`: the current-form RKSE and the crossing-time estimator with the encoder's "
+     << "edge times (1 us capture clock; docs/estimators.md \"Edge timestamps\"). Data: faults.json.\n\n"
      << "| fault | estimator | peak (um) | clean (um) | recovery (ms) | NaN seen |\n|---|---|---|---|---|---|\n";
   for (const FaultRow& r : rows) {
     std::ostringstream rec;

@@ -1,6 +1,6 @@
 // Edge timestamps in the estimators (step_edge of KinematicEstimator and CrossingEstimator):
 // against a constant-velocity motion whose crossing instants are known exactly, and against the
-// plain step when there is no edge time.
+// plain step when there is no edge time (none given, or a stale capture).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -78,7 +78,9 @@ TEST(EdgeTimes, NoEdgeTimeIsThePlainStepBitForBit) {
   const Ramp r{0.0, 0.02, s.step_s, 10};
   for (int k = 1; k < 3000; ++k) {
     const double t = k * r.h, am = 0.3 * std::sin(0.01 * k);
-    const double none = (k % 2) ? std::numeric_limits<double>::quiet_NaN() : -1.0;
+    // No edge time: NaN, negative, or an age beyond the period (a capture that missed this
+    // sample's edge still holds one at least 1.5 periods old).
+    const double none = k % 3 == 0 ? std::numeric_limits<double>::quiet_NaN() : (k % 3 == 1 ? -1.0 : 1.5 * r.h + k * 1e-9);
     EXPECT_EQ(a.step(r.count(t), am), b.step_edge(r.count(t), am, none));
     EXPECT_EQ(ca.step(r.count(t), am), cb.step_edge(r.count(t), am, none));
     ASSERT_EQ(a.y_offset_um(), b.y_offset_um());
@@ -100,6 +102,24 @@ TEST(EdgeTimes, CrossingEstimatorLearnsPositionAndSpeedFromExactEdges) {
   const double t = 1999 * r.h;
   EXPECT_NEAR(e.v_mps(), r.v, 1e-6 * r.v);
   EXPECT_NEAR(e.y_um(), r.y(t), 1e-4);
+}
+
+// The boundary of the period: an edge exactly one period old (the stage crossed at t_{k-1}^+) is
+// still this sample's; 1e-6 of a period later it is a stale capture.
+TEST(EdgeTimes, AnEdgeOnePeriodOldCountsAndAnOlderOneDoesNot) {
+  double tau = -1;
+  EXPECT_TRUE(rkse::detail::edge_in_period(100e-6, 100e-6, tau));
+  EXPECT_EQ(tau, 100e-6);
+  EXPECT_TRUE(rkse::detail::edge_in_period(100e-6 * (1 + 5e-7), 100e-6, tau));
+  EXPECT_EQ(tau, 100e-6);  // clamped to h
+  EXPECT_TRUE(rkse::detail::edge_in_period(0.0, 100e-6, tau));
+  EXPECT_EQ(tau, 0.0);
+  EXPECT_FALSE(rkse::detail::edge_in_period(100e-6 * (1 + 2e-6), 100e-6, tau));
+  EXPECT_FALSE(rkse::detail::edge_in_period(-1e-9, 100e-6, tau));
+  EXPECT_FALSE(rkse::detail::edge_in_period(std::numeric_limits<double>::quiet_NaN(), 100e-6, tau));
+  float tau_f = -1;
+  EXPECT_FALSE(rkse::detail::edge_in_period(std::numeric_limits<float>::infinity(), 1e-4f, tau_f));
+  EXPECT_TRUE(rkse::detail::edge_in_period(1e-4f, 1e-4f, tau_f));
 }
 
 }  // namespace

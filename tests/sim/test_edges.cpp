@@ -90,3 +90,46 @@ TEST(EdgeCapture, SwitchingItOnChangesNothingElse) {
     ASSERT_EQ(a[k].a_m_mps2, b[k].a_m_mps2);
   }
 }
+
+// Fault edge_missed: inside its window no crossing is latched, so every sample there reports the
+// last capture before the window (and is flagged once per missed crossing); after it the captures
+// are the clean run's again. Without edge capture the fault is refused.
+TEST(EdgeCapture, MissedEdgesKeepTheOldCaptureInTheWindowOnly) {
+  Scenario clean = fine(1e-6);
+  Scenario faulty = clean;
+  FaultParams f;
+  f.kind = FaultKind::edge_missed;
+  f.start_s = 0.045;  // through a zero crossing of the 20 Hz sine: the stage at its fastest
+  f.duration_s = 0.01;
+  faulty.faults.push_back(f);
+  const std::vector<Sample> a = run(clean), b = run(faulty);
+  ASSERT_EQ(a.size(), b.size());
+  double before = std::nan("");  // the last capture before the window
+  int flagged = 0, crossings_in_window = 0, equal_after = 0;
+  for (std::size_t k = 1; k < a.size(); ++k) {
+    const double t = a[k].t_s;
+    ASSERT_EQ(a[k].count, b[k].count);
+    const bool crossed = a[k].t_edge_s != a[k - 1].t_edge_s;  // a new capture in the clean run
+    if (a[k].t_edge_s < f.start_s) before = a[k].t_edge_s;
+    const bool missed = (b[k].faults & fault_bit(FaultKind::edge_missed)) != 0;
+    if (crossed && a[k].t_edge_s >= f.start_s && a[k].t_edge_s < f.start_s + f.duration_s) {
+      ++crossings_in_window;
+      EXPECT_TRUE(missed) << k;
+      EXPECT_EQ(b[k].t_edge_s, before) << k;  // the register kept the old capture
+      flagged += missed;
+    } else {
+      EXPECT_FALSE(missed) << k;
+    }
+    if (t >= f.start_s + f.duration_s && a[k].t_edge_s >= f.start_s + f.duration_s) {
+      ASSERT_EQ(a[k].t_edge_s, b[k].t_edge_s) << k;
+      ++equal_after;
+    }
+  }
+  EXPECT_GE(crossings_in_window, 5);  // 63 um of travel at 6.3 mm/s
+  EXPECT_EQ(flagged, crossings_in_window);
+  EXPECT_GT(equal_after, 1000);
+
+  Scenario no_capture = faulty;
+  no_capture.encoder.edge_capture = false;
+  EXPECT_THROW(validate(no_capture), ConfigError);
+}

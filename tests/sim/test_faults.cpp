@@ -219,7 +219,7 @@ TEST(Faults, BadFaultKeysNameTableKeyAndLine) {
   EXPECT_EQ(error_of("[[fault]]\nkind = \"encoder_gltch\"\n"),
             "f.toml:2: key 'fault[1].kind' = \"encoder_gltch\": must be one of \"encoder_glitch\", \"encoder_lost_counts\", "
             "\"encoder_stuck\", \"accel_saturation\", \"accel_stuck\", \"accel_zero\", \"accel_nonfinite\", \"accel_bias_step\", "
-            "\"late_sample\", \"missing_samples\", \"jitter\"");
+            "\"late_sample\", \"missing_samples\", \"jitter\", \"edge_missed\"");
   EXPECT_EQ(error_of("[[fault]]\nstart_s = 1\n").rfind("f.toml:1: key 'fault[1].kind': missing: must be one of", 0), 0u);
   EXPECT_EQ(error_of("[[fault]]\nkind = \"accel_zero\"\nstart_s = 0.1\nduration_s = 0.01\ncounts = 2\n"),
             "f.toml:5: key 'fault[1].counts' = 2: does not apply to kind \"accel_zero\"");

@@ -17,7 +17,7 @@ TEST(FaultStudy, GuardHoldsBackGlitchesAndNothingEverGoesNaN) {
     by[r.fault + "/" + r.estimator] = r;
   }
   auto at = [&](const std::string& f, const std::string& e) { return by.at(f + "/" + e); };
-  ASSERT_EQ(rows.size(), 12u * 6u);
+  ASSERT_EQ(rows.size(), 13u * 8u);
   // A one-sample glitch of 6 counts: the plain RKSE resets onto the wrong boundary, the guarded
   // one is unaffected (its error stays its fault-free error).
   EXPECT_GT(at("encoder_glitch", "rkse").peak_error_um, 40.0);
@@ -44,6 +44,12 @@ TEST(FaultStudy, GuardHoldsBackGlitchesAndNothingEverGoesNaN) {
   EXPECT_LT(at("accel_saturation_fast_move", "kkf_guarded").peak_error_um,
             0.5 * at("accel_saturation_fast_move", "kkf").peak_error_um);
   EXPECT_LE(at("accel_saturation_fast_move", "rkse").peak_error_um, 10.0 + 1e-6);
+  // A capture that misses the edges for 20 ms: the edge estimators take the stale capture for no
+  // edge time (the plain transition reset) and lose nothing beyond their fault-free error.
+  for (const char* e : {"rkse_edge", "rkse_ct_edge"}) {
+    EXPECT_LE(at("edge_missed", e).peak_error_um, at("edge_missed", e).clean_error_um + 0.5) << e;
+    EXPECT_TRUE(at("edge_missed", e).recovered) << e;
+  }
 }
 
 }  // namespace

@@ -26,6 +26,9 @@ class FaultInjector {
   /// it is not delivered. `bits` receives the timing faults that acted on it.
   std::int64_t estimator_tick(std::int64_t m, std::uint32_t& bits) noexcept;
 
+  /// Whether the edge capture misses a crossing at t_s (an edge_missed fault active then).
+  bool capture_missed(double t_s) const noexcept;
+
  private:
   struct Active {
     FaultParams p;

@@ -214,8 +214,10 @@ enum class FaultKind : std::uint8_t {
   missing_samples,      // estimator samples in the window are not delivered
   jitter,               // estimator samples in the window moved by a uniform whole number of
                         // loop.step_s in [-jitter_s, jitter_s] (seeded, Stream::fault_timing)
+  edge_missed,          // the edge capture latches no crossing in the window: Sample::t_edge_s
+                        // keeps the capture before it (needs encoder.edge_capture)
 };
-inline constexpr int kFaultKinds = 11;
+inline constexpr int kFaultKinds = 12;
 
 struct FaultParams {
   FaultKind kind = FaultKind::encoder_glitch;
