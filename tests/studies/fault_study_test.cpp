@@ -18,7 +18,7 @@ TEST(FaultStudy, GuardHoldsBackGlitchesAndNothingEverGoesNaN) {
     by[r.fault + "/" + r.estimator] = r;
   }
   auto at = [&](const std::string& f, const std::string& e) { return by.at(f + "/" + e); };
-  ASSERT_EQ(rows.size(), 12u * 8u);
+  ASSERT_EQ(rows.size(), 13u * 10u);
   // A one-sample glitch of 6 counts: the plain RKSE resets onto the wrong boundary, the guarded
   // one is unaffected (its error stays its fault-free error).
   EXPECT_GT(at("encoder_glitch", "rkse").peak_error_um, 40.0);
@@ -58,9 +58,9 @@ TEST(FaultStudy, GuardHoldsBackGlitchesAndNothingEverGoesNaN) {
   // its reset direction moves the velocity).
   for (const char* e : {"rkse_guarded", "rkse_guarded_bias", "kkf_guarded"})
     EXPECT_NE(at("encoder_stuck", e).status_bits & rkse::bits(rkse::Status::encoder_stuck), 0u) << e;
-  // The timing faults are no sensor faults: no flag.
+  // The timing faults are no sensor faults, and the guard does not see the edge capture: no flag.
   for (const char* e : {"rkse_guarded", "rkse_guarded_bias", "kkf_guarded", "rkse_current_guarded"})
-    for (const char* f : {"late_sample", "missing_samples", "jitter"})
+    for (const char* f : {"late_sample", "missing_samples", "jitter", "edge_missed"})
       EXPECT_EQ(at(f, e).status_bits & (encoder_flags | 0x3000u), 0u) << f << " / " << e;
   // The scenario's form and the other one (the current form here) behind their guards alike.
   EXPECT_LE(at("encoder_glitch", "rkse_current_guarded").peak_error_um,
@@ -68,6 +68,12 @@ TEST(FaultStudy, GuardHoldsBackGlitchesAndNothingEverGoesNaN) {
   EXPECT_GT(at("encoder_glitch", "rkse_current").peak_error_um, 40.0);
   for (const char* f : {"accel_dropout_stuck", "accel_dropout_zero"})
     EXPECT_LE(at(f, "rkse_current_guarded").peak_error_um, at(f, "rkse_current_guarded").clean_error_um + 0.1) << f;
+  // A capture that misses the edges for 20 ms: the edge estimators take the stale capture for no
+  // edge time (the plain transition reset) and lose nothing beyond their fault-free error.
+  for (const char* e : {"rkse_edge", "rkse_ct_edge"}) {
+    EXPECT_LE(at("edge_missed", e).peak_error_um, at("edge_missed", e).clean_error_um + 0.5) << e;
+    EXPECT_TRUE(at("edge_missed", e).recovered) << e;
+  }
 }
 
 }  // namespace
