@@ -98,26 +98,19 @@ Responses responses(Make make, double delta, double h, double ky) {
         },
         h, &r.motion_tail);
   }
-  {
+  // From an initial error (y0 um, v0 m/s), no input: the velocity's decay.
+  const auto kick = [&](double y0_um, double v0_mps, double scale) {
     auto e = make(delta);
-    e.init(0, 0.0, 0.0, 1.0);
-    r.kick_v = response(
+    e.init(0, 0.0, y0_um, v0_mps);
+    return response(
         [&](std::size_t i) {
           if (i > 0) e.step(0, 0.0);
           return static_cast<double>(e.v_mps());
         },
-        1.0);
-  }
-  {
-    auto e = make(delta);
-    e.init(0, 0.0, 1.0, 0.0);
-    r.kick_y = response(
-        [&](std::size_t i) {
-          if (i > 0) e.step(0, 0.0);
-          return static_cast<double>(e.v_mps());
-        },
-        1.0 / (ky * h));
-  }
+        scale);
+  };
+  r.kick_v = kick(0.0, 1.0, 1.0);
+  r.kick_y = kick(1.0, 0.0, 1.0 / (ky * h));
   return r;
 }
 
