@@ -38,6 +38,7 @@ constexpr double kStep = 50e-6, kDelta = 10, kSigma = 0.5;
 struct Input {
   std::vector<rkse::Count> count;
   std::vector<double> a_m;
+  std::vector<double> edge_age;  // t_k - the last crossing (older than h without one; -1 before the first)
 };
 
 const Input& input() {
@@ -45,10 +46,22 @@ const Input& input() {
     Input r;
     rkse::sim::NormalGenerator noise(2024);
     const double w = 2 * 3.14159265358979323846 * 4 / (kSamples * kStep), amp_m = 100e-6;
+    double last_edge = -1;
     for (std::size_t k = 0; k < kSamples; ++k) {
       const double t = static_cast<double>(k) * kStep;
       r.count.push_back(rkse::quantize_count(1e6 * amp_m * std::sin(w * t), kDelta));
       r.a_m.push_back(-amp_m * w * w * std::sin(w * t) + kSigma * noise.next());
+      if (k > 0 && r.count[k] != r.count[k - 1]) {  // the crossing next to the new level, by bisection
+        const double b = (static_cast<double>(r.count[k]) + (r.count[k] > r.count[k - 1] ? -0.5 : 0.5)) * kDelta;
+        auto y = [&](double x) { return 1e6 * amp_m * std::sin(w * x) - b; };
+        double lo = t - kStep, hi = t;
+        for (int j = 0; j < 50; ++j) {
+          const double mid = 0.5 * (lo + hi);
+          (y(mid) * y(hi) > 0 ? hi : lo) = mid;
+        }
+        last_edge = hi;
+      }
+      r.edge_age.push_back(last_edge < 0 ? -1.0 : t - last_edge);
     }
     return r;
   }();
@@ -58,20 +71,24 @@ const Input& input() {
 template <class S>
 struct Arrays {
   std::vector<rkse::Count> count;
-  std::vector<S> a_m;
+  std::vector<S> a_m, edge_age;
   Arrays() : count(input().count) {
     for (double a : input().a_m) a_m.push_back(static_cast<S>(a));
+    for (double a : input().edge_age) edge_age.push_back(static_cast<S>(a));
   }
 };
 
-template <class S, class E>
+// Edge: step_edge with the edge age of each sample (rkse_edge, rkse_ct_edge).
+template <class S, class E, bool Edge = false>
 void run(benchmark::State& state, E& e) {
   static const Arrays<S> in;
   e.init(in.count[0], in.a_m[0]);
   std::size_t k = 1;
   for (auto _ : state) {
     const std::size_t i = k++ & (kSamples - 1);
-    const rkse::Status st = e.step(in.count[i], in.a_m[i]);
+    rkse::Status st;
+    if constexpr (Edge) st = e.step_edge(in.count[i], in.a_m[i], in.edge_age[i]);
+    else st = e.step(in.count[i], in.a_m[i]);
     benchmark::DoNotOptimize(st);
     const double y = e.y_um();
     const S v = e.v_mps();
@@ -128,10 +145,10 @@ void BM_Sse(benchmark::State& state) {
   rkse::KinematicEstimator<S> e(coeffs<S>(kinematic_coeffs(30, F)), rkse::ResetMode::none);
   run<S>(state, e);
 }
-template <class S, rkse::DiscreteForm F = rkse::DiscreteForm::paper>
+template <class S, rkse::DiscreteForm F = rkse::DiscreteForm::paper, bool Edge = false>
 void BM_Rkse(benchmark::State& state) {
   rkse::KinematicEstimator<S> e(coeffs<S>(kinematic_coeffs(30, F)), rkse::ResetMode::reset);
-  run<S>(state, e);
+  run<S, decltype(e), Edge>(state, e);
 }
 // RKSE behind the sensor guard (the fault study's checks); Tracker: plus the 250 Hz encoder-only
 // acceleration tracker and the bias estimate.
@@ -236,19 +253,21 @@ void register_bank_kernels() {
 }
 
 // rkse_ct: the accelerometer noise of the input, first-order hold (its default).
-template <class S>
+// rkse_ct_edge: the same with edge times of a 1 us capture clock.
+template <class S, bool Edge = false>
 void BM_Crossing(benchmark::State& state) {
   design::CrossingSpec s;
   s.accel_noise_psd_m2ps3 = design::accel_psd_from_sample_std(kSigma, kStep);
   s.resolution_um = kDelta;
   s.step_s = kStep;
+  if (Edge) s.edge_resolution_s = 1e-6;
   const rkse::CrossingCoeffs<double> c = design::design_crossing(s).coeffs;
   if constexpr (std::is_same<S, float>::value) {
     rkse::CrossingEstimator<float> e(design::to_float(c));
-    run<S>(state, e);
+    run<S, decltype(e), Edge>(state, e);
   } else {
     rkse::CrossingEstimator<double> e(c);
-    run<S>(state, e);
+    run<S, decltype(e), Edge>(state, e);
   }
 }
 
@@ -269,6 +288,10 @@ using rkse::KalmanGainMode;
   benchmark::RegisterBenchmark("BM_Step/rkse_guarded_tracker/double", BM_RkseGuarded<double, true>);
   benchmark::RegisterBenchmark("BM_Step/rkse_ct/float", BM_Crossing<float>);
   benchmark::RegisterBenchmark("BM_Step/rkse_ct/double", BM_Crossing<double>);
+  benchmark::RegisterBenchmark("BM_Step/rkse_edge/float", BM_Rkse<float, kCurrent, true>);
+  benchmark::RegisterBenchmark("BM_Step/rkse_edge/double", BM_Rkse<double, kCurrent, true>);
+  benchmark::RegisterBenchmark("BM_Step/rkse_ct_edge/float", BM_Crossing<float, true>);
+  benchmark::RegisterBenchmark("BM_Step/rkse_ct_edge/double", BM_Crossing<double, true>);
   benchmark::RegisterBenchmark("BM_Step/kkf/float", BM_Kkf<float, 2, KalmanGainMode::steady_state>);
   benchmark::RegisterBenchmark("BM_Step/kkf/double", BM_Kkf<double, 2, KalmanGainMode::steady_state>);
   benchmark::RegisterBenchmark("BM_Step/kkf_tv/float", BM_Kkf<float, 2, KalmanGainMode::time_varying>);

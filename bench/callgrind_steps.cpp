@@ -47,6 +47,20 @@ __attribute__((noinline)) void run_steps(E& e, int n) {
   }
 }
 
+// rkse_edge, rkse_ct_edge: the step with the age of the latest edge, as a capture register reports
+// it (t_k - the last crossing before t_k; older than the period on samples without a crossing).
+static std::vector<double> edge_age;
+template <class E>
+struct Edged {
+  explicit Edged(const E& x) : e(x) {}
+  void init(rkse::Count c, double a) { e.init(c, a); }
+  rkse::Status step(rkse::Count c, double a) { return e.step_edge(c, a, edge_age[++i & 4095]); }
+  double y_um() const { return e.y_um(); }
+  double v_mps() const { return e.v_mps(); }
+  E e;
+  std::size_t i = 0;
+};
+
 struct None {
   void init(rkse::Count, double) {}
   rkse::Status step(rkse::Count c, double a) {
@@ -156,10 +170,21 @@ void run_servo(rkse::design::Experiment exp, int n, rkse::DiscreteForm form = rk
 int main(int argc, char** argv) {
   rkse::sim::NormalGenerator noise(2024);
   const double w = 2 * 3.14159265358979323846 * 4 / (4096 * 50e-6);
+  double last_edge = -1;
   for (int k = 0; k < 4096; ++k) {
     const double t = k * 50e-6;
     cnt.push_back(rkse::quantize_count(100 * std::sin(w * t), 10.0));
     am.push_back(-100e-6 * w * w * std::sin(w * t) + 0.5 * noise.next());
+    if (k > 0 && cnt[k] != cnt[k - 1]) {  // the crossing of the boundary next to the new level, by bisection
+      const double b = (static_cast<double>(cnt[k]) + (cnt[k] > cnt[k - 1] ? -0.5 : 0.5)) * 10.0;
+      double lo = t - 50e-6, hi = t;
+      for (int j = 0; j < 50; ++j) {
+        const double mid = 0.5 * (lo + hi);
+        ((100 * std::sin(w * mid) - b) * (100 * std::sin(w * hi) - b) > 0 ? hi : lo) = mid;
+      }
+      last_edge = hi;
+    }
+    edge_age.push_back(last_edge < 0 ? -1.0 : t - last_edge);
   }
   const int n = 1000000;
   const char* which = argc > 1 ? argv[1] : "none";
@@ -205,6 +230,16 @@ int main(int argc, char** argv) {
     design::CrossingSpec cs;
     cs.accel_noise_psd_m2ps3 = kk.accel_noise_psd_m2ps3;
     rkse::CrossingEstimator<double> e(design::design_crossing(cs).coeffs);
+    run_steps(e, n);
+  } else if (!std::strcmp(which, "rkse_edge")) {
+    Edged<rkse::KinematicEstimator<double>> e(
+        rkse::KinematicEstimator<double>(design::design_kinematic(kc).coeffs, rkse::ResetMode::reset));
+    run_steps(e, n);
+  } else if (!std::strcmp(which, "rkse_ct_edge")) {
+    design::CrossingSpec cs;
+    cs.accel_noise_psd_m2ps3 = kk.accel_noise_psd_m2ps3;
+    cs.edge_resolution_s = 1e-6;
+    Edged<rkse::CrossingEstimator<double>> e(rkse::CrossingEstimator<double>(design::design_crossing(cs).coeffs));
     run_steps(e, n);
   } else if (!std::strcmp(which, "kkf")) {
     rkse::Kkf<double> e(design::design_kalman(kk).coeffs);

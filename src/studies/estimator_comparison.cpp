@@ -714,9 +714,13 @@ StepCost step_cost(const std::string& estimator, std::int64_t pf_particles) {
                                  {"rkse_balanced", 8.8, 67.5}, {"sse_current", 6.0, 49.9},
                                  {"rkse_current", 6.0, 65.8},  {"rkse_current_boundary", 6.0, 65.8},
                                  {"rkse_balanced_current", 6.0, 65.8},
-                                 // rkse_ct: BM_Step/rkse_ct/double and callgrind-steps.sh rkse_ct, 2026-12-15
-                                 // (load ~3; rkse_current 5.9 ns / 66.7 in the same runs).
-                                 {"rkse_ct", 5.6, 95.7},
+                                 // rkse_ct, the edge kinds: BM_Step/<name>/double (2026-12-15, load ~4: the
+                                 // times are noisy upper bounds; rkse_ct 5.6 ns in a quieter run) and
+                                 // `scripts/callgrind-steps.sh build rkse_current rkse_edge rkse_ct rkse_ct_edge`
+                                 // (66.74, 70.36, 97.64, 101.06; the edge figures include ~3 instructions of
+                                 // the benchmark's age lookup).
+                                 {"rkse_ct", 5.6, 97.6},        {"rkse_edge", 4.2, 70.4},
+                                 {"rkse_ct_edge", 5.8, 101.1},
                                  {"kkf", 7.8, 64.5},          {"kkf_tv", 17.7, 162.5},
                                  {"pll", 4.8, 31.5},          {"diff", 3.2, 19.0}};
   for (const C& c : kCosts)
