@@ -6,6 +6,7 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "cli_common.hpp"
 #include "rkse/design/control.hpp"
@@ -51,6 +52,46 @@ design::KinematicSpec spec_from(const EstimatorFlags& f, double step_s) {
   s.form = design::parse_form("discrete_form", f.form);
   if (!f.transition.empty()) s.transition = design::parse_transition("transition_reset", f.transition);
   return s;
+}
+
+void add_guard_flags(CLI::App* cmd, GuardFlags& f, const std::string& what) {
+  design::GuardSpec& gs = f.spec;
+  CLI::Option* on = cmd->add_flag("--guard", f.on, what);
+  f.edge = cmd->add_option("--guard-glitch-um", f.edge_um,
+                           "guard: how far a count may lie beyond the positions the motion allows before it is a fault, um "
+                           "(the encoder's edge error; default a quarter of the resolution)")
+               ->check(NonNegativeFinite)->needs(on);
+  f.noise = cmd->add_option("--guard-accel-noise-mps2", f.noise_mps2, "guard: std of one accelerometer sample's noise, m/s^2")
+                ->check(NonNegativeFinite)->needs(on);
+  f.adc = cmd->add_option("--guard-adc-step-mps2", f.adc_mps2, "guard: the accelerometer's quantisation step, m/s^2")
+              ->check(NonNegativeFinite)->needs(on);
+  cmd->add_option("--guard-accel-bias-mps2", gs.accel_bias_mps2, "guard: bound of the accelerometer's uncompensated bias, m/s^2")
+      ->check(NonNegativeFinite)->capture_default_str()->needs(on);
+  cmd->add_option("--guard-accel-range-mps2", gs.accel_range_mps2, "guard: the accelerometer's range, m/s^2 (0: off)")
+      ->check(NonNegativeFinite)->capture_default_str()->needs(on);
+  f.dropout = cmd->add_option("--guard-dropout-samples", f.dropout_samples,
+                              "guard: identical a_m samples taken as a dropout (default: derived from the noise and the ADC "
+                              "step; 0: off)")
+                  ->check(CLI::Range(0, studies::kMaxDropoutSamples))->needs(on);
+  f.tracker = cmd->add_option("--guard-tracker-hz", f.tracker_hz,
+                              "guard: encoder-only acceleration tracker, Hz (the accelerometer fallback; default 250, at most "
+                              "a quarter of the sample rate; 0: off)")
+                  ->check(NonNegativeFinite)->needs(on);
+  cmd->add_option("--guard-bias-tau-s", gs.bias_tau_s, "guard: accelerometer bias estimate time constant, s (0: off)")
+      ->check(NonNegativeFinite)->capture_default_str()->needs(on);
+}
+
+design::GuardSpec guard_spec_from(const GuardFlags& f) {
+  design::GuardSpec g = f.spec;
+  if (f.noise->count()) g.accel_noise_mps2 = f.noise_mps2;
+  if (f.adc->count()) g.adc_step_mps2 = f.adc_mps2;
+  if (f.edge->count()) g.edge_allowance_um = f.edge_um;
+  if (f.tracker->count()) g.tracker_hz = f.tracker_hz;
+  if (f.dropout->count()) {
+    if (f.dropout_samples == 1) throw io::InputError("--guard-dropout-samples: 1 is not a run (0: off, or at least 2)");
+    g.accel_stuck_samples = f.dropout_samples;
+  }
+  return g;
 }
 
 namespace {
@@ -162,17 +203,26 @@ void add_design_command(CLI::App& app) {
                   "With --emit-c: the servo of your own stage from a TOML stage file (mass, force constant, resolution, "
                   "periods, IMP poles, DOB, estimator; docs/target.md) instead of the paper's with the flags")
       ->needs(emit_opt);
-  cmd->callback([cmd, flags, step_s, json, emit, use_float, experiment, ratio, c_name, stage] {
+  auto guard = std::make_shared<GuardFlags>();
+  add_guard_flags(cmd, *guard,
+                  "With --emit-c: also the sensor guard's configuration for the estimator (<name>_guard; needs "
+                  "--guard-accel-noise-mps2; with --stage too; docs/estimators.md, sensor faults)");
+  cmd->callback([cmd, flags, step_s, json, emit, use_float, experiment, ratio, c_name, stage, guard] {
+    if (guard->on && emit->empty()) throw io::InputError("--guard: needs --emit-c (the guard's configuration is emitted with the servo's)");
     if (emit->empty()) return print_design(design::design_kinematic(spec_from(*flags, *step_s)), *json);
+    if (guard->on && !guard->noise->count())
+      throw io::InputError("--guard-accel-noise-mps2: needed with --guard (the std of one accelerometer sample's noise, m/s^2)");
     std::string provenance;
     design::ServoDesign d;
     if (!stage->empty()) {
-      // The stage file describes the whole servo: a flag beside it would be ignored.
-      for (const CLI::Option* op : cmd->get_options())
-        if (op->count() > 0 && !op->get_lnames().empty() && op->get_lnames().front() != "emit-c" &&
-            op->get_lnames().front() != "float" && op->get_lnames().front() != "stage" &&
-            op->get_lnames().front() != "c-name")
-          throw io::InputError("--" + op->get_lnames().front() + ": not with --stage (the stage file sets the servo)");
+      // The stage file describes the whole servo: a flag beside it would be ignored. The guard's
+      // flags describe the sensors, which the stage file does not: they go with it.
+      for (const CLI::Option* op : cmd->get_options()) {
+        if (op->count() == 0 || op->get_lnames().empty()) continue;
+        const std::string& name = op->get_lnames().front();
+        if (name != "emit-c" && name != "float" && name != "stage" && name != "c-name" && name.rfind("guard", 0) != 0)
+          throw io::InputError("--" + name + ": not with --stage (the stage file sets the servo)");
+      }
       d = sim::design_stage_file(*stage);
       provenance = "rkse design --emit-c --stage " + *stage;
     } else {
@@ -192,8 +242,17 @@ void add_design_command(CLI::App& app) {
                    ", --estimator-ratio " + std::to_string(*ratio);
     }
     if (!io::is_c_identifier(*c_name)) throw io::InputError("--c-name: '" + *c_name + "' is not a C identifier");
+    // The guard of the servo's estimator (its Delta, period and k_y), the tracker's default as
+    // rkse replay's.
+    std::optional<design::GuardDesign> gd;
+    if (guard->on) {
+      design::GuardSpec g = guard_spec_from(*guard);
+      if (!guard->tracker->count()) g.tracker_hz = studies::default_tracker_hz(d.coeffs.estimator.step_s);
+      gd = studies::design_guard_flags(g, d.coeffs.estimator);
+      provenance += ", --guard";
+    }
     io::AtomicFile out(*emit);
-    io::emit_c_header(d, *use_float, out.stream(), *c_name, provenance);
+    io::emit_c_header(d, *use_float, out.stream(), *c_name, provenance, gd ? &gd->config : nullptr);
     out.commit();
   });
 }

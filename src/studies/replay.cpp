@@ -29,7 +29,7 @@ constexpr unsigned kAll = kKinematic | bit(EstimatorKind::kkf) | bit(EstimatorKi
                           bit(EstimatorKind::pf);
 
 // How a setting's value is checked (as the flag's CLI11 check) and what it holds.
-enum class Type { positive, non_negative, finite, choice, flag, particles, seed };
+enum class Type { positive, non_negative, finite, choice, flag, particles, seed, run_length };
 
 // A value given by name (set_replay_options), checked against its Type.
 struct Given {
@@ -95,7 +95,8 @@ const Setting kSettings[] = {
     {"initial_v_mps", kAll, nullptr, Type::finite, [](ReplayOptions& o, const Given& g) { o.initial_v_mps = g.x; }},
 };
 
-// The replay's other options (every estimator's): the period and the sensor guard.
+// The replay's other options (every estimator's): the period and the sensor guard. The guard's
+// are the --guard-* flags of `rkse replay` (cli::add_guard_flags), the same meanings.
 struct Option {
   const char* name;
   Type type;
@@ -106,14 +107,19 @@ const Option kOptions[] = {
     {"step_s", Type::positive, [](ReplayOptions& o, const Given& g) { o.step_s = g.x; }, false},
     {"guard", Type::flag,
      [](ReplayOptions& o, const Given& g) {
-       if (g.b) o.guard = standard_guard_config<double>();
+       if (g.b) o.guard = ReplayOptions::Guard{};
        else o.guard.reset();
      },
      false},
-    {"guard_glitch_um", Type::non_negative, [](ReplayOptions& o, const Given& g) { o.guard->glitch_threshold_um = g.x; }, true},
-    {"guard_accel_range_mps2", Type::non_negative, [](ReplayOptions& o, const Given& g) { o.guard->accel_range_mps2 = g.x; }, true},
-    {"guard_tracker_hz", Type::non_negative, [](ReplayOptions& o, const Given& g) { o.guard->encoder_accel_hz = g.x; }, true},
-    {"guard_bias_tau_s", Type::non_negative, [](ReplayOptions& o, const Given& g) { o.guard->bias_tau_s = g.x; }, true},
+    {"guard_glitch_um", Type::non_negative, [](ReplayOptions& o, const Given& g) { o.guard->spec.edge_allowance_um = g.x; }, true},
+    {"guard_accel_noise_mps2", Type::non_negative, [](ReplayOptions& o, const Given& g) { o.guard->accel_noise_mps2 = g.x; }, true},
+    {"guard_adc_step_mps2", Type::non_negative, [](ReplayOptions& o, const Given& g) { o.guard->adc_step_mps2 = g.x; }, true},
+    {"guard_accel_bias_mps2", Type::non_negative, [](ReplayOptions& o, const Given& g) { o.guard->spec.accel_bias_mps2 = g.x; }, true},
+    {"guard_accel_range_mps2", Type::non_negative, [](ReplayOptions& o, const Given& g) { o.guard->spec.accel_range_mps2 = g.x; }, true},
+    {"guard_dropout_samples", Type::run_length,
+     [](ReplayOptions& o, const Given& g) { o.guard->spec.accel_stuck_samples = static_cast<int>(g.u); }, true},
+    {"guard_tracker_hz", Type::non_negative, [](ReplayOptions& o, const Given& g) { o.guard->tracker_hz = g.x; }, true},
+    {"guard_bias_tau_s", Type::non_negative, [](ReplayOptions& o, const Given& g) { o.guard->spec.bias_tau_s = g.x; }, true},
 };
 
 const Setting* find_setting(std::string_view name) {
@@ -464,11 +470,14 @@ Given given(const std::string& label, Type type, const OptionValue& value, Choic
       g.b = *flag;
       break;
     case Type::particles:
-    case Type::seed: {
+    case Type::seed:
+    case Type::run_length: {
       if (!(i64 || u64)) fail("is not an integer");
       if (i64 && *i64 < 0) fail("must be >= 0");
       g.u = i64 ? static_cast<std::uint64_t>(*i64) : *u64;
       if (type == Type::particles && !(g.u >= 1 && g.u <= 10000000)) fail("not in [1 - 10000000]");
+      if (type == Type::run_length && g.u > static_cast<std::uint64_t>(kMaxDropoutSamples)) fail("not in [0 - " + std::to_string(kMaxDropoutSamples) + "]");
+      if (type == Type::run_length && g.u == 1) fail("is not a run (0: off, or at least 2)");
       break;
     }
   }
@@ -501,16 +510,58 @@ std::string replay_setting_users(std::string_view name) {
   return users;
 }
 
-ReplaySummary replay(const ReplayOptions& o, io::SampleSource& source, EstimateSink& sink) {
-  const EstimatorKind kind = check_options(o);
-  design::KinematicSpec spec = o.spec;
-  ReplaySummary sum;
+double default_tracker_hz(double step_s) { return std::min(250.0, 0.25 / step_s); }
+
+design::GuardDesign design_guard_flags(const design::GuardSpec& spec, double delta_um, double step_s, double ky,
+                                       const std::string& prefix) {
+  try {
+    return design::design_guard(spec, delta_um, step_s, ky);
+  } catch (const design::DesignError& e) {
+    std::string p = e.parameter();
+    if (p == "edge_allowance_um") p = "glitch_um";
+    if (p == "accel_stuck_samples") p = "dropout_samples";
+    throw design::DesignError(prefix + p, std::string(e.what()).substr(e.parameter().size() + 2));
+  }
+}
+
+AccelNoise estimate_accel_noise(const std::vector<io::Sample>& rows) {
+  AccelNoise n;
+  n.samples = rows.size();
+  if (rows.size() < 3) return n;
+  std::vector<double> d2;
+  for (std::size_t k = 2; k < rows.size(); ++k)
+    d2.push_back(std::fabs(rows[k].a_m_mps2 - 2 * rows[k - 1].a_m_mps2 + rows[k - 2].a_m_mps2));
+  std::nth_element(d2.begin(), d2.begin() + static_cast<std::ptrdiff_t>(d2.size() / 2), d2.end());
+  double spread = 1.4826 * d2[d2.size() / 2];
+  if (spread == 0) {  // a coarse ADC: most second differences are 0; their RMS instead
+    double ss = 0;
+    for (double x : d2) ss += x * x;
+    spread = std::sqrt(ss / static_cast<double>(d2.size()));
+  }
+  n.sigma_mps2 = spread / std::sqrt(6.0) * (1 + 4.7 / std::sqrt(static_cast<double>(d2.size())));
+  std::vector<double> a;
+  for (const io::Sample& r : rows) a.push_back(r.a_m_mps2);
+  std::sort(a.begin(), a.end());
+  double gap = 0;
+  for (std::size_t k = 1; k < a.size(); ++k)
+    if (a[k] > a[k - 1] && (gap == 0 || a[k] - a[k - 1] < gap)) gap = a[k] - a[k - 1];
+  n.adc_step_mps2 = gap;
+  return n;
+}
+
+namespace {
+
+// The start of a log, shared by replay and load_log: the source's units and columns, the rows read
+// ahead (the period's intervals, the initial-velocity window, at least `min_rows` more when the
+// log has them), the period, the initial state (docs/estimators.md "Replay"). Fills sum and
+// spec.step_s; returns the fit.
+VelocityFit start_log(const ReplayOptions& o, io::SampleSource& source, std::vector<io::Sample>& ahead,
+                      std::size_t min_rows, ReplaySummary& sum, design::KinematicSpec& spec) {
   sum.time_unit = source.time_unit();
   sum.position_unit = source.position_unit();
   sum.has_truth = source.has_y_true();
   sum.has_v_truth = source.has_v_true();
   // Read-ahead (bounded): the period from the first intervals, then the initial-velocity window.
-  std::vector<io::Sample> ahead;
   auto read_ahead = [&] {
     auto s = source.next();
     if (s) ahead.push_back(*s);
@@ -524,29 +575,88 @@ ReplaySummary replay(const ReplayOptions& o, io::SampleSource& source, EstimateS
     while (ahead.size() < kReadAheadRows && ahead.back().t_s - ahead.front().t_s < kInitWindowS && read_ahead()) {
     }
   }
-  const VelocityFit fit = fit_initial_velocity(ahead, spec.resolution_um, spec.ky);
+  // The initial-velocity fit uses the first kInitWindowS; a caller may want more rows.
+  std::size_t init_rows = ahead.size();
+  if (ahead.size() > static_cast<std::size_t>(kPeriodIntervals))
+    while (ahead.size() < std::max(min_rows, init_rows) && read_ahead()) {
+    }
+  init_rows = std::min(init_rows, ahead.size());
+  const VelocityFit fit = fit_initial_velocity(
+      std::vector<io::Sample>(ahead.begin(), ahead.begin() + static_cast<std::ptrdiff_t>(init_rows)), spec.resolution_um, spec.ky);
   sum.initial_transitions = fit.transitions;
   sum.log_v_mps = fit.v_mps;
   sum.log_v_std_mps = fit.std_mps;
   sum.initial_v_mps = o.initial_v_mps.value_or(fit.v_mps);
   sum.initial_v_source = o.initial_v_mps ? "option" : "log";
-  // pf: the particles' velocity spread covers the log's evidence: the distance from a given
-  // initial velocity to the fitted one plus 3 standard deviations of the fit.
-  const double pf_v_std = std::fabs(sum.initial_v_mps - fit.v_mps) + 3 * fit.std_mps;
+  if (!ahead.empty()) sum.initial_y_um = o.initial_y_um.value_or(ahead.front().y_q_um);
+  return fit;
+}
+
+// rkse replay's CSV reader for the options (check_options first).
+io::SampleReader open_reader(const ReplayOptions& o, std::istream& in, const std::string& in_name) {
+  io::SampleFormat format;
+  format.time_unit = o.time_unit;
+  format.position_unit = o.position_unit;
+  format.resolution_um = o.spec.resolution_um;
+  format.resolution_given = o.resolution_given;
+  format.skip_bad_rows = o.skip_bad_rows;
+  return io::SampleReader(in, in_name, format);
+}
+
+// pf: the particles' velocity spread covers the log's evidence: the distance from a given
+// initial velocity to the fitted one plus 3 standard deviations of the fit.
+double pf_velocity_spread(const ReplaySummary& sum) {
+  return std::fabs(sum.initial_v_mps - sum.log_v_mps) + 3 * sum.log_v_std_mps;
+}
+
+}  // namespace
+
+pf::AnyEstimator<double> make_replay_estimator(const ReplayOptions& o, const design::KinematicSpec& spec,
+                                               const ReplaySummary& start) {
+  return make_estimator(o, spec, kind_of(o), pf_velocity_spread(start));
+}
+
+LoadedLog load_log(const ReplayOptions& o, std::istream& in, const std::string& in_name) {
+  check_options(o);
+  LoadedLog log;
+  log.spec = o.spec;
+  io::SampleReader reader = open_reader(o, in, in_name);
+  start_log(o, reader, log.rows, 0, log.start, log.spec);
+  while (auto s = reader.next()) log.rows.push_back(*s);
+  log.start.rows = log.rows.size();
+  log.start.bad_rows = reader.bad_rows();
+  log.start.first_bad = reader.first_bad();
+  return log;
+}
+
+ReplaySummary replay(const ReplayOptions& o, io::SampleSource& source, EstimateSink& sink) {
+  const EstimatorKind kind = check_options(o);
+  design::KinematicSpec spec = o.spec;
+  ReplaySummary sum;
+  std::vector<io::Sample> ahead;
+  const VelocityFit fit = start_log(o, source, ahead, o.guard ? kNoiseRows : 0, sum, spec);
   sink.start(sum);
   if (!ahead.empty()) {
-    sum.initial_y_um = o.initial_y_um.value_or(ahead.front().y_q_um);
-    pf::AnyEstimator<double> base = make_estimator(o, spec, kind, pf_v_std);
+    pf::AnyEstimator<double> base = make_estimator(o, spec, kind, pf_velocity_spread(sum));
     if (const auto* p = std::get_if<pf::ParticleFilter<double>>(&base.variant()))
       sum.pf_initial_v_std_mps = p->coeffs().initial_v_std_mps;
     if (!o.guard) {
       run(base, o, spec, ahead, source, sink, sum);
     } else {
-      GuardConfig<double> g = *o.guard;
-      g.ky = spec.ky;
-      g.delta_um = spec.resolution_um;
-      g.step_s = spec.step_s;
-      SensorGuard<pf::AnyEstimator<double>, double> est(std::move(base), g);
+      design::GuardSpec g = o.guard->spec;
+      const AccelNoise noise = estimate_accel_noise(ahead);
+      g.accel_noise_mps2 = o.guard->accel_noise_mps2.value_or(noise.sigma_mps2);
+      g.adc_step_mps2 = o.guard->adc_step_mps2.value_or(noise.adc_step_mps2);
+      sum.guard_noise_source = o.guard->accel_noise_mps2 ? "option" : "log";
+      sum.guard_adc_source = o.guard->adc_step_mps2 ? "option" : "log";
+      g.tracker_hz = o.guard->tracker_hz.value_or(default_tracker_hz(spec.step_s));
+      // The start's errors: the initial velocity against the fit (z of its standard deviations
+      // beyond their distance), the initial position against the first reading's cell.
+      const double z = design::normal_two_sided_quantile(g.false_alarm_probability);
+      g.initial_v_error_mps = std::fabs(sum.initial_v_mps - fit.v_mps) + z * fit.std_mps;
+      g.initial_y_error_um = std::fabs(sum.initial_y_um - ahead.front().y_q_um) + 0.5 * spec.resolution_um;
+      sum.guard_design = design_guard_flags(g, base.coeffs());
+      SensorGuard<pf::AnyEstimator<double>, double> est(std::move(base), sum.guard_design->config);
       run(est, o, spec, ahead, source, sink, sum);
     }
   }
@@ -563,13 +673,7 @@ ReplaySummary replay(const ReplayOptions& o, io::SampleSource& source, EstimateS
 ReplaySummary replay(const ReplayOptions& o, std::istream& in, const std::string& in_name, std::ostream& out,
                      std::ostream* trace) {
   check_options(o);  // before the header is read
-  io::SampleFormat format;
-  format.time_unit = o.time_unit;
-  format.position_unit = o.position_unit;
-  format.resolution_um = o.spec.resolution_um;
-  format.resolution_given = o.resolution_given;
-  format.skip_bad_rows = o.skip_bad_rows;
-  io::SampleReader reader(in, in_name, format);
+  io::SampleReader reader = open_reader(o, in, in_name);
   CsvSink sink(out, trace, o.flush_rows);
   return replay(o, reader, sink);
 }
@@ -641,6 +745,30 @@ Json summary_json(const ReplaySummary& s, const ReplayOptions& o) {
                 {"stuck_samples", s.encoder_stuck},
                 {"dropout_samples", s.accel_stuck},
                 {"accel_saturated_samples", s.accel_saturated}};
+  if (s.guard_design) {
+    // What the thresholds were derived from, and the derived numbers (docs/estimators.md "Sensor faults").
+    const design::GuardDesign& d = *s.guard_design;
+    Json cfg = Json::object();
+#define RKSE_GUARD_JSON(name, def, doc) cfg[#name] = d.config.name;
+    RKSE_GUARD_CONFIG_FIELDS(RKSE_GUARD_JSON, RKSE_GUARD_JSON)
+#undef RKSE_GUARD_JSON
+    j["guard"]["design"] = {{"accel_noise_mps2", d.spec.accel_noise_mps2},
+                            {"accel_noise_source", s.guard_noise_source},
+                            {"adc_step_mps2", d.spec.adc_step_mps2},
+                            {"adc_step_source", s.guard_adc_source},
+                            {"accel_bias_mps2", d.spec.accel_bias_mps2},
+                            {"initial_v_error_mps", d.spec.initial_v_error_mps ? Json(*d.spec.initial_v_error_mps) : Json(nullptr)},
+                            {"initial_y_error_um", d.spec.initial_y_error_um ? Json(*d.spec.initial_y_error_um) : Json(nullptr)},
+                            {"false_alarm_probability", d.spec.false_alarm_probability},
+                            {"z", d.z},
+                            {"tracker_hz", d.spec.tracker_hz},
+                            {"v_quantisation_mps", d.v_quantisation_mps},
+                            {"v_noise_std_mps", d.v_noise_std_mps},
+                            {"v_bias_mps", d.v_bias_mps},
+                            {"v_motion_noise_mps", d.v_motion_noise_mps},
+                            {"reference_bandwidth_hz", d.reference_bandwidth_hz},
+                            {"config", cfg}};
+  }
   if (s.has_truth || s.has_v_truth) {
     auto y = [&](double x) { return s.has_truth ? Json(x) : Json(nullptr); };
     j["truth"] = {{"rms_um", y(s.truth_rms_um)},
