@@ -360,7 +360,7 @@ py::dict simulate(const py::handle& scenario, const py::object& seed) {
   const auto& columns = sim::trace_columns();
   std::vector<std::vector<double>> real(columns.size());
   std::vector<Count> count;
-  std::vector<double> h_s;
+  std::vector<double> h_s, t_edge;
   std::vector<std::uint32_t> faults;
   sim::RunResult r;
   {
@@ -373,6 +373,7 @@ py::dict simulate(const py::handle& scenario, const py::object& seed) {
         else real[i].push_back(columns[i].real(smp));
       }
       h_s.push_back(smp.h_s);
+      t_edge.push_back(smp.t_edge_s);
       faults.push_back(smp.faults);
     });
   }
@@ -382,6 +383,7 @@ py::dict simulate(const py::handle& scenario, const py::object& seed) {
     else out[columns[i].name] = py::array_t<double>(static_cast<py::ssize_t>(real[i].size()), real[i].data());
   }
   out["h_s"] = py::array_t<double>(static_cast<py::ssize_t>(h_s.size()), h_s.data());
+  out["t_edge_s"] = py::array_t<double>(static_cast<py::ssize_t>(t_edge.size()), t_edge.data());
   out["faults"] = py::array_t<std::uint32_t>(static_cast<py::ssize_t>(faults.size()), faults.data());
   out["run"] = py::dict("completed"_a = r.completed, "travel_limit_exceeded"_a = r.travel_limit_exceeded,
                         "nonfinite_control"_a = r.nonfinite_control, "end_time_s"_a = r.end_time_s, "steps"_a = r.steps,
@@ -435,7 +437,8 @@ struct ArraySink final : rkse::studies::EstimateSink {
 };
 
 py::dict replay(const py::handle& t_obj, const py::handle& y_obj, const py::handle& a_obj, const std::string& estimator,
-                const py::handle& y_true_obj, const py::handle& v_true_obj, const py::kwargs& kwargs) {
+                const py::handle& y_true_obj, const py::handle& v_true_obj, const py::handle& t_edge_obj,
+                const py::kwargs& kwargs) {
   namespace studies = rkse::studies;
   namespace io = rkse::io;
   studies::ReplayOptions o;
@@ -462,10 +465,13 @@ py::dict replay(const py::handle& t_obj, const py::handle& y_obj, const py::hand
   std::optional<py::array_t<double>> y_true, v_true;
   if (!y_true_obj.is_none()) y_true = column(y_true_obj, io::truth_column(io::PositionUnit::um), "um");
   if (!v_true_obj.is_none()) v_true = column(v_true_obj, io::kTrueVelocityColumn, "m/s");
+  std::optional<py::array_t<double>> t_edge;
+  if (!t_edge_obj.is_none()) t_edge = column(t_edge_obj, io::edge_column(io::TimeUnit::s), "s; NaN: no edge");
   const py::ssize_t n = t.shape(0);
   const std::pair<std::string, const py::array_t<double>*> others[] = {
       {io::position_column(io::PositionUnit::um), &y}, {io::kAccelColumn, &a},
-      {io::truth_column(io::PositionUnit::um), y_true ? &*y_true : nullptr}, {io::kTrueVelocityColumn, v_true ? &*v_true : nullptr}};
+      {io::truth_column(io::PositionUnit::um), y_true ? &*y_true : nullptr}, {io::kTrueVelocityColumn, v_true ? &*v_true : nullptr},
+      {io::edge_column(io::TimeUnit::s), t_edge ? &*t_edge : nullptr}};
   for (const auto& [name, arr] : others)
     if (arr && arr->shape(0) != n)
       throw py::value_error(name + ": " + std::to_string(arr->shape(0)) + " samples, t_s has " + std::to_string(n));
@@ -475,6 +481,7 @@ py::dict replay(const py::handle& t_obj, const py::handle& y_obj, const py::hand
   c.a_m_mps2 = a.data();
   c.y_true_um = y_true ? y_true->data() : nullptr;
   c.v_true_mps = v_true ? v_true->data() : nullptr;
+  c.t_edge_s = t_edge ? t_edge->data() : nullptr;
   c.size = static_cast<std::size_t>(n);
   io::SampleArrays source(c, o.spec.resolution_um, "resolution_um");
   py::array_t<double> y_hat(n), v_hat(n);
@@ -512,9 +519,9 @@ py::dict read_log(const py::handle& path_obj, const std::optional<std::string>& 
   f.resolution_um = resolution_um.value_or(f.resolution_um);
   f.resolution_given = resolution_um.has_value();
   f.skip_bad_rows = skip_bad_rows;
-  std::vector<double> t, y, a, yt, vt;
+  std::vector<double> t, y, a, yt, vt, te;
   std::vector<Count> count;
-  bool has_y_true = false, has_v_true = false;
+  bool has_y_true = false, has_v_true = false, has_edge = false;
   std::uint64_t bad_rows = 0;
   {
     py::gil_scoped_release nogil;
@@ -523,6 +530,7 @@ py::dict read_log(const py::handle& path_obj, const std::optional<std::string>& 
     io::SampleReader reader(in, path, f);
     has_y_true = reader.has_y_true();
     has_v_true = reader.has_v_true();
+    has_edge = reader.has_edge();
     while (auto s = reader.next()) {
       t.push_back(s->t_s);
       y.push_back(s->y_q_um);
@@ -530,6 +538,7 @@ py::dict read_log(const py::handle& path_obj, const std::optional<std::string>& 
       a.push_back(s->a_m_mps2);
       if (has_y_true) yt.push_back(s->y_true_um);
       if (has_v_true) vt.push_back(s->v_true_mps);
+      if (has_edge) te.push_back(s->t_edge_s);
     }
     bad_rows = reader.bad_rows();
   }
@@ -540,6 +549,7 @@ py::dict read_log(const py::handle& path_obj, const std::optional<std::string>& 
   py::dict out("t_s"_a = array(t), "y_q_um"_a = array(y), "count"_a = array(count), "a_m_mps2"_a = array(a));
   if (has_y_true) out["y_true_um"] = array(yt);
   if (has_v_true) out["v_true_mps"] = array(vt);
+  if (has_edge) out["t_edge_s"] = array(te);
   out["bad_rows"] = bad_rows;
   return out;
 }
@@ -774,10 +784,11 @@ PYBIND11_MODULE(_rkse, m) {
       "scenario_toml", [](const py::handle& scenario) { return sim::scenario_to_toml(scenario_arg(scenario)); }, "scenario"_a,
       "Every parameter of a scenario (path or dict) as TOML, defaults filled in; raises ScenarioError.");
   m.def("replay", &replay, "t_s"_a, "y_q_um"_a, "a_m_mps2"_a, "estimator"_a = rkse::studies::ReplayOptions{}.estimator,
-        py::kw_only(), "y_true_um"_a = py::none(), "v_true_mps"_a = py::none(),
+        py::kw_only(), "y_true_um"_a = py::none(), "v_true_mps"_a = py::none(), "t_edge_s"_a = py::none(),
         "`rkse replay` on arrays, in C++ with the GIL released: the sample times t_s (s, strictly\n"
         "increasing), the encoder positions y_q_um (um, whole resolution steps) and the measured\n"
-        "accelerations a_m_mps2 (m/s^2), optionally the truth y_true_um and v_true_mps. The settings\n"
+        "accelerations a_m_mps2 (m/s^2), optionally the truth y_true_um and v_true_mps and the time of\n"
+        "the latest encoder edge t_edge_s (s, NaN: none; rkse_edge, rkse_ct_edge need it). The settings\n"
         "are the command line's flags with '_' (bandwidth_hz=..., pll_bandwidth_hz=..., step_s=...,\n"
         "initial_v_mps=..., guard=True, guard_glitch_um=...; docs/estimators.md \"Replay\"), refused as\n"
         "there: one the estimator does not use is an InputError (a ValueError) naming it. The period\n"
@@ -790,12 +801,14 @@ PYBIND11_MODULE(_rkse, m) {
         "A log as `rkse replay` reads it (the same reader: columns by name in any order, units from\n"
         "the names or time_unit s|ms|us and position_unit um|mm|counts, counts need resolution_um;\n"
         "docs/estimators.md \"Replay\"), GIL released. Returns {'t_s' (s), 'y_q_um' (um), 'count'\n"
-        "(int64), 'a_m_mps2', and 'y_true_um', 'v_true_mps' when the log has them, 'bad_rows'}. A bad\n"
+        "(int64), 'a_m_mps2', and 'y_true_um', 'v_true_mps', 't_edge_s' when the log has them, 'bad_rows'}. A bad\n"
         "row raises InputError 'FILE:LINE: field ...' unless skip_bad_rows (then counted).");
   m.def("simulate", &simulate, "scenario"_a, "seed"_a = py::none(),
         "Runs a scenario (TOML path or dict of sections, as rkse.load_scenario returns) with its own\n"
         "controller and returns its trace at the estimator samples as numpy arrays: t_s, y_um, v_mps,\n"
         "a_mps2, count (int64), y_q_um, a_m_mps2, u_v, d_n, y_ref_um, h_s (period since the previous\n"
-        "sample), faults (uint32 fault bits), and 'run' (a dict: completed, ok, ...). seed replaces\n"
-        "the scenario's [seed] value. The GIL is released while it runs.");
+        "sample), t_edge_s (the latest edge capture, NaN without encoder.edge_capture or before the first;\n"
+        "its age t_s - t_edge_s is what the edge estimators take), faults (uint32 fault bits), and 'run' (a\n"
+        "dict: completed, ok, ...). seed replaces the scenario's [seed] value. The GIL is released while it\n"
+        "runs.");
 }

@@ -161,8 +161,11 @@ void add_log_flags(CLI::App* cmd, LogFlags& f, const std::vector<std::string>& e
   cmd->add_option("--diff-cutoff-hz", opt->diff.cutoff_hz, "diff: corner of the velocity low-pass, Hz")
       ->check(PositiveFinite)->capture_default_str();
   cmd->add_option("--accel-noise-psd", opt->kalman.accel_noise_psd_m2ps3,
-                  "kkf/pf: accelerometer white-noise density q_a (two-sided), (m/s^2)^2/Hz; from a datasheet's n ug/sqrt(Hz): "
-                  "(n * 9.80665e-6)^2 / 2")->check(PositiveFinite)->capture_default_str();
+                  "kkf/pf/rkse_ct/rkse_ct_edge: accelerometer white-noise density q_a (two-sided), (m/s^2)^2/Hz; from a "
+                  "datasheet's n ug/sqrt(Hz): (n * 9.80665e-6)^2 / 2")->check(PositiveFinite)->capture_default_str();
+  cmd->add_option("--edge-resolution-s", opt->edge_resolution_s,
+                  "rkse_ct_edge: period of the clock that timestamps the encoder edges (column t_edge_<unit>), s")
+      ->check(NonNegativeFinite)->capture_default_str();
   cmd->add_option("--kalman-mode", f.kalman_mode, "kkf: steady (DARE gain) or time-varying")
       ->check(CLI::IsMember(design::choice_names(design::kKalmanModeNames)))->capture_default_str();
   cmd->add_flag("--bias-state", opt->kalman.bias_state, "kkf: estimate an accelerometer bias (3 states)");
@@ -227,7 +230,7 @@ void add_replay_command(CLI::App& app) {
   auto summary = std::make_shared<std::string>();
   auto png = std::make_shared<std::string>();
   CLI::App* cmd = app.add_subcommand("replay", "Run an estimator over a CSV log (t_s,y_q_um,a_m_mps2; docs/estimators.md)");
-  add_log_flags(cmd, *log, {"sse", "rkse", "kkf", "pll", "diff", "pf"});
+  add_log_flags(cmd, *log, studies::replay_estimator_names());
   cmd->add_option("--output", *output,
                   "Output CSV t_s,y_hat_um,v_hat_mps (- for standard output: rows as they come in, for live data)")
       ->capture_default_str();

@@ -102,6 +102,7 @@ std::string position_unit_choices() { return choices(kPositionUnits); }
 std::string time_column(TimeUnit u) { return "t_" + std::string(unit_name(u)); }
 std::string position_column(PositionUnit u) { return "y_q_" + std::string(unit_name(u)); }
 std::string truth_column(PositionUnit u) { return "y_true_" + std::string(unit_name(u)); }
+std::string edge_column(TimeUnit u) { return "t_edge_" + std::string(unit_name(u)); }
 
 std::string escape_text(std::string_view text) {
   static const char* const hex = "0123456789ABCDEF";
@@ -138,10 +139,16 @@ SampleRules::SampleRules(PositionUnit position, PositionUnit truth, double resol
     : position_(position), truth_(truth), resolution_um_(resolution_um), resolution_setting_(std::move(resolution_setting)) {}
 
 std::optional<SampleRules::Fault> SampleRules::accept(double t, TimeUnit time_unit, double y, double a, double y_true,
-                                                      double v_true, Sample& out) {
+                                                      double v_true, double t_edge, Sample& out) {
   const double t_s = t / per_second(time_unit);
   if (last_t_ && !(t_s > *last_t_))
     return Fault{Field::time, "time does not increase (previous row has " + format_double(last_t_raw_) + ")"};
+  const double edge_s = t_edge / per_second(time_unit);  // NaN stays NaN: no edge yet
+  if (!std::isnan(edge_s)) {
+    if (edge_s > t_s) return Fault{Field::edge, "the edge is later than the sample's time " + format_double(t)};
+    if (last_edge_ && edge_s < *last_edge_)
+      return Fault{Field::edge, "edge time goes back (previous row has " + format_double(last_edge_raw_) + ")"};
+  }
   const double res = resolution_um_;
   double c = 0;
   if (position_ == PositionUnit::counts) {
@@ -157,6 +164,11 @@ std::optional<SampleRules::Fault> SampleRules::accept(double t, TimeUnit time_un
   if (!(std::fabs(c) < 9.0e18)) return Fault{Field::position, "count out of range"};
   last_t_ = t_s;
   last_t_raw_ = t;
+  if (!std::isnan(edge_s)) {
+    last_edge_ = edge_s;
+    last_edge_raw_ = t_edge;
+  }
+  out.t_edge_s = edge_s;
   out.t_s = t_s;
   out.count = static_cast<Count>(c);
   out.y_q_um = count_to_position(out.count, res);
@@ -196,6 +208,11 @@ SampleReader::SampleReader(std::istream& in, std::string name, const SampleForma
   col_a_ = find_column(names_, kAccelColumn);
   if (col_a_ < 0) throw InputError(where + "no column '" + kAccelColumn + "'" + in_header);
   col_v_true_ = find_column(names_, kTrueVelocityColumn);
+  col_edge_ = find_column(names_, edge_column(time_unit_));
+  for (TimeUnit u : kTimeUnits)
+    if (u != time_unit_ && find_column(names_, edge_column(u)) >= 0)
+      throw InputError(where + "column '" + edge_column(u) + "' is not in the unit of the time column '" +
+                       time_column(time_unit_) + "' (name it '" + edge_column(time_unit_) + "')" + in_header);
   const bool counts = position_unit_ == PositionUnit::counts || (has_y_true() && truth_unit_ == PositionUnit::counts);
   if (counts && !f_.resolution_given)
     throw InputError(where + "positions in counts need the encoder resolution: give --resolution-um");
@@ -248,13 +265,15 @@ std::optional<Sample> SampleReader::next() {
       v = *p;
       return true;
     };
-    double t = 0, y = 0, a = 0, yt = 0, vt = 0;
+    double t = 0, y = 0, a = 0, yt = 0, vt = 0, te = std::numeric_limits<double>::quiet_NaN();
     if (!number(col_t_, t) || !number(col_y_, y) || !number(col_a_, a)) continue;
     if (has_y_true() && !number(col_y_true_, yt)) continue;
     if (has_v_true() && !number(col_v_true_, vt)) continue;
+    // An empty edge field: no edge captured yet.
+    if (has_edge() && !fields_[static_cast<std::size_t>(col_edge_)].empty() && !number(col_edge_, te)) continue;
     Sample s;
-    if (auto fault = rules_->accept(t, time_unit_, y, a, yt, vt, s)) {
-      const int col = fault->field == SampleRules::Field::time ? col_t_ : col_y_;
+    if (auto fault = rules_->accept(t, time_unit_, y, a, yt, vt, te, s)) {
+      const int col = fault->field == SampleRules::Field::time ? col_t_ : fault->field == SampleRules::Field::edge ? col_edge_ : col_y_;
       bad(line_, "field '" + names_[static_cast<std::size_t>(col)] + "' = " + quoted(fields_[static_cast<std::size_t>(col)]) +
                      ": " + fault->reason);
       continue;
@@ -273,20 +292,22 @@ std::optional<Sample> SampleArrays::next() {
   const std::size_t k = k_++;
   const double t = c_.t_s[k], y = c_.y_q_um[k], a = c_.a_m_mps2[k];
   const double yt = c_.y_true_um ? c_.y_true_um[k] : 0, vt = c_.v_true_mps ? c_.v_true_mps[k] : 0;
+  const double te = c_.t_edge_s ? c_.t_edge_s[k] : std::numeric_limits<double>::quiet_NaN();
   // The message (built only for a bad sample): "y_q_um[12] = 3.5: why".
   const auto fail = [&](int column, const std::string& why) {
     const std::pair<std::string, double> values[] = {{time_column(TimeUnit::s), t}, {position_column(PositionUnit::um), y},
                                                      {kAccelColumn, a}, {truth_column(PositionUnit::um), yt},
-                                                     {kTrueVelocityColumn, vt}};
-    for (int i = 0; i < 5; ++i)
+                                                     {kTrueVelocityColumn, vt}, {edge_column(TimeUnit::s), te}};
+    for (int i = 0; i < 6; ++i)
       if (column == i || (column < 0 && !std::isfinite(values[i].second)))
         throw InputError(values[i].first + "[" + std::to_string(k) + "] = " + format_double(values[i].second) + ": " + why);
   };
   if (!(std::isfinite(t) && std::isfinite(y) && std::isfinite(a) && std::isfinite(yt) && std::isfinite(vt)))
     fail(-1, "not a finite number");
+  if (std::isinf(te)) fail(5, "not a finite number (NaN: no edge yet)");
   Sample s;
-  if (auto fault = rules_.accept(t, TimeUnit::s, y, a, yt, vt, s))
-    fail(fault->field == SampleRules::Field::time ? 0 : 1, fault->reason);
+  if (auto fault = rules_.accept(t, TimeUnit::s, y, a, yt, vt, te, s))
+    fail(fault->field == SampleRules::Field::time ? 0 : fault->field == SampleRules::Field::edge ? 5 : 1, fault->reason);
   s.line = k;
   return s;
 }

@@ -5,8 +5,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iterator>
+#include <type_traits>
 #include <vector>
 
+#include "rkse/design/crossing.hpp"
 #include "rkse/design/errors.hpp"
 #include "rkse/design/names.hpp"
 #include "rkse/detail/count_delta.hpp"
@@ -24,9 +26,14 @@ using pf::EstimatorKind;
 using Json = nlohmann::json;
 
 constexpr unsigned bit(EstimatorKind k) { return 1u << static_cast<unsigned>(k); }
-constexpr unsigned kKinematic = bit(EstimatorKind::sse) | bit(EstimatorKind::rkse);
-constexpr unsigned kAll = kKinematic | bit(EstimatorKind::kkf) | bit(EstimatorKind::pll) | bit(EstimatorKind::diff) |
-                          bit(EstimatorKind::pf);
+constexpr unsigned kResets = bit(EstimatorKind::rkse) | bit(EstimatorKind::rkse_edge);  // the kinematic RKSEs
+constexpr unsigned kKinematic = bit(EstimatorKind::sse) | kResets;
+constexpr unsigned kCrossing = bit(EstimatorKind::rkse_ct) | bit(EstimatorKind::rkse_ct_edge);
+constexpr unsigned kAll = [] {
+  unsigned b = 0;
+  for (EstimatorKind k : pf::kNamedKinds) b |= bit(k);
+  return b;
+}();
 
 // How a setting's value is checked (as the flag's CLI11 check) and what it holds.
 enum class Type { positive, non_negative, finite, choice, flag, particles, seed, run_length };
@@ -57,15 +64,15 @@ const Setting kSettings[] = {
      [](ReplayOptions& o, const Given& g) { o.spec.bandwidth_hz = g.x; }},
     {"zeta", kKinematic, [](const ReplayOptions& o) { return Json(o.spec.zeta); }, Type::positive,
      [](ReplayOptions& o, const Given& g) { o.spec.zeta = g.x; }},
-    {"reset_interval_s", bit(EstimatorKind::rkse), [](const ReplayOptions& o) { return Json(o.spec.reset_interval_s); },
+    {"reset_interval_s", kResets, [](const ReplayOptions& o) { return Json(o.spec.reset_interval_s); },
      Type::non_negative, [](ReplayOptions& o, const Given& g) { o.spec.reset_interval_s = g.x; }},
-    {"reset_direction", bit(EstimatorKind::rkse), [](const ReplayOptions& o) { return Json(design::reset_direction_name(o.spec.direction)); },
+    {"reset_direction", kResets, [](const ReplayOptions& o) { return Json(design::reset_direction_name(o.spec.direction)); },
      Type::choice, [](ReplayOptions& o, const Given& g) { o.spec.direction = design::parse_reset_direction("reset_direction", g.s); },
      [] { return design::choice_names(design::kResetDirectionNames); }},
     {"discrete_form", kKinematic, [](const ReplayOptions& o) { return Json(design::form_name(o.spec.form)); }, Type::choice,
      [](ReplayOptions& o, const Given& g) { o.spec.form = design::parse_form("discrete_form", g.s); },
      [] { return design::choice_names(design::kDiscreteFormNames); }},
-    {"transition_reset", bit(EstimatorKind::rkse),
+    {"transition_reset", kResets,
      [](const ReplayOptions& o) { return Json(design::transition_name(o.spec.transition.value_or(design::default_transition(o.spec.form)))); },
      Type::choice, [](ReplayOptions& o, const Given& g) { o.spec.transition = design::parse_transition("transition_reset", g.s); },
      [] { return design::choice_names(design::kTransitionRuleNames); }},
@@ -73,9 +80,11 @@ const Setting kSettings[] = {
      [](ReplayOptions& o, const Given& g) { o.pll.bandwidth_hz = g.x; }},
     {"diff_cutoff_hz", bit(EstimatorKind::diff), [](const ReplayOptions& o) { return Json(o.diff.cutoff_hz); }, Type::positive,
      [](ReplayOptions& o, const Given& g) { o.diff.cutoff_hz = g.x; }},
-    {"accel_noise_psd", bit(EstimatorKind::kkf) | bit(EstimatorKind::pf),
+    {"accel_noise_psd", bit(EstimatorKind::kkf) | bit(EstimatorKind::pf) | kCrossing,
      [](const ReplayOptions& o) { return Json(o.kalman.accel_noise_psd_m2ps3); }, Type::positive,
      [](ReplayOptions& o, const Given& g) { o.kalman.accel_noise_psd_m2ps3 = g.x; }},
+    {"edge_resolution_s", bit(EstimatorKind::rkse_ct_edge), [](const ReplayOptions& o) { return Json(o.edge_resolution_s); },
+     Type::non_negative, [](ReplayOptions& o, const Given& g) { o.edge_resolution_s = g.x; }},
     {"kalman_mode", bit(EstimatorKind::kkf),
      [](const ReplayOptions& o) { return Json(design::choice_name(design::kKalmanModeNames, o.kalman.mode)); }, Type::choice,
      [](ReplayOptions& o, const Given& g) { o.kalman.mode = design::require_choice(design::kKalmanModeNames, "kalman_mode", g.s); },
@@ -138,8 +147,11 @@ std::string option_name(const ReplayOptions& o, std::string name) {
 
 EstimatorKind kind_of(const ReplayOptions& o) {
   const auto kind = pf::parse_estimator(o.estimator);
-  if (!kind)
-    throw io::InputError(option_name(o, "estimator") + ": '" + o.estimator + "' is not one of sse, rkse, kkf, pll, diff, pf");
+  if (!kind) {
+    std::string names;
+    for (const std::string& n : replay_estimator_names()) names += (names.empty() ? "" : ", ") + n;
+    throw io::InputError(option_name(o, "estimator") + ": '" + o.estimator + "' is not one of " + names);
+  }
   return *kind;
 }
 
@@ -185,7 +197,18 @@ pf::AnyEstimator<double> make_estimator(const ReplayOptions& o, const design::Ki
       c.initial_v_std_mps = std::max(c.initial_v_std_mps, pf_v_std_mps);
       return pf::AnyEstimator<double>::pf(c);
     }
-    case EstimatorKind::rkse_ct: break;  // not a replay choice yet (parse_estimator does not offer it)
+    case EstimatorKind::rkse_edge: return pf::AnyEstimator<double>::rkse_edge(design::design_kinematic(spec).coeffs);
+    case EstimatorKind::rkse_ct:
+    case EstimatorKind::rkse_ct_edge: {
+      design::CrossingSpec cs;
+      cs.accel_noise_psd_m2ps3 = ks.accel_noise_psd_m2ps3;
+      cs.resolution_um = spec.resolution_um;
+      cs.step_s = spec.step_s;
+      cs.ky = spec.ky;
+      cs.edge_resolution_s = o.edge_resolution_s;
+      const auto d = renamed([&] { return design::design_crossing(cs); }, "accel_noise_psd_m2ps3", "accel_noise_psd");
+      return pf::AnyEstimator<double>::crossing(d.coeffs, kind == EstimatorKind::rkse_ct_edge);
+    }
   }
   throw io::InputError("--estimator: '" + o.estimator + "' is not supported");
 }
@@ -329,7 +352,10 @@ void run(E& est, const ReplayOptions& o, const design::KinematicSpec& spec, cons
       st = est.init(s.count, s.a_m_mps2, sum.initial_y_um - s.y_q_um, sum.initial_v_mps);
       first = false;
     } else {
-      st = est.step(s.count, s.a_m_mps2, s.t_s - t_prev);
+      if constexpr (std::is_same<E, pf::AnyEstimator<double>>::value)
+        st = est.step(s.count, s.a_m_mps2, s.t_s - t_prev, s.t_s - s.t_edge_s);  // edge kinds: step_edge
+      else
+        st = est.step(s.count, s.a_m_mps2, s.t_s - t_prev);
     }
     t_prev = s.t_s;
     sum.transition_resets += has(st, Status::transition_reset);
@@ -382,6 +408,9 @@ void run(E& est, const ReplayOptions& o, const design::KinematicSpec& spec, cons
 // What replay() checks before it reads a sample: the estimator's name, the resolution, the period.
 EstimatorKind check_options(const ReplayOptions& o) {
   const EstimatorKind kind = kind_of(o);
+  if (pf::uses_edge(kind) && o.guard)
+    throw io::InputError(option_name(o, "guard") + ": " + option_name(o, "estimator") + " " + o.estimator +
+                         " takes edge times, which the sensor guard does not check (use rkse_ct or rkse behind the guard)");
   design::require_positive("resolution_um", o.spec.resolution_um);
   if (o.step_s) design::require_positive("step_s", *o.step_s);
   return kind;
@@ -486,6 +515,15 @@ Given given(const std::string& label, Type type, const OptionValue& value, Choic
 
 }  // namespace
 
+const std::vector<std::string>& replay_estimator_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (EstimatorKind k : pf::kNamedKinds) n.emplace_back(pf::estimator_name(k));
+    return n;
+  }();
+  return names;
+}
+
 const std::vector<std::string>& replay_setting_names() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> n;
@@ -504,8 +542,7 @@ bool replay_setting_used(std::string_view name, std::string_view estimator) {
 std::string replay_setting_users(std::string_view name) {
   std::string users;
   if (const Setting* s = find_setting(name))
-    for (EstimatorKind k : {EstimatorKind::sse, EstimatorKind::rkse, EstimatorKind::kkf, EstimatorKind::pll,
-                            EstimatorKind::diff, EstimatorKind::pf})
+    for (EstimatorKind k : pf::kNamedKinds)
       if (s->used_by & bit(k)) users += (users.empty() ? "" : ", ") + std::string(pf::estimator_name(k));
   return users;
 }
@@ -634,6 +671,9 @@ ReplaySummary replay(const ReplayOptions& o, io::SampleSource& source, EstimateS
   design::KinematicSpec spec = o.spec;
   ReplaySummary sum;
   std::vector<io::Sample> ahead;
+  if (pf::uses_edge(kind) && !source.has_edge())
+    throw io::InputError(option_name(o, "estimator") + " " + o.estimator + ": the log has no column '" +
+                         io::edge_column(source.time_unit()) + "' (the time of the latest count change)");
   const VelocityFit fit = start_log(o, source, ahead, o.guard ? kNoiseRows : 0, sum, spec);
   sink.start(sum);
   if (!ahead.empty()) {

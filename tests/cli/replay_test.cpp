@@ -5,11 +5,14 @@
 #include <sys/resource.h>
 
 #include <cmath>
+#include <map>
 #include <sstream>
 #include <streambuf>
 #include <string>
 #include <vector>
 
+#include "rkse/crossing_estimator.hpp"
+#include "rkse/design/crossing.hpp"
 #include "rkse/design/errors.hpp"
 #include "rkse/io/errors.hpp"
 #include "rkse/io/format.hpp"
@@ -411,7 +414,7 @@ TEST(Replay, DesignErrorsNameTheReplaySetting) {
   EXPECT_EQ(parameter(o), "accel_noise_psd");
   EXPECT_TRUE(rkse::studies::replay_setting_used("pll_bandwidth_hz", "pll"));
   EXPECT_FALSE(rkse::studies::replay_setting_used("bandwidth_hz", "pll"));
-  EXPECT_EQ(rkse::studies::replay_setting_users("accel_noise_psd"), "kkf, pf");
+  EXPECT_EQ(rkse::studies::replay_setting_users("accel_noise_psd"), "kkf, pf, rkse_ct, rkse_ct_edge");
 }
 
 TEST(Replay, EstimatorsWithExactAccelerationBeatTheQuantizer) {
@@ -543,7 +546,7 @@ TEST(Replay, StreamsInConstantMemory) {
 // Every estimator through the same replay path, each checked against what it must do.
 TEST(Replay, EveryEstimatorRuns) {
   const auto rows = sinusoid_log(20000, 50e-6);  // 1 s, exact a_m
-  for (const char* name : {"sse", "rkse", "kkf", "pll", "diff", "pf"}) {
+  for (const char* name : {"sse", "rkse", "kkf", "pll", "diff", "pf", "rkse_ct"}) {
     ReplayOptions o;
     o.estimator = name;
     o.spec.bandwidth_hz = 3;
@@ -568,6 +571,74 @@ TEST(Replay, EveryEstimatorRuns) {
       EXPECT_LT(rms_e, 0.5 * rms_q) << name << ": with the accelerometer it beats the quantizer";
     }
   }
+}
+
+// The edge kinds over a log with a t_edge_s column (the exact time of the last crossing, a 1 us
+// capture clock): the replay equals the core's step_edge on the same samples bit for bit; against
+// the truth the edge times help where the stage moves a large part of a cell per sample.
+std::string edge_csv(const std::vector<Row>& rows, const std::vector<double>& edge) {
+  std::string s = std::string(rkse::io::kSampleHeader) + ",t_edge_s\n";
+  for (size_t k = 0; k < rows.size(); ++k)
+    s += format_double(rows[k].t) + "," + format_double(rows[k].yq) + "," + format_double(rows[k].a) + "," +
+         (std::isnan(edge[k]) ? std::string() : format_double(edge[k])) + "\n";
+  return s;
+}
+
+TEST(Replay, EdgeKindsEqualTheCoreAndUseTheEdgeTimes) {
+  const double h = 250e-6;  // 4 kHz: the 3 Hz 2 mm motion moves up to 1.6 cells per sample
+  const auto rows = motion_log(8000, h, 0.05, 7);
+  // The last crossing before each sample, found on the analytic trajectory, rounded up to 1 us.
+  const double w1 = 2 * kPi * 3, w2 = 2 * kPi * 40;
+  auto y = [&](double t) { return 2000 * std::sin(w1 * t) + 100 * std::sin(w2 * t); };
+  std::vector<double> edge(rows.size(), std::nan(""));
+  double last = std::nan("");
+  for (size_t k = 1; k < rows.size(); ++k) {
+    if (rows[k].yq != rows[k - 1].yq) {
+      const double up = rows[k].yq > rows[k - 1].yq ? 1 : -1, b = rows[k].yq - up * 5;
+      double lo = rows[k - 1].t, hi = rows[k].t;
+      for (int i = 0; i < 60; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        ((y(mid) - b) * (y(hi) - b) > 0 ? hi : lo) = mid;
+      }
+      last = std::min(rows[k].t, std::ceil(hi / 1e-6 - 1e-9) * 1e-6);
+    }
+    edge[k] = last;
+  }
+  const std::string csv = edge_csv(rows, edge);
+  std::map<std::string, double> rms;
+  for (const char* name : {"rkse", "rkse_edge", "rkse_ct", "rkse_ct_edge"}) {
+    ReplayOptions o;
+    o.estimator = name;
+    o.spec.bandwidth_hz = 30;
+    o.kalman.accel_noise_psd_m2ps3 = rkse::design::accel_psd_from_sample_std(0.05, h);
+    const Result r = run(o, csv);
+    ASSERT_EQ(r.est.size(), rows.size()) << name;
+    rms[name] = rms_error(rows, r.est, 0.2);
+    auto spec = o.spec;
+    spec.step_s = r.sum.step_s;
+    const bool ct = std::string(name).rfind("rkse_ct", 0) == 0, with_edge = std::string(name).find("edge") != std::string::npos;
+    rkse::design::CrossingSpec cs;
+    cs.accel_noise_psd_m2ps3 = o.kalman.accel_noise_psd_m2ps3;
+    cs.step_s = spec.step_s;
+    cs.edge_resolution_s = o.edge_resolution_s;
+    rkse::KinematicEstimator<double> ke(rkse::design::design_kinematic(spec).coeffs, rkse::ResetMode::reset);
+    rkse::CrossingEstimator<double> ce(rkse::design::design_crossing(cs).coeffs);
+    for (size_t k = 0; k < rows.size(); ++k) {
+      const rkse::Count c = rkse::quantize_count(rows[k].yq, 10.0);
+      const double dt = k ? rows[k].t - rows[k - 1].t : 0, age = with_edge ? rows[k].t - edge[k] : std::nan("");
+      if (ct) {
+        if (k == 0) ce.init(c, rows[k].a, 0.0, r.sum.initial_v_mps);
+        else ce.step_edge(c, rows[k].a, age, dt);
+      } else {
+        if (k == 0) ke.init(c, rows[k].a, 0.0, r.sum.initial_v_mps);
+        else ke.step_edge(c, rows[k].a, age, dt);
+      }
+      ASSERT_EQ(r.est[k][1], ct ? ce.y_um() : ke.y_um()) << name << " " << k;
+      ASSERT_EQ(r.est[k][2], ct ? ce.v_mps() : ke.v_mps()) << name << " " << k;
+    }
+  }
+  EXPECT_LT(rms["rkse_edge"], 0.8 * rms["rkse"]);
+  EXPECT_LT(rms["rkse_ct_edge"], 0.8 * rms["rkse_ct"]);
 }
 
 }  // namespace

@@ -83,6 +83,8 @@ CASES = {
                                "guard_accel_bias_mps2": 0.02}),
     "sse_guard_dropout": ("sse", {"guard": True, "guard_dropout_samples": 30, "guard_tracker_hz": 0.0}),
     "rkse_given_start": ("rkse", {"step_s": 5e-05, "initial_v_mps": 0.01, "initial_y_um": 1234.5, "ky": 1e6}),
+    "rkse_ct": ("rkse_ct", {"accel_noise_psd": 3e-6}),
+    "rkse_ct_guard": ("rkse_ct", {"guard": True}),
 }
 
 
@@ -278,7 +280,7 @@ def test_array_arguments(tmp_path, moving):
         rkse.replay(d["t_s"], d["y_q_um"], d["a_m_mps2"], bandwidth_hz=[30.0])
     with pytest.raises(ValueError, match="^bandwidth_hz: value 'fast' is not a number$"):
         rkse.replay(d["t_s"], d["y_q_um"], d["a_m_mps2"], bandwidth_hz="fast")
-    with pytest.raises(ValueError, match="^estimator: 'ekf' is not one of sse, rkse, kkf, pll, diff, pf$"):
+    with pytest.raises(ValueError, match="^estimator: 'ekf' is not one of sse, rkse, kkf, pll, diff, pf, rkse_ct, rkse_edge, rkse_ct_edge$"):
         rkse.replay(d["t_s"], d["y_q_um"], d["a_m_mps2"], "ekf")
     # numpy scalars are their values; 2**64 is out of range.
     out = rkse.replay(d["t_s"], d["y_q_um"], d["a_m_mps2"], "pf", particles=np.int32(40), seed=np.uint64(2 ** 63 + 1))
@@ -338,3 +340,39 @@ def test_read_log_reads_as_rkse_replay_does(tmp_path, moving):
         rkse.read_log(path, time_unit="min")
     with pytest.raises(rkse.InputError, match="^path: cannot open '/nonexistent/log.csv'$"):
         rkse.read_log("/nonexistent/log.csv")
+
+
+def edge_times(d):
+    """The time of the latest count change before each sample (linear between the two samples that
+    bracket it, as a capture unit would time it to within its clock), NaN before the first."""
+    t, y, q = d["t_s"], d["y_true_um"], d["y_q_um"]
+    out = np.full(t.size, np.nan)
+    last = np.nan
+    for k in range(1, t.size):
+        if q[k] != q[k - 1]:
+            b = q[k] - 5.0 * np.sign(q[k] - q[k - 1])  # the boundary next to the new cell
+            last = t[k - 1] + (t[k] - t[k - 1]) * (b - y[k - 1]) / (y[k] - y[k - 1])
+        out[k] = last
+    return out
+
+
+@pytest.mark.parametrize("estimator", ["rkse_edge", "rkse_ct_edge"])
+def test_edge_times_are_used_as_by_the_cli(tmp_path, moving, estimator):
+    d = moving
+    te = edge_times(d)
+    with open(tmp_path / "log.csv", "w") as f:
+        f.write("t_s,y_q_um,a_m_mps2,t_edge_s\n")
+        for row in zip(d["t_s"], d["y_q_um"], d["a_m_mps2"], te):
+            f.write(",".join(repr(float(x)) for x in row[:3]) + "," + ("" if np.isnan(row[3]) else repr(float(row[3]))) + "\n")
+    cli("replay", "--estimator", estimator, "--input", tmp_path / "log.csv", "--output", tmp_path / "est.csv")
+    rows = read_estimates(tmp_path / "est.csv")
+    r = rkse.replay(d["t_s"], d["y_q_um"], d["a_m_mps2"], estimator, t_edge_s=te)
+    np.testing.assert_array_equal(r["y_hat_um"], rows[:, 1])
+    np.testing.assert_array_equal(r["v_hat_mps"], rows[:, 2])
+    # The edge times are used: without them (the same estimator's plain form) the estimate differs.
+    plain = rkse.replay(d["t_s"], d["y_q_um"], d["a_m_mps2"], estimator.replace("_edge", ""))
+    assert not np.array_equal(plain["y_hat_um"], r["y_hat_um"])
+    with pytest.raises(ValueError, match="the log has no column 't_edge_s'"):
+        rkse.replay(d["t_s"], d["y_q_um"], d["a_m_mps2"], estimator)
+    with pytest.raises(ValueError, match=r"^t_edge_s: 3 samples, t_s has 4000$"):
+        rkse.replay(d["t_s"], d["y_q_um"], d["a_m_mps2"], estimator, t_edge_s=te[:3])

@@ -6,6 +6,8 @@
 //   position   y_q_um | y_q_mm | y_q_counts        (required, one of them; counts need the resolution)
 //   accel      a_m_mps2                            (required)
 //   truth      y_true_um | y_true_mm | y_true_counts, v_true_mps   (optional)
+//   edge       t_edge_<the time column's unit>    (optional: the time of the latest count change,
+//                                                   a timer capture; an empty field: none given)
 // The time and position units are given (SampleFormat) or, when not given, taken from the one
 // column of that kind in the header. Accepted: a UTF-8 byte-order mark, CRLF line ends, spaces and
 // tabs around fields, blank lines at the end. Times strictly increase; y_q is a whole number of
@@ -16,6 +18,7 @@
 #include <array>
 #include <cstdint>
 #include <istream>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -50,6 +53,7 @@ inline constexpr const char* kTrueVelocityColumn = "v_true_mps";
 std::string time_column(TimeUnit u);          // "t_" + unit
 std::string position_column(PositionUnit u);  // "y_q_" + unit
 std::string truth_column(PositionUnit u);     // "y_true_" + unit
+std::string edge_column(TimeUnit u);          // "t_edge_" + unit
 
 /// The default header (units s and um): "t_s,y_q_um,a_m_mps2".
 inline constexpr const char* kSampleHeader = "t_s,y_q_um,a_m_mps2";
@@ -68,6 +72,7 @@ struct Sample {
   Count count = 0;  // y_q_um / resolution, exact
   double a_m_mps2 = 0;
   double y_true_um = 0, v_true_mps = 0;  // when the log has those columns (has_y_true, has_v_true)
+  double t_edge_s = std::numeric_limits<double>::quiet_NaN();  // latest edge time (has_edge); NaN: none yet
   std::uint64_t line = 0;
 };
 
@@ -78,21 +83,23 @@ class SampleRules {
  public:
   /// resolution_setting names the resolution's setting in messages ("--resolution-um").
   SampleRules(PositionUnit position, PositionUnit truth, double resolution_um, std::string resolution_setting);
-  enum class Field { time, position };
+  enum class Field { time, position, edge };
   struct Fault {
     Field field;
     std::string reason;  // "time does not increase (previous row has 0.1)"
   };
-  /// The sample of these values (t in `time_unit`, y in the position unit, y_true in the truth
-  /// unit), or why not. `out` is written and the time remembered only for a valid sample.
-  std::optional<Fault> accept(double t, TimeUnit time_unit, double y, double a, double y_true, double v_true, Sample& out);
+  /// The sample of these values (t and t_edge in `time_unit`, y in the position unit, y_true in
+  /// the truth unit; t_edge NaN for none), or why not. `out` is written and the time remembered
+  /// only for a valid sample. An edge time after t, or before the previous edge time, is a fault.
+  std::optional<Fault> accept(double t, TimeUnit time_unit, double y, double a, double y_true, double v_true,
+                              double t_edge, Sample& out);
 
  private:
   PositionUnit position_, truth_;
   double resolution_um_;
   std::string resolution_setting_;
-  std::optional<double> last_t_;
-  double last_t_raw_ = 0;
+  std::optional<double> last_t_, last_edge_;
+  double last_t_raw_ = 0, last_edge_raw_ = 0;
 };
 
 /// Where the replay's samples come from (studies::replay): a CSV log or arrays in memory.
@@ -106,6 +113,8 @@ class SampleSource {
   virtual PositionUnit position_unit() const = 0;
   virtual bool has_y_true() const = 0;
   virtual bool has_v_true() const = 0;
+  /// The log has edge times (Sample::t_edge_s).
+  virtual bool has_edge() const = 0;
   /// The start of a message about the time of the sample at `line` (Sample::line):
   /// "log.csv:12: field 't_s': ", "t_s[11]: ".
   virtual std::string time_field(std::uint64_t line) const = 0;
@@ -132,6 +141,7 @@ class SampleReader final : public SampleSource {
   const std::string& time_column_name() const { return names_[col_t_]; }
   bool has_y_true() const override { return col_y_true_ >= 0; }
   bool has_v_true() const override { return col_v_true_ >= 0; }
+  bool has_edge() const override { return col_edge_ >= 0; }
   std::string time_field(std::uint64_t line) const override;
   std::string time_unit_hint() const override;
 
@@ -143,7 +153,7 @@ class SampleReader final : public SampleSource {
   TimeUnit time_unit_ = TimeUnit::s;
   PositionUnit position_unit_ = PositionUnit::um, truth_unit_ = PositionUnit::um;
   std::vector<std::string> names_, fields_;
-  int col_t_ = -1, col_y_ = -1, col_a_ = -1, col_y_true_ = -1, col_v_true_ = -1;
+  int col_t_ = -1, col_y_ = -1, col_a_ = -1, col_y_true_ = -1, col_v_true_ = -1, col_edge_ = -1;
   std::uint64_t line_ = 0, bad_rows_ = 0, blank_first_ = 0, blank_count_ = 0;
   std::optional<SampleRules> rules_;
   std::string first_bad_, buf_;
@@ -161,6 +171,7 @@ class SampleArrays final : public SampleSource {
     const double* a_m_mps2 = nullptr;
     const double* y_true_um = nullptr;   // nullptr: no truth
     const double* v_true_mps = nullptr;  // nullptr: no velocity truth
+    const double* t_edge_s = nullptr;    // nullptr: no edge times; NaN entries: no edge yet
     std::size_t size = 0;
   };
   SampleArrays(const Columns& columns, double resolution_um, std::string resolution_setting);
@@ -169,6 +180,7 @@ class SampleArrays final : public SampleSource {
   PositionUnit position_unit() const override { return PositionUnit::um; }
   bool has_y_true() const override { return c_.y_true_um != nullptr; }
   bool has_v_true() const override { return c_.v_true_mps != nullptr; }
+  bool has_edge() const override { return c_.t_edge_s != nullptr; }
   std::string time_field(std::uint64_t line) const override;
   std::string time_unit_hint() const override;
 

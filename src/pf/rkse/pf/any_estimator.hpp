@@ -5,6 +5,7 @@
 #pragma once
 #include <optional>
 #include <string_view>
+#include <type_traits>
 #include <variant>
 
 #include "rkse/crossing_estimator.hpp"
@@ -17,8 +18,10 @@
 namespace rkse::pf {
 
 /// Estimator names of the comparison: sse, rkse, kkf, pll, diff, pf (kkf with the bias state is
-/// "kkf" with a tuning flag; kind kkf_bias here).
-enum class EstimatorKind { sse, rkse, kkf, kkf_bias, pll, diff, pf, rkse_ct };
+/// "kkf" with a tuning flag; kind kkf_bias here), the crossing-time estimator rkse_ct and the two
+/// that take the encoder's edge times, rkse_edge and rkse_ct_edge (docs/estimators.md "Beyond
+/// the paper").
+enum class EstimatorKind { sse, rkse, kkf, kkf_bias, pll, diff, pf, rkse_ct, rkse_edge, rkse_ct_edge };
 
 constexpr std::string_view estimator_name(EstimatorKind k) noexcept {
   switch (k) {
@@ -30,14 +33,25 @@ constexpr std::string_view estimator_name(EstimatorKind k) noexcept {
     case EstimatorKind::diff: return "diff";
     case EstimatorKind::pf: return "pf";
     case EstimatorKind::rkse_ct: return "rkse_ct";
+    case EstimatorKind::rkse_edge: return "rkse_edge";
+    case EstimatorKind::rkse_ct_edge: return "rkse_ct_edge";
   }
   return "";
 }
 
-/// sse, rkse, kkf, pll, diff, pf -> kind; nullopt for anything else.
+/// The kinds a user picks by name (rkse replay, rkse.replay), in this order.
+inline constexpr EstimatorKind kNamedKinds[] = {EstimatorKind::sse,     EstimatorKind::rkse,      EstimatorKind::kkf,
+                                                EstimatorKind::pll,     EstimatorKind::diff,      EstimatorKind::pf,
+                                                EstimatorKind::rkse_ct, EstimatorKind::rkse_edge, EstimatorKind::rkse_ct_edge};
+
+/// The kinds that take the time of the latest encoder edge (step_edge).
+constexpr bool uses_edge(EstimatorKind k) noexcept {
+  return k == EstimatorKind::rkse_edge || k == EstimatorKind::rkse_ct_edge;
+}
+
+/// A name of kNamedKinds -> kind; nullopt for anything else.
 inline std::optional<EstimatorKind> parse_estimator(std::string_view name) noexcept {
-  for (EstimatorKind k : {EstimatorKind::sse, EstimatorKind::rkse, EstimatorKind::kkf, EstimatorKind::pll,
-                          EstimatorKind::diff, EstimatorKind::pf})
+  for (EstimatorKind k : kNamedKinds)
     if (estimator_name(k) == name) return k;
   return std::nullopt;
 }
@@ -70,8 +84,13 @@ class AnyEstimator {
     return AnyEstimator(EstimatorKind::pf, Variant(std::in_place_index<5>, c));
   }
 
-  static AnyEstimator crossing(const CrossingCoeffs<S>& c) {
-    return AnyEstimator(EstimatorKind::rkse_ct, Variant(std::in_place_index<6>, c));
+  /// rkse_edge: the RKSE whose transition reset uses the edge time (step_edge).
+  static AnyEstimator rkse_edge(const EstimatorCoeffs<S>& c) {
+    return AnyEstimator(EstimatorKind::rkse_edge, Variant(std::in_place_index<0>, c, ResetMode::reset));
+  }
+  /// rkse_ct, or rkse_ct_edge when `edge`.
+  static AnyEstimator crossing(const CrossingCoeffs<S>& c, bool edge = false) {
+    return AnyEstimator(edge ? EstimatorKind::rkse_ct_edge : EstimatorKind::rkse_ct, Variant(std::in_place_index<6>, c));
   }
 
   EstimatorKind kind() const noexcept { return kind_; }
@@ -92,6 +111,18 @@ class AnyEstimator {
   }
   Status step(Count count, S a_m, S h_s) {
     return std::visit([&](auto& e) { return e.step(count, a_m, h_s); }, v_);
+  }
+  /// With the age of the latest encoder edge (t_k - t_edge; NaN: none) for the kinds that use it
+  /// (uses_edge(kind())); the others ignore it.
+  Status step(Count count, S a_m, S h_s, S edge_age_s) {
+    return std::visit(
+        [&](auto& e) {
+          using E = std::decay_t<decltype(e)>;
+          if constexpr (std::is_same<E, KinematicEstimator<S>>::value || std::is_same<E, CrossingEstimator<S>>::value)
+            if (uses_edge(kind_)) return e.step_edge(count, a_m, edge_age_s, h_s);
+          return e.step(count, a_m, h_s);
+        },
+        v_);
   }
   Status shift_count(Count dc) noexcept {
     return std::visit([&](auto& e) { return e.shift_count(dc); }, v_);

@@ -40,7 +40,7 @@ inline constexpr double kConvergenceWindowS = 0.1;
 inline constexpr std::uint64_t kConvergenceMinRows = 16;
 
 struct ReplayOptions {
-  std::string estimator = "rkse";   // sse | rkse | kkf | pll | diff | pf
+  std::string estimator = "rkse";   // one of replay_estimator_names()
   design::KinematicSpec spec;       // sse/rkse; resolution_um and ky for every estimator
                                     // (spec.step_s is not read: see step_s)
   std::optional<double> step_s;     // nominal period, s; default: the log's (checked against it)
@@ -49,6 +49,7 @@ struct ReplayOptions {
   design::DiffSpec diff;            // diff: cutoff_hz; step, resolution, k_y from spec
   std::int64_t particles = 1000;    // pf
   std::uint64_t seed = 1;           // pf
+  double edge_resolution_s = 1e-6;  // rkse_ct_edge: the edge capture clock's period (its timing error)
   std::optional<double> initial_y_um, initial_v_mps;  // default: y_q(0), the log's first transitions
   std::optional<io::TimeUnit> time_unit;              // default: the header's time column
   std::optional<io::PositionUnit> position_unit;      // default: the header's position column
@@ -157,6 +158,8 @@ LoadedLog load_log(const ReplayOptions& options, std::istream& in, const std::st
 pf::AnyEstimator<double> make_replay_estimator(const ReplayOptions& options, const design::KinematicSpec& spec,
                                                const ReplaySummary& start);
 
+/// The estimators the replay runs, by name (--estimator), in the order of pf::kNamedKinds.
+const std::vector<std::string>& replay_estimator_names();
 /// The settings of the replay's estimators, by name ("bandwidth_hz"; the flag is --bandwidth-hz).
 const std::vector<std::string>& replay_setting_names();
 /// Whether `estimator` uses setting `name` (false for unknown names).
