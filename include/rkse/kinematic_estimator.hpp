@@ -128,6 +128,32 @@ inline KinematicTransition<S> transition_over(const EstimatorCoeffs<S>& c, S h_s
   return t;
 }
 
+/// What one of the RKSE's resets does to the position offset y (relative to the current count):
+/// move it to `target` if `act`, the state moving along H by the residual r = y - target.
+template <class S>
+struct CellReset {
+  S target, r;
+  bool act;
+};
+
+/// eq. (26) relative to the new count: the boundary crossed last is -Delta/2 going up and
+/// +Delta/2 going down (for a one-level change the midpoint (y_q(t) + y_q(t-))/2 of eq. (20)-(21);
+/// for a jump of several levels the boundary next to the new level). TransitionRule::boundary
+/// always moves the estimate there; if_outside only an estimate still on the old side of it.
+template <class S>
+constexpr CellReset<S> transition_reset(S y, bool up, S half, bool to_boundary) noexcept {
+  const S boundary = up ? -half : half;
+  const S r = y - boundary;
+  return {boundary, r, to_boundary || (up ? r < 0 : r > 0)};
+}
+
+/// eq. (27) with (24): y clamped to within Delta/2 of y_q; acts only when y lies outside.
+template <class S>
+constexpr CellReset<S> saturation_reset(S y, S half) noexcept {
+  const S sat = y > half ? half : (y < -half ? -half : y);
+  return {sat, y - sat, y != sat};
+}
+
 /// When the saturation reset (27) is due: the clock since the last one has reached T, with a
 /// relative 1e-6 allowance for the rounding of the clock's sum of periods.
 template <class S>
@@ -256,17 +282,11 @@ class KinematicEstimator {
       if (c_.form == DiscreteForm::current) v_ += jump * t.jump_v;
       count_ = count;
       if (mode_ == ResetMode::reset) {
-        // eq. (26): reset to the boundary crossed last. For a one-level change this is the
-        // midpoint (y_q(t) + y_q(t-))/2 of eq. (20)-(21); for a jump of several levels the
-        // boundary next to the new level. Relative to the new count it is -Delta/2 going up and
-        // +Delta/2 going down. y_hat is set to the boundary exactly (h1 = 1), v moves along H.
-        // TransitionRule::if_outside moves only an estimate still on the old side of it.
-        const bool up = count > prev;
-        const S boundary = up ? -half_ : half_;
-        const S r = y_ - boundary;
-        if (to_boundary_ || (up ? r < 0 : r > 0)) {
-          v_ -= c_.h2 * r;
-          y_ = boundary;
+        // eq. (26): y_hat set to the boundary crossed exactly (h1 = 1), v moved along H.
+        const detail::CellReset<S> t = detail::transition_reset(y_, count > prev, half_, to_boundary_);
+        if (t.act) {
+          v_ -= c_.h2 * t.r;
+          y_ = t.target;
           st |= Status::transition_reset;
         }
         if (std::fabs(jump) > S(1.5)) st |= Status::multi_level_jump;
@@ -289,11 +309,10 @@ class KinematicEstimator {
 
   // eq. (27) with (24): y_hat clamped to within Delta/2 of y_q, v moved along H; true if it acted.
   bool clamp_to_cell() noexcept {
-    const S sat = y_ > half_ ? half_ : (y_ < -half_ ? -half_ : y_);
-    const S r = y_ - sat;
-    if (r == 0) return false;
-    y_ = sat;
-    v_ -= c_.h2 * r;
+    const detail::CellReset<S> s = detail::saturation_reset(y_, half_);
+    if (!s.act) return false;
+    y_ = s.target;
+    v_ -= c_.h2 * s.r;
     return true;
   }
 

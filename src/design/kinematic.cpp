@@ -43,8 +43,48 @@ ResetDirection parse_reset_direction(const std::string& parameter, const std::st
   return require_choice(kResetDirectionNames, parameter, name);
 }
 
+void require_reset_interval(double reset_interval_s, double step_s) {
+  require_finite("reset_interval_s", reset_interval_s);
+  if (reset_interval_s < 0)
+    throw DesignError("reset_interval_s", "= " + format_value(reset_interval_s) + ": must be >= 0 (0 = every sample)");
+  if (reset_interval_s > 0) {
+    const double ratio = reset_interval_s / step_s;
+    if (ratio < 1 - 1e-9 || std::fabs(ratio - std::round(ratio)) > 1e-6 * ratio)
+      throw DesignError("reset_interval_s", "= " + format_value(reset_interval_s) +
+                                                ": must be a whole multiple of step_s = " + format_value(step_s));
+  }
+}
+
 TransitionRule default_transition(DiscreteForm form) {
   return form == DiscreteForm::current ? TransitionRule::if_outside : TransitionRule::boundary;
+}
+
+ResetWeight reset_weight(const MatrixXd& err, bool discrete, ResetDirection direction, const VectorXd& balance) {
+  const Eigen::Index n = err.rows();
+  const MatrixXd eye = MatrixXd::Identity(n, n);
+  const auto solve = [&](const MatrixXd& a) -> MatrixXd { return discrete ? dlyapunov(a, eye) : lyapunov(a, eye); };
+  ResetWeight w;
+  switch (direction) {
+    case ResetDirection::paper_lyapunov:
+    case ResetDirection::position_only:
+      // The identity weight in the state's units (eq. (18) for the paper form).
+      w.p = solve(err);
+      break;
+    case ResetDirection::balanced_lyapunov: {
+      // Identity weight in the balanced units (y [um], k_y v [um/s], ...): P = T^T P_w T.
+      const MatrixXd t = balance.asDiagonal(), t_inv = balance.cwiseInverse().asDiagonal();
+      w.p = t * solve(t * err * t_inv) * t;
+      break;
+    }
+  }
+  if (direction == ResetDirection::position_only) {
+    w.h = VectorXd::Unit(n, 0);
+  } else {
+    const VectorXd pic = w.p.ldlt().solve(VectorXd::Unit(n, 0));  // P^-1 C^T, C = [1, 0, ...]
+    w.h = pic / pic(0);                                            // eq. (17)
+  }
+  w.h(0) = 1;  // C H = 1 by construction; make it exact so the reset lands on the boundary
+  return w;
 }
 
 KinematicDesign design_kinematic(const KinematicSpec& spec_in) {
@@ -54,15 +94,7 @@ KinematicDesign design_kinematic(const KinematicSpec& spec_in) {
   require_finite("b", spec.b);
   require_positive("resolution_um", spec.resolution_um);
   require_positive("step_s", spec.step_s);
-  require_finite("reset_interval_s", spec.reset_interval_s);
-  if (spec.reset_interval_s < 0)
-    throw DesignError("reset_interval_s", "= " + format_value(spec.reset_interval_s) + ": must be >= 0 (0 = every sample)");
-  if (spec.reset_interval_s > 0) {
-    const double ratio = spec.reset_interval_s / spec.step_s;
-    if (ratio < 1 - 1e-9 || std::fabs(ratio - std::round(ratio)) > 1e-6 * ratio)
-      throw DesignError("reset_interval_s", "= " + format_value(spec.reset_interval_s) +
-                                                ": must be a whole multiple of step_s = " + format_value(spec.step_s));
-  }
+  require_reset_interval(spec.reset_interval_s, spec.step_s);
   KinematicDesign d;
   d.spec = spec;
   if (spec.explicit_gain) {
@@ -100,32 +132,10 @@ KinematicDesign design_kinematic(const KinematicSpec& spec_in) {
   // The Lyapunov equation of the error dynamics: (18) in continuous time for the paper form, its
   // discrete analogue Phi^T P Phi - P + I = 0 for the current form (docs/estimators.md). Either
   // way V = e^T P e decreases along the error dynamics and does not increase at a reset along H.
-  const auto solve = [&](const Eigen::Matrix2d& a) -> Eigen::Matrix2d {
-    return spec.form == DiscreteForm::paper ? lyapunov(a, Eigen::Matrix2d::Identity())
-                                            : dlyapunov(a, Eigen::Matrix2d::Identity());
-  };
-  const Eigen::Matrix2d err = spec.form == DiscreteForm::paper ? d.a_e : d.phi;
-  const Eigen::RowVector2d c(1, 0);
-  switch (spec.direction) {
-    case ResetDirection::paper_lyapunov:
-    case ResetDirection::position_only:
-      // The identity weight in the state's units (eq. (18) for the paper form).
-      d.p = solve(err);
-      break;
-    case ResetDirection::balanced_lyapunov: {
-      // Identity weight on (y [um], w = k_y v [um/s]): P = T^T P_w T with T = diag(1, k_y).
-      const Eigen::Matrix2d t = Eigen::Vector2d(1, spec.ky).asDiagonal();
-      d.p = t.transpose() * solve(t * err * t.inverse()) * t;
-      break;
-    }
-  }
-  if (spec.direction == ResetDirection::position_only) {
-    d.h = Eigen::Vector2d(1, 0);
-  } else {
-    const Eigen::Vector2d pic = d.p.ldlt().solve(c.transpose());  // P^-1 C^T
-    d.h = pic / (c * pic)(0);                                      // eq. (17)
-    d.h(0) = 1;  // C_r H = 1 by construction; make it exact so the reset lands on the boundary
-  }
+  const ResetWeight w = reset_weight(spec.form == DiscreteForm::paper ? MatrixXd(d.a_e) : MatrixXd(d.phi),
+                                     spec.form == DiscreteForm::current, spec.direction, Eigen::Vector2d(1, spec.ky));
+  d.p = w.p;
+  d.h = w.h;
 
   EstimatorCoeffs<double>& k = d.coeffs;
   k.ky = spec.ky;

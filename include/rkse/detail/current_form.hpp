@@ -15,25 +15,36 @@
 
 namespace rkse::detail {
 
-/// phi = (I - K C) Phi_r (row major), gamma = (I - K C) Gamma_r, k = K, for A_e = [[-l1, ky], [-l2, 0]].
+/// d_i = expm1(lambda_i h) for the two roots lambda_i of s^2 + p s + q: their product d1 d2 and
+/// their sum d1 + d2, each to its full relative precision however small h is.
 template <class S>
-inline void current_form_kinematic(S l1, S l2, S ky, S b, S h, S phi[2][2], S gamma[2], S k[2]) noexcept {
-  // lambda h = a +- r (real poles) or a +- j w (complex pair), a = -l1 h / 2.
-  const S a = -l1 * h / 2;
-  const S disc = l1 * l1 - 4 * ky * l2;  // of s^2 + l1 s + ky l2
-  S one_minus_prod;                       // (1 - z1)(1 - z2)
+struct PairExpm1 {
+  S prod, sum;
+};
+
+template <class S>
+inline PairExpm1<S> pair_expm1(S p, S q, S h) noexcept {
+  // lambda h = a +- r (real poles) or a +- j w (complex pair), a = -p h / 2.
+  const S a = -p * h / 2;
+  const S disc = p * p - 4 * q;
   if (disc < 0) {
-    // 1 - z1 = -expm1(a + j w); |expm1(a + j w)|^2 with expm1(a + j w) = (e^a cos w - 1) + j e^a sin w
-    // and e^a cos w - 1 = expm1(a) cos w - 2 sin^2(w / 2).
+    // d = expm1(a + j w) = (e^a cos w - 1) + j e^a sin w, e^a cos w - 1 = expm1(a) cos w - 2 sin^2(w / 2);
+    // d1 d2 = |d|^2, d1 + d2 = 2 Re d.
     const S w = std::sqrt(-disc) * h / 2;
     const S s = std::sin(w / 2);
     const S re = std::expm1(a) * std::cos(w) - 2 * s * s;
     const S im = std::exp(a) * std::sin(w);
-    one_minus_prod = re * re + im * im;
-  } else {
-    const S r = std::sqrt(disc) * h / 2;
-    one_minus_prod = std::expm1(a + r) * std::expm1(a - r);
+    return {re * re + im * im, 2 * re};
   }
+  const S r = std::sqrt(disc) * h / 2;
+  const S d1 = std::expm1(a + r), d2 = std::expm1(a - r);
+  return {d1 * d2, d1 + d2};
+}
+
+/// phi = (I - K C) Phi_r (row major), gamma = (I - K C) Gamma_r, k = K, for A_e = [[-l1, ky], [-l2, 0]].
+template <class S>
+inline void current_form_kinematic(S l1, S l2, S ky, S b, S h, S phi[2][2], S gamma[2], S k[2]) noexcept {
+  const S one_minus_prod = pair_expm1(l1, ky * l2, h).prod;  // (1 - z1)(1 - z2)
   const S z1z2 = std::exp(-l1 * h);  // 1 - k1
   k[0] = -std::expm1(-l1 * h);
   k[1] = one_minus_prod / (ky * h);

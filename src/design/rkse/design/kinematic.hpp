@@ -42,6 +42,18 @@ TransitionRule parse_transition(const std::string& parameter, const std::string&
 const char* reset_direction_name(ResetDirection d);
 ResetDirection parse_reset_direction(const std::string& parameter, const std::string& name);
 
+/// The Lyapunov weight P of the error dynamics `err` and the reset direction H of eq. (17) for n
+/// states, C = [1, 0, ...]: P solves (18), A^T P + P A + I = 0 (discrete = false, err = A_e), or
+/// its discrete analogue A^T P A - P + I = 0 (discrete = true, err = the discrete error dynamics),
+/// with the identity weight in the state's units (paper_lyapunov, position_only) or in the units
+/// diag(balance) x (balanced_lyapunov: P = T^T P_w T, T = diag(balance)); H = P^-1 C^T / (C P^-1 C^T)
+/// with h1 = 1 exactly, or [1; 0; ...] for position_only.
+struct ResetWeight {
+  MatrixXd p;
+  VectorXd h;
+};
+ResetWeight reset_weight(const MatrixXd& err, bool discrete, ResetDirection direction, const VectorXd& balance);
+
 struct KinematicSpec {
   double bandwidth_hz = 30;     // f_n of eq. (33)
   double zeta = 0.707;          // eq. (33)
@@ -65,6 +77,10 @@ struct KinematicSpec {
 /// crossing lies anywhere in the last period and an estimate already inside the new cell is better
 /// than the boundary (docs/estimators.md, "Discrete-time forms", measured there).
 TransitionRule default_transition(DiscreteForm form);
+
+/// The saturation reset interval T: finite, >= 0 (0 = every sample) and, when > 0, a whole
+/// multiple of the step h (step_s > 0 checked by the caller); DesignError("reset_interval_s") otherwise.
+void require_reset_interval(double reset_interval_s, double step_s);
 
 struct KinematicDesign {
   KinematicSpec spec;     // as used: transition is set (the form's default when it was empty)
