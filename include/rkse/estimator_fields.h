@@ -58,4 +58,18 @@
   SCALAR(edge_std_s, 0, "std of an edge timestamp's error (capture clock period / sqrt(12)), s")     \
   CHOICE(input_hold, CrossingInput, foh, "RKSE_INPUT_HOLD_ZOH or RKSE_INPUT_HOLD_FOH")
 
+/* The bias-state RKSE's coefficients (rkse::BiasCoeffs<S>, bias_estimator.hpp): state
+ * x = [y; v; b_a] in um, m/s, m/s^2, the current form only (predict with a_m - b_a, correct with
+ * y_q(k)); matrices row major. */
+#define RKSE_BIAS_COEFF_FIELDS(SCALAR, VECTOR, MATRIX, CHOICE)                                        \
+  SCALAR(ky, 1e6, "position scale k_y, um per m")                                                    \
+  SCALAR(delta_um, 10, "encoder resolution Delta, um per count")                                     \
+  SCALAR(step_s, 50e-6, "nominal sample period h, s")                                                \
+  VECTOR(phi, 9, "(I - K C) Phi_r over the nominal h, row major")                                    \
+  VECTOR(gamma_u, 3, "(I - K C) Gamma_r: the column of a_m(k-1) over the nominal h")                \
+  VECTOR(k, 3, "correction gain K on y_q(k) - y_hat-(k): [um/um, (m/s)/um, (m/s^2)/um]")            \
+  VECTOR(h, 3, "reset direction H of eq. (17) for the 3-state error dynamics; h[0] must be 1")       \
+  SCALAR(reset_interval_s, 0, "saturation reset interval T of eq. (22); 0 = every sample")           \
+  CHOICE(transition, TransitionRule, if_outside, "RKSE_TRANSITION_BOUNDARY or _IF_OUTSIDE")
+
 #endif /* RKSE_ESTIMATOR_FIELDS_H */

@@ -1,5 +1,5 @@
 # Design-time math on Eigen: may allocate and throw (rkse::design::DesignError).
-add_library(rkse_design STATIC linalg.cpp linalg_lyapunov.cpp linalg_expm.cpp kinematic.cpp baselines.cpp control.cpp crossing.cpp)
+add_library(rkse_design STATIC linalg.cpp linalg_lyapunov.cpp linalg_expm.cpp kinematic.cpp bias.cpp baselines.cpp control.cpp crossing.cpp)
 add_library(rkse::design ALIAS rkse_design)
 set_target_properties(rkse_design PROPERTIES EXPORT_NAME design POSITION_INDEPENDENT_CODE ON)
 target_include_directories(rkse_design PUBLIC
