@@ -163,8 +163,11 @@ void add_replay_command(CLI::App& app) {
   auto position_unit = std::make_shared<std::string>();
   CLI::App* cmd = app.add_subcommand("replay", "Run an estimator over a CSV log (t_s,y_q_um,a_m_mps2; docs/estimators.md)");
   add_estimator_flags(cmd, *flags);
-  cmd->add_option("--estimator", opt->estimator, "Estimator: sse, rkse, kkf, pll, diff, pf")
-      ->check(CLI::IsMember({"sse", "rkse", "kkf", "pll", "diff", "pf"}))->capture_default_str();
+  cmd->add_option("--estimator", opt->estimator, "Estimator: sse, rkse, kkf, pll, diff, pf, rkse_bias")
+      ->check(CLI::IsMember({"sse", "rkse", "kkf", "pll", "diff", "pf", "rkse_bias"}))->capture_default_str();
+  cmd->add_option("--bias-bandwidth-hz", opt->bias_bandwidth_hz,
+                  "rkse_bias: the real pole of its bias state, Hz (how fast a bias is learnt)")
+      ->check(PositiveFinite)->capture_default_str();
   cmd->add_option("--pll-bandwidth-hz", opt->pll.bandwidth_hz, "pll: loop bandwidth w/(2 pi), Hz (its -3 dB point is 2.48 times this)")
       ->check(PositiveFinite)->capture_default_str();
   cmd->add_option("--diff-cutoff-hz", opt->diff.cutoff_hz, "diff: corner of the velocity low-pass, Hz")

@@ -40,7 +40,7 @@ Eigen::Vector3d bias_gamma_r(double ky, double h) { return {ky * h * h / 2, h, 0
 
 BiasDesign design_bias(const BiasSpec& spec_in) {
   BiasSpec spec = spec_in;
-  spec.transition = spec_in.transition.value_or(TransitionRule::if_outside);
+  spec.transition = spec_in.transition.value_or(default_transition(DiscreteForm::current));
   require_positive("ky", spec.ky);
   require_positive("resolution_um", spec.resolution_um);
   require_positive("step_s", spec.step_s);

@@ -36,6 +36,8 @@ const std::vector<Kind>& kinds() {
        "crossing-time RKSE: resets by the covariance, the crossing as a measurement"},
       {"rkse_ct_edge", Family::crossing, kReset, kCurrent, kByForm, kPaperH, kSteady, true,
        "crossing-time RKSE with the edge times: the crossing as a measurement at the edge instant"},
+      {"rkse_bias", Family::bias, kReset, kCurrent, kByForm, kPaperH, kSteady, false,
+       "RKSE with an accelerometer-bias state, the current form"},
       {"kkf", Family::kalman, kNone, kPaper, kByForm, kPaperH, kSteady, false, "kinematic Kalman filter, steady-state gain"},
       {"kkf_tv", Family::kalman, kNone, kPaper, kByForm, kPaperH, KalmanGainMode::time_varying, false,
        "kinematic Kalman filter, time-varying gain"},
@@ -75,6 +77,12 @@ design::KalmanSpec kalman_spec(const Kind& k, design::KalmanSpec s) {
   return s;
 }
 
+design::BiasSpec bias_spec(const Kind& k, design::BiasSpec s) {
+  if (k.transition) s.transition = k.transition;
+  s.direction = k.direction;
+  return s;
+}
+
 pf::AnyEstimator<double> make(const Kind& k, const Spec& spec) {
   switch (k.family) {
     case Family::kinematic: {
@@ -87,6 +95,7 @@ pf::AnyEstimator<double> make(const Kind& k, const Spec& spec) {
     }
     case Family::pll: return pf::AnyEstimator<double>::pll(design::design_pll(spec.pll).coeffs);
     case Family::diff: return pf::AnyEstimator<double>::diff(design::design_diff(spec.diff).coeffs);
+    case Family::bias: return pf::AnyEstimator<double>::rkse_bias(design::design_bias(bias_spec(k, spec.bias)).coeffs);
     case Family::crossing: return pf::AnyEstimator<double>::crossing(design::design_crossing(spec.crossing).coeffs);
     case Family::pf: {
       design::KalmanSpec ks = spec.kalman;

@@ -25,8 +25,13 @@ using Json = nlohmann::json;
 
 constexpr unsigned bit(EstimatorKind k) { return 1u << static_cast<unsigned>(k); }
 constexpr unsigned kKinematic = bit(EstimatorKind::sse) | bit(EstimatorKind::rkse);
-constexpr unsigned kAll = kKinematic | bit(EstimatorKind::kkf) | bit(EstimatorKind::pll) | bit(EstimatorKind::diff) |
+constexpr unsigned kBias = bit(EstimatorKind::rkse_bias);
+constexpr unsigned kResets = bit(EstimatorKind::rkse) | kBias;  // the RKSE's reset settings
+constexpr unsigned kAll = kKinematic | kBias | bit(EstimatorKind::kkf) | bit(EstimatorKind::pll) | bit(EstimatorKind::diff) |
                           bit(EstimatorKind::pf);
+
+// rkse_bias exists in the current form only.
+DiscreteForm form_of(const ReplayOptions& o) { return o.estimator == "rkse_bias" ? DiscreteForm::current : o.spec.form; }
 
 // How a setting's value is checked (as the flag's CLI11 check) and what it holds.
 enum class Type { positive, non_negative, finite, choice, flag, particles, seed };
@@ -53,22 +58,24 @@ struct Setting {
   Choices choices = nullptr;
 };
 const Setting kSettings[] = {
-    {"bandwidth_hz", kKinematic, [](const ReplayOptions& o) { return Json(o.spec.bandwidth_hz); }, Type::positive,
+    {"bandwidth_hz", kKinematic | kBias, [](const ReplayOptions& o) { return Json(o.spec.bandwidth_hz); }, Type::positive,
      [](ReplayOptions& o, const Given& g) { o.spec.bandwidth_hz = g.x; }},
-    {"zeta", kKinematic, [](const ReplayOptions& o) { return Json(o.spec.zeta); }, Type::positive,
+    {"zeta", kKinematic | kBias, [](const ReplayOptions& o) { return Json(o.spec.zeta); }, Type::positive,
      [](ReplayOptions& o, const Given& g) { o.spec.zeta = g.x; }},
-    {"reset_interval_s", bit(EstimatorKind::rkse), [](const ReplayOptions& o) { return Json(o.spec.reset_interval_s); },
+    {"reset_interval_s", kResets, [](const ReplayOptions& o) { return Json(o.spec.reset_interval_s); },
      Type::non_negative, [](ReplayOptions& o, const Given& g) { o.spec.reset_interval_s = g.x; }},
-    {"reset_direction", bit(EstimatorKind::rkse), [](const ReplayOptions& o) { return Json(design::reset_direction_name(o.spec.direction)); },
+    {"reset_direction", kResets, [](const ReplayOptions& o) { return Json(design::reset_direction_name(o.spec.direction)); },
      Type::choice, [](ReplayOptions& o, const Given& g) { o.spec.direction = design::parse_reset_direction("reset_direction", g.s); },
      [] { return design::choice_names(design::kResetDirectionNames); }},
     {"discrete_form", kKinematic, [](const ReplayOptions& o) { return Json(design::form_name(o.spec.form)); }, Type::choice,
      [](ReplayOptions& o, const Given& g) { o.spec.form = design::parse_form("discrete_form", g.s); },
      [] { return design::choice_names(design::kDiscreteFormNames); }},
-    {"transition_reset", bit(EstimatorKind::rkse),
-     [](const ReplayOptions& o) { return Json(design::transition_name(o.spec.transition.value_or(design::default_transition(o.spec.form)))); },
+    {"transition_reset", kResets,
+     [](const ReplayOptions& o) { return Json(design::transition_name(o.spec.transition.value_or(design::default_transition(form_of(o))))); },
      Type::choice, [](ReplayOptions& o, const Given& g) { o.spec.transition = design::parse_transition("transition_reset", g.s); },
      [] { return design::choice_names(design::kTransitionRuleNames); }},
+    {"bias_bandwidth_hz", kBias, [](const ReplayOptions& o) { return Json(o.bias_bandwidth_hz); }, Type::positive,
+     [](ReplayOptions& o, const Given& g) { o.bias_bandwidth_hz = g.x; }},
     {"pll_bandwidth_hz", bit(EstimatorKind::pll), [](const ReplayOptions& o) { return Json(o.pll.bandwidth_hz); }, Type::positive,
      [](ReplayOptions& o, const Given& g) { o.pll.bandwidth_hz = g.x; }},
     {"diff_cutoff_hz", bit(EstimatorKind::diff), [](const ReplayOptions& o) { return Json(o.diff.cutoff_hz); }, Type::positive,
@@ -133,7 +140,7 @@ std::string option_name(const ReplayOptions& o, std::string name) {
 EstimatorKind kind_of(const ReplayOptions& o) {
   const auto kind = pf::parse_estimator(o.estimator);
   if (!kind)
-    throw io::InputError(option_name(o, "estimator") + ": '" + o.estimator + "' is not one of sse, rkse, kkf, pll, diff, pf");
+    throw io::InputError(option_name(o, "estimator") + ": '" + o.estimator + "' is not one of sse, rkse, kkf, pll, diff, pf, rkse_bias");
   return *kind;
 }
 
@@ -178,6 +185,19 @@ pf::AnyEstimator<double> make_estimator(const ReplayOptions& o, const design::Ki
       pf::PfCoeffs<double> c = pf::pf_coeffs(kalman(), o.particles, o.seed);
       c.initial_v_std_mps = std::max(c.initial_v_std_mps, pf_v_std_mps);
       return pf::AnyEstimator<double>::pf(c);
+    }
+    case EstimatorKind::rkse_bias: {
+      design::BiasSpec bs;
+      bs.bandwidth_hz = spec.bandwidth_hz;
+      bs.zeta = spec.zeta;
+      bs.bias_bandwidth_hz = o.bias_bandwidth_hz;
+      bs.ky = spec.ky;
+      bs.resolution_um = spec.resolution_um;
+      bs.step_s = spec.step_s;
+      bs.reset_interval_s = spec.reset_interval_s;
+      bs.transition = spec.transition;
+      bs.direction = spec.direction;
+      return pf::AnyEstimator<double>::rkse_bias(design::design_bias(bs).coeffs);
     }
     case EstimatorKind::rkse_ct: break;  // not a replay choice yet (parse_estimator does not offer it)
   }
@@ -496,7 +516,7 @@ std::string replay_setting_users(std::string_view name) {
   std::string users;
   if (const Setting* s = find_setting(name))
     for (EstimatorKind k : {EstimatorKind::sse, EstimatorKind::rkse, EstimatorKind::kkf, EstimatorKind::pll,
-                            EstimatorKind::diff, EstimatorKind::pf})
+                            EstimatorKind::diff, EstimatorKind::pf, EstimatorKind::rkse_bias})
       if (s->used_by & bit(k)) users += (users.empty() ? "" : ", ") + std::string(pf::estimator_name(k));
   return users;
 }

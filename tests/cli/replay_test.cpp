@@ -546,10 +546,11 @@ TEST(Replay, StreamsInConstantMemory) {
 // Every estimator through the same replay path, each checked against what it must do.
 TEST(Replay, EveryEstimatorRuns) {
   const auto rows = sinusoid_log(20000, 50e-6);  // 1 s, exact a_m
-  for (const char* name : {"sse", "rkse", "kkf", "pll", "diff", "pf"}) {
+  for (const char* name : {"sse", "rkse", "kkf", "pll", "diff", "pf", "rkse_bias"}) {
     ReplayOptions o;
     o.estimator = name;
     o.spec.bandwidth_hz = 3;
+    o.bias_bandwidth_hz = 0.5;
     o.pll.bandwidth_hz = 40;
     o.diff.cutoff_hz = 500;
     o.kalman.accel_noise_psd_m2ps3 = 1e-9;  // nearly noise-free a_m
@@ -571,6 +572,33 @@ TEST(Replay, EveryEstimatorRuns) {
       EXPECT_LT(rms_e, 0.5 * rms_q) << name << ": with the accelerometer it beats the quantizer";
     }
   }
+}
+
+// rkse_bias from the replay: on a log whose a_m gains a +0.5 m/s^2 bias at 0.5 s it returns to its
+// error before the step, and the 2-state rkse on the same log does not; the setting
+// bias_bandwidth_hz is rkse_bias's alone.
+TEST(Replay, BiasStateRecoversFromABiasStepInALog) {
+  auto rows = sinusoid_log(40000, 50e-6);  // 2 s
+  for (Row& r : rows)
+    if (r.t >= 0.5) r.a += 0.5;
+  double before[2], after[2];
+  int i = 0;
+  for (const char* name : {"rkse_bias", "rkse"}) {
+    ReplayOptions o;
+    o.estimator = name;
+    o.spec.bandwidth_hz = 40;
+    o.spec.form = rkse::DiscreteForm::current;
+    o.initial_v_mps = 50e-6 * 2 * kPi * 10;
+    const Result r = run(o, to_csv(rows));
+    before[i] = rms_error(rows, r.est, 0.2, 0.5);
+    after[i] = rms_error(rows, r.est, 1.5);
+    ++i;
+  }
+  EXPECT_LT(after[0], 1.2 * before[0]) << "rkse_bias: back to its error before the step";
+  EXPECT_GT(after[1], 2 * before[1]) << "rkse: the bias stays a position error";
+  EXPECT_TRUE(rkse::studies::replay_setting_used("bias_bandwidth_hz", "rkse_bias"));
+  EXPECT_FALSE(rkse::studies::replay_setting_used("bias_bandwidth_hz", "rkse"));
+  EXPECT_FALSE(rkse::studies::replay_setting_used("discrete_form", "rkse_bias"));
 }
 
 }  // namespace

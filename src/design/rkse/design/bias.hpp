@@ -19,7 +19,7 @@ struct BiasSpec {
   double resolution_um = 10;      // Delta
   double step_s = 50e-6;          // h
   double reset_interval_s = 0;    // T of eq. (22), 0 = every sample
-  std::optional<TransitionRule> transition;               // empty: if_outside (the current form's default)
+  std::optional<TransitionRule> transition;               // empty: the current form's default (if_outside)
   ResetDirection direction = ResetDirection::paper_lyapunov;
 };
 

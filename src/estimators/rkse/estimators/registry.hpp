@@ -11,13 +11,14 @@
 #include <vector>
 
 #include "rkse/design/baselines.hpp"
+#include "rkse/design/bias.hpp"
 #include "rkse/design/crossing.hpp"
 #include "rkse/design/kinematic.hpp"
 #include "rkse/pf/any_estimator.hpp"
 
 namespace rkse::estimators {
 
-enum class Family : std::uint8_t { kinematic, kalman, pll, diff, pf, crossing };
+enum class Family : std::uint8_t { kinematic, kalman, pll, diff, pf, crossing, bias };
 
 /// One estimator of the registry.
 struct Kind {
@@ -25,8 +26,8 @@ struct Kind {
   Family family;
   ResetMode mode;                            // kinematic: SSE (none) or RKSE (reset)
   DiscreteForm form;                         // kinematic
-  std::optional<TransitionRule> transition;  // kinematic RKSE; empty: the form's default
-  design::ResetDirection direction;          // kinematic RKSE
+  std::optional<TransitionRule> transition;  // kinematic RKSE, bias; empty: the form's default
+  design::ResetDirection direction;          // kinematic RKSE, bias
   KalmanGainMode gain;                       // kalman
   bool edge;                                 // kinematic, crossing: steps with the encoder's edge times
   const char* what;                          // a line for reports
@@ -46,6 +47,8 @@ std::string names();
 design::KinematicSpec kinematic_spec(const Kind& k, design::KinematicSpec s);
 /// The Kalman spec with the kind's gain mode applied.
 design::KalmanSpec kalman_spec(const Kind& k, design::KalmanSpec s);
+/// The bias-state spec with the kind's transition rule (when set) and reset direction applied.
+design::BiasSpec bias_spec(const Kind& k, design::BiasSpec s);
 
 /// What make() designs from; the kind's family decides which part is read.
 struct Spec {
@@ -54,6 +57,7 @@ struct Spec {
   design::PllSpec pll;
   design::DiffSpec diff;
   design::CrossingSpec crossing;
+  design::BiasSpec bias;  // rkse_bias
   std::int64_t particles = 1000;  // pf
   std::uint64_t seed = 1;         // pf
 };

@@ -7,6 +7,7 @@
 #include <string_view>
 #include <variant>
 
+#include "rkse/bias_estimator.hpp"
 #include "rkse/crossing_estimator.hpp"
 #include "rkse/diff_estimator.hpp"
 #include "rkse/kalman_estimator.hpp"
@@ -18,7 +19,7 @@ namespace rkse::pf {
 
 /// Estimator names of the comparison: sse, rkse, kkf, pll, diff, pf (kkf with the bias state is
 /// "kkf" with a tuning flag; kind kkf_bias here).
-enum class EstimatorKind { sse, rkse, kkf, kkf_bias, pll, diff, pf, rkse_ct };
+enum class EstimatorKind { sse, rkse, kkf, kkf_bias, pll, diff, pf, rkse_ct, rkse_bias };
 
 constexpr std::string_view estimator_name(EstimatorKind k) noexcept {
   switch (k) {
@@ -30,14 +31,15 @@ constexpr std::string_view estimator_name(EstimatorKind k) noexcept {
     case EstimatorKind::diff: return "diff";
     case EstimatorKind::pf: return "pf";
     case EstimatorKind::rkse_ct: return "rkse_ct";
+    case EstimatorKind::rkse_bias: return "rkse_bias";
   }
   return "";
 }
 
-/// sse, rkse, kkf, pll, diff, pf -> kind; nullopt for anything else.
+/// sse, rkse, kkf, pll, diff, pf, rkse_bias -> kind; nullopt for anything else.
 inline std::optional<EstimatorKind> parse_estimator(std::string_view name) noexcept {
   for (EstimatorKind k : {EstimatorKind::sse, EstimatorKind::rkse, EstimatorKind::kkf, EstimatorKind::pll,
-                          EstimatorKind::diff, EstimatorKind::pf})
+                          EstimatorKind::diff, EstimatorKind::pf, EstimatorKind::rkse_bias})
     if (estimator_name(k) == name) return k;
   return std::nullopt;
 }
@@ -46,7 +48,7 @@ template <class S>
 class AnyEstimator {
  public:
   using Variant = std::variant<KinematicEstimator<S>, Kkf<S>, KkfBias<S>, PllEstimator<S>, DiffEstimator<S>,
-                               ParticleFilter<S>, CrossingEstimator<S>>;
+                               ParticleFilter<S>, CrossingEstimator<S>, BiasEstimator<S>>;
 
   static AnyEstimator sse(const EstimatorCoeffs<S>& c) {
     return AnyEstimator(EstimatorKind::sse, Variant(std::in_place_index<0>, c, ResetMode::none));
@@ -72,6 +74,9 @@ class AnyEstimator {
 
   static AnyEstimator crossing(const CrossingCoeffs<S>& c) {
     return AnyEstimator(EstimatorKind::rkse_ct, Variant(std::in_place_index<6>, c));
+  }
+  static AnyEstimator rkse_bias(const BiasCoeffs<S>& c) {
+    return AnyEstimator(EstimatorKind::rkse_bias, Variant(std::in_place_index<7>, c));
   }
 
   EstimatorKind kind() const noexcept { return kind_; }

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "rkse/design/baselines.hpp"
+#include "rkse/design/bias.hpp"
 #include "rkse/design/kinematic.hpp"
 #include "rkse/io/sample_csv.hpp"
 #include "rkse/sensor_guard.hpp"
@@ -35,13 +36,14 @@ inline constexpr double kConvergenceWindowS = 0.1;
 inline constexpr std::uint64_t kConvergenceMinRows = 16;
 
 struct ReplayOptions {
-  std::string estimator = "rkse";   // sse | rkse | kkf | pll | diff | pf
+  std::string estimator = "rkse";   // sse | rkse | kkf | pll | diff | pf | rkse_bias
   design::KinematicSpec spec;       // sse/rkse; resolution_um and ky for every estimator
                                     // (spec.step_s is not read: see step_s)
   std::optional<double> step_s;     // nominal period, s; default: the log's (checked against it)
   design::KalmanSpec kalman;        // kkf and pf (noise densities); step, resolution, k_y from spec
   design::PllSpec pll;              // pll: bandwidth_hz; step, resolution, k_y from spec
   design::DiffSpec diff;            // diff: cutoff_hz; step, resolution, k_y from spec
+  double bias_bandwidth_hz = design::BiasSpec{}.bias_bandwidth_hz;  // rkse_bias: its third pole (the rest from spec)
   std::int64_t particles = 1000;    // pf
   std::uint64_t seed = 1;           // pf
   std::optional<double> initial_y_um, initial_v_mps;  // default: y_q(0), the log's first transitions
