@@ -9,7 +9,9 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "rkse/bias_estimator.hpp"
 #include "rkse/design/baselines.hpp"
+#include "rkse/design/bias.hpp"
 #include "rkse/design/kinematic.hpp"
 #include "rkse/io/atomic_file.hpp"
 #include "rkse/kalman_estimator.hpp"
@@ -26,6 +28,7 @@ struct Case {
   std::string name;
   sim::FaultParams fault;
   bool fast_move = false;  // a point-to-point move beyond the accelerometer's range instead of the sinusoid
+  bool drift = false;      // no [[fault]] table: the estimators' a_m drifts (FaultStudyConfig::drift_rate_mps2_per_s)
 };
 
 std::vector<Case> cases(const FaultStudyConfig& cfg) {
@@ -55,6 +58,8 @@ std::vector<Case> cases(const FaultStudyConfig& cfg) {
   p = f(K::accel_bias_step, 0);
   p.bias_mps2 = 0.5;
   v.push_back({"accel_bias_step", p});
+  // A slowly drifting bias (temperature): a_m += rate * (t - t0) in the samples the estimators see.
+  v.push_back({"accel_bias_drift", f(K::accel_bias_step, 0), false, true});
   p = f(K::late_sample, 0);
   p.delay_s = 30e-6;
   v.push_back({"late_sample", p});
@@ -137,6 +142,18 @@ std::vector<FaultRow> run_fault_study(const FaultStudyConfig& cfg) {
   kk.resolution_um = delta;
   kk.accel_noise_psd_m2ps3 = design::accel_psd_from_sample_std(std::sqrt(sine.accelerometer.noise_variance_mps2sq), T);
   const auto kal = design::design_kalman(kk).coeffs;
+  kk.bias_state = true;
+  kk.bias_walk_psd_m2ps5 = cfg.kkf_bias_walk_psd_m2ps5;
+  const auto kal_bias = design::design_kalman(kk).coeffs;
+  kk.bias_walk_psd_m2ps5 = cfg.kkf_bias_fast_walk_psd_m2ps5;
+  const auto kal_bias_fast = design::design_kalman(kk).coeffs;
+  design::BiasSpec bs;
+  bs.bandwidth_hz = ks.bandwidth_hz;
+  bs.bias_bandwidth_hz = cfg.bias_bandwidth_hz;
+  bs.step_s = T;
+  bs.resolution_um = delta;
+  bs.transition = sine.estimator.transition;
+  const auto kin_bias = design::design_bias(bs).coeffs;
   // The guard knows the range of the simulated sensor (accelerometer.range_mps2), not an
   // injected lower clip level.
   const auto bank = [&](double range_mps2) {
@@ -151,9 +168,12 @@ std::vector<FaultRow> run_fault_study(const FaultStudyConfig& cfg) {
     add(b, "rkse_guarded_bias", std::make_shared<SensorGuard<KE, double>>(KE(kin, ResetMode::reset), gb));
     add(b, "kkf", std::make_shared<Kkf<double>>(kal));
     add(b, "kkf_guarded", std::make_shared<SensorGuard<Kkf<double>, double>>(Kkf<double>(kal), g));
+    add(b, "rkse_bias", std::make_shared<BiasEstimator<double>>(kin_bias));
+    add(b, "kkf_bias", std::make_shared<KkfBias<double>>(kal_bias));
+    add(b, "kkf_bias_fast", std::make_shared<KkfBias<double>>(kal_bias_fast));
     return b;
   };
-  const auto simulate = [&](const sim::Scenario& sc) {
+  const auto simulate = [&](const sim::Scenario& sc, double drift_rate) {
     Bank b = bank(sc.accelerometer.range_mps2);
     Trace tr;
     tr.y_hat.resize(b.names.size());
@@ -162,8 +182,10 @@ std::vector<FaultRow> run_fault_study(const FaultStudyConfig& cfg) {
     const sim::RunResult run = sim::Simulator(sc).run([&](const sim::Sample& s) {
       tr.t.push_back(s.t_s);
       tr.y.push_back(s.y_um);
+      sim::Sample seen = s;
+      if (s.t_s > cfg.fault_time_s) seen.a_m_mps2 += drift_rate * (s.t_s - cfg.fault_time_s);
       for (std::size_t e = 0; e < b.names.size(); ++e) {
-        tr.bits[e] |= rkse::bits(b.step[e](s, first));
+        tr.bits[e] |= rkse::bits(b.step[e](seen, first));
         tr.y_hat[e].push_back(b.y[e]());
       }
       first = false;
@@ -171,17 +193,18 @@ std::vector<FaultRow> run_fault_study(const FaultStudyConfig& cfg) {
     if (!run.ok()) throw std::runtime_error("fault study: the simulation of scenario '" + sc.name + "' did not complete");
     return std::make_pair(tr, b.names);
   };
-  const auto clean_sine = simulate(sine), clean_move = simulate(move);
+  const auto clean_sine = simulate(sine, 0), clean_move = simulate(move, 0);
 
   std::vector<FaultRow> rows;
   for (const Case& c : cases(cfg)) {
     sim::Scenario sc = c.fast_move ? move : sine;
     if (c.fast_move) sc.accelerometer.range_mps2 = c.fault.range_mps2;
-    else sc.faults.push_back(c.fault);
+    else if (!c.drift) sc.faults.push_back(c.fault);
     const auto& [clean, names] = c.fast_move ? clean_move : clean_sine;
-    const Trace faulty = simulate(sc).first;
+    const Trace faulty = simulate(sc, c.drift ? cfg.drift_rate_mps2_per_s : 0.0).first;
     const double t_on = cfg.fault_time_s - 1e-12;
     const double t_end = cfg.fault_time_s + (c.fault.duration_s > 0 ? c.fault.duration_s : T);
+    const double t_late = faulty.t.back() - kLateWindowS;
     // Lost counts shift the reading the estimate should follow.
     const double shift_um =
         c.fault.kind == sim::FaultKind::encoder_lost_counts ? static_cast<double>(c.fault.counts) * delta : 0.0;
@@ -190,8 +213,16 @@ std::vector<FaultRow> run_fault_study(const FaultStudyConfig& cfg) {
       row.fault = c.name;
       row.estimator = names[e];
       row.status_bits = faulty.bits[e];
-      for (std::size_t i = 0; i < clean.t.size(); ++i)
-        if (clean.t[i] >= t_on) row.clean_error_um = std::max(row.clean_error_um, std::fabs(clean.y_hat[e][i] - clean.y[i]));
+      double sq = 0, sq_clean = 0;
+      int n_late = 0, n_late_clean = 0;
+      for (std::size_t i = 0; i < clean.t.size(); ++i) {
+        const double err = std::fabs(clean.y_hat[e][i] - clean.y[i]);
+        if (clean.t[i] >= t_on) row.clean_error_um = std::max(row.clean_error_um, err);
+        if (clean.t[i] > t_late) {
+          sq_clean += err * err;
+          ++n_late_clean;
+        }
+      }
       double last_out = -1;
       for (std::size_t i = 0; i < faulty.t.size(); ++i) {
         const double yh = faulty.y_hat[e][i];
@@ -201,9 +232,15 @@ std::vector<FaultRow> run_fault_study(const FaultStudyConfig& cfg) {
         double err = std::fabs(yh - faulty.y[i]);
         if (shift_um != 0) err = std::min(err, std::fabs(yh - faulty.y[i] - shift_um));
         row.peak_error_um = std::max(row.peak_error_um, err);
+        if (faulty.t[i] > t_late) {
+          sq += err * err;
+          ++n_late;
+        }
         if (err > row.clean_error_um + 0.1) last_out = faulty.t[i];
       }
-      row.recovered = last_out < faulty.t.back() - 0.05;
+      row.late_rms_um = n_late > 0 ? std::sqrt(sq / n_late) : 0.0;
+      row.clean_late_rms_um = n_late_clean > 0 ? std::sqrt(sq_clean / n_late_clean) : 0.0;
+      row.recovered = last_out < faulty.t.back() - kLateWindowS;
       row.recovery_ms = last_out < 0 ? 0.0 : std::max(0.0, (last_out - t_end) * 1e3);
       rows.push_back(row);
     }
@@ -237,10 +274,14 @@ void write_fault_outputs(const std::vector<FaultRow>& rows, const FaultStudyConf
                          {"recovery_ms", r.recovered ? nlohmann::json(r.recovery_ms) : nlohmann::json(nullptr)},
                          {"recovered", r.recovered},
                          {"nan_seen", r.nan_seen},
+                         {"late_rms_um", r.late_rms_um},
+                         {"clean_late_rms_um", r.clean_late_rms_um},
                          {"status_bits", r.status_bits}});
   j["settings"] = {{"r_um", cfg.r_um}, {"fault_time_s", cfg.fault_time_s}, {"duration_s", cfg.duration_s}, {"seed", cfg.seed},
                    {"estimator_period_s", 50e-6}, {"bandwidth_hz", 40}, {"guard_encoder_accel_hz", cfg.encoder_accel_hz},
-                   {"guard_bias_tau_s", cfg.bias_tau_s}};
+                   {"guard_bias_tau_s", cfg.bias_tau_s}, {"drift_rate_mps2_per_s", cfg.drift_rate_mps2_per_s},
+                   {"rkse_bias_bandwidth_hz", cfg.bias_bandwidth_hz}, {"kkf_bias_walk_psd_m2ps5", cfg.kkf_bias_walk_psd_m2ps5},
+                   {"kkf_bias_fast_walk_psd_m2ps5", cfg.kkf_bias_fast_walk_psd_m2ps5}, {"late_window_s", kLateWindowS}};
   io::AtomicFile f(dir + "/faults.json");
   f.write(j.dump(2) + "\n");
   f.commit();
@@ -250,23 +291,31 @@ void write_fault_outputs(const std::vector<FaultRow>& rows, const FaultStudyConf
      << "itself in the fault-free one. Peak error: max |y_hat - y| from the onset on (for lost counts, the smaller of the "
      << "errors against y and against the shifted reading the estimate should follow once it re-anchors); clean: the same "
      << "estimator without the fault over the same span; recovery: from the end of the fault until the error stays within "
-     << "clean + 0.1 um (\"never\": still outside 50 ms before the end). Faults: glitch +6 counts for one sample; 4 counts "
+     << "clean + 0.1 um (\"never\": still outside " << kLateWindowS * 1e3 << " ms before the end). Faults: glitch +6 counts for one sample; 4 counts "
      << "lost for good; encoder stuck 20 ms; accelerometer clipped at 0.2 m/s^2 (half the sinusoid's peak; a drop of "
      << "the range the guard does not know of) for 20 ms, "
-     << "stuck or zero for 20 ms, NaN/Inf for 5 ms, bias +0.5 m/s^2 for good; one sample 30 us late; 1 ms of samples "
+     << "stuck or zero for 20 ms, NaN/Inf for 5 ms, bias +0.5 m/s^2 for good; `accel_bias_drift`: a bias growing at "
+     << cfg.drift_rate_mps2_per_s << " m/s^2 per s from the onset (added to the a_m the estimators see, no `[[fault]]` "
+     << "table); one sample 30 us late; 1 ms of samples "
      << "missing; +-15 us jitter for 20 ms. `accel_saturation_fast_move`: a 4 mm point-to-point move at 60 m/s^2 "
      << "(jerk 6e5 m/s^3) through the sensor's own 39.2 m/s^2 range (clean: a sensor that does not clip). `_guarded`: "
      << "the estimator behind `rkse::SensorGuard` (glitch threshold three cells, re-anchor after 3 samples, dropout after 20 "
      << "identical a_m, the sensor's range, encoder-only acceleration tracker at " << cfg.encoder_accel_hz
      << " Hz as the fallback); `rkse_guarded_bias` adds the bias estimate (time constant " << cfg.bias_tau_s
-     << " s). Data: faults.json.\n\n"
-     << "| fault | estimator | peak (um) | clean (um) | recovery (ms) | NaN seen |\n|---|---|---|---|---|---|\n";
+     << " s). `rkse_bias`: the RKSE with a bias state (docs/estimators.md, bias pole " << cfg.bias_bandwidth_hz
+     << " Hz); `kkf_bias`: the Kalman filter with its bias state, bias random walk "
+     << cfg.kkf_bias_walk_psd_m2ps5 << " (m/s^3)^2/Hz (the design's default), `kkf_bias_fast` the same with "
+     << cfg.kkf_bias_fast_walk_psd_m2ps5 << ". Late RMS: the RMS error over the last "
+     << kLateWindowS * 1e3 << " ms of the run, with the fault and clean. Data: faults.json.\n\n"
+     << "| fault | estimator | peak (um) | clean (um) | recovery (ms) | late RMS (um) | clean late RMS (um) | NaN seen |\n"
+     << "|---|---|---|---|---|---|---|---|\n";
   for (const FaultRow& r : rows) {
     std::ostringstream rec;
     if (r.recovered) rec << std::fixed << std::setprecision(1) << r.recovery_ms;
     else rec << "never";
     md << "| " << r.fault << " | " << r.estimator << " | " << std::fixed << std::setprecision(2) << r.peak_error_um << " | "
-       << r.clean_error_um << " | " << rec.str() << " | " << (r.nan_seen ? "**yes**" : "no") << " |\n";
+       << r.clean_error_um << " | " << rec.str() << " | " << r.late_rms_um << " | " << r.clean_late_rms_um << " | "
+       << (r.nan_seen ? "**yes**" : "no") << " |\n";
   }
 }
 

@@ -17,7 +17,7 @@ TEST(FaultStudy, GuardHoldsBackGlitchesAndNothingEverGoesNaN) {
     by[r.fault + "/" + r.estimator] = r;
   }
   auto at = [&](const std::string& f, const std::string& e) { return by.at(f + "/" + e); };
-  ASSERT_EQ(rows.size(), 12u * 6u);
+  ASSERT_EQ(rows.size(), 13u * 9u);
   // A one-sample glitch of 6 counts: the plain RKSE resets onto the wrong boundary, the guarded
   // one is unaffected (its error stays its fault-free error).
   EXPECT_GT(at("encoder_glitch", "rkse").peak_error_um, 40.0);
@@ -33,6 +33,22 @@ TEST(FaultStudy, GuardHoldsBackGlitchesAndNothingEverGoesNaN) {
   // the RKSE's resets keep it within a cell.
   EXPECT_FALSE(at("accel_bias_step", "rkse").recovered);
   EXPECT_LE(at("accel_bias_step", "rkse").peak_error_um, 10.0 + 1e-6);
+  // With a bias state it is: rkse_bias recovers in a finite time (measured 28.7 ms) and ends at
+  // its fault-free error; so does the Kalman filter whose bias walk is fast enough (32.3 ms),
+  // not the one with the design's default q_b = 1e-6 within the 200 ms left.
+  for (const char* e : {"rkse_bias", "kkf_bias_fast"}) {
+    const FaultRow r = at("accel_bias_step", e);
+    EXPECT_TRUE(r.recovered) << e;
+    EXPECT_LT(r.recovery_ms, 100.0) << e;
+    EXPECT_LT(r.late_rms_um, r.clean_late_rms_um + 0.1) << e;
+  }
+  EXPECT_FALSE(at("accel_bias_step", "kkf_bias").recovered);
+  // A drifting bias: the 2-state estimators' late error grows to several times their clean one,
+  // rkse_bias's stays at its clean one (a constant lag of the ramp, rate / l3 = 0.6 um at 2.5 m/s^2/s).
+  for (const char* e : {"rkse", "kkf"})
+    EXPECT_GT(at("accel_bias_drift", e).late_rms_um, 3 * at("accel_bias_drift", e).clean_late_rms_um) << e;
+  EXPECT_LT(at("accel_bias_drift", "rkse_bias").late_rms_um, at("accel_bias_drift", "rkse_bias").clean_late_rms_um + 0.2);
+  EXPECT_LT(at("accel_bias_drift", "rkse_bias").late_rms_um, 0.25 * at("accel_bias_drift", "rkse").late_rms_um);
   // Accelerometer dropout: the encoder-only tracker stands in; the guarded RKSE keeps its
   // fault-free error (measured 2.56 um against 8.57 / 5.96 um unguarded).
   for (const char* f : {"accel_dropout_stuck", "accel_dropout_zero"}) {

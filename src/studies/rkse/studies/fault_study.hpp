@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "rkse/design/baselines.hpp"
 #include "rkse/sensor_guard.hpp"
 #include "rkse/sim/params.hpp"
 
@@ -21,6 +22,9 @@ struct FaultRow {
   double recovery_ms = 0;     // from the end of the fault until |e| stays within clean_error_um (+0.1 um)
   bool recovered = true;      // false: still outside at the end of the run
   bool nan_seen = false;      // any non-finite estimate
+  // RMS of y_hat - y over the last kLateWindowS of the run, with the fault and on the clean stream
+  // (a drifting bias: whether the error keeps growing).
+  double late_rms_um = 0, clean_late_rms_um = 0;
   std::uint32_t status_bits = 0;  // union of the Status flags reported during the run
 };
 
@@ -33,7 +37,16 @@ struct FaultStudyConfig {
   // The guard (rkse::SensorGuard) of the *_guarded estimators:
   double encoder_accel_hz = 250;   // encoder-only acceleration tracker (fallback); 0 = off
   double bias_tau_s = 0.1;         // bias estimate of the extra rkse_guarded_bias estimator
+  // accel_bias_drift: the estimators' a_m gains drift_rate * (t - fault_time_s) from the onset.
+  double drift_rate_mps2_per_s = 2.5;
+  double bias_bandwidth_hz = 10;   // rkse_bias: its bias pole
+  // q_b of the Kalman filter's bias random walk, (m/s^3)^2/Hz: kkf_bias the design's default,
+  // kkf_bias_fast one that learns a bias on rkse_bias's time scale (recovery 32 ms against 29 ms).
+  double kkf_bias_walk_psd_m2ps5 = design::KalmanSpec{}.bias_walk_psd_m2ps5;
+  double kkf_bias_fast_walk_psd_m2ps5 = 1e-2;
 };
+
+inline constexpr double kLateWindowS = 0.05;
 
 std::vector<FaultRow> run_fault_study(const FaultStudyConfig& cfg);
 
