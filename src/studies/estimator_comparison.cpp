@@ -10,8 +10,10 @@
 #include <stdexcept>
 #include <thread>
 
+#include "rkse/bias_estimator.hpp"
 #include "rkse/crossing_estimator.hpp"
 #include "rkse/design/baselines.hpp"
+#include "rkse/design/bias.hpp"
 #include "rkse/design/crossing.hpp"
 #include "rkse/design/kinematic.hpp"
 #include "rkse/design/names.hpp"
@@ -39,6 +41,7 @@ namespace {
 constexpr std::uint64_t kPfSeedOffset = 0x5eed0000;  // pf generator seed = noise seed + this
 constexpr std::uint64_t kReportSeedOffset = 1000;     // report seeds: first_seed + this + k
 constexpr double kEdgeResolutionS = 1e-6;             // the edge capture's clock period
+constexpr double kBiasPoleRatio = 0.25;               // rkse_bias: f_b = f_n / 4 (10 Hz at 40 Hz, the fault study's)
 
 // The calibrated reading of docs/reproduction.md ("The reading"), with the estimators started at
 // [y_q(0); 0] and the metrics over the steady-state window.
@@ -67,7 +70,7 @@ bool parse_r(const std::string& name, const std::string& prefix, double& r_um) {
 const std::vector<std::string>& estimator_order() {
   static const std::vector<std::string> names{"sse",           "sse_current",           "rkse",
                                               "rkse_current",  "rkse_current_boundary", "rkse_balanced",
-                                              "rkse_balanced_current", "rkse_edge", "rkse_ct", "rkse_ct_edge", "kkf", "kkf_tv", "pll", "diff", "pf"};
+                                              "rkse_balanced_current", "rkse_edge", "rkse_ct", "rkse_ct_edge", "rkse_bias", "kkf", "kkf_tv", "pll", "diff", "pf"};
   return names;
 }
 
@@ -113,6 +116,7 @@ struct Bank {
   std::vector<CrossingCoeffs<double>> ct_c;
   std::vector<bool> ct_edge;  // per ct_c: steps with the edge times
   std::vector<EstimatorCoeffs<double>> kin_edge_c;  // kinematic lanes with edge times (RKSE)
+  std::vector<BiasCoeffs<double>> bias_c;           // rkse_bias (objects, after kin_edge)
   design::KalmanDesign true_kalman;  // the true noise model (for pf)
   double q_true = 0;
 };
@@ -239,6 +243,26 @@ Bank make_bank(const ComparisonConfig& cfg, const sim::Scenario& s) {
     }
   }
   kinematic_candidates(true);
+  // rkse_bias: the kinematic grid of f_n, its bias pole at f_n * kBiasPoleRatio.
+  for (const estimators::Kind& k : estimators::kinds()) {
+    if (k.family != estimators::Family::bias) continue;
+    for (double bw : cfg.bandwidths_hz) {
+      design::BiasSpec bs;
+      bs.bandwidth_hz = bw;
+      bs.bias_bandwidth_hz = bw * kBiasPoleRatio;
+      bs.zeta = s.estimator.zeta;
+      bs.resolution_um = delta;
+      bs.step_s = h;
+      bs.reset_interval_s = T;
+      const design::BiasDesign d = design::design_bias(estimators::bias_spec(k, bs));
+      b.bias_c.push_back(d.coeffs);
+      b.cand.push_back({k.name, bw,
+                        {{"bandwidth_hz", bw}, {"zeta", bs.zeta}, {"bias_bandwidth_hz", bs.bias_bandwidth_hz},
+                         {"grid_hz", grid_json(cfg.bandwidths_hz)}, {"discrete_form", "current"},
+                         {"reset_direction", direction_name(k.direction)}, {"reset_interval_s", T},
+                         {"transition_reset", design::transition_name(*d.spec.transition)}}});
+    }
+  }
   return b;
 }
 
@@ -275,6 +299,8 @@ JobOut run_bank_job(const sim::Scenario& s, const Bank& b, const sim::TimeWindow
   for (const auto& c : b.ct_c) ct.emplace_back(c);
   std::vector<KinematicEstimator<double>> kin_edge;
   for (const auto& c : b.kin_edge_c) kin_edge.emplace_back(c, ResetMode::reset);
+  std::vector<BiasEstimator<double>> bias;
+  for (const auto& c : b.bias_c) bias.emplace_back(c);
   const std::size_t n = b.cand.size(), nk = b.kin_c.size(), nq = b.kkf_c.size();
   sim::ErrorBank ay(w, n), av(w, n);
   std::vector<double> ey(n), ev(n);
@@ -300,6 +326,7 @@ JobOut run_bank_job(const sim::Scenario& s, const Bank& b, const sim::TimeWindow
     step_all(kkf_tv);
     step_all(pll);
     step_all(diff);
+    step_all(bias);
     // Edge times: the age of the latest capture (NaN, none yet: the plain step).
     const double edge_age = smp.t_s - smp.t_edge_s;
     for (std::size_t i = 0; i < ct.size(); ++i) {
@@ -336,6 +363,7 @@ JobOut run_bank_job(const sim::Scenario& s, const Bank& b, const sim::TimeWindow
     errors_of(diff);
     errors_of(ct);
     errors_of(kin_edge);
+    errors_of(bias);
     ay.add(smp.t_s, ey.data());
     av.add(smp.t_s, ev.data());
     qy.add(smp.t_s, smp.y_um - smp.y_q_um);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "rkse/design/baselines.hpp"
+#include "rkse/design/bias.hpp"
 #include "rkse/design/kinematic.hpp"
 #include "rkse/kalman_estimator.hpp"
 #include "rkse/kinematic_estimator.hpp"
@@ -58,7 +59,7 @@ ComparisonResult* EstimatorComparison::result_ = nullptr;
 TEST_F(EstimatorComparison, EveryEstimatorHasOneRowWithFiniteMetrics) {
   const auto m = by_name(*result_);
   for (const char* name : {"sse", "sse_current", "rkse", "rkse_current", "rkse_current_boundary", "rkse_balanced",
-                           "rkse_balanced_current", "rkse_edge", "rkse_ct", "rkse_ct_edge", "kkf", "kkf_tv", "pll", "diff", "pf"}) {
+                           "rkse_balanced_current", "rkse_edge", "rkse_ct", "rkse_ct_edge", "rkse_bias", "kkf", "kkf_tv", "pll", "diff", "pf"}) {
     ASSERT_EQ(m.count(name), 1u) << name;
     const ComparisonRow& r = m.at(name);
     EXPECT_EQ(r.scenario, "table3_r50");
@@ -68,7 +69,7 @@ TEST_F(EstimatorComparison, EveryEstimatorHasOneRowWithFiniteMetrics) {
     EXPECT_LE(r.rms_seeds.min, r.rms_um + 1e-12) << name;
     EXPECT_GE(r.rms_seeds.max, r.rms_um - 1e-12) << name;
   }
-  EXPECT_EQ(result_->rows.size(), 15u);
+  EXPECT_EQ(result_->rows.size(), 16u);
   ASSERT_EQ(result_->scenarios.size(), 1u);
   EXPECT_TRUE(result_->scenarios[0].runs_ok);
 }
@@ -184,6 +185,14 @@ TEST(EstimatorComparisonSingle, RowsMatchAnIndependentRunOfEachEstimator) {
   check("rkse_balanced", KinematicEstimator<double>(balanced, ResetMode::reset));
   check("kkf", Kkf<double>(kkf_c));
   check("pll", PllEstimator<double>(pll_c));
+  design::BiasSpec bs;  // rkse_bias: the same f_n, its bias pole at f_n / 4
+  bs.bandwidth_hz = 40;
+  bs.bias_bandwidth_hz = 10;
+  bs.zeta = s.estimator.zeta;
+  bs.resolution_um = s.encoder.resolution_um;
+  bs.step_s = s.loop.estimator_period_s;
+  bs.reset_interval_s = 50e-6;
+  check("rkse_bias", BiasEstimator<double>(design::design_bias(bs).coeffs));
 }
 
 TEST(EstimatorComparisonScenarios, NamesMapToTheirSetups) {
