@@ -683,7 +683,7 @@ PYBIND11_MODULE(_rkse, m) {
   // Estimators (double core objects). The base class Estimator has the methods.
   py::class_<Estimator> est(m, "Estimator", "An estimator of the project (double); made by Sse, Rkse, Kkf, Pll, Diff or Pf");
   bind_stepper(est);
-  est.def_property_readonly("name", [](const Estimator& e) { return std::string(e.e.name()); }, "sse, rkse, kkf, pll, diff or pf");
+  est.def_property_readonly("name", [](const Estimator& e) { return std::string(e.e.name()); }, "sse, rkse, kkf, pll, diff, pf or rkse_bias");
   using KD = design::KinematicDesign;
   bind_estimator<Sse, KD>(m, "Sse", "Standard state estimator, eq. (15)-(16)", [](const KD& d) { return AnyEstimator::sse(d.coeffs); });
   bind_estimator<Rkse, KD>(m, "Rkse", "Reset kinematic state estimator, eq. (17)-(28)",

@@ -74,6 +74,7 @@ CASES = {
     "pll": ("pll", {"pll_bandwidth_hz": 300.0}),
     "diff": ("diff", {"diff_cutoff_hz": 400.0}),
     "pf": ("pf", {"particles": 300, "seed": 7}),
+    "rkse_bias": ("rkse_bias", {"bias_bandwidth_hz": 5.0, "transition_reset": "boundary"}),
     "rkse_guard": ("rkse", {"guard": True, "guard_glitch_um": 25.0, "guard_tracker_hz": 200.0}),
     "kkf_guard_bias": ("kkf", {"guard": True, "guard_bias_tau_s": 0.05, "guard_accel_range_mps2": 20.0}),
     "rkse_given_start": ("rkse", {"step_s": 5e-05, "initial_v_mps": 0.01, "initial_y_um": 1234.5, "ky": 1e6}),
@@ -125,10 +126,10 @@ VALUES = {"bandwidth_hz": 40.0, "zeta": 0.8, "reset_interval_s": 0.001, "reset_d
           "discrete_form": "paper", "transition_reset": "boundary", "pll_bandwidth_hz": 300.0,
           "diff_cutoff_hz": 500.0, "accel_noise_psd": 1e-05, "kalman_mode": "time-varying", "bias_state": True,
           "particles": 50, "seed": 3, "resolution_um": 10.0, "ky": 1000000.0, "initial_y_um": 20.0,
-          "initial_v_mps": 0.01}
+          "initial_v_mps": 0.01, "bias_bandwidth_hz": 5.0}
 
 
-@pytest.mark.parametrize("estimator", ["sse", "rkse", "kkf", "pll", "diff", "pf"])
+@pytest.mark.parametrize("estimator", ["sse", "rkse", "kkf", "pll", "diff", "pf", "rkse_bias"])
 def test_settings_are_used_or_refused_as_by_the_cli(tmp_path, moving, estimator):
     # The command line decides which settings an estimator takes; rkse.replay takes the same ones
     # (with the same result) and refuses the others, naming the keyword.
@@ -249,7 +250,7 @@ def test_array_arguments(tmp_path, moving):
         rkse.replay(d["t_s"], d["y_q_um"], d["a_m_mps2"], bandwidth_hz=[30.0])
     with pytest.raises(ValueError, match="^bandwidth_hz: value 'fast' is not a number$"):
         rkse.replay(d["t_s"], d["y_q_um"], d["a_m_mps2"], bandwidth_hz="fast")
-    with pytest.raises(ValueError, match="^estimator: 'ekf' is not one of sse, rkse, kkf, pll, diff, pf$"):
+    with pytest.raises(ValueError, match="^estimator: 'ekf' is not one of sse, rkse, kkf, pll, diff, pf, rkse_bias$"):
         rkse.replay(d["t_s"], d["y_q_um"], d["a_m_mps2"], "ekf")
     # numpy scalars are their values; 2**64 is out of range.
     out = rkse.replay(d["t_s"], d["y_q_um"], d["a_m_mps2"], "pf", particles=np.int32(40), seed=np.uint64(2 ** 63 + 1))
