@@ -20,6 +20,7 @@
 #include "rkse/pf/particle_filter.hpp"
 #include "rkse/sim/random.hpp"
 #include "rkse/design/baselines.hpp"
+#include "rkse/design/bias.hpp"
 #include "rkse/design/crossing.hpp"
 #include "rkse/design/kinematic.hpp"
 #include "rkse/diff_estimator.hpp"
@@ -252,6 +253,22 @@ void BM_Crossing(benchmark::State& state) {
   }
 }
 
+// rkse_bias: 40 Hz, its bias pole at 10 Hz (the fault study's).
+template <class S>
+void BM_Bias(benchmark::State& state) {
+  design::BiasSpec s;
+  s.resolution_um = kDelta;
+  s.step_s = kStep;
+  const rkse::BiasCoeffs<double> c = design::design_bias(s).coeffs;
+  if constexpr (std::is_same<S, float>::value) {
+    rkse::BiasEstimator<float> e(design::to_float(c));
+    run<S>(state, e);
+  } else {
+    rkse::BiasEstimator<double> e(c);
+    run<S>(state, e);
+  }
+}
+
 using rkse::KalmanGainMode;
 [[maybe_unused]] const int registered = [] {
   benchmark::RegisterBenchmark("BM_Step/sse/float", BM_Sse<float>);
@@ -269,6 +286,8 @@ using rkse::KalmanGainMode;
   benchmark::RegisterBenchmark("BM_Step/rkse_guarded_tracker/double", BM_RkseGuarded<double, true>);
   benchmark::RegisterBenchmark("BM_Step/rkse_ct/float", BM_Crossing<float>);
   benchmark::RegisterBenchmark("BM_Step/rkse_ct/double", BM_Crossing<double>);
+  benchmark::RegisterBenchmark("BM_Step/rkse_bias/float", BM_Bias<float>);
+  benchmark::RegisterBenchmark("BM_Step/rkse_bias/double", BM_Bias<double>);
   benchmark::RegisterBenchmark("BM_Step/kkf/float", BM_Kkf<float, 2, KalmanGainMode::steady_state>);
   benchmark::RegisterBenchmark("BM_Step/kkf/double", BM_Kkf<double, 2, KalmanGainMode::steady_state>);
   benchmark::RegisterBenchmark("BM_Step/kkf_tv/float", BM_Kkf<float, 2, KalmanGainMode::time_varying>);

@@ -14,7 +14,9 @@
 #include <memory>
 #include <string>
 
+#include "rkse/bias_estimator.hpp"
 #include "rkse/design/baselines.hpp"
+#include "rkse/design/bias.hpp"
 #include "rkse/design/crossing.hpp"
 #include "rkse/design/kinematic.hpp"
 #include "rkse/diff_estimator.hpp"
@@ -205,6 +207,19 @@ int main(int argc, char** argv) {
     design::CrossingSpec cs;
     cs.accel_noise_psd_m2ps3 = kk.accel_noise_psd_m2ps3;
     rkse::CrossingEstimator<double> e(design::design_crossing(cs).coeffs);
+    run_steps(e, n);
+  } else if (!std::strcmp(which, "rkse_bias")) {
+    design::BiasSpec bs;  // the kinematic spec's f_n, zeta, h, Delta; the bias pole at f_n / 4
+    bs.bandwidth_hz = kc.bandwidth_hz;
+    bs.bias_bandwidth_hz = kc.bandwidth_hz / 4;
+    bs.zeta = kc.zeta;
+    bs.step_s = kc.step_s;
+    bs.resolution_um = kc.resolution_um;
+    rkse::BiasEstimator<double> e(design::design_bias(bs).coeffs);
+    run_steps(e, n);
+  } else if (!std::strcmp(which, "kkf_bias")) {
+    kk.bias_state = true;
+    rkse::KkfBias<double> e(design::design_kalman(kk).coeffs);
     run_steps(e, n);
   } else if (!std::strcmp(which, "kkf")) {
     rkse::Kkf<double> e(design::design_kalman(kk).coeffs);

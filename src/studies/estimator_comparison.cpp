@@ -745,6 +745,9 @@ StepCost step_cost(const std::string& estimator, std::int64_t pf_particles) {
                                  // rkse_ct: BM_Step/rkse_ct/double and callgrind-steps.sh rkse_ct, 2026-12-15
                                  // (load ~3; rkse_current 5.9 ns / 66.7 in the same runs).
                                  {"rkse_ct", 5.6, 95.7},
+                                 // rkse_bias: BM_Step/rkse_bias/double (CPU time, load 4.8; rkse_current
+                                 // 5.7 ns in the same run) and callgrind-steps.sh rkse_bias (rkse_current 62.7).
+                                 {"rkse_bias", 6.6, 103.6},
                                  {"kkf", 7.8, 64.5},          {"kkf_tv", 17.7, 162.5},
                                  {"pll", 4.8, 31.5},          {"diff", 3.2, 19.0}};
   for (const C& c : kCosts)
