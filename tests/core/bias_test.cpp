@@ -152,6 +152,7 @@ TEST(BiasEstimator, ConstantBiasUnderConstantAcceleration) {
 
 struct SineRun {
   std::vector<double> err_bias, err_rkse, bias_hat;
+  std::vector<double> e_bias;  // signed, y - y_hat
 };
 
 // A 10 Hz sinusoid of 50 um seen by a 10 um encoder every 50 us; a_m = a + bias(t).
@@ -178,6 +179,7 @@ SineRun run_sine(F bias_of_t, double duration_s) {
     eb.step(q, am);
     er.step(q, am);
     out.err_bias.push_back(std::fabs(eb.y_um() - y));
+    out.e_bias.push_back(y - eb.y_um());
     out.err_rkse.push_back(std::fabs(er.y_um() - y));
     out.bias_hat.push_back(eb.bias_mps2());
   }
@@ -222,6 +224,17 @@ TEST(BiasEstimator, BoundedErrorUnderASlowDrift) {
   // A ramp rate beta of the bias: the linear error dynamics settle at e_y = beta / l3 (-0.25 um),
   // e_b = -l2 e_y (0.02 m/s^2), a constant lag, not a growing one.
   EXPECT_NEAR(d.bias_hat[n - 1], 2.0, 0.1);
+  // The lag itself, against the clean run on the same motion: the linear error dynamics put the
+  // mean of e_y at beta / l3 (l3 from the design, -0.252 um here); the resets, which pull the
+  // estimate into the cell, only reduce it (measured -0.145 um): same sign, no larger.
+  const SineRun clean = run_sine([](double) { return 0.0; }, 2.2);
+  const double l3 = design::design_bias(spec(40, 10, h, 10)).l(2);
+  const auto half = static_cast<std::size_t>(0.5 / h);
+  double shift = 0;
+  for (std::size_t i = n - half; i < n; ++i) shift += d.e_bias[i] - clean.e_bias[i];
+  shift /= static_cast<double>(half);
+  EXPECT_LT(shift, 0.3 / l3) << "l3 = " << l3;
+  EXPECT_GT(shift, 1.0 / l3 - 0.02) << "l3 = " << l3;
 }
 
 TEST(BiasEstimator, FloatFollowsDouble) {
