@@ -25,6 +25,7 @@
 
 #include "rkse/design/baselines.hpp"
 #include "rkse/design/errors.hpp"
+#include "rkse/design/guard.hpp"
 #include "rkse/design/kinematic.hpp"
 #include "rkse/design/names.hpp"
 #include "rkse/io/errors.hpp"
@@ -155,10 +156,8 @@ py::dict spec_dict(const design::DiffSpec& s) {
 // last sample of a run(..., t_s) so that the next run continues with the right period.
 template <class E>
 struct Stepper {
-  Stepper(E est, double ky_um_per_m, double resolution_um, double period_s)
-      : e(std::move(est)), ky(ky_um_per_m), delta_um(resolution_um), step_s(period_s) {}
+  explicit Stepper(E est) : e(std::move(est)) {}
   E e;
-  double ky, delta_um, step_s;  // from the design: what the sensor guard needs
   std::uint32_t last = 0;
   bool started = false;
   std::optional<double> last_t;
@@ -267,7 +266,7 @@ void bind_stepper(py::class_<S, Extra...>& c) {
 template <class T, class Design>
 void bind_estimator(py::module_& m, const char* name, const char* doc, AnyEstimator (*make)(const Design&)) {
   py::class_<T, Estimator>(m, name, doc)
-      .def(py::init([make](const Design& d) { return T(make(d), d.spec.ky, d.spec.resolution_um, d.spec.step_s); }), "design"_a);
+      .def(py::init([make](const Design& d) { return T(make(d)); }), "design"_a);
 }
 
 // ---- scenarios -----------------------------------------------------------------------------
@@ -711,7 +710,7 @@ PYBIND11_MODULE(_rkse, m) {
                design::require_positive("initial_v_std_mps", *v_std);
                c.initial_v_std_mps = *v_std;
              }
-             return Pf(AnyEstimator::pf(c), d.spec.ky, d.spec.resolution_um, d.spec.step_s);
+             return Pf(AnyEstimator::pf(c));
            }),
            "design"_a, py::kw_only(), "particles"_a = pf0.particles, "seed"_a = pf0.seed,
            "initial_v_std_mps"_a = py::none(), "soft_fraction"_a = py::none())
@@ -719,40 +718,56 @@ PYBIND11_MODULE(_rkse, m) {
         return std::get<rkse::pf::ParticleFilter<double>>(p.e.variant()).coeffs().particles;
       });
 
-  const auto g0 = rkse::standard_guard_config<double>();
+  const design::GuardSpec g0;
   py::class_<Guard> guard(m, "SensorGuard",
                           "An estimator (a copy of the one given) behind rkse::SensorGuard: encoder glitches, lost counts,\n"
-                          "stuck encoder, accelerometer saturation, dropout and bias (docs/estimators.md). 0 switches a\n"
-                          "check off; the defaults are `rkse replay --guard`'s.");
-  guard.def(py::init([](const Estimator& e, double glitch_um, int reanchor, double stuck_um, double range, int stuck_samples,
-                        double tracker_hz, double bias_tau_s) {
-              rkse::GuardConfig<double> g;
-              g.ky = e.ky;
-              g.delta_um = e.delta_um;
-              g.step_s = e.step_s;
-              g.glitch_threshold_um = glitch_um;
-              g.reanchor_samples = reanchor;
-              g.stuck_travel_um = stuck_um;
+                          "stuck encoder, accelerometer saturation, dropout and bias (docs/estimators.md \"Sensor faults\").\n"
+                          "Its thresholds are designed (rkse::design::design_guard) for the estimator's resolution, period\n"
+                          "and k_y from what it is told of the sensors: the keywords are `rkse replay --guard`'s --guard-*\n"
+                          "flags without 'guard_' (accel_noise_mps2 = --guard-accel-noise-mps2, the std of one\n"
+                          "accelerometer sample's noise, which the replay estimates from the log; adc_step_mps2,\n"
+                          "accel_bias_mps2, accel_range_mps2 (0: off), glitch_um (the encoder's edge allowance, None:\n"
+                          "Delta/4), dropout_samples (None: derived; 0: off), tracker_hz (None: 250 Hz, at most a quarter\n"
+                          "of the rate; 0: off), bias_tau_s (0: off)), and the bounds of the initial state's errors\n"
+                          "initial_v_error_mps and initial_y_error_um (None: the start is unknown, the encoder check\n"
+                          "waits for the guard's reference to settle; the replay derives them from its initial-velocity\n"
+                          "fit). `config` is the designed GuardConfig.");
+  guard.def(py::init([](const Estimator& e, double noise, double adc, double bias, double range, const std::optional<double>& glitch,
+                        const std::optional<int>& dropout, const std::optional<double>& tracker_hz, double bias_tau_s,
+                        const std::optional<double>& v_error, const std::optional<double>& y_error) {
+              design::GuardSpec g;
+              g.accel_noise_mps2 = noise;
+              g.adc_step_mps2 = adc;
+              g.accel_bias_mps2 = bias;
               g.accel_range_mps2 = range;
-              g.accel_stuck_samples = stuck_samples;
-              g.encoder_accel_hz = tracker_hz;
+              g.edge_allowance_um = glitch;
+              g.accel_stuck_samples = dropout;
+              g.tracker_hz = tracker_hz.value_or(rkse::studies::default_tracker_hz(e.e.coeffs().step_s));
               g.bias_tau_s = bias_tau_s;
-              for (const auto& [name, x] : {std::pair<const char*, double>{"glitch_threshold_um", glitch_um},
-                                            {"stuck_travel_um", stuck_um}, {"accel_range_mps2", range},
-                                            {"accel_stuck_samples", static_cast<double>(stuck_samples)}, {"encoder_accel_hz", tracker_hz},
-                                            {"bias_tau_s", bias_tau_s}})
-                design::require_nonnegative(name, x);
-              return Guard(rkse::SensorGuard<AnyEstimator, double>(e.e, g), e.ky, e.delta_um, e.step_s);
+              g.initial_v_error_mps = v_error;
+              g.initial_y_error_um = y_error;
+              const design::GuardDesign d = rkse::studies::design_guard_flags(g, e.e.coeffs(), "");
+              return Guard(rkse::SensorGuard<AnyEstimator, double>(e.e, d.config));
             }),
-            "estimator"_a, py::kw_only(), "glitch_threshold_um"_a = g0.glitch_threshold_um, "reanchor_samples"_a = g0.reanchor_samples,
-            "stuck_travel_um"_a = g0.stuck_travel_um, "accel_range_mps2"_a = g0.accel_range_mps2,
-            "accel_stuck_samples"_a = g0.accel_stuck_samples, "encoder_accel_hz"_a = g0.encoder_accel_hz,
-            "bias_tau_s"_a = g0.bias_tau_s);
+            "estimator"_a, py::kw_only(), "accel_noise_mps2"_a, "adc_step_mps2"_a = g0.adc_step_mps2,
+            "accel_bias_mps2"_a = g0.accel_bias_mps2, "accel_range_mps2"_a = g0.accel_range_mps2, "glitch_um"_a = py::none(),
+            "dropout_samples"_a = py::none(), "tracker_hz"_a = py::none(), "bias_tau_s"_a = g0.bias_tau_s,
+            "initial_v_error_mps"_a = py::none(), "initial_y_error_um"_a = py::none());
   bind_stepper(guard);
   guard.def_property_readonly("accepted_count", [](const Guard& g) { return g.e.accepted_count(); },
                               "The count the estimator last used (differs while a glitch is held back)")
       .def_property_readonly("encoder_accel_mps2", [](const Guard& g) { return g.e.encoder_accel_mps2(); })
-      .def_property_readonly("accel_bias_mps2", [](const Guard& g) { return g.e.accel_bias_mps2(); });
+      .def_property_readonly("accel_bias_mps2", [](const Guard& g) { return g.e.accel_bias_mps2(); })
+      .def_property_readonly(
+          "config",
+          [](const Guard& g) {
+            py::dict d;
+#define RKSE_GUARD_DICT(name, def, doc) d[#name] = g.e.config().name;
+            RKSE_GUARD_CONFIG_FIELDS(RKSE_GUARD_DICT, RKSE_GUARD_DICT)
+#undef RKSE_GUARD_DICT
+            return d;
+          },
+          "The designed configuration (the fields of rkse/guard_fields.h), as `rkse replay --summary`'s guard.design.config");
 
   // Scenarios and the simulator.
   m.def(

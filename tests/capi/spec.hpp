@@ -1,6 +1,7 @@
 // The servo designs behind the headers that gen_headers writes and capi_test recomputes.
 #pragma once
 #include "rkse/design/control.hpp"
+#include "rkse/design/guard.hpp"
 
 namespace rkse::capi_test {
 
@@ -20,6 +21,16 @@ inline design::ServoDesign design_b() {
   s.estimator.bandwidth_hz = 40;
   s.estimator.resolution_um = 1;
   return design::design_servo(s);
+}
+
+/// The guard emitted with design a (rkse_ctest_a_*_guard): the sensor guard of its estimator.
+inline design::GuardDesign guard_a() {
+  design::GuardSpec spec;
+  spec.accel_noise_mps2 = 0.05;
+  spec.tracker_hz = 100;
+  spec.bias_tau_s = 0.2;
+  spec.initial_v_error_mps = 0.05;  // the inputs start at 0.04 m/s, the guard at rest
+  return design::design_guard(spec, design_a().coeffs.estimator);
 }
 
 // The ServoSpecs of tests/capi/stage_a.toml and stage_b.toml, written out independently.
@@ -45,6 +56,17 @@ inline design::ServoSpec stage_a_spec() {
   s.accel_dob.bandwidth_hz = 450;
   s.accel_dob.method = design::AccelDobDiscretisation::pole_matched;
   return s;
+}
+
+// What tests/capi/CMakeLists.txt tells `rkse design --emit-c --stage stage_a.toml --guard` of the
+// sensors, and the tracker it defaults to (250 Hz: stage a's estimator runs at 24 kHz).
+inline design::GuardSpec stage_a_guard_spec() {
+  design::GuardSpec g;
+  g.accel_noise_mps2 = 0.2;
+  g.accel_bias_mps2 = 0.01;
+  g.adc_step_mps2 = 0.005;
+  g.tracker_hz = 250;
+  return g;
 }
 
 inline design::ServoSpec stage_b_spec() {

@@ -16,8 +16,10 @@
 
 #include "rkse/design/baselines.hpp"
 #include "rkse/design/bias.hpp"
+#include "rkse/design/guard.hpp"
 #include "rkse/design/kinematic.hpp"
 #include "rkse/io/sample_csv.hpp"
+#include "rkse/pf/any_estimator.hpp"
 #include "rkse/sensor_guard.hpp"
 
 namespace rkse::studies {
@@ -31,6 +33,9 @@ inline constexpr double kMinPeriodS = 1e-6, kMaxPeriodS = 1e-2;  // a plausible 
 inline constexpr double kInitWindowS = 5e-3;          // initial velocity: transitions in the first 5 ms
 inline constexpr int kInitMinIntervals = 16;          //   (at least 16 intervals)
 inline constexpr std::size_t kReadAheadRows = 10000;  // bound of the read-ahead
+// The guard's accelerometer noise and ADC step are estimated from the first rows (at most
+// kReadAheadRows): at least kNoiseRows of them when the log has them.
+inline constexpr std::size_t kNoiseRows = 2000;
 // Convergence check: the last quarter of the log, at most 0.1 s, at least 16 samples.
 inline constexpr double kConvergenceWindowS = 0.1;
 inline constexpr std::uint64_t kConvergenceMinRows = 16;
@@ -52,12 +57,46 @@ struct ReplayOptions {
   bool resolution_given = true;     // false: spec.resolution_um is a default (refused with counts)
   bool skip_bad_rows = false;
   bool flush_rows = false;          // flush `out` after every row (live data through a pipe)
-  // Set: the estimator runs behind rkse::SensorGuard with these settings (k_y, Delta and the
-  // nominal period are filled in from spec).
-  std::optional<GuardConfig<double>> guard;
+  // Set: the estimator runs behind rkse::SensorGuard, designed by rkse::design::design_guard for
+  // the estimator from this spec (docs/estimators.md "Sensor faults"). The accelerometer's noise
+  // and ADC step are estimated from the log unless given; the initial errors come from the
+  // initial-velocity fit.
+  struct Guard {
+    design::GuardSpec spec;
+    std::optional<double> accel_noise_mps2, adc_step_mps2;
+    std::optional<double> tracker_hz;  // default: 250 Hz, at most 0.25 / h
+  };
+  std::optional<Guard> guard;
   // Messages name the options as flags (--step-s) or, for the Python module, as keywords (step_s).
   bool keyword_names = false;
 };
+
+/// The default encoder-only tracker of `rkse replay --guard`: 250 Hz, at most a quarter of the rate.
+double default_tracker_hz(double step_s);
+
+/// The longest dropout run --guard-dropout-samples (guard_dropout_samples) takes.
+inline constexpr int kMaxDropoutSamples = 1000000;
+
+/// rkse::design::design_guard with its errors under the names of the --guard-* flags
+/// ("guard_tracker_hz" for tracker_hz, "guard_glitch_um" for edge_allowance_um,
+/// "guard_dropout_samples" for accel_stuck_samples), or of the flags with another prefix
+/// (rkse.SensorGuard's keywords: "" gives "glitch_um").
+design::GuardDesign design_guard_flags(const design::GuardSpec& spec, double delta_um, double step_s, double ky,
+                                       const std::string& prefix = "guard_");
+template <class Coeffs>
+design::GuardDesign design_guard_flags(const design::GuardSpec& spec, const Coeffs& c, const std::string& prefix = "guard_") {
+  return design_guard_flags(spec, static_cast<double>(c.delta_um), static_cast<double>(c.step_s), static_cast<double>(c.ky),
+                            prefix);
+}
+
+/// The accelerometer's white-noise std from the second differences of a_m (robust: 1.4826
+/// median |d2| / sqrt 6, times 1 + 4.7 / sqrt(n) as an upper confidence bound) and its
+/// quantisation step (the smallest gap between distinct values), from the first samples of a log.
+struct AccelNoise {
+  double sigma_mps2 = 0, adc_step_mps2 = 0;
+  std::size_t samples = 0;
+};
+AccelNoise estimate_accel_noise(const std::vector<io::Sample>& rows);
 
 struct ReplaySummary {
   std::uint64_t rows = 0, bad_rows = 0, transition_resets = 0, saturation_resets = 0, rediscretized = 0,
@@ -82,6 +121,8 @@ struct ReplaySummary {
   bool has_truth = false, has_v_truth = false;
   double truth_rms_um = 0, truth_max_um = 0, truth_max_at_s = 0, truth_rms_v_mps = 0, quantizer_rms_um = 0;
   std::vector<std::string> warnings;
+  std::optional<design::GuardDesign> guard_design;  // with --guard
+  std::string guard_noise_source, guard_adc_source;  // "log" or "option"
 };
 
 /// Reads samples from `in` (named `in_name` in messages), writes one estimate row per sample to
@@ -104,6 +145,20 @@ class EstimateSink {
 /// options.spec.resolution_um (the CSV overload makes its reader so).
 ReplaySummary replay(const ReplayOptions& options, io::SampleSource& source, EstimateSink& sink);
 
+/// A log read whole into memory (rkse tune): its rows, and in `start` what the replay finds at its
+/// start (period, units, truth columns, initial state; rows, bad_rows); spec has the period.
+/// The same reading and checks as replay(); throws as replay() does.
+struct LoadedLog {
+  std::vector<io::Sample> rows;
+  ReplaySummary start;
+  design::KinematicSpec spec;
+};
+LoadedLog load_log(const ReplayOptions& options, std::istream& in, const std::string& in_name);
+
+/// The replay's estimator `options.estimator` for `spec` (its period the log's) and a log's start.
+pf::AnyEstimator<double> make_replay_estimator(const ReplayOptions& options, const design::KinematicSpec& spec,
+                                               const ReplaySummary& start);
+
 /// The settings of the replay's estimators, by name ("bandwidth_hz"; the flag is --bandwidth-hz).
 const std::vector<std::string>& replay_setting_names();
 /// Whether `estimator` uses setting `name` (false for unknown names).
@@ -115,11 +170,13 @@ std::string replay_setting_users(std::string_view name);
 using OptionValue = std::variant<bool, std::int64_t, std::uint64_t, double, std::string>;
 
 /// Sets options by name: every replay_setting_names() entry, and step_s, guard (a bool) and the
-/// guard's settings guard_glitch_um, guard_accel_range_mps2, guard_tracker_hz, guard_bias_tau_s
-/// (the flags' names with '_'), checked as the flags are: a number finite (> 0, >= 0 as the
-/// flag's check), a choice one of its names, particles in [1, 10^7]. A setting that
-/// options.estimator (set first) does not use, or a guard_* setting without guard = true, is
-/// refused as by the command line. Throws io::InputError "name: ..." naming the keyword.
+/// guard's settings guard_glitch_um, guard_accel_noise_mps2, guard_adc_step_mps2,
+/// guard_accel_bias_mps2, guard_accel_range_mps2, guard_dropout_samples, guard_tracker_hz,
+/// guard_bias_tau_s (the --guard-* flags' names with '_', the same meanings), checked as the
+/// flags are: a number finite (> 0, >= 0 as the flag's check), a choice one of its names,
+/// particles in [1, 10^7], a dropout run 0 or in [2, 10^6]. A setting that options.estimator
+/// (set first) does not use, or a guard_* setting without guard = true, is refused as by the
+/// command line. Throws io::InputError "name: ..." naming the keyword.
 void set_replay_options(ReplayOptions& options, const std::vector<std::pair<std::string, OptionValue>>& values);
 /// The names set_replay_options accepts.
 std::vector<std::string> replay_option_names();
