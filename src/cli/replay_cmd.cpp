@@ -160,6 +160,9 @@ void add_log_flags(CLI::App* cmd, LogFlags& f, const std::vector<std::string>& e
       ->check(PositiveFinite)->capture_default_str();
   cmd->add_option("--diff-cutoff-hz", opt->diff.cutoff_hz, "diff: corner of the velocity low-pass, Hz")
       ->check(PositiveFinite)->capture_default_str();
+  cmd->add_option("--bias-bandwidth-hz", opt->bias_bandwidth_hz,
+                  "rkse_bias: the real pole of its bias state, Hz (how fast a bias is learnt)")
+      ->check(PositiveFinite)->capture_default_str();
   cmd->add_option("--accel-noise-psd", opt->kalman.accel_noise_psd_m2ps3,
                   "kkf/pf/rkse_ct/rkse_ct_edge: accelerometer white-noise density q_a (two-sided), (m/s^2)^2/Hz; from a "
                   "datasheet's n ug/sqrt(Hz): (n * 9.80665e-6)^2 / 2")->check(PositiveFinite)->capture_default_str();

@@ -26,14 +26,18 @@ using pf::EstimatorKind;
 using Json = nlohmann::json;
 
 constexpr unsigned bit(EstimatorKind k) { return 1u << static_cast<unsigned>(k); }
-constexpr unsigned kResets = bit(EstimatorKind::rkse) | bit(EstimatorKind::rkse_edge);  // the kinematic RKSEs
-constexpr unsigned kKinematic = bit(EstimatorKind::sse) | kResets;
+constexpr unsigned kBias = bit(EstimatorKind::rkse_bias);
+constexpr unsigned kResets = bit(EstimatorKind::rkse) | bit(EstimatorKind::rkse_edge) | kBias;  // the RKSEs' reset settings
+constexpr unsigned kKinematic = bit(EstimatorKind::sse) | bit(EstimatorKind::rkse) | bit(EstimatorKind::rkse_edge);
 constexpr unsigned kCrossing = bit(EstimatorKind::rkse_ct) | bit(EstimatorKind::rkse_ct_edge);
 constexpr unsigned kAll = [] {
   unsigned b = 0;
   for (EstimatorKind k : pf::kNamedKinds) b |= bit(k);
   return b;
 }();
+
+// rkse_bias exists in the current form only.
+DiscreteForm form_of(const ReplayOptions& o) { return o.estimator == "rkse_bias" ? DiscreteForm::current : o.spec.form; }
 
 // How a setting's value is checked (as the flag's CLI11 check) and what it holds.
 enum class Type { positive, non_negative, finite, choice, flag, particles, seed, run_length };
@@ -60,9 +64,9 @@ struct Setting {
   Choices choices = nullptr;
 };
 const Setting kSettings[] = {
-    {"bandwidth_hz", kKinematic, [](const ReplayOptions& o) { return Json(o.spec.bandwidth_hz); }, Type::positive,
+    {"bandwidth_hz", kKinematic | kBias, [](const ReplayOptions& o) { return Json(o.spec.bandwidth_hz); }, Type::positive,
      [](ReplayOptions& o, const Given& g) { o.spec.bandwidth_hz = g.x; }},
-    {"zeta", kKinematic, [](const ReplayOptions& o) { return Json(o.spec.zeta); }, Type::positive,
+    {"zeta", kKinematic | kBias, [](const ReplayOptions& o) { return Json(o.spec.zeta); }, Type::positive,
      [](ReplayOptions& o, const Given& g) { o.spec.zeta = g.x; }},
     {"reset_interval_s", kResets, [](const ReplayOptions& o) { return Json(o.spec.reset_interval_s); },
      Type::non_negative, [](ReplayOptions& o, const Given& g) { o.spec.reset_interval_s = g.x; }},
@@ -73,9 +77,11 @@ const Setting kSettings[] = {
      [](ReplayOptions& o, const Given& g) { o.spec.form = design::parse_form("discrete_form", g.s); },
      [] { return design::choice_names(design::kDiscreteFormNames); }},
     {"transition_reset", kResets,
-     [](const ReplayOptions& o) { return Json(design::transition_name(o.spec.transition.value_or(design::default_transition(o.spec.form)))); },
+     [](const ReplayOptions& o) { return Json(design::transition_name(o.spec.transition.value_or(design::default_transition(form_of(o))))); },
      Type::choice, [](ReplayOptions& o, const Given& g) { o.spec.transition = design::parse_transition("transition_reset", g.s); },
      [] { return design::choice_names(design::kTransitionRuleNames); }},
+    {"bias_bandwidth_hz", kBias, [](const ReplayOptions& o) { return Json(o.bias_bandwidth_hz); }, Type::positive,
+     [](ReplayOptions& o, const Given& g) { o.bias_bandwidth_hz = g.x; }},
     {"pll_bandwidth_hz", bit(EstimatorKind::pll), [](const ReplayOptions& o) { return Json(o.pll.bandwidth_hz); }, Type::positive,
      [](ReplayOptions& o, const Given& g) { o.pll.bandwidth_hz = g.x; }},
     {"diff_cutoff_hz", bit(EstimatorKind::diff), [](const ReplayOptions& o) { return Json(o.diff.cutoff_hz); }, Type::positive,
@@ -208,6 +214,19 @@ pf::AnyEstimator<double> make_estimator(const ReplayOptions& o, const design::Ki
       cs.edge_resolution_s = o.edge_resolution_s;
       const auto d = renamed([&] { return design::design_crossing(cs); }, "accel_noise_psd_m2ps3", "accel_noise_psd");
       return pf::AnyEstimator<double>::crossing(d.coeffs, kind == EstimatorKind::rkse_ct_edge);
+    }
+    case EstimatorKind::rkse_bias: {
+      design::BiasSpec bs;
+      bs.bandwidth_hz = spec.bandwidth_hz;
+      bs.zeta = spec.zeta;
+      bs.bias_bandwidth_hz = o.bias_bandwidth_hz;
+      bs.ky = spec.ky;
+      bs.resolution_um = spec.resolution_um;
+      bs.step_s = spec.step_s;
+      bs.reset_interval_s = spec.reset_interval_s;
+      bs.transition = spec.transition;
+      bs.direction = spec.direction;
+      return pf::AnyEstimator<double>::rkse_bias(design::design_bias(bs).coeffs);
     }
   }
   throw io::InputError("--estimator: '" + o.estimator + "' is not supported");

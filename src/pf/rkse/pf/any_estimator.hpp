@@ -8,6 +8,7 @@
 #include <type_traits>
 #include <variant>
 
+#include "rkse/bias_estimator.hpp"
 #include "rkse/crossing_estimator.hpp"
 #include "rkse/diff_estimator.hpp"
 #include "rkse/kalman_estimator.hpp"
@@ -20,8 +21,8 @@ namespace rkse::pf {
 /// Estimator names of the comparison: sse, rkse, kkf, pll, diff, pf (kkf with the bias state is
 /// "kkf" with a tuning flag; kind kkf_bias here), the crossing-time estimator rkse_ct and the two
 /// that take the encoder's edge times, rkse_edge and rkse_ct_edge (docs/estimators.md "Beyond
-/// the paper").
-enum class EstimatorKind { sse, rkse, kkf, kkf_bias, pll, diff, pf, rkse_ct, rkse_edge, rkse_ct_edge };
+/// the paper"), and rkse_bias, the RKSE with an accelerometer-bias state.
+enum class EstimatorKind { sse, rkse, kkf, kkf_bias, pll, diff, pf, rkse_ct, rkse_edge, rkse_ct_edge, rkse_bias };
 
 constexpr std::string_view estimator_name(EstimatorKind k) noexcept {
   switch (k) {
@@ -35,6 +36,7 @@ constexpr std::string_view estimator_name(EstimatorKind k) noexcept {
     case EstimatorKind::rkse_ct: return "rkse_ct";
     case EstimatorKind::rkse_edge: return "rkse_edge";
     case EstimatorKind::rkse_ct_edge: return "rkse_ct_edge";
+    case EstimatorKind::rkse_bias: return "rkse_bias";
   }
   return "";
 }
@@ -42,7 +44,8 @@ constexpr std::string_view estimator_name(EstimatorKind k) noexcept {
 /// The kinds a user picks by name (rkse replay, rkse.replay), in this order.
 inline constexpr EstimatorKind kNamedKinds[] = {EstimatorKind::sse,     EstimatorKind::rkse,      EstimatorKind::kkf,
                                                 EstimatorKind::pll,     EstimatorKind::diff,      EstimatorKind::pf,
-                                                EstimatorKind::rkse_ct, EstimatorKind::rkse_edge, EstimatorKind::rkse_ct_edge};
+                                                EstimatorKind::rkse_ct, EstimatorKind::rkse_edge, EstimatorKind::rkse_ct_edge,
+                                                EstimatorKind::rkse_bias};
 
 /// The kinds that take the time of the latest encoder edge (step_edge).
 constexpr bool uses_edge(EstimatorKind k) noexcept {
@@ -60,7 +63,7 @@ template <class S>
 class AnyEstimator {
  public:
   using Variant = std::variant<KinematicEstimator<S>, Kkf<S>, KkfBias<S>, PllEstimator<S>, DiffEstimator<S>,
-                               ParticleFilter<S>, CrossingEstimator<S>>;
+                               ParticleFilter<S>, CrossingEstimator<S>, BiasEstimator<S>>;
 
   static AnyEstimator sse(const EstimatorCoeffs<S>& c) {
     return AnyEstimator(EstimatorKind::sse, Variant(std::in_place_index<0>, c, ResetMode::none));
@@ -91,6 +94,9 @@ class AnyEstimator {
   /// rkse_ct, or rkse_ct_edge when `edge`.
   static AnyEstimator crossing(const CrossingCoeffs<S>& c, bool edge = false) {
     return AnyEstimator(edge ? EstimatorKind::rkse_ct_edge : EstimatorKind::rkse_ct, Variant(std::in_place_index<6>, c));
+  }
+  static AnyEstimator rkse_bias(const BiasCoeffs<S>& c) {
+    return AnyEstimator(EstimatorKind::rkse_bias, Variant(std::in_place_index<7>, c));
   }
 
   EstimatorKind kind() const noexcept { return kind_; }

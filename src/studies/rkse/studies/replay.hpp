@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "rkse/design/baselines.hpp"
+#include "rkse/design/bias.hpp"
 #include "rkse/design/guard.hpp"
 #include "rkse/design/kinematic.hpp"
 #include "rkse/io/sample_csv.hpp"
@@ -47,6 +48,7 @@ struct ReplayOptions {
   design::KalmanSpec kalman;        // kkf and pf (noise densities); step, resolution, k_y from spec
   design::PllSpec pll;              // pll: bandwidth_hz; step, resolution, k_y from spec
   design::DiffSpec diff;            // diff: cutoff_hz; step, resolution, k_y from spec
+  double bias_bandwidth_hz = design::BiasSpec{}.bias_bandwidth_hz;  // rkse_bias: its third pole (the rest from spec)
   std::int64_t particles = 1000;    // pf
   std::uint64_t seed = 1;           // pf
   double edge_resolution_s = 1e-6;  // rkse_ct_edge: the edge capture clock's period (its timing error)
