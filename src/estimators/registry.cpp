@@ -42,6 +42,10 @@ const std::vector<Kind>& kinds() {
       {"pll", Family::pll, kNone, kPaper, kByForm, kPaperH, kSteady, false, "encoder tracking loop"},
       {"diff", Family::diff, kNone, kPaper, kByForm, kPaperH, kSteady, false, "finite difference with a low-pass"},
       {"pf", Family::pf, kNone, kPaper, kByForm, kPaperH, kSteady, false, "particle filter (reference, not real-time)"},
+      {"bayes", Family::bayes, kNone, kPaper, kByForm, kPaperH, kSteady, false,
+       "converged Bayesian filter over the whole log (offline reference)"},
+      {"bayes_smoother", Family::bayes, kNone, kPaper, kByForm, kPaperH, kSteady, false,
+       "fixed-lag smoother of the same model (the offline bound)"},
   };
   return k;
 }
@@ -94,6 +98,9 @@ pf::AnyEstimator<double> make(const Kind& k, const Spec& spec) {
       ks.mode = KalmanGainMode::steady_state;
       return pf::AnyEstimator<double>::pf(pf::pf_coeffs(design::design_kalman(ks), spec.particles, spec.seed));
     }
+    case Family::bayes:
+      throw std::invalid_argument(std::string("estimator '") + k.name +
+                                  "' runs offline over a whole log (rkse::pf::run_bayes), not sample by sample");
   }
   throw std::invalid_argument(std::string("estimator '") + k.name + "': unknown family");
 }

@@ -7,7 +7,7 @@ target_compile_options(rkse_baselines_noexcept PRIVATE -fno-exceptions -fno-rtti
 set(RKSE_BASELINE_TEST_SOURCES kalman_test.cpp pll_test.cpp diff_test.cpp common_test.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/../core/alloc_guard.cpp)
 if(TARGET rkse_pf)
-  list(APPEND RKSE_BASELINE_TEST_SOURCES pf_test.cpp)
+  list(APPEND RKSE_BASELINE_TEST_SOURCES pf_test.cpp bayes_test.cpp)
 endif()
 add_executable(rkse_baseline_tests ${RKSE_BASELINE_TEST_SOURCES} $<TARGET_OBJECTS:rkse_baselines_noexcept>)
 target_include_directories(rkse_baseline_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../core)

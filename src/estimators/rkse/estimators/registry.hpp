@@ -17,7 +17,8 @@
 
 namespace rkse::estimators {
 
-enum class Family : std::uint8_t { kinematic, kalman, pll, diff, pf, crossing };
+/// bayes: offline over a whole log (pf::run_bayes), not a step object; make() refuses it.
+enum class Family : std::uint8_t { kinematic, kalman, pll, diff, pf, crossing, bayes };
 
 /// One estimator of the registry.
 struct Kind {
@@ -58,7 +59,8 @@ struct Spec {
   std::uint64_t seed = 1;         // pf
 };
 
-/// The estimator of kind k designed from spec (throws DesignError naming the parameter).
+/// The estimator of kind k designed from spec (throws DesignError naming the parameter;
+/// std::invalid_argument for an offline kind, Family::bayes).
 pf::AnyEstimator<double> make(const Kind& k, const Spec& spec);
 
 }  // namespace rkse::estimators
