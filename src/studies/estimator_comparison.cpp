@@ -22,6 +22,7 @@
 #include "rkse/io/format.hpp"
 #include "rkse/kalman_estimator.hpp"
 #include "rkse/kinematic_estimator.hpp"
+#include "rkse/pf/bayes_filter.hpp"
 #include "rkse/pf/design.hpp"
 #include "rkse/pf/particle_filter.hpp"
 #include "rkse/pll_estimator.hpp"
@@ -38,6 +39,10 @@ namespace {
 
 constexpr std::uint64_t kPfSeedOffset = 0x5eed0000;  // pf generator seed = noise seed + this
 constexpr std::uint64_t kReportSeedOffset = 1000;     // report seeds: first_seed + this + k
+constexpr std::uint64_t kBayesSeedOffset = 0xba7e0000;  // bayes generator seed = noise seed + this
+constexpr int kBayesCheckFactor = 4;                    // the convergence check's particle factor
+constexpr double kBayesConvergedChange = 0.02;          // converged: |RMS change| < this at 4x
+constexpr const char* kEdgeMark = "(edge)";             // marks the rows that read the edge capture
 constexpr double kEdgeResolutionS = 1e-6;             // the edge capture's clock period
 
 // The calibrated reading of docs/reproduction.md ("The reading"), with the estimators started at
@@ -67,8 +72,21 @@ bool parse_r(const std::string& name, const std::string& prefix, double& r_um) {
 const std::vector<std::string>& estimator_order() {
   static const std::vector<std::string> names{"sse",           "sse_current",           "rkse",
                                               "rkse_current",  "rkse_current_boundary", "rkse_balanced",
-                                              "rkse_balanced_current", "rkse_edge", "rkse_ct", "rkse_ct_edge", "kkf", "kkf_tv", "pll", "diff", "pf"};
+                                              "rkse_balanced_current", "rkse_edge", "rkse_ct", "rkse_ct_edge", "kkf", "kkf_tv", "pll", "diff", "pf",
+                                              "bayes", "bayes_smoother"};
   return names;
+}
+
+// Rows that read the encoder's edge capture (registry Kind::edge): information bayes does not have.
+bool uses_edge_times(const std::string& name) {
+  const estimators::Kind* k = estimators::find(name);
+  return k != nullptr && k->edge;
+}
+
+// The offline rows of the Bayesian reference (registry Family::bayes).
+bool is_bayes(const std::string& name) {
+  const estimators::Kind* k = estimators::find(name);
+  return k != nullptr && k->family == estimators::Family::bayes;
 }
 
 bool is_kinematic(const std::string& name) { return name.rfind("sse", 0) == 0 || name.rfind("rkse", 0) == 0; }
@@ -247,7 +265,8 @@ struct Stats {
 };
 
 struct JobOut {
-  std::vector<Stats> est;     // per candidate (bank jobs) or one (pf jobs)
+  std::vector<Stats> est;     // per candidate (bank jobs), one (pf jobs), filter and smoother (bayes jobs)
+  std::int64_t regenerations = 0;  // bayes: cloud regenerations inside the window
   Stats quantizer;
   double max_speed_mps = 0;   // max |v| over the window
   bool ok = true;
@@ -389,6 +408,50 @@ JobOut run_pf_job(const sim::Scenario& s, const Bank& b, std::int64_t particles,
 }
 
 
+
+// The Bayesian reference on one seed: the same samples as the bank's (the simulation runs on for
+// the smoother's lag past the window; the samples before are the same bit for bit), the filter
+// and the fixed-lag smoother over the whole log, scored on the window. est = {filter, smoother}.
+pf::BayesModel bayes_model_of(const sim::Scenario& s) {
+  return pf::bayes_model(s.loop.estimator_period_s, s.encoder.resolution_um, std::sqrt(s.accelerometer.white_variance_mps2sq()),
+                         s.loop.controller_period_s);
+}
+
+pf::BayesConfig bayes_config(const ComparisonConfig& cfg, std::int64_t particles, std::uint64_t noise_seed) {
+  pf::BayesConfig c;
+  c.particles = particles;
+  c.seed = noise_seed + kBayesSeedOffset;
+  c.lags_s = {cfg.bayes_lag_s};
+  return c;
+}
+
+JobOut run_bayes_job(const ComparisonConfig& cfg, sim::Scenario s, std::int64_t particles, const sim::TimeWindow& w) {
+  s.loop.duration_s += cfg.bayes_lag_s;
+  std::vector<Count> counts;
+  std::vector<double> a, y, v, t;
+  const sim::RunResult run = sim::Simulator(s).run([&](const sim::Sample& smp) {
+    counts.push_back(smp.count);
+    a.push_back(smp.a_m_mps2);
+    y.push_back(smp.y_um);
+    v.push_back(smp.v_mps);
+    t.push_back(smp.t_s);
+  });
+  const pf::BayesRun r = pf::run_bayes(bayes_model_of(s), bayes_config(cfg, particles, s.seed), counts, a);
+  std::vector<sim::ErrorAccumulator> ay(2, sim::ErrorAccumulator(w)), av = ay;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (!w.contains(t[i])) continue;
+    ay[0].add(t[i], y[i] - r.y_um[i]);
+    av[0].add(t[i], v[i] - r.v_mps[i]);
+    ay[1].add(t[i], y[i] - r.smooth_y_um[0][i]);
+    av[1].add(t[i], v[i] - r.smooth_v_mps[0][i]);
+  }
+  JobOut out;
+  out.est = {to_stats(ay[0], av[0]), to_stats(ay[1], av[1])};
+  for (std::int64_t g : r.regenerations)
+    if (w.contains(t[static_cast<std::size_t>(g)])) ++out.regenerations;
+  out.ok = run.ok();
+  return out;
+}
 
 // Pools the per-seed stats of one candidate.
 ComparisonRow pool(const std::vector<const Stats*>& per_seed) {
@@ -566,6 +629,12 @@ ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
   if (!(cfg.pf_warm_up_s >= 0 && std::isfinite(cfg.pf_warm_up_s)))
     throw std::invalid_argument("estimator comparison: pf_warm_up_s must be finite and >= 0");
   if (cfg.pf_particles < 1) throw std::invalid_argument("estimator comparison: pf_particles must be >= 1");
+  if (cfg.bayes_particles < 0 || cfg.bayes_particles > (std::int64_t{1} << 26))
+    throw std::invalid_argument("estimator comparison: bayes_particles must be in [0, 2^26]");
+  if (cfg.bayes_check_seeds < 1 || cfg.bayes_check_seeds > cfg.seeds)
+    throw std::invalid_argument("estimator comparison: bayes_check_seeds must be in [1, seeds]");
+  if (!(cfg.bayes_lag_s > 0 && std::isfinite(cfg.bayes_lag_s)))
+    throw std::invalid_argument("estimator comparison: bayes_lag_s must be finite and > 0");
 
   const std::size_t n_sc = cfg.scenarios.size(), n_tune = static_cast<std::size_t>(cfg.tuning_seeds),
                     n_rep = static_cast<std::size_t>(cfg.seeds), n_pf_seed = static_cast<std::size_t>(cfg.pf_seeds);
@@ -573,31 +642,51 @@ ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
   std::vector<Bank> banks;
   for (const std::string& name : cfg.scenarios) banks.push_back(make_bank(cfg, comparison_scenario(cfg, name, cfg.first_seed)));
 
-  // Jobs: pf first (the longest), then the banks on the tuning seeds and on the report seeds.
-  // Seeds: tuning first_seed + k, report first_seed + kReportSeedOffset + k (the pf's are the
-  // report seeds').
+  // Jobs: the bayes checks at 4x particles and pf first (the longest), then bayes, then the banks
+  // on the tuning seeds and on the report seeds. Seeds: tuning first_seed + k, report first_seed
+  // + kReportSeedOffset + k (the pf's and bayes's are the report seeds').
+  enum class JobKind { bank, pf, bayes };
   struct Job {
     std::size_t sc;
     std::uint64_t seed;
-    bool pf;
+    JobKind kind;
+    std::int64_t particles;
   };
+  const bool bayes_on = cfg.bayes_particles > 0;
+  const std::size_t n_check = static_cast<std::size_t>(cfg.bayes_check_seeds);
+  const std::int64_t check_particles = kBayesCheckFactor * cfg.bayes_particles;
   std::vector<Job> jobs;
   auto report_seed_k = [&](std::size_t k) { return report_seed(cfg, static_cast<int>(k)); };
+  if (bayes_on)
+    for (std::size_t sc = 0; sc < n_sc; ++sc)
+      for (std::size_t k = 0; k < n_check; ++k) jobs.push_back({sc, report_seed_k(k), JobKind::bayes, check_particles});
+  const std::size_t first_pf = jobs.size();
   if (pf_on)
     for (std::size_t sc = 0; sc < n_sc; ++sc)
-      for (std::size_t k = 0; k < n_pf_seed; ++k) jobs.push_back({sc, report_seed_k(k), true});
+      for (std::size_t k = 0; k < n_pf_seed; ++k) jobs.push_back({sc, report_seed_k(k), JobKind::pf, cfg.pf_particles});
+  const std::size_t first_bayes = jobs.size();
+  if (bayes_on)
+    for (std::size_t sc = 0; sc < n_sc; ++sc)
+      for (std::size_t k = 0; k < n_rep; ++k) jobs.push_back({sc, report_seed_k(k), JobKind::bayes, cfg.bayes_particles});
   const std::size_t first_bank = jobs.size();
   for (std::size_t sc = 0; sc < n_sc; ++sc) {
-    for (std::size_t k = 0; k < n_tune; ++k) jobs.push_back({sc, cfg.first_seed + k, false});
-    for (std::size_t k = 0; k < n_rep; ++k) jobs.push_back({sc, report_seed_k(k), false});
+    for (std::size_t k = 0; k < n_tune; ++k) jobs.push_back({sc, cfg.first_seed + k, JobKind::bank, 0});
+    for (std::size_t k = 0; k < n_rep; ++k) jobs.push_back({sc, report_seed_k(k), JobKind::bank, 0});
   }
   const std::vector<JobOut> out = run_jobs(jobs.size(), RunOptions{cfg.threads, cfg.quiet}, "estimator comparison", [&](std::size_t j) {
     const Job& job = jobs[j];
     const sim::Scenario s = comparison_scenario(cfg, cfg.scenarios[job.sc], job.seed);
     const sim::TimeWindow w = scenario_window(cfg, cfg.scenarios[job.sc]);
-    return job.pf ? run_pf_job(s, banks[job.sc], cfg.pf_particles, w, cfg.pf_warm_up_s) : run_bank_job(s, banks[job.sc], w);
+    switch (job.kind) {
+      case JobKind::pf: return run_pf_job(s, banks[job.sc], job.particles, w, cfg.pf_warm_up_s);
+      case JobKind::bayes: return run_bayes_job(cfg, s, job.particles, w);
+      case JobKind::bank: break;
+    }
+    return run_bank_job(s, banks[job.sc], w);
   });
-  auto pf_job = [&](std::size_t sc, std::size_t k) -> const JobOut& { return out[sc * n_pf_seed + k]; };
+  auto check_job = [&](std::size_t sc, std::size_t k) -> const JobOut& { return out[sc * n_check + k]; };
+  auto pf_job = [&](std::size_t sc, std::size_t k) -> const JobOut& { return out[first_pf + sc * n_pf_seed + k]; };
+  auto bayes_job = [&](std::size_t sc, std::size_t k) -> const JobOut& { return out[first_bayes + sc * n_rep + k]; };
   auto bank_job = [&](std::size_t sc, std::size_t k, bool tuning) -> const JobOut& {
     return out[first_bank + sc * (n_tune + n_rep) + (tuning ? k : n_tune + k)];
   };
@@ -642,7 +731,7 @@ ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
 
     // Real-time estimators: best grid point per estimator name.
     for (const std::string& name : estimator_order()) {
-      if (name == "pf") continue;
+      if (name == "pf" || is_bayes(name)) continue;
       std::vector<std::size_t> idx;
       for (std::size_t i = 0; i < b.cand.size(); ++i)
         if (b.cand[i].estimator == name) idx.push_back(i);
@@ -690,6 +779,58 @@ ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
       row.at_grid_edge = false;
       res.rows.push_back(row);
     }
+    // bayes (est 0) and bayes_smoother (est 1) on every report seed; converged when the RMS over
+    // the check seeds moves by < 2 % at 4x particles. ratio_to_bayes of every row: over its seeds.
+    if (bayes_on) {
+      const pf::BayesModel bm = bayes_model_of(s0);
+      for (std::size_t e = 0; e < 2; ++e) {
+        std::vector<const Stats*> ps, base, check;
+        std::int64_t regen = 0;
+        for (std::size_t k = 0; k < n_rep; ++k) {
+          ps.push_back(&bayes_job(sc, k).est[e]);
+          regen += bayes_job(sc, k).regenerations;
+          sum.runs_ok = sum.runs_ok && bayes_job(sc, k).ok;
+        }
+        for (std::size_t k = 0; k < n_check; ++k) {
+          base.push_back(&bayes_job(sc, k).est[e]);
+          check.push_back(&check_job(sc, k).est[e]);
+        }
+        ComparisonRow row = pool(ps);
+        const double rb = pool(base).rms_um, rc = pool(check).rms_um, change = (rb - rc) / rc;
+        const bool converged = std::fabs(change) < kBayesConvergedChange;
+        row.rms_um_tuning = std::numeric_limits<double>::quiet_NaN();
+        row.scenario = sum.name;
+        row.estimator = e == 0 ? "bayes" : "bayes_smoother";
+        row.tuning = {{"particles", cfg.bayes_particles},
+                      {"converged", converged},
+                      {"check_particles", check_particles},
+                      {"check_seeds", cfg.bayes_check_seeds},
+                      {"rms_um_on_check_seeds", rb},
+                      {"rms_um_at_check_particles", rc},
+                      {"rms_change_at_check_particles", change},
+                      {"regenerations_in_window", regen},
+                      {"prior", "y(0) uniform in the cell of the first count, v(0) uniform in +-" +
+                                    report::fmt_g(pf::BayesConfig{}.prior_v_mps) + " m/s"},
+                      {"model_newest_v_weight", bm.newest_v_weight},
+                      {"model_newest_y_weight", bm.newest_y_weight},
+                      {"seed", "noise seed + " + std::to_string(kBayesSeedOffset)}};
+        if (e == 1) row.tuning["lag_s"] = cfg.bayes_lag_s;
+        row.at_grid_edge = false;
+        res.rows.push_back(row);
+      }
+      // The ratio over the same seeds: the bank rows and bayes over every report seed, pf over its own.
+      std::vector<const Stats*> all, pf_seeds;
+      for (std::size_t k = 0; k < n_rep; ++k) {
+        all.push_back(&bayes_job(sc, k).est[0]);
+        if (k < n_pf_seed) pf_seeds.push_back(&bayes_job(sc, k).est[0]);
+      }
+      const double floor_all = pool(all).rms_um, floor_pf = pf_seeds.empty() ? floor_all : pool(pf_seeds).rms_um;
+      for (std::size_t i = 0; i < res.rows.size(); ++i) {
+        ComparisonRow& row = res.rows[i];
+        if (row.scenario != sum.name) continue;
+        row.ratio_to_bayes = row.rms_um / (row.estimator == "pf" ? floor_pf : floor_all);
+      }
+    }
     res.scenarios.push_back(sum);
   }
   return res;
@@ -736,6 +877,12 @@ json to_json(const ComparisonResult& r) {
     const StepCost c = step_cost(row.estimator, n);
     json cost = {{"ns_per_step_double", c.ns_double}};
     if (c.instructions > 0) cost["instructions_per_step"] = c.instructions;
+    json extra = json::object();
+    if (is_bayes(row.estimator)) {
+      extra["converged"] = row.tuning["converged"];
+      extra["particles"] = row.tuning["particles"];
+    }
+    if (uses_edge_times(row.estimator)) extra["uses_edge_times"] = true;
     rows.push_back({{"scenario", row.scenario},
                     {"estimator", row.estimator},
                     {"rms_um", row.rms_um},
@@ -746,7 +893,9 @@ json to_json(const ComparisonResult& r) {
                     {"tuning_at_grid_edge", row.at_grid_edge},
                     {"seeds", row.seeds},
                     {"rms_um_over_seeds", report::spread_json(row.rms_seeds)},
+                    {"ratio_to_bayes", report::num(row.ratio_to_bayes)},
                     {"cost", cost}});
+    rows.back().update(extra);
   }
   json sc = json::array();
   for (const ScenarioSummary& s : r.scenarios)
@@ -768,6 +917,12 @@ json to_json(const ComparisonResult& r) {
           {"first_seed", c.first_seed},
           {"first_report_seed", c.first_seed + kReportSeedOffset},
           {"pf_particles", c.pf_particles},
+          {"bayes_particles", c.bayes_particles},
+          {"bayes_check_particles", kBayesCheckFactor * c.bayes_particles},
+          {"bayes_check_seeds", c.bayes_check_seeds},
+          {"bayes_smoother_lag_s", c.bayes_lag_s},
+          {"ratio_to_bayes", "rms_um / bayes's rms_um on the same seeds of the scenario; rows with uses_edge_times read the "
+                             "encoder's edge capture, information the bayes model does not have: not a floor comparison"},
           {"encoder_alignment", c.random_alignment ? "offset uniform in [0, Delta) per seed" : "none"},
           {"estimator_initial_state", "y_q(0), v = 0"},
           {"selection", "per estimator the grid point with the smallest RMS(e_y) pooled over the tuning seeds (diff: "
@@ -805,7 +960,17 @@ void write_comparison_markdown(const ComparisonResult& r, std::ostream& md) {
      << "window, e.g. 0.615 instead of 0.478 um at N = 1000 on table3_r50 seed 1: with so few particles its cloud does not "
      << "recover fully from the start-up within 0.1 s); " << c.pf_particles << " particles on " << c.pf_seeds
      << " of the report seeds (one count, not chosen on these data; not shown to be converged: an upper bound on the floor). "
-     << "Tunings marked * lie on the edge of their grid.\n\n"
+     << "Tunings marked * lie on the edge of their grid.\n\n";
+  if (c.bayes_particles > 0)
+    md << "**The Bayesian reference** (docs/estimators.md, \"The Bayesian reference\"): bayes is a particle filter over the "
+       << "whole log with the exact cell likelihood and the model of the accelerometer's noise and the controller's hold "
+       << "(not tuned), " << c.bayes_particles << " particles on every report seed; bayes_smoother is its fixed-lag "
+       << "smoother (lag " << fmt_g(c.bayes_lag_s * 1e3) << " ms), what post-processing of the log can reach. \"converged\": "
+       << "rerun at " << kBayesCheckFactor * c.bayes_particles << " particles on the first " << c.bayes_check_seeds
+       << " report seed(s), the RMS moves by less than " << fmt_g(kBayesConvergedChange * 100) << " %. ratio_to_bayes = RMS / "
+       << "bayes RMS on the same seeds. Estimators marked " << kEdgeMark << " read the encoder's edge capture (the time of the "
+       << "count change), information the bayes model does not have: their ratio is not a comparison with a floor.\n\n";
+  md
      << "**Fair by construction:** each estimator's tuning is chosen on " << c.tuning_seeds << " tuning seeds (" << c.first_seed
      << ".." << c.first_seed + static_cast<std::uint64_t>(c.tuning_seeds) - 1 << ") and every figure below is measured on "
      << c.seeds << " other seeds (" << c.first_seed + kReportSeedOffset << ".."
@@ -827,20 +992,22 @@ void write_comparison_markdown(const ComparisonResult& r, std::ostream& md) {
         cols.push_back(name);
         break;
       }
+  auto header = [](const std::string& name) { return uses_edge_times(name) ? name + " " + kEdgeMark : name; };
+  auto offline = is_bayes;
   md << "### RMS(e_y) in um, every scenario\n\n"
      << "Scenario names: the paper's reading (estimators every 1 us), or `@<k>k`: estimators and accelerometer at k kHz "
      << "(the same noise density). \"cells/sample\" is the largest |v| h / Delta in the window: how many encoder cells "
      << "the stage moves between two estimator samples. `*_current`: the current discrete form (predict with a_m, "
      << "correct with the newest count; docs/estimators.md); without the suffix: the paper's form. Best of each row "
-     << "in bold.\n\n| scenario | cells/sample |";
-  for (const std::string& c : cols) md << " " << c << " |";
+     << "in bold (the offline bayes rows aside).\n\n| scenario | cells/sample |";
+  for (const std::string& c : cols) md << " " << header(c) << " |";
   md << " quantizer |\n|---|---:|";
   for (std::size_t i = 0; i < cols.size(); ++i) md << "---:|";
   md << "---:|\n";
   for (const ScenarioSummary& s : r.scenarios) {
     double best = 1e300;
     for (const std::string& c : cols)
-      if (const ComparisonRow* x = find_row(s.name, c)) best = std::min(best, x->rms_um);
+      if (const ComparisonRow* x = find_row(s.name, c); x && !offline(c)) best = std::min(best, x->rms_um);
     md << "| " << s.name << " | " << fmt(s.max_counts_per_sample, 2) << " |";
     for (const std::string& c : cols) {
       const ComparisonRow* x = find_row(s.name, c);
@@ -849,15 +1016,44 @@ void write_comparison_markdown(const ComparisonResult& r, std::ostream& md) {
         continue;
       }
       const std::string v = fmt(x->rms_um, 3) + (x->at_grid_edge ? "*" : "");
-      md << " " << (x->rms_um == best ? "**" + v + "**" : v) << " |";
+      md << " " << (x->rms_um == best && !offline(c) ? "**" + v + "**" : v) << " |";
     }
     md << " " << fmt(s.quantizer_rms_um, 3) << " |\n";
+  }
+  if (c.bayes_particles > 0) {
+    md << "\n### ratio_to_bayes: RMS(e_y) / bayes RMS(e_y), every scenario\n\n"
+       << "bayes: its RMS in um, the particle count, and whether it converged (the RMS change at "
+       << kBayesCheckFactor << "x particles). Below 1: better than the filter's floor under its prior (a deterministic "
+       << "path, or " << kEdgeMark << ": the edge times; docs/estimators.md, \"The Bayesian reference\").\n\n"
+       << "| scenario | bayes um | N | converged (change at " << kBayesCheckFactor << "x) |";
+    for (const std::string& c : cols)
+      if (c != "bayes") md << " " << header(c) << " |";
+    md << "\n|---|---:|---:|---|";
+    for (const std::string& c : cols)
+      if (c != "bayes") md << "---:|";
+    md << "\n";
+    for (const ScenarioSummary& s : r.scenarios) {
+      const ComparisonRow* b = find_row(s.name, "bayes");
+      if (!b) continue;
+      md << "| " << s.name << " | " << fmt(b->rms_um, 3) << " | " << b->tuning.value("particles", std::int64_t{0}) << " | "
+         << (b->tuning.value("converged", false) ? "yes" : "**no**") << " ("
+         << fmt(100 * b->tuning.value("rms_change_at_check_particles", 0.0), 1) << " %) |";
+      for (const std::string& c : cols) {
+        if (c == "bayes") continue;
+        const ComparisonRow* x = find_row(s.name, c);
+        md << " " << (x ? fmt(x->ratio_to_bayes, 2) : std::string()) << " |";
+      }
+      md << "\n";
+    }
   }
   md << "\n![RMS against speed](fig_rates.png)\n\n*RMS(e_y) / Delta against |v| h / Delta, the encoder cells moved per "
      << "estimator sample, over every scenario above, one point per scenario, rate and "
      << "estimator (scenarios that never move a cell per sample are drawn at 0.001; data: rates.csv).*\n";
   md << "\nCost per step (double): ";
-  for (const std::string& c : cols) {
+  std::vector<std::string> real_time;
+  for (const std::string& c : cols)
+    if (!offline(c)) real_time.push_back(c);
+  for (const std::string& c : real_time) {
     std::int64_t pf_n = 0;
     if (c == "pf")
       for (const ComparisonRow& x : r.rows)
@@ -865,7 +1061,7 @@ void write_comparison_markdown(const ComparisonResult& r, std::ostream& md) {
     const StepCost cost = step_cost(c, pf_n);
     md << c << " " << (c == "pf" ? fmt(cost.ns_double / 1e3, 1) + " us at N = " + std::to_string(pf_n) : fmt(cost.ns_double, 1) + " ns");
     if (cost.instructions > 0) md << " / " << fmt(cost.instructions, 1) << " instructions";
-    md << (c == cols.back() ? ".\n\n" : "; ");
+    md << (c == real_time.back() ? ".\n\n" : "; ");
   }
   md << "Cost per sample: ns/step is the CPU time of `BM_Step/<estimator>/double` from docs/baselines.md (\"Measured\", "
      << "`rkse_bench --benchmark_filter=BM_Step --benchmark_repetitions=5 --benchmark_report_aggregates_only=true "
@@ -885,8 +1081,8 @@ void write_comparison_markdown(const ComparisonResult& r, std::ostream& md) {
       md << "y_r = " << fmt_g(s.description.value("amplitude_um", 0.0)) << " sin(2 pi 10 t) um";
     md << "; quantizer RMS " << fmt(s.quantizer_rms_um, 3) << " um, max " << fmt(s.quantizer_max_um, 2) << " um"
        << (s.runs_ok ? "" : "; **a simulation failed**") << ".\n\n"
-       << "| estimator | RMS(e_y) um | max abs(e_y) um | RMS(e_v) mm/s | tuning | ns/step (double) | instructions/step |\n"
-       << "|---|---:|---:|---:|---|---:|---:|\n";
+       << "| estimator | RMS(e_y) um | ratio_to_bayes | max abs(e_y) um | RMS(e_v) mm/s | tuning | ns/step (double) | instructions/step |\n"
+       << "|---|---:|---:|---:|---:|---|---:|---:|\n";
     for (const ComparisonRow& row : r.rows) {
       if (row.scenario != s.name) continue;
       std::string tuning;
@@ -902,13 +1098,19 @@ void write_comparison_markdown(const ComparisonResult& r, std::ostream& md) {
         tuning = "f_c " + fmt_g(t.value("cutoff_hz", 0.0)) + " Hz";
       else if (row.estimator == "pf") {
         tuning = "N = " + std::to_string(t.value("particles", std::int64_t{0})) + " (not swept)";
+      } else if (offline(row.estimator)) {
+        tuning = "N = " + std::to_string(t.value("particles", std::int64_t{0})) +
+                 (t.value("converged", false) ? ", converged" : ", **not converged**") + " (" +
+                 fmt(100 * t.value("rms_change_at_check_particles", 0.0), 1) + " % at " + std::to_string(t.value("check_particles", std::int64_t{0})) + ")";
+        if (t.contains("lag_s")) tuning += ", lag " + fmt_g(t.value("lag_s", 0.0) * 1e3) + " ms";
       }
       if (row.at_grid_edge) tuning += " *";
       const std::int64_t n = row.estimator == "pf" ? t.value("particles", std::int64_t{0}) : 0;
       const StepCost cost = step_cost(row.estimator, n);
-      md << "| " << row.estimator << " | " << fmt(row.rms_um, 3) << " (" << fmt(row.rms_seeds.min, 3) << "-"
-         << fmt(row.rms_seeds.max, 3) << ") | " << fmt(row.max_um, 2) << " | " << fmt(row.rms_v_mps * 1e3, 3) << " | " << tuning
-         << " | " << (row.estimator == "pf" ? fmt(cost.ns_double / 1e3, 1) + " us" : fmt(cost.ns_double, 1)) << " | "
+      md << "| " << header(row.estimator) << " | " << fmt(row.rms_um, 3) << " (" << fmt(row.rms_seeds.min, 3) << "-"
+         << fmt(row.rms_seeds.max, 3) << ") | " << (std::isfinite(row.ratio_to_bayes) ? fmt(row.ratio_to_bayes, 2) : std::string())
+         << " | " << fmt(row.max_um, 2) << " | " << fmt(row.rms_v_mps * 1e3, 3) << " | " << tuning
+         << " | " << (row.estimator == "pf" ? fmt(cost.ns_double / 1e3, 1) + " us" : offline(row.estimator) ? std::string("offline") : fmt(cost.ns_double, 1)) << " | "
          << (cost.instructions > 0 ? fmt(cost.instructions, 1) : std::string("")) << " |\n";
     }
   }
@@ -922,7 +1124,7 @@ void write_comparison_outputs(const ComparisonResult& r, const std::string& dir,
   // moved per sample, Delta and the RMS of the estimators compared there.
   {
     const std::vector<std::string> est{"sse",     "sse_current", "rkse",         "rkse_current",
-                                        "rkse_edge", "rkse_ct",    "rkse_ct_edge", "kkf"};
+                                        "rkse_edge", "rkse_ct",    "rkse_ct_edge", "kkf", "bayes"};
     io::AtomicFile c((std::filesystem::path(dir) / "rates.csv").string());
     c.stream() << "scenario,cells_per_sample,resolution_um";
     for (const std::string& e : est) c.stream() << "," << e << "_rms_um";
@@ -940,6 +1142,28 @@ void write_comparison_outputs(const ComparisonResult& r, const std::string& dir,
       }
       line += ",";
       io::append_double(line, s.quantizer_rms_um);
+      c.stream() << line << "\n";
+    }
+    c.commit();
+  }
+  // estimators.csv: every row (scenario, estimator) with its ratio to bayes; converged for the
+  // bayes rows, empty elsewhere; uses_edge_times 1 where the ratio is not a floor comparison.
+  {
+    io::AtomicFile c((std::filesystem::path(dir) / "estimators.csv").string());
+    c.stream() << "scenario,estimator,rms_um,rms_um_tuning,max_um,rms_v_mps,seeds,ratio_to_bayes,uses_edge_times,particles,converged\n";
+    std::string line;
+    for (const ComparisonRow& x : r.rows) {
+      line = x.scenario + "," + x.estimator;
+      for (double v : {x.rms_um, x.rms_um_tuning, x.max_um, x.rms_v_mps}) {
+        line += ",";
+        io::append_double(line, v);
+      }
+      line += "," + std::to_string(x.seeds) + ",";
+      io::append_double(line, x.ratio_to_bayes);
+      line += uses_edge_times(x.estimator) ? ",1," : ",0,";
+      if (x.tuning.contains("particles")) line += std::to_string(x.tuning.value("particles", std::int64_t{0}));
+      line += ",";
+      if (is_bayes(x.estimator)) line += x.tuning.value("converged", false) ? "1" : "0";
       c.stream() << line << "\n";
     }
     c.commit();

@@ -5,7 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -13,6 +16,7 @@
 #include "rkse/design/kinematic.hpp"
 #include "rkse/kalman_estimator.hpp"
 #include "rkse/kinematic_estimator.hpp"
+#include "rkse/pf/bayes_filter.hpp"
 #include "rkse/pll_estimator.hpp"
 #include "rkse/sim/output.hpp"
 #include "rkse/sim/simulator.hpp"
@@ -58,7 +62,8 @@ ComparisonResult* EstimatorComparison::result_ = nullptr;
 TEST_F(EstimatorComparison, EveryEstimatorHasOneRowWithFiniteMetrics) {
   const auto m = by_name(*result_);
   for (const char* name : {"sse", "sse_current", "rkse", "rkse_current", "rkse_current_boundary", "rkse_balanced",
-                           "rkse_balanced_current", "rkse_edge", "rkse_ct", "rkse_ct_edge", "kkf", "kkf_tv", "pll", "diff", "pf"}) {
+                           "rkse_balanced_current", "rkse_edge", "rkse_ct", "rkse_ct_edge", "kkf", "kkf_tv", "pll", "diff", "pf",
+                           "bayes", "bayes_smoother"}) {
     ASSERT_EQ(m.count(name), 1u) << name;
     const ComparisonRow& r = m.at(name);
     EXPECT_EQ(r.scenario, "table3_r50");
@@ -68,7 +73,7 @@ TEST_F(EstimatorComparison, EveryEstimatorHasOneRowWithFiniteMetrics) {
     EXPECT_LE(r.rms_seeds.min, r.rms_um + 1e-12) << name;
     EXPECT_GE(r.rms_seeds.max, r.rms_um - 1e-12) << name;
   }
-  EXPECT_EQ(result_->rows.size(), 15u);
+  EXPECT_EQ(result_->rows.size(), 17u);
   ASSERT_EQ(result_->scenarios.size(), 1u);
   EXPECT_TRUE(result_->scenarios[0].runs_ok);
 }
@@ -125,6 +130,100 @@ TEST_F(EstimatorComparison, JsonHasTheIssueSchema) {
     for (const char* k : {"scenario", "estimator", "rms_um", "max_um", "rms_v_mps", "tuning"}) EXPECT_TRUE(row.contains(k)) << k;
     EXPECT_TRUE(row.at("tuning").is_object());
   }
+}
+
+// The Bayesian reference beside them: its rows carry the particle count and "converged", every
+// row its RMS over bayes's on the same seeds; on this scenario it is the floor of the causal ones.
+TEST_F(EstimatorComparison, BayesRowsAndTheRatioToBayes) {
+  const auto m = by_name(*result_);
+  const ComparisonRow& b = m.at("bayes");
+  EXPECT_EQ(b.seeds, 2);
+  EXPECT_EQ(b.tuning.value("particles", std::int64_t{0}), reduced().bayes_particles);
+  EXPECT_EQ(b.tuning.value("check_particles", std::int64_t{0}), 4 * reduced().bayes_particles);
+  const double change = b.tuning.value("rms_change_at_check_particles", 1.0);
+  EXPECT_EQ(b.tuning.value("converged", false), std::fabs(change) < 0.02);
+  EXPECT_NEAR(change, (b.tuning.value("rms_um_on_check_seeds", 0.0) - b.tuning.value("rms_um_at_check_particles", 0.0)) /
+                          b.tuning.value("rms_um_at_check_particles", 0.0), 1e-12);
+  EXPECT_DOUBLE_EQ(b.ratio_to_bayes, 1.0);
+  for (const auto& [name, row] : m) {
+    if (name == "pf") continue;  // over its own seeds
+    EXPECT_NEAR(row.ratio_to_bayes, row.rms_um / b.rms_um, 1e-12) << name;
+  }
+  // The smoother sees the future: better than the filter; the filter better than the causal
+  // estimators (rkse_ct, at 0.77x here, and pf, on one seed, aside: docs/estimators.md, "The
+  // Bayesian reference", on where an estimator beats it).
+  EXPECT_LT(m.at("bayes_smoother").rms_um, b.rms_um);
+  for (const char* name : {"rkse", "rkse_current", "kkf", "kkf_tv", "pll"})
+    EXPECT_LT(b.rms_um, m.at(name).rms_um + (m.at(name).rms_seeds.max - m.at(name).rms_seeds.min)) << name;
+  const nlohmann::json j = to_json(*result_);
+  for (const auto& row : j.at("rows")) {
+    ASSERT_TRUE(row.contains("ratio_to_bayes"));
+    EXPECT_TRUE(row.at("ratio_to_bayes").is_number()) << row.at("estimator");
+    const std::string e = row.at("estimator");
+    EXPECT_EQ(row.contains("converged"), e == "bayes" || e == "bayes_smoother") << e;
+    EXPECT_EQ(row.value("uses_edge_times", false), e == "rkse_edge" || e == "rkse_ct_edge") << e;
+  }
+}
+
+// Second method for the bayes rows: run_bayes on its own simulation of the same seed, scored by
+// the one metric function; the 4x rerun likewise.
+TEST(EstimatorComparisonSingle, BayesRowsMatchAnIndependentRun) {
+  ComparisonConfig c = reduced();
+  c.seeds = 1;
+  c.pf_seeds = 0;
+  c.bayes_particles = 500;
+  c.bandwidths_hz = {40};
+  c.pll_bandwidths_hz = {200};
+  c.diff_cutoffs_hz = {100};
+  c.kkf_noise_ratios = {1e-3};
+  const auto m = by_name(run_estimator_comparison(c));
+  sim::Scenario s = comparison_scenario(c, "table3_r50", report_seed(c, 0));
+  s.loop.duration_s += c.bayes_lag_s;  // the smoother's look-ahead
+  std::vector<Count> counts;
+  std::vector<double> a, t, y;
+  sim::Simulator(s).run([&](const sim::Sample& smp) {
+    counts.push_back(smp.count);
+    a.push_back(smp.a_m_mps2);
+    t.push_back(smp.t_s);
+    y.push_back(smp.y_um);
+  });
+  const pf::BayesModel bm = pf::bayes_model(s.loop.estimator_period_s, s.encoder.resolution_um,
+                                            std::sqrt(s.accelerometer.white_variance_mps2sq()), s.loop.controller_period_s);
+  auto rms = [&](std::int64_t n, bool smoother) {
+    pf::BayesConfig bc;
+    bc.particles = n;
+    bc.seed = s.seed + 0xba7e0000;
+    bc.lags_s = {c.bayes_lag_s};
+    const pf::BayesRun r = pf::run_bayes(bm, bc, counts, a);
+    std::vector<double> e;
+    for (std::size_t i = 0; i < y.size(); ++i) e.push_back(y[i] - (smoother ? r.smooth_y_um[0][i] : r.y_um[i]));
+    return sim::error_stats(t, e, c.window).rms;
+  };
+  const double f = rms(500, false);
+  EXPECT_NEAR(m.at("bayes").rms_um, f, 1e-12 * f);
+  EXPECT_NEAR(m.at("bayes_smoother").rms_um, rms(500, true), 1e-12 * f);
+  EXPECT_NEAR(m.at("bayes").tuning.value("rms_um_at_check_particles", 0.0), rms(2000, false), 1e-12 * f);
+}
+
+TEST_F(EstimatorComparison, CsvHasEveryRowWithItsRatio) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "rkse_cmp_csv_test";
+  std::filesystem::create_directories(dir);
+  std::ostringstream md;
+  write_comparison_outputs(*result_, dir.string(), md);
+  std::ifstream f(dir / "estimators.csv");
+  std::string line;
+  std::getline(f, line);
+  EXPECT_EQ(line, "scenario,estimator,rms_um,rms_um_tuning,max_um,rms_v_mps,seeds,ratio_to_bayes,uses_edge_times,particles,converged");
+  std::size_t rows = 0;
+  while (std::getline(f, line)) {
+    ++rows;
+    if (line.rfind("table3_r50,bayes,", 0) == 0) {
+      EXPECT_NE(line.find(",1,0,"), std::string::npos) << line;  // ratio 1, no edge
+    }
+  }
+  EXPECT_EQ(rows, result_->rows.size());
+  EXPECT_NE(md.str().find("ratio_to_bayes"), std::string::npos);
+  std::filesystem::remove_all(dir);
 }
 
 // Second method: one grid point per estimator, the rows recomputed by stepping each estimator

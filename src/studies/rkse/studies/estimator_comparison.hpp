@@ -24,6 +24,7 @@
 // result does not depend on the thread count.
 #pragma once
 #include <cstdint>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <string>
@@ -71,6 +72,12 @@ struct ComparisonConfig {
   std::int64_t pf_particles = 1000;         // one count (no choice on the data it is reported on)
   double pf_warm_up_s = 0.02;               // pf starts this long before the window (see the .cpp)
   bool kkf_time_varying = true;             // also the time-varying kkf (row kkf_tv)
+  /// bayes, bayes_smoother (pf::run_bayes, the Bayesian reference): this many particles on every
+  /// report seed (0: no bayes rows), rerun at 4x on the first bayes_check_seeds report seeds;
+  /// "converged" when that changes the RMS pooled over them by < 2 %. The smoother's lag.
+  std::int64_t bayes_particles = 2048;
+  int bayes_check_seeds = 1;
+  double bayes_lag_s = 20e-3;
   unsigned threads = 0;                     // 0 = hardware concurrency
   bool quiet = false;
 };
@@ -89,6 +96,8 @@ struct ComparisonRow {
   int seeds = 0;
   bool at_grid_edge = false;  // the best tuning is the first or last grid point
   nlohmann::json tuning;    // the chosen parameter(s) and the grid
+  /// rms_um / bayes's rms_um on the same seeds of the same scenario (NaN: no bayes row).
+  double ratio_to_bayes = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct ScenarioSummary {
@@ -129,7 +138,7 @@ StepCost step_cost(const std::string& estimator, std::int64_t pf_particles = 0);
 /// The markdown section of the report.
 void write_comparison_markdown(const ComparisonResult& r, std::ostream& md);
 
-/// Writes DIR/estimators.json and appends the markdown section to md.
+/// Writes DIR/estimators.json, DIR/rates.csv, DIR/estimators.csv and appends the markdown section to md.
 void write_comparison_outputs(const ComparisonResult& r, const std::string& dir, std::ostream& md);
 
 }  // namespace rkse::studies
