@@ -6,7 +6,7 @@ cd "$(dirname "$0")/.."
 out=out/reproduction-docs
 build/bin/rkse reproduce --out "$out" "$@"
 rm -rf docs/reproduction && mkdir -p docs/reproduction
-cp "$out"/*.png "$out"/*.json "$out"/fig8.csv "$out"/rates.csv docs/reproduction/
+cp "$out"/*.png "$out"/*.json "$out"/fig8.csv "$out"/rates.csv "$out"/estimators.csv docs/reproduction/
 sed -e 's|](\(fig[0-9a-z_]*\.png\))|](reproduction/\1)|g' \
     -e 's|data: \(fig8.csv\|rates.csv\)|data: reproduction/\1|' \
     "$out"/report.md > docs/reproduction.md.partial
