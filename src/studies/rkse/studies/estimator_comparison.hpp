@@ -75,7 +75,7 @@ struct ComparisonConfig {
   /// bayes, bayes_smoother (pf::run_bayes, the Bayesian reference): this many particles on every
   /// report seed (0: no bayes rows), rerun at 4x on the first bayes_check_seeds report seeds;
   /// "converged" when that changes the RMS pooled over them by < 2 %. The smoother's lag.
-  std::int64_t bayes_particles = 2048;
+  std::int64_t bayes_particles = 1024;
   int bayes_check_seeds = 1;
   double bayes_lag_s = 20e-3;
   unsigned threads = 0;                     // 0 = hardware concurrency
