@@ -1,6 +1,6 @@
 // `rkse reproduce`: runs the studies with the stored reading and writes the report. The studies
-// compute (estimation_study, table3, closed_loop, estimator_comparison, fault_study) and render
-// (*_report) themselves; this file only orders them.
+// compute (estimation_study, table3, closed_loop, estimator_comparison, fault_study, guard_clean,
+// tune) and render (*_report) themselves; this file only orders them.
 #include "rkse/studies/reproduce.hpp"
 
 #include <cstdlib>
@@ -16,8 +16,10 @@
 #include "rkse/studies/closed_loop.hpp"
 #include "rkse/studies/estimator_comparison.hpp"
 #include "rkse/studies/fault_study.hpp"
+#include "rkse/studies/guard_clean.hpp"
 #include "rkse/studies/report_kit.hpp"
 #include "rkse/studies/table3.hpp"
+#include "rkse/studies/tune.hpp"
 
 namespace rkse::studies {
 
@@ -36,8 +38,10 @@ std::string command_of(const ReproduceOptions& o) {
 }  // namespace
 
 int reproduce(const ReproduceOptions& o) {
-  if (o.only != "all" && o.only != "table3" && o.only != "closed_loop" && o.only != "estimators" && o.only != "faults")
-    throw std::invalid_argument("--only: '" + o.only + "' is not one of all, table3, closed_loop, estimators, faults");
+  if (o.only != "all" && o.only != "table3" && o.only != "closed_loop" && o.only != "estimators" && o.only != "faults" &&
+      o.only != "guard" && o.only != "tune")
+    throw std::invalid_argument("--only: '" + o.only +
+                                "' is not one of all, table3, closed_loop, estimators, faults, guard, tune");
   const std::filesystem::path dir(o.out_dir);
   std::error_code ec;
   if (std::filesystem::exists(dir, ec) && !std::filesystem::is_directory(dir, ec))
@@ -124,6 +128,20 @@ int reproduce(const ReproduceOptions& o) {
     fc.base = base;
     fc.seed = base.seed;
     write_fault_outputs(run_fault_study(fc), fc, dir.string(), md);
+  }
+  if (all || o.only == "guard") {  // the sensor guard on clean logs (issue 13 item 5): guard_clean.json
+    GuardCleanConfig gc;
+    gc.base = base;
+    gc.quiet = o.quiet;
+    if (o.quick) gc.duration_s = 0.3;
+    write_guard_clean_outputs(run_guard_clean(gc), gc, dir.string(), md);
+  }
+  if (all || o.only == "tune") {  // rkse tune against the truth (issue 13 item 10): tune.json
+    TuneValidationConfig tc;
+    tc.base = base;
+    tc.quiet = o.quiet;
+    if (o.quick) tc.duration_s = 0.3;
+    write_tune_outputs(run_tune_validation(tc), tc, dir.string(), md);
   }
   report::write_file(dir / "report.md", md.str());
   if (o.plots) {

@@ -1,5 +1,6 @@
 # Estimator objects from Python: the reset of eq. (21), run() against a sample-by-sample loop and
 # against `rkse replay` on the same data (identical numbers), argument checking of the arrays.
+import json
 import re
 
 import numpy as np
@@ -18,7 +19,7 @@ DESIGNS = {
     "kkf_tv": lambda: rkse.Kkf(rkse.design_kalman(mode="time-varying")),
     "pll": lambda: rkse.Pll(rkse.design_pll()),
     "diff": lambda: rkse.Diff(rkse.design_diff()),
-    "rkse_guarded": lambda: rkse.SensorGuard(rkse.Rkse(rkse.design_kinematic())),
+    "rkse_guarded": lambda: rkse.SensorGuard(rkse.Rkse(rkse.design_kinematic()), accel_noise_mps2=0.38),
     "pf": lambda: rkse.Pf(rkse.design_kalman(), particles=200, seed=3),
 }
 
@@ -115,7 +116,6 @@ REPLAY_FLAGS = {
     "rkse_if_outside": ["--estimator", "rkse", "--transition-reset", "if_outside"],
     "kkf_bias": ["--estimator", "kkf", "--bias-state"], "kkf_tv": ["--estimator", "kkf", "--kalman-mode", "time-varying"],
     "pll": ["--estimator", "pll"], "diff": ["--estimator", "diff"],
-    "rkse_guarded": ["--estimator", "rkse", "--guard"],
     "pf": ["--estimator", "pf", "--particles", "200", "--seed", "3"],  # the log starts at rest: the same spread
 }
 
@@ -131,6 +131,31 @@ def test_run_is_rkse_replay(tmp_path, paper_trace, name):
         "--output", tmp_path / "est.csv")
     ref = np.loadtxt(tmp_path / "est.csv", delimiter=",", skiprows=1)
     out = DESIGNS[name]().run(tr["count"], tr["a_m_mps2"], tr["t_s"])
+    np.testing.assert_array_equal(ref[:, 1], out["y_hat_um"])
+    np.testing.assert_array_equal(ref[:, 2], out["v_hat_mps"])
+
+
+@pytest.mark.parametrize("flags", [[], ["--guard-accel-noise-mps2", "0.5", "--guard-glitch-um", "1.5",
+                                        "--guard-accel-bias-mps2", "0.01", "--guard-dropout-samples", "40",
+                                        "--guard-tracker-hz", "300", "--guard-bias-tau-s", "0.2"]])
+def test_guard_is_rkse_replay_guard(tmp_path, paper_trace, flags):
+    # rkse.SensorGuard designed from what `rkse replay --guard` was told (the flags; the noise, ADC
+    # step and initial errors it took from the log are in its summary): the same configuration
+    # and the same estimates, bit for bit.
+    tr = paper_trace
+    write_log(tmp_path / "log.csv", tr)
+    cli("replay", "--estimator", "rkse", "--guard", *flags, "--step-s", "5e-05", "--initial-v-mps", "0",
+        "--input", tmp_path / "log.csv", "--output", tmp_path / "est.csv", "--summary", tmp_path / "sum.json")
+    ref = np.loadtxt(tmp_path / "est.csv", delimiter=",", skiprows=1)
+    d = json.loads((tmp_path / "sum.json").read_text())["guard"]["design"]
+    given = {flags[i][len("--guard-"):].replace("-", "_"): float(flags[i + 1]) for i in range(0, len(flags), 2)}
+    if "dropout_samples" in given:
+        given["dropout_samples"] = int(given["dropout_samples"])
+    keywords = {"accel_noise_mps2": d["accel_noise_mps2"], "adc_step_mps2": d["adc_step_mps2"],
+                "initial_v_error_mps": d["initial_v_error_mps"], "initial_y_error_um": d["initial_y_error_um"], **given}
+    g = rkse.SensorGuard(rkse.Rkse(rkse.design_kinematic()), **keywords)
+    assert g.config == d["config"]
+    out = g.run(tr["count"], tr["a_m_mps2"], tr["t_s"])
     np.testing.assert_array_equal(ref[:, 1], out["y_hat_um"])
     np.testing.assert_array_equal(ref[:, 2], out["v_hat_mps"])
 
@@ -184,7 +209,8 @@ def test_run_releases_the_gil():
 
 def test_guard_holds_back_a_glitch():
     d = rkse.design_kinematic()
-    g = rkse.SensorGuard(rkse.Rkse(d), glitch_threshold_um=30)
+    # At rest, the start known: the encoder is checked from the first sample.
+    g = rkse.SensorGuard(rkse.Rkse(d), accel_noise_mps2=0.05, initial_v_error_mps=0.0)
     plain = rkse.Rkse(d)
     for est in (g, plain):
         est.init(0, 0.0)
@@ -219,13 +245,24 @@ def test_pf_arguments_and_seed():
 
 def test_guard_arguments():
     e = rkse.Rkse(rkse.design_kinematic())
-    with pytest.raises(rkse.DesignError) as err:
-        rkse.SensorGuard(e, glitch_threshold_um=-1.0)
-    assert err.value.parameter == "glitch_threshold_um"
+    # The keywords are rkse replay's --guard-* flags without guard_, named so in the errors.
+    for keywords, name in [({"glitch_um": -1.0}, "glitch_um"), ({"dropout_samples": 1}, "dropout_samples"),
+                           ({"accel_noise_mps2": -1.0}, "accel_noise_mps2"), ({"tracker_hz": 0.0, "bias_tau_s": 0.1}, "bias_tau_s"),
+                           ({"tracker_hz": 1e5}, "tracker_hz"), ({"initial_v_error_mps": float("nan")}, "initial_v_error_mps")]:
+        with pytest.raises(rkse.DesignError) as err:
+            rkse.SensorGuard(e, **{"accel_noise_mps2": 0.1, **keywords})
+        assert err.value.parameter == name
     with pytest.raises(TypeError):
-        rkse.SensorGuard(rkse.design_kinematic())
+        rkse.SensorGuard(e)  # accel_noise_mps2 is needed
+    with pytest.raises(TypeError):
+        rkse.SensorGuard(rkse.design_kinematic(), accel_noise_mps2=0.1)
+    # The defaults are the replay's: the tracker at 250 Hz, Delta/4 edge allowance, the thresholds
+    # of the estimator it guards (Delta = 10 um).
+    cfg = rkse.SensorGuard(e, accel_noise_mps2=0.1).config
+    assert cfg["encoder_check"] == 1 and cfg["edge_allowance_um"] == 2.5 and cfg["tracker_alpha"] > 0
+    assert rkse.SensorGuard(e, accel_noise_mps2=0.1, tracker_hz=0.0).config["tracker_alpha"] == 0
     # The guard copies the estimator: stepping one leaves the other alone.
-    g = rkse.SensorGuard(e)
+    g = rkse.SensorGuard(e, accel_noise_mps2=0.1)
     g.init(0, 0.0)
     g.step(1, 0.0)
     assert e.y_um == 0.0 and g.y_um == 5.0

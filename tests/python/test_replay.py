@@ -74,8 +74,14 @@ CASES = {
     "pll": ("pll", {"pll_bandwidth_hz": 300.0}),
     "diff": ("diff", {"diff_cutoff_hz": 400.0}),
     "pf": ("pf", {"particles": 300, "seed": 7}),
-    "rkse_guard": ("rkse", {"guard": True, "guard_glitch_um": 25.0, "guard_tracker_hz": 200.0}),
-    "kkf_guard_bias": ("kkf", {"guard": True, "guard_bias_tau_s": 0.05, "guard_accel_range_mps2": 20.0}),
+    # The guard's keywords are the --guard-* flags (every one in some case): noise and ADC step
+    # estimated from the log unless given.
+    "rkse_guard": ("rkse", {"guard": True}),
+    "rkse_guard_sensors": ("rkse", {"guard": True, "guard_glitch_um": 2.5, "guard_tracker_hz": 200.0,
+                                    "guard_accel_noise_mps2": 0.4, "guard_adc_step_mps2": 0.001}),
+    "kkf_guard_bias": ("kkf", {"guard": True, "guard_bias_tau_s": 0.05, "guard_accel_range_mps2": 20.0,
+                               "guard_accel_bias_mps2": 0.02}),
+    "sse_guard_dropout": ("sse", {"guard": True, "guard_dropout_samples": 30, "guard_tracker_hz": 0.0}),
     "rkse_given_start": ("rkse", {"step_s": 5e-05, "initial_v_mps": 0.01, "initial_y_um": 1234.5, "ky": 1e6}),
 }
 
@@ -104,6 +110,18 @@ def test_replay_is_rkse_replay(tmp_path, moving, case, truth):
     assert count(rkse.Status.SATURATION_RESET) == summary["saturation_resets"]
     assert count(rkse.Status.REDISCRETIZED) == summary["off_nominal_periods"]
     assert count(rkse.Status.ENCODER_GLITCH) == summary["guard"]["glitches"]
+    # With the guard: designed from the keywords as from the flags (the summary names the inputs).
+    if settings.get("guard"):
+        design = summary["guard"]["design"]
+        for name, key in [("guard_accel_noise_mps2", "accel_noise_mps2"), ("guard_adc_step_mps2", "adc_step_mps2"),
+                          ("guard_accel_bias_mps2", "accel_bias_mps2"), ("guard_tracker_hz", "tracker_hz")]:
+            if name in settings:
+                assert design[key] == settings[name], key
+        assert design["accel_noise_source"] == ("option" if "guard_accel_noise_mps2" in settings else "log")
+        if "guard_dropout_samples" in settings:
+            assert design["config"]["accel_stuck_samples"] == settings["guard_dropout_samples"]
+        if "guard_accel_range_mps2" in settings:
+            assert design["config"]["accel_range_mps2"] == settings["guard_accel_range_mps2"]
 
 
 def test_glitches_are_held_back_as_by_the_cli(tmp_path, moving):
@@ -179,7 +197,18 @@ BAD = [  # (estimator, settings, the Python message)
                                r"step_s is 0.0001 s: they differ by more than 1 %; are the times in seconds\?"),
     ("rkse", {"initial_v_mps": float("nan")}, "initial_v_mps: value nan must be a finite number"),
     ("rkse", {"guard_glitch_um": 20.0}, "guard_glitch_um: needs guard=True"),
+    ("rkse", {"guard_accel_noise_mps2": 0.3}, "guard_accel_noise_mps2: needs guard=True"),
     ("rkse", {"guard": True, "guard_glitch_um": -1.0}, "guard_glitch_um: value -1 must be a finite number >= 0"),
+    ("rkse", {"guard": True, "guard_accel_noise_mps2": -0.1}, "guard_accel_noise_mps2: value -0.1 must be a finite number >= 0"),
+    ("rkse", {"guard": True, "guard_adc_step_mps2": float("nan")}, "guard_adc_step_mps2: value nan must be a finite number"),
+    ("rkse", {"guard": True, "guard_accel_bias_mps2": -1.0}, "guard_accel_bias_mps2: value -1 must be a finite number >= 0"),
+    ("rkse", {"guard": True, "guard_accel_range_mps2": -1.0}, "guard_accel_range_mps2: value -1 must be a finite number >= 0"),
+    ("rkse", {"guard": True, "guard_dropout_samples": 1}, r"guard_dropout_samples: value 1 is not a run \(0: off, or at least 2\)"),
+    ("rkse", {"guard": True, "guard_dropout_samples": 2000000}, r"guard_dropout_samples: value 2000000 not in \[0 - 1000000\]"),
+    ("rkse", {"guard": True, "guard_dropout_samples": 2.5}, "guard_dropout_samples: value 2.5 is not an integer"),
+    ("rkse", {"guard": True, "guard_tracker_hz": -1.0}, "guard_tracker_hz: value -1 must be a finite number >= 0"),
+    ("rkse", {"guard": True, "guard_tracker_hz": 20000.0}, "guard_tracker_hz: "),  # the design refuses it
+    ("rkse", {"guard": True, "guard_tracker_hz": 0.0, "guard_bias_tau_s": 0.1}, "guard_bias_tau_s: "),  # needs the tracker
     ("rkse", {"resolution_um": 3.0}, r"y_q_um\[0\] = \S+: not a whole number of resolution steps \(3.000000 um\); "
                                      "does resolution_um match the data\\?"),
     ("pll", {"pll_bandwidth_hz": 2000.0}, "pll_bandwidth_hz: "),  # k_p h >= 1: the design refuses it
