@@ -881,6 +881,7 @@ json to_json(const ComparisonResult& r) {
     const StepCost c = step_cost(row.estimator, n);
     json cost = {{"ns_per_step_double", c.ns_double}};
     if (c.instructions > 0) cost["instructions_per_step"] = c.instructions;
+    if (is_bayes(row.estimator)) cost = {{"offline", "over the whole log, not per step (docs/performance.md)"}};
     json extra = json::object();
     if (is_bayes(row.estimator)) {
       extra["converged"] = row.tuning["converged"];

@@ -161,6 +161,7 @@ TEST_F(EstimatorComparison, BayesRowsAndTheRatioToBayes) {
     EXPECT_TRUE(row.at("ratio_to_bayes").is_number()) << row.at("estimator");
     const std::string e = row.at("estimator");
     EXPECT_EQ(row.contains("converged"), e == "bayes" || e == "bayes_smoother") << e;
+    EXPECT_EQ(row.at("cost").contains("offline"), e == "bayes" || e == "bayes_smoother") << e;  // no ns per step
     EXPECT_EQ(row.value("uses_edge_times", false), e == "rkse_edge" || e == "rkse_ct_edge") << e;
   }
 }
