@@ -864,37 +864,26 @@ ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
   return res;
 }
 
-// Cost per sample. ns/step: CPU time, double, Release -O3, from docs/baselines.md ("Measured",
-// 2026-12-13: `rkse_bench --benchmark_filter=BM_Step --benchmark_repetitions=5
-// --benchmark_report_aggregates_only=true --benchmark_min_time=0.2`, medians; taken before the
-// RKSE step was shortened from 84.9 to 67.5 instructions). Instructions/step: callgrind,
-// `scripts/callgrind-steps.sh build-lead` on the tree of commit 7cbd78a (2026-12-13). rkse_balanced
-// runs the same step as rkse (only the coefficients differ). pf: 5.0 / 49.8 / 513 us per step at
-// N = 100 / 1000 / 10000 (BM_Step/pf/double/N), linear in N, so N * 50 ns is used for other N.
+// Cost per sample, measured in one session on the merged tree (2026-12-15, 22:08 UTC, load 0.4 on
+// 2 cores; docs/performance.md). ns/step: CPU time, double, Release -O3, `rkse_bench
+// --benchmark_filter='BM_Step/<name>/double$' --benchmark_min_time=0.3`. Instructions/step:
+// `scripts/callgrind-steps.sh build <names>` (the edge figures include ~3 instructions of the
+// benchmark's age lookup). rkse_balanced and the *_current_* variants run the same step as their
+// base (only the coefficients differ). pf: 5.0 / 49.8 / 513 us per step at N = 100 / 1000 / 10000
+// (BM_Step/pf/double/N, 2026-12-13), linear in N, so N * 50 ns is used for other N.
 StepCost step_cost(const std::string& estimator, std::int64_t pf_particles) {
   struct C {
     const char* name;
     double ns, ir;
   };
-  // The current forms: `rkse_bench --benchmark_filter='BM_Step/(sse|rkse)_current/double'
-  // --benchmark_min_time=0.3` (2026-12-15, load 4.4: an upper bound) and `scripts/callgrind-steps.sh
-  // build sse_current rkse_current` (49.9, 65.8; the paper forms counted 49.8, 65.6 in the same run).
-  static constexpr C kCosts[] = {{"sse", 8.4, 51.6},          {"rkse", 8.8, 67.5},
-                                 {"rkse_balanced", 8.8, 67.5}, {"sse_current", 6.0, 49.9},
-                                 {"rkse_current", 6.0, 65.8},  {"rkse_current_boundary", 6.0, 65.8},
-                                 {"rkse_balanced_current", 6.0, 65.8},
-                                 // rkse_ct, the edge kinds: BM_Step/<name>/double (2026-12-15, load ~4: the
-                                 // times are noisy upper bounds; rkse_ct 5.6 ns in a quieter run) and
-                                 // `scripts/callgrind-steps.sh build rkse_current rkse_edge rkse_ct rkse_ct_edge`
-                                 // (66.74, 70.36, 97.64, 101.06; the edge figures include ~3 instructions of
-                                 // the benchmark's age lookup).
-                                 {"rkse_ct", 5.6, 97.6},        {"rkse_edge", 4.2, 70.4},
-                                 {"rkse_ct_edge", 5.8, 101.1},
-                                 // rkse_bias: BM_Step/rkse_bias/double (CPU time, load 4.8; rkse_current
-                                 // 5.7 ns in the same run) and callgrind-steps.sh rkse_bias (rkse_current 62.7).
-                                 {"rkse_bias", 6.6, 103.6},
-                                 {"kkf", 7.8, 64.5},          {"kkf_tv", 17.7, 162.5},
-                                 {"pll", 4.8, 31.5},          {"diff", 3.2, 19.0}};
+  static constexpr C kCosts[] = {{"sse", 5.45, 49.8},           {"rkse", 5.75, 62.6},
+                                 {"rkse_balanced", 5.75, 62.6},  {"sse_current", 6.27, 49.9},
+                                 {"rkse_current", 5.65, 62.7},   {"rkse_current_boundary", 5.65, 62.7},
+                                 {"rkse_balanced_current", 5.65, 62.7},
+                                 {"rkse_ct", 5.65, 97.6},        {"rkse_edge", 3.85, 66.8},
+                                 {"rkse_ct_edge", 5.33, 101.1},  {"rkse_bias", 6.11, 103.6},
+                                 {"kkf", 6.30, 64.5},            {"kkf_tv", 17.0, 162.5},
+                                 {"pll", 4.60, 31.5},            {"diff", 1.95, 19.0}};
   for (const C& c : kCosts)
     if (estimator == c.name) return {estimator, c.ns, c.ir};
   if (estimator == "pf") {
@@ -1099,13 +1088,12 @@ void write_comparison_markdown(const ComparisonResult& r, std::ostream& md) {
     if (cost.instructions > 0) md << " / " << fmt(cost.instructions, 1) << " instructions";
     md << (c == real_time.back() ? ".\n\n" : "; ");
   }
-  md << "Cost per sample: ns/step is the CPU time of `BM_Step/<estimator>/double` from docs/baselines.md (\"Measured\", "
-     << "`rkse_bench --benchmark_filter=BM_Step --benchmark_repetitions=5 --benchmark_report_aggregates_only=true "
-     << "--benchmark_min_time=0.2`, medians, 2 shared cores at 2.1 GHz; measured before the RKSE step was shortened, "
-     << "so rkse's figure is an upper bound); instructions/step from callgrind, `scripts/callgrind-steps.sh build-lead` "
-     << "(sse 51.6, rkse 67.5, kkf 64.5, kkf_tv 162.5, pll 31.5, diff 19.0; RKSE / SSE = 1.31). rkse_balanced runs "
-     << "the same step as rkse with other coefficients. pf: BM_Step/pf/double/N is 5.0 / 49.8 / 513 us at N = 100 / "
-     << "1000 / 10000, linear in N; other N are scaled at 50 ns per particle.\n";
+  md << "Cost per sample: ns/step is the CPU time of `BM_Step/<estimator>/double` (`rkse_bench "
+     << "--benchmark_filter=BM_Step --benchmark_min_time=0.3`, one session, 2 cores at load 0.4; docs/performance.md), "
+     << "instructions/step from callgrind, `scripts/callgrind-steps.sh build <names>` (RKSE / SSE = 1.26 in the paper "
+     << "form; rkse_ct / rkse_current = 1.56). Variants with other coefficients (rkse_balanced, *_boundary) run their "
+     << "base's step. pf: BM_Step/pf/double/N is 5.0 / 49.8 / 513 us at N = 100 / 1000 / 10000, linear in N; other N "
+     << "are scaled at 50 ns per particle.\n";
 
   for (const ScenarioSummary& s : r.scenarios) {
     if (s.name.find('@') != std::string::npos) continue;  // real rates: the table above and estimators.json
