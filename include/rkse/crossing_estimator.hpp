@@ -49,6 +49,10 @@ enum class CrossingInput : std::uint8_t {
   /// a_m linear from a_m(k-1) to a_m(k): second-order accurate for a smooth acceleration, where
   /// the held input lags by h / 2.
   foh = RKSE_INPUT_HOLD_FOH,
+  /// a_m(k) held over [t_{k-1}, t_k]: the acceleration of a force the drive holds over each period
+  /// (a current loop commanded at the sample rate), which the accelerometer reads at the period's
+  /// end. Exact for a staircase force on the sample grid, where the held input lags by a period.
+  newest = RKSE_INPUT_HOLD_NEWEST,
 };
 
 /// Coefficients from rkse::design::design_crossing; fields, defaults and meanings in the one list
@@ -65,7 +69,8 @@ RKSE_DETAIL_FIELD_FUNCTIONS(RKSE_CROSSING_COEFF_FIELDS, CrossingCoeffs, for_each
 namespace detail {
 
 /// Input columns and process noise of one period h (balanced units, k_y a_m as the input):
-/// zoh: g_prev = [h^2/2; h], g_new = 0; foh: g_prev = [h^2/3; h/2], g_new = [h^2/6; h/2].
+/// zoh: g_prev = [h^2/2; h], g_new = 0; foh: g_prev = [h^2/3; h/2], g_new = [h^2/6; h/2];
+/// newest: g_prev = 0, g_new = [h^2/2; h].
 /// Q is the held-noise or white-noise Q of the kinematic Kalman filter (kalman_estimator.hpp).
 template <class S>
 struct CrossingPeriod {
@@ -84,6 +89,11 @@ inline CrossingPeriod<S> crossing_period(S h, S ky, S q_w, bool held, CrossingIn
     p.g_prev[1] = ky * h / 2;
     p.g_new[0] = ky * h2 / 6;
     p.g_new[1] = ky * h / 2;
+  } else if (input == CrossingInput::newest) {
+    p.g_prev[0] = 0;
+    p.g_prev[1] = 0;
+    p.g_new[0] = ky * h2 / 2;
+    p.g_new[1] = ky * h;
   } else {
     p.g_prev[0] = ky * h2 / 2;
     p.g_prev[1] = ky * h;
@@ -108,7 +118,8 @@ template <class S>
 inline bool crossing_coeffs_valid(const CrossingCoeffs<S>& c) noexcept {
   bool ok = true;
   for_each_crossing_coeff(c, [&ok](const char*, S x) { ok = ok && std::isfinite(x); }, [](const char*, unsigned) {});
-  ok = ok && (c.input_hold == CrossingInput::zoh || c.input_hold == CrossingInput::foh);
+  ok = ok && (c.input_hold == CrossingInput::zoh || c.input_hold == CrossingInput::foh ||
+               c.input_hold == CrossingInput::newest);
   ok = ok && c.ky > 0 && c.delta_um > 0 && c.step_s > 0 && c.q_w >= 0 && c.r_min_um2 > 0 && c.p_yy_max > 0 &&
        c.p_ww_max > 0 && (c.noise_held == 0 || c.noise_held == 1);
   return ok && c.edge_std_s >= 0 && psd3(c.q) && psd3(c.p0);

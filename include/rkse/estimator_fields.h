@@ -41,6 +41,7 @@
  * in um/s; P entries [P_yy, P_yw, P_ww] in um^2, um^2/s, um^2/s^2. */
 #define RKSE_INPUT_HOLD_ZOH 0u /* a_m(k-1) held over [t_{k-1}, t_k] */
 #define RKSE_INPUT_HOLD_FOH 1u /* a_m linear from a_m(k-1) to a_m(k) over [t_{k-1}, t_k] */
+#define RKSE_INPUT_HOLD_NEWEST 2u /* a_m(k) held over [t_{k-1}, t_k]: a force held over the period, read at its end */
 
 #define RKSE_CROSSING_COEFF_FIELDS(SCALAR, VECTOR, MATRIX, CHOICE)                                     \
   SCALAR(ky, 1e6, "position scale k_y, um per m")                                                    \
@@ -56,7 +57,7 @@
   SCALAR(p_ww_max, 1e16, "cap on P_ww, um^2/s^2 (no less certain of the speed than the prior)")      \
   SCALAR(r_min_um2, 1e-4, "variance floor of a crossing measurement (boundary placement), um^2")     \
   SCALAR(edge_std_s, 0, "std of an edge timestamp's error (capture clock period / sqrt(12)), s")     \
-  CHOICE(input_hold, CrossingInput, foh, "RKSE_INPUT_HOLD_ZOH or RKSE_INPUT_HOLD_FOH")
+  CHOICE(input_hold, CrossingInput, foh, "RKSE_INPUT_HOLD_ZOH, RKSE_INPUT_HOLD_FOH or RKSE_INPUT_HOLD_NEWEST")
 
 /* The bias-state RKSE's coefficients (rkse::BiasCoeffs<S>, bias_estimator.hpp): state
  * x = [y; v; b_a] in um, m/s, m/s^2, the current form only (predict with a_m - b_a, correct with

@@ -118,7 +118,7 @@ typedef struct rkse_f_estimator_coeffs {
 /** Coefficients of the crossing-time estimator rkse_ct (CrossingCoeffs<float>,
  * crossing_estimator.hpp; from rkse::design::design_crossing): the fields of
  * RKSE_CROSSING_COEFF_FIELDS in rkse/estimator_fields.h, in its order, as float (input_hold as
- * uint8_t, RKSE_INPUT_HOLD_ZOH or RKSE_INPUT_HOLD_FOH). */
+ * uint8_t, RKSE_INPUT_HOLD_ZOH, _FOH or _NEWEST). */
 typedef struct rkse_f_crossing_coeffs {
   RKSE_CROSSING_COEFF_FIELDS(RKSE_C_F_SCALAR, RKSE_C_F_VECTOR, RKSE_C_F_MATRIX, RKSE_C_CHOICE)
 } rkse_f_crossing_coeffs;
@@ -333,7 +333,7 @@ typedef struct rkse_d_estimator_coeffs {
 /** Coefficients of the crossing-time estimator rkse_ct (CrossingCoeffs<double>,
  * crossing_estimator.hpp; from rkse::design::design_crossing): the fields of
  * RKSE_CROSSING_COEFF_FIELDS in rkse/estimator_fields.h, in its order, as double (input_hold as
- * uint8_t, RKSE_INPUT_HOLD_ZOH or RKSE_INPUT_HOLD_FOH). */
+ * uint8_t, RKSE_INPUT_HOLD_ZOH, _FOH or _NEWEST). */
 typedef struct rkse_d_crossing_coeffs {
   RKSE_CROSSING_COEFF_FIELDS(RKSE_C_D_SCALAR, RKSE_C_D_VECTOR, RKSE_C_D_MATRIX, RKSE_C_CHOICE)
 } rkse_d_crossing_coeffs;

@@ -45,7 +45,8 @@ static_assert(RKSE_DOB_NONE == static_cast<unsigned>(rkse::DobKind::none) &&
                   RKSE_DOB_POSITION == static_cast<unsigned>(rkse::DobKind::position),
               "DOB kinds");
 static_assert(RKSE_INPUT_HOLD_ZOH == static_cast<unsigned>(rkse::CrossingInput::zoh) &&
-                  RKSE_INPUT_HOLD_FOH == static_cast<unsigned>(rkse::CrossingInput::foh),
+                  RKSE_INPUT_HOLD_FOH == static_cast<unsigned>(rkse::CrossingInput::foh) &&
+                  RKSE_INPUT_HOLD_NEWEST == static_cast<unsigned>(rkse::CrossingInput::newest),
               "input holds");
 static_assert(RKSE_INPUT_ACCELERATION == static_cast<unsigned>(rkse::EstimatorInput::acceleration) &&
                   RKSE_INPUT_CONTROL == static_cast<unsigned>(rkse::EstimatorInput::control),

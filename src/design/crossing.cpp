@@ -14,8 +14,9 @@ CrossingDesign design_crossing(const CrossingSpec& spec) {
   if (!std::isfinite(spec.initial_y_std_um)) throw DesignError("initial_y_std_um", "must be finite");
   if (!std::isfinite(spec.boundary_std_um)) throw DesignError("boundary_std_um", "must be finite");
   if (spec.boundary_std_um == 0) throw DesignError("boundary_std_um", "must be > 0 (or < 0 for the default)");
-  if (spec.input_hold != CrossingInput::zoh && spec.input_hold != CrossingInput::foh)
-    throw DesignError("input_hold", "must be zoh or foh");
+  if (spec.input_hold != CrossingInput::zoh && spec.input_hold != CrossingInput::foh &&
+      spec.input_hold != CrossingInput::newest)
+    throw DesignError("input_hold", "must be zoh, foh or newest");
 
   // The process noise of the kinematic Kalman filter's model (design_kalman: Van Loan for white
   // noise, sigma^2 Gamma Gamma^T for a held sample), 2 states.
@@ -55,10 +56,10 @@ CrossingDesign design_crossing(const CrossingSpec& spec) {
   c.q[1] = d.q(0, 1);
   c.q[2] = d.q(1, 1);
   c.input_hold = spec.input_hold;
-  const bool foh = spec.input_hold == CrossingInput::foh;
+  const bool foh = spec.input_hold == CrossingInput::foh, newest = spec.input_hold == CrossingInput::newest;
   for (int i = 0; i < 2; ++i) {
-    c.gamma_prev[i] = foh ? d.gamma_foh(i, 0) : d.gamma_zoh(i);
-    c.gamma_new[i] = foh ? d.gamma_foh(i, 1) : 0.0;
+    c.gamma_prev[i] = foh ? d.gamma_foh(i, 0) : newest ? 0.0 : d.gamma_zoh(i);  // newest: the ZOH column
+    c.gamma_new[i] = foh ? d.gamma_foh(i, 1) : newest ? d.gamma_zoh(i) : 0.0;    // of the new sample
   }
   const double y_std = spec.initial_y_std_um < 0 ? spec.resolution_um / std::sqrt(12.0) : spec.initial_y_std_um;
   const double w_std = spec.ky * spec.initial_v_std_mps;

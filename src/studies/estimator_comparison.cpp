@@ -92,7 +92,16 @@ bool is_bayes(const std::string& name) {
   return k != nullptr && k->family == estimators::Family::bayes;
 }
 
-bool is_kinematic(const std::string& name) { return name.rfind("sse", 0) == 0 || name.rfind("rkse", 0) == 0; }
+// Estimators tuned by f_n (registry Family::kinematic and bias).
+bool is_kinematic(const std::string& name) {
+  const estimators::Kind* k = estimators::find(name);
+  return k != nullptr && (k->family == estimators::Family::kinematic || k->family == estimators::Family::bias);
+}
+
+bool is_crossing(const std::string& name) {
+  const estimators::Kind* k = estimators::find(name);
+  return k != nullptr && k->family == estimators::Family::crossing;
+}
 
 // "<base>@<k>k" -> (base, rate in Hz); no suffix: rate 0 (the paper's reading, 1 us).
 std::pair<std::string, double> split_rate(const std::string& name) {
@@ -237,11 +246,15 @@ Bank make_bank(const ComparisonConfig& cfg, const sim::Scenario& s) {
     b.cand.push_back({"diff", fc, {{"cutoff_hz", fc}, {"grid_hz", grid_json(cfg.diff_cutoffs_hz)},
                                    {"note", "position = y_q for every cutoff; the cutoff is chosen by the velocity RMS"}}});
   }
-  // rkse_ct, rkse_ct_edge: their one parameter is the accelerometer noise density they assume, as kkf's.
+  // rkse_ct, rkse_ct_edge: the accelerometer noise density they assume, as kkf's, and how the
+  // accelerometer enters over a period (docs/estimators.md: held, linear, or the newest sample
+  // held, which is exact for a force held over the period), chosen on the tuning seeds.
   for (const estimators::Kind& k : estimators::kinds()) {
     if (k.family != estimators::Family::crossing) continue;
+    for (const auto& hold : design::kInputHoldNames)
     for (double ratio : cfg.crossing_noise_ratios) {
       design::CrossingSpec cs;
+      cs.input_hold = hold.value;
       cs.accel_noise_psd_m2ps3 = ratio * b.q_true;
       cs.noise_model = noise_model(s);
       cs.resolution_um = delta;
@@ -252,7 +265,7 @@ Bank make_bank(const ComparisonConfig& cfg, const sim::Scenario& s) {
       b.ct_edge.push_back(k.edge);
       json t = {{"accel_noise_psd_m2ps3", cs.accel_noise_psd_m2ps3},
                 {"ratio_to_true", ratio},
-                {"input_hold", cs.input_hold == CrossingInput::foh ? "foh" : "zoh"},
+                {"input_hold", hold.name},
                 {"initial_v_std_mps", cs.initial_v_std_mps},
                 {"r_min_um2", d.coeffs.r_min_um2},
                 {"ratio_grid", grid_json(cfg.crossing_noise_ratios)}};
@@ -785,7 +798,12 @@ ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
       row.scenario = sum.name;
       row.estimator = name;
       row.tuning = b.cand[idx[best]].tuning;
-      row.at_grid_edge = best == 0 || best + 1 == pooled.size();
+      if (is_crossing(name)) {  // candidates run hold-major over the ratio grid: the edge is the ratio's
+        const double ratio = row.tuning.value("ratio_to_true", 0.0);
+        row.at_grid_edge = ratio == cfg.crossing_noise_ratios.front() || ratio == cfg.crossing_noise_ratios.back();
+      } else {
+        row.at_grid_edge = best == 0 || best + 1 == pooled.size();
+      }
       res.rows.push_back(row);
     }
     // pf: one particle count, not chosen on the data it is reported on.
@@ -1113,6 +1131,9 @@ void write_comparison_markdown(const ComparisonResult& r, std::ostream& md) {
       const json& t = row.tuning;
       if (is_kinematic(row.estimator))
         tuning = "f_n " + fmt_g(t.value("bandwidth_hz", 0.0)) + " Hz";
+      else if (is_crossing(row.estimator))
+        tuning = "q_a " + fmt_g(t.value("accel_noise_psd_m2ps3", 0.0)) + " m^2/s^3 (" + fmt_g(t.value("ratio_to_true", 0.0)) +
+                 " x true), input " + t.value("input_hold", std::string());
       else if (row.estimator == "kkf" || row.estimator == "kkf_tv")
         tuning = "q_a " + fmt_g(t.value("accel_noise_psd_m2ps3", 0.0)) + " m^2/s^3 (" + fmt_g(t.value("ratio_to_true", 0.0)) +
                  " x true)";

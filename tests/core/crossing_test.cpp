@@ -70,6 +70,17 @@ TEST(CrossingDesign, InputColumnsAndNoiseMatchTheirClosedForms) {
   EXPECT_NEAR(z.coeffs.gamma_prev[1], kKy * h, 1e-12 * kKy * h);
   EXPECT_EQ(z.coeffs.gamma_new[0], 0.0);
   EXPECT_EQ(z.coeffs.gamma_new[1], 0.0);
+  // Newest: the ZOH column on the new sample.
+  const design::CrossingDesign nw = make(h, 10, CrossingInput::newest);
+  EXPECT_EQ(nw.coeffs.gamma_prev[0], 0.0);
+  EXPECT_EQ(nw.coeffs.gamma_prev[1], 0.0);
+  EXPECT_NEAR(nw.coeffs.gamma_new[0], kKy * h * h / 2, 1e-12 * kKy * h * h);
+  EXPECT_NEAR(nw.coeffs.gamma_new[1], kKy * h, 1e-12 * kKy * h);
+  const auto pn = rkse::detail::crossing_period<double>(h, kKy, nw.coeffs.q_w, true, CrossingInput::newest);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(pn.g_prev[i], 0.0);
+    EXPECT_NEAR(pn.g_new[i], nw.coeffs.gamma_new[i], 1e-12 * std::fabs(nw.coeffs.gamma_new[i]));
+  }
   // White noise: Van Loan's Q is a semigroup, Q(2h) = Phi Q(h) Phi^T + Q(h).
   const design::CrossingDesign w1 = make(h, 10, CrossingInput::zoh, 7.3e-6, design::AccelNoiseModel::white);
   const design::CrossingDesign w2 = make(2 * h, 10, CrossingInput::zoh, 7.3e-6, design::AccelNoiseModel::white);
@@ -151,7 +162,7 @@ struct EigenCrossing {
 };
 
 TEST(CrossingEstimator, EqualsAMatrixImplementationOfTheSameFilter) {
-  for (CrossingInput in : {CrossingInput::foh, CrossingInput::zoh}) {
+  for (CrossingInput in : {CrossingInput::foh, CrossingInput::zoh, CrossingInput::newest}) {
     const double h = 125e-6, delta = 10;
     design::CrossingDesign d = make(h, delta, in);
     d.coeffs.p_ww_max = 1e300;  // the reference has no cap on P_ww
@@ -203,6 +214,37 @@ TEST(CrossingEstimator, FirstOrderHoldIsSecondOrderAccurate) {
   EXPECT_NEAR(f1 / f2, 4.0, 0.4);
   EXPECT_NEAR(z1 / z2, 2.0, 0.2);
   EXPECT_LT(f2, z2 / 20);
+}
+
+// A force the drive holds over each period, read by the accelerometer at the period's end: the
+// acceleration over (t_{k-1}, t_k] is a_m(k). The newest hold predicts that trajectory exactly
+// (to rounding), the held input and the first-order hold lag it by a part of the period.
+TEST(CrossingEstimator, NewestHoldIsExactForAForceHeldOverThePeriod) {
+  const double h = 50e-6;
+  auto error_of = [&](CrossingInput in) {
+    design::CrossingSpec s;
+    s.step_s = h;
+    s.resolution_um = 1e9;  // no count change: the prediction alone
+    s.input_hold = in;
+    s.accel_noise_psd_m2ps3 = 1e-30;
+    s.initial_y_std_um = 1e-3;  // P far below the cell's Delta^2/12: no cell measurement either
+    s.initial_v_std_mps = 1e-6;
+    CrossingEstimator<double> e(design::design_crossing(s).coeffs);
+    e.init(0, 0, 0, 0.01);
+    double y = 0, v = 0.01, worst = 0;  // um, m/s: the exact staircase trajectory
+    for (int k = 1; k <= 2000; ++k) {
+      const double a = 20 * std::sin(2 * kPi * 150 * k * h);  // held over (t_{k-1}, t_k]
+      y += (v * h + 0.5 * a * h * h) * kKy;
+      v += a * h;
+      e.step(0, a);
+      worst = std::max(worst, std::fabs(e.y_um() - y));
+    }
+    return worst;
+  };
+  const double newest = error_of(CrossingInput::newest), zoh = error_of(CrossingInput::zoh), foh = error_of(CrossingInput::foh);
+  EXPECT_LT(newest, 1e-9);
+  EXPECT_GT(zoh, 1e4 * newest + 1e-3);
+  EXPECT_GT(foh, 1e4 * newest + 1e-3);
 }
 
 // At a high rate (|w| h << Delta) the crossing puts the estimate on the boundary crossed, eq. (26),

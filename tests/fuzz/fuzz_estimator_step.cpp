@@ -5,7 +5,11 @@
 #include <cstdint>
 #include <cstring>
 
+#include "rkse/bias_estimator.hpp"
+#include "rkse/crossing_estimator.hpp"
 #include "rkse/design/baselines.hpp"
+#include "rkse/design/bias.hpp"
+#include "rkse/design/crossing.hpp"
 #include "rkse/design/kinematic.hpp"
 #include "rkse/diff_estimator.hpp"
 #include "rkse/kalman_estimator.hpp"
@@ -29,6 +33,21 @@ void feed(E e, const std::uint8_t* data, std::size_t size) {
     if (!std::isfinite(e.y_um()) || !std::isfinite(static_cast<double>(e.v_mps()))) __builtin_trap();
   }
 }
+// The steps with an edge age (rkse_edge, rkse_ct_edge): the age from the same bytes as h.
+template <class E>
+void feed_edge(E e, const std::uint8_t* data, std::size_t size) {
+  e.init(0, 0.0);
+  for (std::size_t i = 0; i + 24 <= size; i += 24) {
+    rkse::Count c;
+    double a, age;
+    std::memcpy(&c, data + i, 8);
+    std::memcpy(&a, data + i + 8, 8);
+    std::memcpy(&age, data + i + 16, 8);
+    if (data[i] & 1) e.step_edge(c, a, age, 2 * std::fabs(age) + 1e-6);
+    else e.step_edge(c, a, age);
+    if (!std::isfinite(e.y_um()) || !std::isfinite(static_cast<double>(e.v_mps()))) __builtin_trap();
+  }
+}
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -42,6 +61,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   feed(rkse::Kkf<double>(kal), data, size);
   feed(rkse::PllEstimator<double>(pll), data, size);
   feed(rkse::DiffEstimator<double>(dif), data, size);
+  static const auto ct = d::design_crossing({}).coeffs;
+  static const auto bias = d::design_bias({}).coeffs;
+  feed(rkse::CrossingEstimator<double>(ct), data, size);
+  feed(rkse::BiasEstimator<double>(bias), data, size);
+  feed_edge(rkse::KinematicEstimator<double>(kin, rkse::ResetMode::reset), data, size);
+  feed_edge(rkse::CrossingEstimator<double>(ct), data, size);
   d::GuardSpec gs;
   gs.accel_noise_mps2 = 0.05;
   gs.accel_stuck_samples = 5;

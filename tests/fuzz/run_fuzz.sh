@@ -30,7 +30,7 @@ for t in "${targets[@]}"; do
       # plain at -O0 (17 s instead of 88 s for linalg.cpp instrumented at -O1); the estimators
       # under test are the core headers, instrumented in the fuzz target's own translation unit.
       design=()
-      for f in kinematic linalg linalg_lyapunov linalg_expm baselines; do
+      for f in kinematic linalg linalg_lyapunov linalg_expm baselines guard crossing bias; do
         clang++ -std=c++17 -O0 -DNDEBUG -I"$src/include" -I"$src/src/design" -I/usr/include/eigen3 \
           -c "$src/src/design/$f.cpp" -o "$work/design_$f.o"
         design+=("$work/design_$f.o")

@@ -10,6 +10,7 @@
 
 #include "rkse/design/baselines.hpp"
 #include "rkse/design/control.hpp"
+#include "rkse/design/crossing.hpp"
 #include "rkse/design/errors.hpp"
 #include "rkse/design/kinematic.hpp"
 
@@ -49,6 +50,11 @@ inline constexpr NamedChoice<ImpDiscretisation> kImpDiscretisationNames[] = {
 inline constexpr NamedChoice<KalmanGainMode> kKalmanModeNames[] = {
     {"steady", KalmanGainMode::steady_state},
     {"time-varying", KalmanGainMode::time_varying},
+};
+inline constexpr NamedChoice<CrossingInput> kInputHoldNames[] = {
+    {"zoh", CrossingInput::zoh},  // a_m(k-1) held over the period
+    {"foh", CrossingInput::foh},  // a_m linear between the samples
+    {"newest", CrossingInput::newest},  // a_m(k) held over the period (a force held over it)
 };
 inline constexpr NamedChoice<AccelNoiseModel> kAccelNoiseModelNames[] = {
     {"held_per_sample", AccelNoiseModel::held_per_sample},
