@@ -178,7 +178,7 @@ class BiasEstimator {
     // Never emit NaN/Inf: only overflow of absurd inputs gets here; fall back to the reading at rest.
     if (!std::isfinite(x_[0]) || !std::isfinite(x_[1]) || !std::isfinite(x_[2])) {
       x_[0] = x_[1] = x_[2] = 0;
-      st |= Status::input_rejected;
+      st |= Status::state_fallback;
     }
     return st;
   }

@@ -295,7 +295,7 @@ class CrossingEstimator {
       y_ = 0;
       w_ = 0;
       for (int i = 0; i < 3; ++i) p_[i] = c_.p0[i];
-      st |= Status::input_rejected;
+      st |= Status::state_fallback;
     }
     return st;
   }

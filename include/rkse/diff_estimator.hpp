@@ -88,7 +88,7 @@ class DiffEstimator {
     v_ = alpha * v_ + gain * dq;
     if (!std::isfinite(v_)) {
       v_ = 0;
-      st |= Status::input_rejected;
+      st |= Status::state_fallback;
     }
     return st;
   }

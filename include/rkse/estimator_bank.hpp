@@ -70,7 +70,7 @@ namespace rkse {
 struct BankStatus {
   /// The union of what each lane's scalar estimator would have returned for this sample
   /// (transition_reset, saturation_reset, multi_level_jump, input_rejected, rediscretized,
-  /// not_initialized), or step_rejected alone when the sample was refused.
+  /// not_initialized, state_fallback), or step_rejected alone when the sample was refused.
   Status flags = Status::ok;
   std::uint32_t transition_resets = 0;  // lanes reset by eq. (26) in this sample
   std::uint32_t saturation_resets = 0;  // lanes clamped by eq. (27) in this sample
@@ -602,7 +602,7 @@ class KinematicBank : public detail::BankBase<S> {
     // Never emit NaN/Inf: a state that overflowed (absurd inputs) falls back to the reading at
     // rest, as in KinematicEstimator.
     if (c.nonfinite) out.fallbacks = detail::fall_back(lanes_.y, lanes_.v, n_);
-    if (out.fallbacks) out.flags |= Status::input_rejected;
+    if (out.fallbacks) out.flags |= Status::state_fallback;
     return out;
   }
 
@@ -728,7 +728,8 @@ class KalmanBank : public detail::BankBase<S> {
         count == prev ? run<false>(t, a_m, S(0)) : run<true>(t, a_m, detail::count_delta<S>(count, prev));
     BankStatus out{st, 0, 0, 0};
     if (c.nonfinite) out.fallbacks = detail::fall_back(lanes_.x0, lanes_.x1, n_);  // as Kkf: to the reading at rest
-    if (c.rejected || out.fallbacks) out.flags |= Status::input_rejected;
+    if (c.rejected) out.flags |= Status::input_rejected;
+    if (out.fallbacks) out.flags |= Status::state_fallback;
     return out;
   }
 

@@ -228,7 +228,7 @@ class KalmanEstimator {
       // Only reachable through overflow of absurd inputs: fall back to the reading at rest.
       for (S& xi : x_) xi = 0;
       reset_covariance();
-      st |= Status::input_rejected;
+      st |= Status::state_fallback;
     }
     return st;
   }

@@ -325,7 +325,7 @@ class KinematicEstimator {
     if (!std::isfinite(y_) || !std::isfinite(v_)) {
       y_ = 0;
       v_ = 0;
-      st |= Status::input_rejected;
+      st |= Status::state_fallback;
     }
     return st;
   }

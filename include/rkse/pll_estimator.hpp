@@ -110,7 +110,7 @@ class PllEstimator {
     if (!std::isfinite(y_) || !std::isfinite(v_)) {
       y_ = 0;
       v_ = 0;
-      st |= Status::input_rejected;
+      st |= Status::state_fallback;
     }
     return st;
   }
@@ -148,7 +148,7 @@ class PllEstimator {
     if (!std::isfinite(y_) || !std::isfinite(v_)) {
       y_ = 0;
       v_ = 0;
-      st |= Status::input_rejected;
+      st |= Status::state_fallback;
     }
     return st;
   }

@@ -47,8 +47,10 @@ typedef uint32_t rkse_status_t;
 #define RKSE_STATUS_ENCODER_STUCK (1u << 11)     /* no count change while the estimate crossed cells */
 #define RKSE_STATUS_ACCEL_SATURATED (1u << 12)   /* |a_m| at the range: fallback value used */
 #define RKSE_STATUS_ACCEL_STUCK (1u << 13)       /* a_m repeated bit for bit while moving: dropout */
+#define RKSE_STATUS_STATE_FALLBACK (1u << 14)    /* the state overflowed: restarted at the reading at rest */
 /** Flags that mean the sample was not (fully) used. */
-#define RKSE_STATUS_ERROR_MASK (RKSE_STATUS_INPUT_REJECTED | RKSE_STATUS_STEP_REJECTED | RKSE_STATUS_INVALID_CONFIG)
+#define RKSE_STATUS_ERROR_MASK \
+  (RKSE_STATUS_INPUT_REJECTED | RKSE_STATUS_STEP_REJECTED | RKSE_STATUS_INVALID_CONFIG | RKSE_STATUS_STATE_FALLBACK)
 
 /* ---- enumerations of the coefficient structs ------------------------------------------------ */
 #define RKSE_RESET_NONE 0u          /* SSE, eq. (15)-(16) */

@@ -22,6 +22,8 @@ enum class Status : std::uint32_t {
   encoder_stuck = 1u << 11,     // the count has not moved although the estimate crossed cells
   accel_saturated = 1u << 12,   // |a_m| at or beyond the sensor's range: the value is a bound only
   accel_stuck = 1u << 13,       // a_m repeated bit for bit while the stage moved: treated as dropout
+  state_fallback = 1u << 14,    // the state overflowed (only absurd inputs get there): restarted at
+                                // the encoder reading at rest (covariance at its prior)
 };
 
 /// Every flag and its name as spelled above, lowest bit first (the Python module's rkse.Status
@@ -38,6 +40,7 @@ inline constexpr StatusFlagName kStatusFlagNames[] = {
     {Status::invalid_config, "invalid_config"},         {Status::encoder_glitch, "encoder_glitch"},
     {Status::encoder_reanchored, "encoder_reanchored"}, {Status::encoder_stuck, "encoder_stuck"},
     {Status::accel_saturated, "accel_saturated"},       {Status::accel_stuck, "accel_stuck"},
+    {Status::state_fallback, "state_fallback"},
 };
 namespace detail {
 constexpr bool status_table_is_bit_order() noexcept {

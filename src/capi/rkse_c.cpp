@@ -37,6 +37,7 @@ static_assert(RKSE_STATUS_ENCODER_REANCHORED == rkse::bits(Status::encoder_reanc
 static_assert(RKSE_STATUS_ENCODER_STUCK == rkse::bits(Status::encoder_stuck), "status bits");
 static_assert(RKSE_STATUS_ACCEL_SATURATED == rkse::bits(Status::accel_saturated), "status bits");
 static_assert(RKSE_STATUS_ACCEL_STUCK == rkse::bits(Status::accel_stuck), "status bits");
+static_assert(RKSE_STATUS_STATE_FALLBACK == rkse::bits(Status::state_fallback), "status bits");
 static_assert(RKSE_RESET_NONE == static_cast<unsigned>(rkse::ResetMode::none) &&
                   RKSE_RESET == static_cast<unsigned>(rkse::ResetMode::reset),
               "reset modes");

@@ -17,7 +17,7 @@ FaultInjector::FaultInjector(const Scenario& s)
     a.p = p;
     double d = p.duration_s;
     if (d == 0) {
-      const bool one_sample = p.kind == FaultKind::encoder_glitch || p.kind == FaultKind::late_sample;
+      const bool one_sample = p.kind == FaultKind::encoder_glitch || p.kind == FaultKind::late_sample;  // else: to the end
       d = one_sample ? T_ : inf;
     }
     a.end_s = p.start_s + d;
@@ -53,6 +53,7 @@ std::uint32_t FaultInjector::apply_sensors(double t, Count& count, double& a_m) 
         break;
       }
       case FaultKind::accel_bias_step: a_m += f.p.bias_mps2; break;
+      case FaultKind::accel_bias_drift: a_m += f.p.drift_mps2_per_s * (t - f.p.start_s); break;
       default: acted = false; break;
     }
     if (acted) {

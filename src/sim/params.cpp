@@ -41,6 +41,7 @@ const char* fault_name(FaultKind k) noexcept {
     case FaultKind::missing_samples: return "missing_samples";
     case FaultKind::jitter: return "jitter";
     case FaultKind::edge_missed: return "edge_missed";
+    case FaultKind::accel_bias_drift: return "accel_bias_drift";
   }
   return "unknown";
 }
@@ -164,6 +165,10 @@ void validate(const Scenario& s) {
       case FaultKind::accel_bias_step:
         finite(n + "bias_mps2", ft.bias_mps2);
         if (ft.bias_mps2 == 0) fail(n + "bias_mps2", ft.bias_mps2, "must be non-zero");
+        break;
+      case FaultKind::accel_bias_drift:
+        finite(n + "drift_mps2_per_s", ft.drift_mps2_per_s);
+        if (ft.drift_mps2_per_s == 0) fail(n + "drift_mps2_per_s", ft.drift_mps2_per_s, "must be non-zero");
         break;
       case FaultKind::late_sample: {
         const std::int64_t d = steps_per(ft.delay_s, l.step_s, n + "delay_s");

@@ -157,6 +157,7 @@ const char* fault_value_key(FaultKind k) {
     case FaultKind::encoder_lost_counts: return "counts";
     case FaultKind::accel_saturation: return "range_mps2";
     case FaultKind::accel_bias_step: return "bias_mps2";
+    case FaultKind::accel_bias_drift: return "drift_mps2_per_s";
     case FaultKind::late_sample: return "delay_s";
     case FaultKind::jitter: return "jitter_s";
     default: return nullptr;
@@ -166,6 +167,7 @@ double FaultParams::*fault_real_field(const std::string& key) {
   static const std::pair<const char*, double FaultParams::*> fields[] = {
       {"start_s", &FaultParams::start_s},       {"duration_s", &FaultParams::duration_s},
       {"range_mps2", &FaultParams::range_mps2}, {"bias_mps2", &FaultParams::bias_mps2},
+      {"drift_mps2_per_s", &FaultParams::drift_mps2_per_s},
       {"delay_s", &FaultParams::delay_s},       {"jitter_s", &FaultParams::jitter_s}};
   for (const auto& [name, field] : fields)
     if (key == name) return field;

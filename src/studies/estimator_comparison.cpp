@@ -39,6 +39,9 @@ using nlohmann::json;
 
 namespace {
 
+using report::fmt;  // the report kit's: "n/a" for a number that is not finite
+using report::fmt_g;
+
 constexpr std::uint64_t kPfSeedOffset = 0x5eed0000;  // pf generator seed = noise seed + this
 constexpr std::uint64_t kReportSeedOffset = 1000;     // report seeds: first_seed + this + k
 constexpr std::uint64_t kBayesSeedOffset = 0xba7e0000;  // bayes generator seed = noise seed + this
@@ -116,6 +119,15 @@ std::pair<std::string, double> split_rate(const std::string& name) {
 // The scenarios that exist only at a drive's rate (fast motion, where the rate matters).
 bool real_rate_only(const std::string& base) {
   return base == "move20mm" || base == "vib150hz_res1um" || base == "stroke2mm_40hz";
+}
+
+// "<base>_drift": the base scenario with an accelerometer bias drifting at kDriftRateMps2PerS from
+// the window's start on (fault accel_bias_drift), scored over [0.1, 0.5) s.
+constexpr const char* kDriftSuffix = "_drift";
+constexpr double kDriftRateMps2PerS = 2.5;  // the fault study's rate: 1 m/s^2 by the window's end
+bool is_drift(const std::string& base) {
+  const std::string suf(kDriftSuffix);
+  return base.size() > suf.size() && base.compare(base.size() - suf.size(), suf.size(), suf) == 0;
 }
 
 // The saturation reset interval T: the paper's 50 us where the estimator runs faster, else every sample.
@@ -513,17 +525,6 @@ ComparisonRow pool(const std::vector<const Stats*>& per_seed) {
   return r;
 }
 
-std::string fmt(double v, int prec) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(prec) << v;
-  return s.str();
-}
-
-std::string fmt_g(double v) {
-  std::ostringstream s;
-  s << std::setprecision(3) << v;
-  return s.str();
-}
 
 }  // namespace
 
@@ -562,20 +563,26 @@ std::vector<std::string> default_scenarios() {
     for (const std::string& p : paper) v.push_back(p + "@" + r);
   for (const char* b : {"move20mm", "vib150hz_res1um", "stroke2mm_40hz"})
     for (const std::string& r : rates) v.push_back(std::string(b) + "@" + r);
+  // A drifting accelerometer bias (every MEMS part, with temperature): rkse_bias's case.
+  v.push_back(std::string("table3_r100") + kDriftSuffix);
+  v.push_back(std::string("table3_r100") + kDriftSuffix + "@8k");
   return v;
 }
 
 std::uint64_t report_seed(const ComparisonConfig& cfg, int k) { return cfg.first_seed + kReportSeedOffset + static_cast<std::uint64_t>(k); }
 
 sim::TimeWindow scenario_window(const ComparisonConfig& cfg, const std::string& name) {
-  return real_rate_only(split_rate(name).first) ? sim::TimeWindow{0.1, 0.5} : cfg.window;
+  const std::string base = split_rate(name).first;
+  return real_rate_only(base) || is_drift(base) ? sim::TimeWindow{0.1, 0.5} : cfg.window;
 }
 
 sim::Scenario comparison_scenario(const ComparisonConfig& cfg, const std::string& name, std::uint64_t seed) {
   const Reading reading = comparison_reading(cfg);
   SweepConfig sc;
   sc.base = cfg.base;
-  const auto [base, rate_hz] = split_rate(name);
+  const auto [full_base, rate_hz] = split_rate(name);
+  const bool drift = is_drift(full_base);
+  const std::string base = drift ? full_base.substr(0, full_base.size() - std::string(kDriftSuffix).size()) : full_base;
   auto build = [&]() -> sim::Scenario {
     double r_um = 0;
     if (real_rate_only(base) && rate_hz == 0)
@@ -627,10 +634,18 @@ sim::Scenario comparison_scenario(const ComparisonConfig& cfg, const std::string
     }
     throw std::invalid_argument("estimator comparison: unknown scenario '" + name +
                                 "' (table3_r<um>, point_to_point, res1um_r100, res20um_r100, each optionally @<kHz>k; "
-                                "move20mm@<kHz>k, vib150hz_res1um@<kHz>k, stroke2mm_40hz@<kHz>k)");
+                                "move20mm@<kHz>k, vib150hz_res1um@<kHz>k, stroke2mm_40hz@<kHz>k; any with _drift "
+                                "before the @)");
   };
   sim::Scenario s = build();
   const sim::TimeWindow w = scenario_window(cfg, name);
+  if (drift) {
+    sim::FaultParams f;
+    f.kind = sim::FaultKind::accel_bias_drift;
+    f.start_s = w.begin_s;
+    f.drift_mps2_per_s = kDriftRateMps2PerS;
+    s.faults.push_back(f);
+  }
   if (rate_hz > 0) {
     // A drive's rate: the estimators and the accelerometer samples every 1/rate (a whole number of
     // plant steps), the accelerometer's noise density that of the paper's reading (7.3 (m/s^2)^2
@@ -769,6 +784,9 @@ ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
                        {"accel_noise_variance_mps2sq", s0.accelerometer.white_variance_mps2sq()},
                        {"accel_noise_period_s", s0.accelerometer.noise_period_s},
                        {"true_accel_noise_psd_m2ps3", b.q_true}};
+    for (const sim::FaultParams& f : s0.faults)
+      if (f.kind == sim::FaultKind::accel_bias_drift)
+        sum.description["accel_bias_drift"] = {{"start_s", f.start_s}, {"rate_mps2_per_s", f.drift_mps2_per_s}};
 
     // Real-time estimators: best grid point per estimator name.
     for (const std::string& name : estimator_order()) {
@@ -1121,6 +1139,10 @@ void write_comparison_markdown(const ComparisonResult& r, std::ostream& md) {
          << fmt_g(s.description.value("move_start_s", 0.0)) << " s";
     else
       md << "y_r = " << fmt_g(s.description.value("amplitude_um", 0.0)) << " sin(2 pi 10 t) um";
+    if (s.description.contains("accel_bias_drift"))
+      md << "; the accelerometer's bias drifts at " << fmt_g(s.description["accel_bias_drift"].value("rate_mps2_per_s", 0.0))
+         << " m/s^2 per s from t = " << fmt_g(s.description["accel_bias_drift"].value("start_s", 0.0))
+         << " s (outside bayes's model: its ratio is no floor here)";
     md << "; quantizer RMS " << fmt(s.quantizer_rms_um, 3) << " um, max " << fmt(s.quantizer_max_um, 2) << " um"
        << (s.runs_ok ? "" : "; **a simulation failed**") << ".\n\n"
        << "| estimator | RMS(e_y) um | ratio_to_bayes | max abs(e_y) um | RMS(e_v) mm/s | tuning | ns/step (double) | instructions/step |\n"

@@ -32,7 +32,6 @@ struct Case {
   std::string name;
   sim::FaultParams fault;
   bool fast_move = false;  // a point-to-point move beyond the accelerometer's range instead of the sinusoid
-  bool drift = false;      // no [[fault]] table: the estimators' a_m drifts (FaultStudyConfig::drift_rate_mps2_per_s)
 };
 
 std::vector<Case> cases(const FaultStudyConfig& cfg) {
@@ -62,8 +61,10 @@ std::vector<Case> cases(const FaultStudyConfig& cfg) {
   p = f(K::accel_bias_step, 0);
   p.bias_mps2 = 0.5;
   v.push_back({"accel_bias_step", p});
-  // A slowly drifting bias (temperature): a_m += rate * (t - t0) in the samples the estimators see.
-  v.push_back({"accel_bias_drift", f(K::accel_bias_step, 0), false, true});
+  // A slowly drifting bias (temperature): a_m += rate * (t - t0) from t0 on.
+  p = f(K::accel_bias_drift, 0);
+  p.drift_mps2_per_s = cfg.drift_rate_mps2_per_s;
+  v.push_back({"accel_bias_drift", p});
   p = f(K::late_sample, 0);
   p.delay_s = 30e-6;
   v.push_back({"late_sample", p});
@@ -213,7 +214,7 @@ std::vector<FaultRow> run_fault_study(const FaultStudyConfig& cfg) {
     add(b, "rkse_ct_edge", std::make_shared<CrossingEstimator<double>>(crossing), true);
     return b;
   };
-  const auto simulate = [&](const sim::Scenario& sc, double drift_rate) {
+  const auto simulate = [&](const sim::Scenario& sc) {
     Bank b = bank(sc.accelerometer.range_mps2);
     Trace tr;
     tr.y_hat.resize(b.names.size());
@@ -222,10 +223,8 @@ std::vector<FaultRow> run_fault_study(const FaultStudyConfig& cfg) {
     const sim::RunResult run = sim::Simulator(sc).run([&](const sim::Sample& s) {
       tr.t.push_back(s.t_s);
       tr.y.push_back(s.y_um);
-      sim::Sample seen = s;
-      if (s.t_s > cfg.fault_time_s) seen.a_m_mps2 += drift_rate * (s.t_s - cfg.fault_time_s);
       for (std::size_t e = 0; e < b.names.size(); ++e) {
-        tr.bits[e] |= rkse::bits(b.step[e](seen, first));
+        tr.bits[e] |= rkse::bits(b.step[e](s, first));
         tr.y_hat[e].push_back(b.y[e]());
       }
       first = false;
@@ -233,15 +232,15 @@ std::vector<FaultRow> run_fault_study(const FaultStudyConfig& cfg) {
     if (!run.ok()) throw std::runtime_error("fault study: the simulation of scenario '" + sc.name + "' did not complete");
     return std::make_pair(tr, b.names);
   };
-  const auto clean_sine = simulate(sine, 0), clean_move = simulate(move, 0);
+  const auto clean_sine = simulate(sine), clean_move = simulate(move);
 
   std::vector<FaultRow> rows;
   for (const Case& c : cases(cfg)) {
     sim::Scenario sc = c.fast_move ? move : sine;
     if (c.fast_move) sc.accelerometer.range_mps2 = c.fault.range_mps2;
-    else if (!c.drift) sc.faults.push_back(c.fault);
+    else sc.faults.push_back(c.fault);
     const auto& [clean, names] = c.fast_move ? clean_move : clean_sine;
-    const Trace faulty = simulate(sc, c.drift ? cfg.drift_rate_mps2_per_s : 0.0).first;
+    const Trace faulty = simulate(sc).first;
     const double t_on = cfg.fault_time_s - 1e-12;
     const double t_end = cfg.fault_time_s + (c.fault.duration_s > 0 ? c.fault.duration_s : T);
     const double t_late = faulty.t.back() - kLateWindowS;
@@ -333,8 +332,7 @@ void write_fault_outputs(const std::vector<FaultRow>& rows, const FaultStudyConf
      << "lost for good; encoder stuck 20 ms; accelerometer clipped at 0.2 m/s^2 (half the sinusoid's peak; a drop of "
      << "the range the guard does not know of) for 20 ms, "
      << "stuck or zero for 20 ms, NaN/Inf for 5 ms, bias +0.5 m/s^2 for good; `accel_bias_drift`: a bias growing at "
-     << cfg.drift_rate_mps2_per_s << " m/s^2 per s from the onset (added to the a_m the estimators see, no `[[fault]]` "
-     << "table); one sample 30 us late; 1 ms of samples "
+     << cfg.drift_rate_mps2_per_s << " m/s^2 per s from the onset; one sample 30 us late; 1 ms of samples "
      << "missing; +-15 us jitter for 20 ms; the edge capture missing every edge for 20 ms (`edge_missed`: the "
      << "estimators with edge times fall back to the plain transition reset when the capture is older than the period). "
      << "`accel_saturation_fast_move`: a 4 mm point-to-point move at 60 m/s^2 "

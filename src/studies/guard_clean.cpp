@@ -12,7 +12,7 @@
 #include "rkse/sim/reference.hpp"
 #include "rkse/sim/simulator.hpp"
 #include "rkse/studies/estimator_comparison.hpp"
-#include "rkse/studies/progress.hpp"
+#include "rkse/studies/sweep.hpp"
 
 namespace rkse::studies {
 
@@ -156,9 +156,10 @@ std::vector<std::pair<std::string, ReplayOptions>> guard_clean_estimators(std::i
 
 std::vector<GuardCleanRow> run_guard_clean(const GuardCleanConfig& cfg) {
   const auto estimators = guard_clean_estimators(cfg.pf_particles);
-  std::vector<GuardCleanRow> rows;
-  Progress progress("guard clean set", static_cast<std::int64_t>(cfg.logs.size()), cfg.quiet);
-  for (const CleanLog& log : cfg.logs) {
+  // One job per log (its simulation and every estimator's two replays), on the runner's threads;
+  // the rows are gathered in the logs' order.
+  const auto per_log = run_jobs(cfg.logs.size(), cfg.run, "guard clean set", [&](std::size_t i) {
+    const CleanLog& log = cfg.logs[i];
     sim::Scenario s = clean_log_scenario(cfg.base, log, cfg.seed, cfg.duration_s);
     s.name = log.name;
     const std::vector<io::Sample> samples = simulate_clean_log(s);
@@ -168,6 +169,7 @@ std::vector<GuardCleanRow> run_guard_clean(const GuardCleanConfig& cfg) {
       max_a = std::max(max_a, std::fabs(samples[k].a_m_mps2));
       if (k > 0) max_cells = std::max(max_cells, std::fabs(detail::count_delta<double>(samples[k].count, samples[k - 1].count)));
     }
+    std::vector<GuardCleanRow> rows;
     for (const auto& [name, base] : estimators) {
       GuardCleanRow row;
       row.log = log.name;
@@ -184,8 +186,10 @@ std::vector<GuardCleanRow> run_guard_clean(const GuardCleanConfig& cfg) {
       }
       rows.push_back(row);
     }
-    progress.tick();
-  }
+    return rows;
+  });
+  std::vector<GuardCleanRow> rows;
+  for (const auto& r : per_log) rows.insert(rows.end(), r.begin(), r.end());
   return rows;
 }
 

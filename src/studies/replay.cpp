@@ -382,6 +382,7 @@ void run(E& est, const ReplayOptions& o, const design::KinematicSpec& spec, cons
     sum.rediscretized += has(st, Status::rediscretized);
     sum.refused_steps += has(st, Status::step_rejected);
     sum.rejected_inputs += has(st, Status::input_rejected);
+    sum.state_fallbacks += has(st, Status::state_fallback);
     sum.encoder_glitches += has(st, Status::encoder_glitch);
     sum.encoder_reanchors += has(st, Status::encoder_reanchored);
     sum.encoder_stuck += has(st, Status::encoder_stuck);
@@ -724,6 +725,9 @@ ReplaySummary replay(const ReplayOptions& o, io::SampleSource& source, EstimateS
   if (sum.refused_steps > 0)
     sum.warnings.push_back(std::to_string(sum.refused_steps) + " samples refused by the estimator (unusable period): " +
                            "it kept its state over them");
+  if (sum.state_fallbacks > 0)
+    sum.warnings.push_back(std::to_string(sum.state_fallbacks) + " samples on which the estimator's state overflowed " +
+                           "(inputs far out of range): it restarted at the encoder reading at rest");
   if (sum.bad_rows > 0)
     sum.warnings.push_back(std::to_string(sum.bad_rows) + " bad rows skipped (first: " + sum.first_bad + ")");
   return sum;
@@ -792,6 +796,7 @@ Json summary_json(const ReplaySummary& s, const ReplayOptions& o) {
   j["off_nominal_periods"] = s.rediscretized;
   j["refused_steps"] = s.refused_steps;
   j["rejected_inputs"] = s.rejected_inputs;
+  j["state_fallbacks"] = s.state_fallbacks;
   j["convergence"] = {{"checked", s.convergence_checked},
                       {"converged", s.converged},
                       {"window_rows", s.convergence_window_rows},

@@ -132,14 +132,14 @@ int reproduce(const ReproduceOptions& o) {
   if (all || o.only == "guard") {  // the sensor guard on clean logs (issue 13 item 5): guard_clean.json
     GuardCleanConfig gc;
     gc.base = base;
-    gc.quiet = o.quiet;
+    gc.run = run;
     if (o.quick) gc.duration_s = 0.3;
     write_guard_clean_outputs(run_guard_clean(gc), gc, dir.string(), md);
   }
   if (all || o.only == "tune") {  // rkse tune against the truth (issue 13 item 10): tune.json
     TuneValidationConfig tc;
     tc.base = base;
-    tc.quiet = o.quiet;
+    tc.run = run;
     if (o.quick) tc.duration_s = 0.3;
     write_tune_outputs(run_tune_validation(tc), tc, dir.string(), md);
   }

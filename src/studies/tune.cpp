@@ -230,11 +230,13 @@ std::vector<CleanLog> tune_validation_logs() {
 std::vector<TuneValidationRow> run_tune_validation(const TuneValidationConfig& cfg_in) {
   TuneValidationConfig cfg = cfg_in;
   if (cfg.logs.empty()) cfg.logs = tune_validation_logs();
-  std::vector<TuneValidationRow> rows;
-  Progress progress("tune validation", static_cast<std::int64_t>(cfg.logs.size()), cfg.quiet);
-  for (const CleanLog& l : cfg.logs) {
+  // One job per log (its simulation and every estimator's tune), on the runner's threads; the rows
+  // are gathered in the logs' order.
+  const auto per_log = run_jobs(cfg.logs.size(), cfg.run, "tune validation", [&](std::size_t i) {
+    const CleanLog& l = cfg.logs[i];
     const sim::Scenario s = clean_log_scenario(cfg.base, l, cfg.seed, cfg.duration_s);
     const std::string csv = samples_csv(simulate_clean_log(s));
+    std::vector<TuneValidationRow> rows;
     for (const std::string& e : cfg.estimators) {
       TuneOptions o;
       o.points = cfg.points;
@@ -262,8 +264,10 @@ std::vector<TuneValidationRow> run_tune_validation(const TuneValidationConfig& c
       }
       rows.push_back(row);
     }
-    progress.tick();
-  }
+    return rows;
+  });
+  std::vector<TuneValidationRow> rows;
+  for (const auto& r : per_log) rows.insert(rows.end(), r.begin(), r.end());
   return rows;
 }
 

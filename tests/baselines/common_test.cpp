@@ -3,6 +3,8 @@
 // kept far from the origin (count + offset anchoring).
 #include <gtest/gtest.h>
 
+#include <type_traits>
+
 #include <cmath>
 #include <limits>
 
@@ -91,6 +93,18 @@ void non_finite_inputs(All<S>& all) {
     e.step(0, std::numeric_limits<S>::max(), std::numeric_limits<S>::max());
     e.step(std::numeric_limits<Count>::max(), S(0), std::numeric_limits<S>::min());
     EXPECT_TRUE(std::isfinite(e.y_um()) && std::isfinite(e.v_mps()));
+    // A state at the edge of the type (position and velocity at its largest): the prediction
+    // overflows, the step falls back to the reading at rest and says so (not as a bad input).
+    // The differentiator has no position state and a velocity that only decays: nothing overflows.
+    if (!std::is_same<std::decay_t<decltype(e)>, rkse::DiffEstimator<S>>::value) {
+      const S big = std::numeric_limits<S>::max();
+      e.init(7, S(0), big, big / e.coeffs().ky);
+      const Status fb = e.step(7, S(0));
+      EXPECT_TRUE(rkse::has(fb, Status::state_fallback));
+      EXPECT_FALSE(rkse::has(fb, Status::input_rejected));
+      EXPECT_TRUE(std::isfinite(e.y_um()) && std::isfinite(e.v_mps()));
+      EXPECT_EQ(e.v_mps(), S(0));
+    }
     // Uninitialised: the first step initialises and says so.
     auto fresh = e;
     fresh.configure(e.coeffs());

@@ -340,8 +340,10 @@ void check_fallback() {
     ASSERT_EQ(fe.init(3, 0, huge, huge / fc.ky), Status::ok);
     const BankStatus ks = kb.step(4, 0), fs = fb.step(4, 0);
     const Status kst = ke.step(4, 0), fst = fe.step(4, 0);
-    EXPECT_TRUE(rkse::has(kst, Status::input_rejected));
-    EXPECT_TRUE(rkse::has(fst, Status::input_rejected));
+    EXPECT_TRUE(rkse::has(kst, Status::state_fallback));  // a state that overflowed, not a bad input
+    EXPECT_TRUE(rkse::has(fst, Status::state_fallback));
+    EXPECT_FALSE(rkse::has(kst, Status::input_rejected));
+    EXPECT_FALSE(rkse::has(fst, Status::input_rejected));
     EXPECT_EQ(ks.flags, kst);
     EXPECT_EQ(fs.flags, fst);
     EXPECT_EQ(ks.fallbacks, 3u);

@@ -273,6 +273,14 @@ TEST(BiasEstimator, RejectsBadInputAndNeverEmitsNonFinite) {
   e.step(0, 1e300);
   e.step(0, 1e300);
   EXPECT_TRUE(std::isfinite(e.y_um()) && std::isfinite(e.v_mps()) && std::isfinite(e.bias_mps2()));
+  // A state at the edge of double: the prediction overflows in y; the saturation reset brings y
+  // back into the cell (its clamp of an infinite y is finite), or, were the state still not finite,
+  // the fallback to the reading at rest. Either way finite, and no input was bad.
+  e.init(0, 0.0, std::numeric_limits<double>::max(), std::numeric_limits<double>::max() / c.ky);
+  const Status fb = e.step(0, 0.0);
+  EXPECT_FALSE(rkse::has(fb, Status::input_rejected));
+  EXPECT_TRUE(std::isfinite(e.y_um()) && std::isfinite(e.v_mps()) && std::isfinite(e.bias_mps2()));
+  EXPECT_TRUE(rkse::has(fb, Status::state_fallback) || std::fabs(e.y_offset_um()) <= c.delta_um / 2);
   // A period other than the nominal: predicted over it (exact for a held a_m at rest).
   BiasEstimator<double> f(c);
   f.init(0, 0.2, 0, 0, 0.2);

@@ -388,6 +388,14 @@ TEST(CrossingEstimator, OffNominalPeriodAndBadInput) {
   EXPECT_TRUE(std::isfinite(a.y_um()) && std::isfinite(a.v_mps()));
   EXPECT_TRUE(rkse::has(a.step(1, 1e303), Status::input_rejected));  // k_y a_m overflows
   EXPECT_TRUE(std::isfinite(a.y_um()) && std::isfinite(a.v_mps()));
+  // A state at the edge of double: the prediction overflows; back to the cell centre at rest, P0.
+  a.init(1, 0, std::numeric_limits<double>::max(), std::numeric_limits<double>::max() / kKy);
+  const Status fb = a.step(1, 0.0);
+  EXPECT_TRUE(rkse::has(fb, Status::state_fallback));
+  EXPECT_FALSE(rkse::has(fb, Status::input_rejected));
+  EXPECT_EQ(a.y_offset_um(), 0.0);
+  EXPECT_EQ(a.v_mps(), 0.0);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(a.p(i), d.coeffs.p0[i]);
   // Bad coefficients are refused and the object does not run.
   for (int bad = 0; bad < 5; ++bad) {
     rkse::CrossingCoeffs<double> c = d.coeffs;

@@ -147,6 +147,15 @@ TEST(Faults, AccelerometerFaults) {
   FaultParams bias = fault(FaultKind::accel_bias_step, 0.01, 0);
   bias.bias_mps2 = 0.25;
   compare(bias, [](const Sample& c, const Sample& x, bool w) { EXPECT_EQ(x.a_m_mps2, c.a_m_mps2 + (w ? 0.25 : 0.0)); });
+  // A drifting bias: a_m + rate (t - start) from the start on, the clean a_m before it.
+  FaultParams drift = fault(FaultKind::accel_bias_drift, 0.01, 0);
+  drift.drift_mps2_per_s = 2.5;
+  compare(drift, [](const Sample& c, const Sample& x, bool w) {
+    EXPECT_EQ(x.a_m_mps2, c.a_m_mps2 + (w ? 2.5 * (c.t_s - 0.01) : 0.0));
+    if (w) {
+      EXPECT_GE(c.t_s, 0.01 - 1e-12);
+    }
+  });
 }
 
 TEST(Faults, LateMissingAndJitteredSamples) {
@@ -219,7 +228,7 @@ TEST(Faults, BadFaultKeysNameTableKeyAndLine) {
   EXPECT_EQ(error_of("[[fault]]\nkind = \"encoder_gltch\"\n"),
             "f.toml:2: key 'fault[1].kind' = \"encoder_gltch\": must be one of \"encoder_glitch\", \"encoder_lost_counts\", "
             "\"encoder_stuck\", \"accel_saturation\", \"accel_stuck\", \"accel_zero\", \"accel_nonfinite\", \"accel_bias_step\", "
-            "\"late_sample\", \"missing_samples\", \"jitter\", \"edge_missed\"");
+            "\"late_sample\", \"missing_samples\", \"jitter\", \"edge_missed\", \"accel_bias_drift\"");
   EXPECT_EQ(error_of("[[fault]]\nstart_s = 1\n").rfind("f.toml:1: key 'fault[1].kind': missing: must be one of", 0), 0u);
   EXPECT_EQ(error_of("[[fault]]\nkind = \"accel_zero\"\nstart_s = 0.1\nduration_s = 0.01\ncounts = 2\n"),
             "f.toml:5: key 'fault[1].counts' = 2: does not apply to kind \"accel_zero\"");
@@ -237,4 +246,8 @@ TEST(Faults, BadFaultKeysNameTableKeyAndLine) {
             "f.toml:1: key 'fault' = <table>: must be an array of tables [[fault]]");
   EXPECT_EQ(error_of("[[fault]]\nkind = \"accel_bias_step\"\nbias_mps2 = nan\n"),
             "f.toml:3: key 'fault[1].bias_mps2' = nan: must be finite");
+  EXPECT_EQ(error_of("[[fault]]\nkind = \"accel_bias_drift\"\n"),
+            "f.toml:1: key 'fault[1].drift_mps2_per_s' = 0 (not given): must be non-zero");
+  EXPECT_EQ(error_of("[[fault]]\nkind = \"accel_bias_drift\"\nbias_mps2 = 1\n"),
+            "f.toml:3: key 'fault[1].bias_mps2' = 1: does not apply to kind \"accel_bias_drift\"");
 }

@@ -334,6 +334,18 @@ TEST(EstimatorComparisonScenarios, RatesKeepTheNoiseDensity) {
   EXPECT_THROW(comparison_scenario(c, "table3_r50@4", 1), std::invalid_argument);    // no unit
   EXPECT_THROW(comparison_scenario(c, "table3_r50@3k", 1), std::invalid_argument);   // not whole 1 us steps
   for (const std::string& name : default_scenarios()) EXPECT_NO_THROW(comparison_scenario(c, name, 1)) << name;
+  // _drift: the same scenario with a drifting bias from the window's start, scored to 0.5 s.
+  const sim::Scenario d = comparison_scenario(c, "table3_r100_drift@8k", 1);
+  const sim::Scenario nd = comparison_scenario(c, "table3_r100@8k", 1);
+  ASSERT_EQ(d.faults.size(), 1u);
+  EXPECT_TRUE(nd.faults.empty());
+  EXPECT_EQ(d.faults[0].kind, sim::FaultKind::accel_bias_drift);
+  EXPECT_EQ(d.faults[0].start_s, c.window.begin_s);
+  EXPECT_GT(d.faults[0].drift_mps2_per_s, 0);
+  EXPECT_EQ(d.reference.amplitude_um, nd.reference.amplitude_um);
+  EXPECT_EQ(d.loop.estimator_period_s, nd.loop.estimator_period_s);
+  EXPECT_EQ(scenario_window(c, "table3_r100_drift").end_s, 0.5);
+  EXPECT_THROW(comparison_scenario(c, "nope_drift", 1), std::invalid_argument);
 }
 
 TEST(EstimatorComparisonSingle, CurrentFormRowsMatchAnIndependentRunAtADriveRate) {

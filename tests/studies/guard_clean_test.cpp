@@ -15,7 +15,7 @@ TEST(GuardCleanSet, NoFlagOnAnyCleanLogForAnyEstimator) {
   GuardCleanConfig cfg;
   cfg.duration_s = 0.5;
   cfg.pf_particles = 200;
-  cfg.quiet = true;
+  cfg.run.quiet = true;
   const std::vector<GuardCleanRow> rows = run_guard_clean(cfg);
   ASSERT_EQ(rows.size(), cfg.logs.size() * 7);
   std::set<std::string> estimators;

@@ -21,7 +21,7 @@ using namespace rkse::studies;
 // encoder at 8 kHz; 0.5 s each; every estimator rkse tune sets, both forms.
 TEST(Tune, WithinTenPercentOfTheOracle) {
   TuneValidationConfig cfg;
-  cfg.quiet = true;
+  cfg.run.quiet = true;
   cfg.duration_s = 0.5;
   for (const char* m : {"sine_10hz_5mm", "stroke2mm_40hz", "scurve20mm", "fastmove10mm"})
     for (double rate : {4e3, 20e3})

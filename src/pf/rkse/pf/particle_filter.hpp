@@ -174,7 +174,7 @@ class ParticleFilter {
     if (!std::isfinite(y_est_) || !std::isfinite(w_est_)) {
       y_est_ = 0;
       w_est_ = 0;
-      st |= Status::input_rejected;
+      st |= Status::state_fallback;
     }
     return st;
   }

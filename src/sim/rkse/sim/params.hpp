@@ -198,7 +198,7 @@ struct EstimatorParams {
 /// Sensor and timing faults injected by the simulator (docs/simulator.md, "Faults"). Each acts
 /// over the window [start_s, start_s + duration_s); duration_s = 0 means one estimator period
 /// (a single sample) for encoder_glitch and late_sample, and the rest of the run for
-/// encoder_lost_counts and accel_bias_step. Encoder and accelerometer faults change what every
+/// encoder_lost_counts, accel_bias_step and accel_bias_drift. Encoder and accelerometer faults change what every
 /// Sample reports (estimator and controller ticks alike); timing faults move or drop estimator
 /// ticks only. The true values of a Sample are never touched.
 enum class FaultKind : std::uint8_t {
@@ -216,8 +216,10 @@ enum class FaultKind : std::uint8_t {
                         // loop.step_s in [-jitter_s, jitter_s] (seeded, Stream::fault_timing)
   edge_missed,          // the edge capture latches no crossing in the window: Sample::t_edge_s
                         // keeps the capture before it (needs encoder.edge_capture)
+  accel_bias_drift,     // a_m += drift_mps2_per_s (t - start_s) in the window (a bias that
+                        // drifts, e.g. with temperature)
 };
-inline constexpr int kFaultKinds = 12;
+inline constexpr int kFaultKinds = 13;
 
 struct FaultParams {
   FaultKind kind = FaultKind::encoder_glitch;
@@ -226,6 +228,7 @@ struct FaultParams {
   std::int64_t counts = 0;   // encoder_glitch, encoder_lost_counts: counts added (!= 0)
   double range_mps2 = 0.0;   // accel_saturation: the clipping level (> 0)
   double bias_mps2 = 0.0;    // accel_bias_step: the step (finite, != 0)
+  double drift_mps2_per_s = 0.0;  // accel_bias_drift: the bias's rate (finite, != 0)
   double delay_s = 0.0;      // late_sample: 0 < delay < estimator period, multiple of loop.step_s
   double jitter_s = 0.0;     // jitter: 0 < jitter < estimator period / 2, multiple of loop.step_s
 };

@@ -5,6 +5,7 @@
 // by `rkse replay` (the same CSV path) with and without --guard for every estimator. A guard
 // that is right flags nothing on them, and changes no estimate.
 #pragma once
+#include "rkse/studies/sweep.hpp"
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <ostream>
@@ -51,7 +52,7 @@ struct GuardCleanConfig {
   double duration_s = 1.0;
   std::uint64_t seed = 1;
   std::int64_t pf_particles = 300;
-  bool quiet = false;
+  RunOptions run;  // threads (0: every core; the rows do not depend on it) and the progress display
 };
 
 struct GuardCleanRow {

@@ -101,7 +101,7 @@ AccelNoise estimate_accel_noise(const std::vector<io::Sample>& rows);
 
 struct ReplaySummary {
   std::uint64_t rows = 0, bad_rows = 0, transition_resets = 0, saturation_resets = 0, rediscretized = 0,
-                refused_steps = 0, rejected_inputs = 0;
+                refused_steps = 0, rejected_inputs = 0, state_fallbacks = 0;
   // Samples on which the guard acted (0 without --guard).
   std::uint64_t encoder_glitches = 0, encoder_reanchors = 0, encoder_stuck = 0, accel_saturated = 0, accel_stuck = 0;
   std::string first_bad;

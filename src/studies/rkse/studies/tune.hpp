@@ -9,6 +9,7 @@
 // once, into memory, through the replay's reader (the same columns, units, period inference and
 // initial state).
 #pragma once
+#include "rkse/studies/sweep.hpp"
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <ostream>
@@ -74,7 +75,7 @@ struct TuneValidationConfig {
   double duration_s = 1.0;
   std::uint64_t seed = 1;
   int points = 40;
-  bool quiet = false;
+  RunOptions run;  // threads (0: every core; the rows do not depend on it) and the progress display
 };
 
 /// Moving motions of the clean set (stand-still and the ADC variants out: nothing to tune on), at
