@@ -847,6 +847,9 @@ ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
     // the check seeds moves by < 2 % at 4x particles. ratio_to_bayes of every row: over its seeds.
     if (bayes_on) {
       const pf::BayesModel bm = bayes_model_of(s0);
+      // A drifting bias is outside bayes's model (no bias state): its rows are reported, marked,
+      // never converged, and no row gets a ratio to it (it is no floor there).
+      const bool in_model = !is_drift(split_rate(sum.name).first);
       for (std::size_t e = 0; e < 2; ++e) {
         std::vector<const Stats*> ps, base, check;
         std::int64_t regen = 0;
@@ -861,7 +864,7 @@ ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
         }
         ComparisonRow row = pool(ps);
         const double rb = pool(base).rms_um, rc = pool(check).rms_um, change = (rb - rc) / rc;
-        const bool converged = std::fabs(change) < kBayesConvergedChange;
+        const bool converged = in_model && std::fabs(change) < kBayesConvergedChange;
         row.rms_um_tuning = std::numeric_limits<double>::quiet_NaN();
         row.scenario = sum.name;
         row.estimator = e == 0 ? "bayes" : "bayes_smoother";
@@ -879,6 +882,7 @@ ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
                       {"model_newest_y_weight", bm.newest_y_weight},
                       {"seed", "noise seed + " + std::to_string(kBayesSeedOffset)}};
         if (e == 1) row.tuning["lag_s"] = cfg.bayes_lag_s;
+        if (!in_model) row.tuning["outside_model"] = "the accelerometer's bias drifts; the model has no bias state";
         row.at_grid_edge = false;
         res.rows.push_back(row);
       }
@@ -892,7 +896,8 @@ ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
       for (std::size_t i = 0; i < res.rows.size(); ++i) {
         ComparisonRow& row = res.rows[i];
         if (row.scenario != sum.name) continue;
-        row.ratio_to_bayes = row.rms_um / (row.estimator == "pf" ? floor_pf : floor_all);
+        row.ratio_to_bayes = in_model ? row.rms_um / (row.estimator == "pf" ? floor_pf : floor_all)
+                                      : std::numeric_limits<double>::quiet_NaN();
       }
     }
     res.scenarios.push_back(sum);
@@ -1097,7 +1102,9 @@ void write_comparison_markdown(const ComparisonResult& r, std::ostream& md) {
       const ComparisonRow* b = find_row(s.name, "bayes");
       if (!b) continue;
       md << "| " << s.name << " | " << fmt(b->rms_um, 3) << " | " << b->tuning.value("particles", std::int64_t{0}) << " | "
-         << (b->tuning.value("converged", false) ? "yes" : "**no**") << " ("
+         << (b->tuning.contains("outside_model") ? "outside its model (bias drift)"
+                                                 : b->tuning.value("converged", false) ? "yes" : "**no**")
+         << " ("
          << fmt(100 * b->tuning.value("rms_change_at_check_particles", 0.0), 1) << " %) |";
       for (const std::string& c : cols) {
         if (c == "bayes") continue;
@@ -1188,7 +1195,8 @@ void write_comparison_outputs(const ComparisonResult& r, const std::string& dir,
   f.stream() << to_json(r).dump(2) << "\n";
   f.commit();
   // rates.csv (the figure fig_rates.png of scripts/plot_reproduction.py): per scenario the cells
-  // moved per sample, Delta and the RMS of the estimators compared there.
+  // moved per sample, Delta and the RMS of the estimators compared there (not the bias-drift
+  // scenarios: the figure is about speed, and bayes there is outside its model).
   {
     const std::vector<std::string> est{"sse",     "sse_current", "rkse",         "rkse_current",
                                         "rkse_edge", "rkse_ct",    "rkse_ct_edge", "kkf", "bayes"};
@@ -1198,6 +1206,7 @@ void write_comparison_outputs(const ComparisonResult& r, const std::string& dir,
     c.stream() << ",quantizer_rms_um\n";
     std::string line;
     for (const ScenarioSummary& s : r.scenarios) {
+      if (is_drift(split_rate(s.name).first)) continue;
       line = s.name + ",";
       io::append_double(line, s.max_counts_per_sample);
       line += ",";
