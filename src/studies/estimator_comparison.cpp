@@ -563,8 +563,8 @@ std::vector<std::string> default_scenarios() {
     for (const std::string& p : paper) v.push_back(p + "@" + r);
   for (const char* b : {"move20mm", "vib150hz_res1um", "stroke2mm_40hz"})
     for (const std::string& r : rates) v.push_back(std::string(b) + "@" + r);
-  // A drifting accelerometer bias (every MEMS part, with temperature): rkse_bias's case.
-  v.push_back(std::string("table3_r100") + kDriftSuffix);
+  // A drifting accelerometer bias (every MEMS part, with temperature): rkse_bias's case, at a
+  // drive's rate (at the paper's 1 us over 0.5 s it would cost as much as ten other scenarios).
   v.push_back(std::string("table3_r100") + kDriftSuffix + "@8k");
   return v;
 }
@@ -713,17 +713,26 @@ ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
   const std::int64_t check_particles = kBayesCheckFactor * cfg.bayes_particles;
   std::vector<Job> jobs;
   auto report_seed_k = [&](std::size_t k) { return report_seed(cfg, static_cast<int>(k)); };
+  // bayes on the scenarios of its model only: a drifting bias is outside it (no bias state; it
+  // diverges there), so those scenarios have no bayes rows and no ratio_to_bayes.
+  auto in_bayes_model = [&](std::size_t sc) { return !is_drift(split_rate(cfg.scenarios[sc]).first); };
+  std::vector<std::size_t> check_at(n_sc, 0), bayes_at(n_sc, 0);  // each scenario's first job of the kind
   if (bayes_on)
-    for (std::size_t sc = 0; sc < n_sc; ++sc)
-      for (std::size_t k = 0; k < n_check; ++k) jobs.push_back({sc, report_seed_k(k), JobKind::bayes, check_particles});
+    for (std::size_t sc = 0; sc < n_sc; ++sc) {
+      check_at[sc] = jobs.size();
+      if (in_bayes_model(sc))
+        for (std::size_t k = 0; k < n_check; ++k) jobs.push_back({sc, report_seed_k(k), JobKind::bayes, check_particles});
+    }
   const std::size_t first_pf = jobs.size();
   if (pf_on)
     for (std::size_t sc = 0; sc < n_sc; ++sc)
       for (std::size_t k = 0; k < n_pf_seed; ++k) jobs.push_back({sc, report_seed_k(k), JobKind::pf, cfg.pf_particles});
-  const std::size_t first_bayes = jobs.size();
   if (bayes_on)
-    for (std::size_t sc = 0; sc < n_sc; ++sc)
-      for (std::size_t k = 0; k < n_rep; ++k) jobs.push_back({sc, report_seed_k(k), JobKind::bayes, cfg.bayes_particles});
+    for (std::size_t sc = 0; sc < n_sc; ++sc) {
+      bayes_at[sc] = jobs.size();
+      if (in_bayes_model(sc))
+        for (std::size_t k = 0; k < n_rep; ++k) jobs.push_back({sc, report_seed_k(k), JobKind::bayes, cfg.bayes_particles});
+    }
   const std::size_t first_bank = jobs.size();
   for (std::size_t sc = 0; sc < n_sc; ++sc) {
     for (std::size_t k = 0; k < n_tune; ++k) jobs.push_back({sc, cfg.first_seed + k, JobKind::bank, 0});
@@ -740,9 +749,9 @@ ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
     }
     return run_bank_job(s, banks[job.sc], w);
   });
-  auto check_job = [&](std::size_t sc, std::size_t k) -> const JobOut& { return out[sc * n_check + k]; };
+  auto check_job = [&](std::size_t sc, std::size_t k) -> const JobOut& { return out[check_at[sc] + k]; };
   auto pf_job = [&](std::size_t sc, std::size_t k) -> const JobOut& { return out[first_pf + sc * n_pf_seed + k]; };
-  auto bayes_job = [&](std::size_t sc, std::size_t k) -> const JobOut& { return out[first_bayes + sc * n_rep + k]; };
+  auto bayes_job = [&](std::size_t sc, std::size_t k) -> const JobOut& { return out[bayes_at[sc] + k]; };
   auto bank_job = [&](std::size_t sc, std::size_t k, bool tuning) -> const JobOut& {
     return out[first_bank + sc * (n_tune + n_rep) + (tuning ? k : n_tune + k)];
   };
@@ -845,11 +854,8 @@ ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
     }
     // bayes (est 0) and bayes_smoother (est 1) on every report seed; converged when the RMS over
     // the check seeds moves by < 2 % at 4x particles. ratio_to_bayes of every row: over its seeds.
-    if (bayes_on) {
+    if (bayes_on && in_bayes_model(sc)) {
       const pf::BayesModel bm = bayes_model_of(s0);
-      // A drifting bias is outside bayes's model (no bias state): its rows are reported, marked,
-      // never converged, and no row gets a ratio to it (it is no floor there).
-      const bool in_model = !is_drift(split_rate(sum.name).first);
       for (std::size_t e = 0; e < 2; ++e) {
         std::vector<const Stats*> ps, base, check;
         std::int64_t regen = 0;
@@ -864,7 +870,7 @@ ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
         }
         ComparisonRow row = pool(ps);
         const double rb = pool(base).rms_um, rc = pool(check).rms_um, change = (rb - rc) / rc;
-        const bool converged = in_model && std::fabs(change) < kBayesConvergedChange;
+        const bool converged = std::fabs(change) < kBayesConvergedChange;
         row.rms_um_tuning = std::numeric_limits<double>::quiet_NaN();
         row.scenario = sum.name;
         row.estimator = e == 0 ? "bayes" : "bayes_smoother";
@@ -882,7 +888,6 @@ ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
                       {"model_newest_y_weight", bm.newest_y_weight},
                       {"seed", "noise seed + " + std::to_string(kBayesSeedOffset)}};
         if (e == 1) row.tuning["lag_s"] = cfg.bayes_lag_s;
-        if (!in_model) row.tuning["outside_model"] = "the accelerometer's bias drifts; the model has no bias state";
         row.at_grid_edge = false;
         res.rows.push_back(row);
       }
@@ -896,8 +901,7 @@ ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
       for (std::size_t i = 0; i < res.rows.size(); ++i) {
         ComparisonRow& row = res.rows[i];
         if (row.scenario != sum.name) continue;
-        row.ratio_to_bayes = in_model ? row.rms_um / (row.estimator == "pf" ? floor_pf : floor_all)
-                                      : std::numeric_limits<double>::quiet_NaN();
+        row.ratio_to_bayes = row.rms_um / (row.estimator == "pf" ? floor_pf : floor_all);
       }
     }
     res.scenarios.push_back(sum);
@@ -1102,8 +1106,7 @@ void write_comparison_markdown(const ComparisonResult& r, std::ostream& md) {
       const ComparisonRow* b = find_row(s.name, "bayes");
       if (!b) continue;
       md << "| " << s.name << " | " << fmt(b->rms_um, 3) << " | " << b->tuning.value("particles", std::int64_t{0}) << " | "
-         << (b->tuning.contains("outside_model") ? "outside its model (bias drift)"
-                                                 : b->tuning.value("converged", false) ? "yes" : "**no**")
+         << (b->tuning.value("converged", false) ? "yes" : "**no**")
          << " ("
          << fmt(100 * b->tuning.value("rms_change_at_check_particles", 0.0), 1) << " %) |";
       for (const std::string& c : cols) {
@@ -1149,7 +1152,7 @@ void write_comparison_markdown(const ComparisonResult& r, std::ostream& md) {
     if (s.description.contains("accel_bias_drift"))
       md << "; the accelerometer's bias drifts at " << fmt_g(s.description["accel_bias_drift"].value("rate_mps2_per_s", 0.0))
          << " m/s^2 per s from t = " << fmt_g(s.description["accel_bias_drift"].value("start_s", 0.0))
-         << " s (outside bayes's model: its ratio is no floor here)";
+         << " s (outside bayes's model, which has no bias state: no bayes rows, no ratio_to_bayes)";
     md << "; quantizer RMS " << fmt(s.quantizer_rms_um, 3) << " um, max " << fmt(s.quantizer_max_um, 2) << " um"
        << (s.runs_ok ? "" : "; **a simulation failed**") << ".\n\n"
        << "| estimator | RMS(e_y) um | ratio_to_bayes | max abs(e_y) um | RMS(e_v) mm/s | tuning | ns/step (double) | instructions/step |\n"

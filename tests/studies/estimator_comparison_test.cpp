@@ -437,6 +437,27 @@ TEST(EstimatorComparisonFairness, TuningIsChosenOnTuningSeedsAndReportedOnOthers
   EXPECT_NE(report_seed(c, 0), c.first_seed);
 }
 
+// A drifting bias is outside bayes's model: the drift scenario has no bayes rows and no ratio,
+// the scenario beside it has both; rkse_bias beats rkse under the drift (its reason to exist).
+TEST(EstimatorComparisonSingle, DriftScenarioHasNoBayesFloorAndFavoursTheBiasState) {
+  ComparisonConfig c = reduced();
+  c.scenarios = {"table3_r100_drift@8k", "table3_r100@8k"};
+  c.bayes_particles = 200;
+  c.pf_seeds = 0;
+  const ComparisonResult r = run_estimator_comparison(c);
+  std::map<std::string, std::map<std::string, ComparisonRow>> rows;
+  for (const ComparisonRow& row : r.rows) rows[row.scenario][row.estimator] = row;
+  const auto& drift = rows["table3_r100_drift@8k"];
+  const auto& clean = rows["table3_r100@8k"];
+  EXPECT_EQ(drift.count("bayes"), 0u);
+  EXPECT_EQ(drift.count("bayes_smoother"), 0u);
+  EXPECT_EQ(clean.count("bayes"), 1u);
+  ASSERT_EQ(drift.count("rkse_bias"), 1u);
+  EXPECT_TRUE(std::isnan(drift.at("rkse_bias").ratio_to_bayes));
+  EXPECT_TRUE(std::isfinite(clean.at("rkse_bias").ratio_to_bayes));
+  EXPECT_LT(drift.at("rkse_bias").rms_um, 0.8 * drift.at("rkse").rms_um);
+}
+
 TEST(EstimatorComparisonFairness, EverySeedHasItsOwnEncoderAlignment) {
   const ComparisonConfig c = default_comparison_config();
   const sim::Scenario a = comparison_scenario(c, "table3_r50", 1), b = comparison_scenario(c, "table3_r50", 2);
