@@ -9,6 +9,21 @@
 
 namespace rkse::sim {
 
+namespace detail {
+// One loop, three builds chosen at load time (GCC's function multi-versioning; x86-64 only).
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+__attribute__((target_clones("avx512f", "avx2", "default")))
+#endif
+void error_bank_add(double* __restrict ss, double* __restrict comp, double* __restrict mx, const double* __restrict e,
+                    std::size_t n) noexcept {
+  for (std::size_t i = 0; i < n; ++i) {
+    kahan_add_square(ss[i], comp[i], e[i]);
+    const double a = std::fabs(e[i]);
+    mx[i] = a > mx[i] ? a : mx[i];
+  }
+}
+}  // namespace detail
+
 void ErrorAccumulator::add(double t_s, double e) noexcept {
   if (!w_.contains(t_s)) return;
   ++n_;

@@ -40,6 +40,11 @@ inline void kahan_add_square(double& sum_sq, double& comp, double e) noexcept {
   comp = (t - sum_sq) - y;
   sum_sq = t;
 }
+/// ErrorBank's lane loop: for each i < n, the Kahan step of e[i]^2 into (ss[i], comp[i]) and
+/// mx[i] = max(mx[i], |e[i]|). Compiled for the widest vector unit the CPU has (AVX-512, AVX2 or
+/// the baseline; output.cpp): each lane's arithmetic is the same IEEE operations in the same order
+/// at any width (no FMA contraction, no sum across lanes), so the results are bit for bit equal.
+void error_bank_add(double* ss, double* comp, double* mx, const double* e, std::size_t n) noexcept;
 }  // namespace detail
 
 /// Streaming form of the metric: add (t, e) in any order, read stats() at any time.
@@ -67,15 +72,7 @@ class ErrorBank {
   void add(double t_s, const double* e) noexcept {
     if (!w_.contains(t_s)) return;
     ++n_;
-    double* ss = ss_.data();
-    double* comp = comp_.data();
-    double* mx = max_.data();
-    const std::size_t n = ss_.size();
-    for (std::size_t i = 0; i < n; ++i) {
-      detail::kahan_add_square(ss[i], comp[i], e[i]);
-      const double a = std::fabs(e[i]);
-      mx[i] = a > mx[i] ? a : mx[i];
-    }
+    detail::error_bank_add(ss_.data(), comp_.data(), max_.data(), e, ss_.size());
   }
   ErrorStats stats(std::size_t i) const noexcept {
     ErrorStats s;
