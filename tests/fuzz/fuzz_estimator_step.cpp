@@ -19,35 +19,30 @@
 #include "rkse/sensor_guard.hpp"
 
 namespace {
-template <class E>
-void feed(E e, const std::uint8_t* data, std::size_t size) {
+// Each 24 bytes: a count, a_m and a double that is h (Edge: the edge age, with h from it).
+template <bool Edge, class E>
+void feed_as(E e, const std::uint8_t* data, std::size_t size) {
   e.init(0, 0.0);
   for (std::size_t i = 0; i + 24 <= size; i += 24) {
     rkse::Count c;
-    double a, h;
+    double a, x;
     std::memcpy(&c, data + i, 8);
     std::memcpy(&a, data + i + 8, 8);
-    std::memcpy(&h, data + i + 16, 8);
-    if (data[i] & 1) e.step(c, a, h);
-    else e.step(c, a);
+    std::memcpy(&x, data + i + 16, 8);
+    if constexpr (Edge) {  // the steps with an edge age (rkse_edge, rkse_ct_edge)
+      if (data[i] & 1) e.step_edge(c, a, x, 2 * std::fabs(x) + 1e-6);
+      else e.step_edge(c, a, x);
+    } else {
+      if (data[i] & 1) e.step(c, a, x);
+      else e.step(c, a);
+    }
     if (!std::isfinite(e.y_um()) || !std::isfinite(static_cast<double>(e.v_mps()))) __builtin_trap();
   }
 }
-// The steps with an edge age (rkse_edge, rkse_ct_edge): the age from the same bytes as h.
 template <class E>
-void feed_edge(E e, const std::uint8_t* data, std::size_t size) {
-  e.init(0, 0.0);
-  for (std::size_t i = 0; i + 24 <= size; i += 24) {
-    rkse::Count c;
-    double a, age;
-    std::memcpy(&c, data + i, 8);
-    std::memcpy(&a, data + i + 8, 8);
-    std::memcpy(&age, data + i + 16, 8);
-    if (data[i] & 1) e.step_edge(c, a, age, 2 * std::fabs(age) + 1e-6);
-    else e.step_edge(c, a, age);
-    if (!std::isfinite(e.y_um()) || !std::isfinite(static_cast<double>(e.v_mps()))) __builtin_trap();
-  }
-}
+void feed(E e, const std::uint8_t* data, std::size_t size) { feed_as<false>(e, data, size); }
+template <class E>
+void feed_edge(E e, const std::uint8_t* data, std::size_t size) { feed_as<true>(e, data, size); }
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
