@@ -14,6 +14,7 @@
 #include <type_traits>
 
 #include "rkse/detail/count_delta.hpp"
+#include "rkse/detail/period.hpp"
 #include "rkse/quantizer.hpp"
 #include "rkse/status.hpp"
 
@@ -62,7 +63,7 @@ class DiffEstimator {
   /// Arbitrary period h: alpha = exp(-w_c h) recomputed.
   Status step(Count count, S a_m, S h_s) noexcept {
     if (!(std::isfinite(h_s) && h_s > 0)) return Status::step_rejected;
-    if (std::fabs(h_s - c_.step_s) <= S(1e-6) * c_.step_s) return step(count, a_m);
+    if (detail::is_nominal_period(h_s, c_.step_s)) return step(count, a_m);
     const S alpha = std::exp(-c_.cutoff_rad_s * h_s);
     return advance(count, a_m, alpha, (1 - alpha) * c_.delta_um / (c_.ky * h_s), Status::rediscretized);
   }

@@ -158,7 +158,7 @@ constexpr CellReset<S> saturation_reset(S y, S half) noexcept {
 /// relative 1e-6 allowance for the rounding of the clock's sum of periods.
 template <class S>
 constexpr S saturation_due_s(S reset_interval_s) noexcept {
-  return reset_interval_s * S(1 - 1e-6);
+  return reset_interval_s * S(1 - kPeriodRelTol);
 }
 
 /// The saturation reset's clock: advances `since_s` by the period h and returns whether the reset

@@ -18,6 +18,7 @@
 #include <type_traits>
 
 #include "rkse/detail/count_delta.hpp"
+#include "rkse/detail/period.hpp"
 #include "rkse/quantizer.hpp"
 #include "rkse/status.hpp"
 
@@ -75,7 +76,7 @@ class PllEstimator {
   /// finite h (the sub-steps are applied by repeated squaring of the loop's 2x2 matrix).
   Status step(Count count, S a_m, S h_s) noexcept {
     if (!(std::isfinite(h_s) && h_s > 0)) return Status::step_rejected;
-    if (std::fabs(h_s - c_.step_s) <= S(1e-6) * c_.step_s) return step(count, a_m);
+    if (detail::is_nominal_period(h_s, c_.step_s)) return step(count, a_m);
     if (!valid_) return Status::invalid_config;
     if (c_.kp_per_s * h_s < 1)
       return advance(count, a_m, h_s * c_.ky, c_.kp_per_s * h_s, c_.ki_per_s2 * h_s / c_.ky, Status::rediscretized);

@@ -150,7 +150,7 @@ class Servo {
   const ServoCoeffs<S>& coeffs() const noexcept { return c_; }
 
  private:
-  static bool same_period(S a, S b) noexcept { return std::fabs(a - b) <= S(1e-6) * b; }
+  static bool same_period(S a, S b) noexcept { return detail::is_nominal_period(a, b); }
 
   Status accumulate(S a) noexcept {
     if (!std::isfinite(a)) return c_.dob == DobKind::acceleration || c_.estimator_input == EstimatorInput::acceleration

@@ -6,9 +6,12 @@
 
 namespace rkse::detail {
 
+/// The one relative tolerance for sample times: the rounding of a clock's sum of periods.
+inline constexpr double kPeriodRelTol = 1e-6;
+
 template <class S>
 inline bool is_nominal_period(S h_s, S nominal_s) noexcept {
-  return std::fabs(h_s - nominal_s) <= S(1e-6) * nominal_s;
+  return std::fabs(h_s - nominal_s) <= S(kPeriodRelTol) * nominal_s;
 }
 
 /// The age tau = t_k - t_edge of this period's encoder edge, if edge_age_s is one: within
@@ -17,7 +20,7 @@ inline bool is_nominal_period(S h_s, S nominal_s) noexcept {
 /// edge of this count change (or it is not readable yet) and holds an older one.
 template <class S>
 inline bool edge_in_period(S edge_age_s, S h_s, S& tau) noexcept {
-  if (!(edge_age_s >= 0 && edge_age_s <= h_s * S(1 + 1e-6))) return false;  // false for NaN
+  if (!(edge_age_s >= 0 && edge_age_s <= h_s * S(1 + kPeriodRelTol))) return false;  // false for NaN
   tau = edge_age_s < h_s ? edge_age_s : h_s;
   return true;
 }
