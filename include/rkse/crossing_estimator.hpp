@@ -112,14 +112,18 @@ constexpr bool psd3(const S (&p)[3]) noexcept {
   return p[0] >= 0 && p[2] >= 0 && p[1] * p[1] <= p[0] * p[2] * S(1 + 1e-6);
 }
 
+/// Whether h is one of the CrossingInput values (the core's check and the design's).
+constexpr bool known_input_hold(CrossingInput h) noexcept {
+  return h == CrossingInput::zoh || h == CrossingInput::foh || h == CrossingInput::newest;
+}
+
 /// The coefficients CrossingEstimator::configure accepts: all finite, h, Delta, k_y, r_min and
 /// the caps > 0, q_w >= 0, Q and P0 positive semidefinite, a known input hold.
 template <class S>
 inline bool crossing_coeffs_valid(const CrossingCoeffs<S>& c) noexcept {
   bool ok = true;
   for_each_crossing_coeff(c, [&ok](const char*, S x) { ok = ok && std::isfinite(x); }, [](const char*, unsigned) {});
-  ok = ok && (c.input_hold == CrossingInput::zoh || c.input_hold == CrossingInput::foh ||
-               c.input_hold == CrossingInput::newest);
+  ok = ok && known_input_hold(c.input_hold);
   ok = ok && c.ky > 0 && c.delta_um > 0 && c.step_s > 0 && c.q_w >= 0 && c.r_min_um2 > 0 && c.p_yy_max > 0 &&
        c.p_ww_max > 0 && (c.noise_held == 0 || c.noise_held == 1);
   return ok && c.edge_std_s >= 0 && psd3(c.q) && psd3(c.p0);

@@ -14,8 +14,7 @@ CrossingDesign design_crossing(const CrossingSpec& spec) {
   if (!std::isfinite(spec.initial_y_std_um)) throw DesignError("initial_y_std_um", "must be finite");
   if (!std::isfinite(spec.boundary_std_um)) throw DesignError("boundary_std_um", "must be finite");
   if (spec.boundary_std_um == 0) throw DesignError("boundary_std_um", "must be > 0 (or < 0 for the default)");
-  if (spec.input_hold != CrossingInput::zoh && spec.input_hold != CrossingInput::foh &&
-      spec.input_hold != CrossingInput::newest)
+  if (!rkse::detail::known_input_hold(spec.input_hold))
     throw DesignError("input_hold", "must be zoh, foh or newest");
 
   // The process noise of the kinematic Kalman filter's model (design_kalman: Van Loan for white

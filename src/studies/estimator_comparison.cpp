@@ -30,6 +30,7 @@
 #include "rkse/pll_estimator.hpp"
 #include "rkse/sim/simulator.hpp"
 #include "rkse/studies/estimation_study.hpp"
+#include "rkse/studies/fault_study.hpp"
 #include "rkse/studies/progress.hpp"
 #include "rkse/studies/report_kit.hpp"
 
@@ -90,21 +91,17 @@ bool uses_edge_times(const std::string& name) {
 }
 
 // The offline rows of the Bayesian reference (registry Family::bayes).
-bool is_bayes(const std::string& name) {
+bool in_family(const std::string& name, estimators::Family f) {
   const estimators::Kind* k = estimators::find(name);
-  return k != nullptr && k->family == estimators::Family::bayes;
+  return k != nullptr && k->family == f;
 }
+bool is_bayes(const std::string& name) { return in_family(name, estimators::Family::bayes); }
 
 // Estimators tuned by f_n (registry Family::kinematic and bias).
 bool is_kinematic(const std::string& name) {
-  const estimators::Kind* k = estimators::find(name);
-  return k != nullptr && (k->family == estimators::Family::kinematic || k->family == estimators::Family::bias);
+  return in_family(name, estimators::Family::kinematic) || in_family(name, estimators::Family::bias);
 }
-
-bool is_crossing(const std::string& name) {
-  const estimators::Kind* k = estimators::find(name);
-  return k != nullptr && k->family == estimators::Family::crossing;
-}
+bool is_crossing(const std::string& name) { return in_family(name, estimators::Family::crossing); }
 
 // "<base>@<k>k" -> (base, rate in Hz); no suffix: rate 0 (the paper's reading, 1 us).
 std::pair<std::string, double> split_rate(const std::string& name) {
@@ -121,10 +118,10 @@ bool real_rate_only(const std::string& base) {
   return base == "move20mm" || base == "vib150hz_res1um" || base == "stroke2mm_40hz";
 }
 
-// "<base>_drift": the base scenario with an accelerometer bias drifting at kDriftRateMps2PerS from
-// the window's start on (fault accel_bias_drift), scored over [0.1, 0.5) s.
+// "<base>_drift": the base scenario with an accelerometer bias drifting at the fault study's rate
+// (FaultStudyConfig::drift_rate_mps2_per_s) from the window's start on (fault accel_bias_drift),
+// scored over [0.1, 0.5) s.
 constexpr const char* kDriftSuffix = "_drift";
-constexpr double kDriftRateMps2PerS = 2.5;  // the fault study's rate: 1 m/s^2 by the window's end
 bool is_drift(const std::string& base) {
   const std::string suf(kDriftSuffix);
   return base.size() > suf.size() && base.compare(base.size() - suf.size(), suf.size(), suf) == 0;
@@ -643,7 +640,7 @@ sim::Scenario comparison_scenario(const ComparisonConfig& cfg, const std::string
     sim::FaultParams f;
     f.kind = sim::FaultKind::accel_bias_drift;
     f.start_s = w.begin_s;
-    f.drift_mps2_per_s = kDriftRateMps2PerS;
+    f.drift_mps2_per_s = FaultStudyConfig{}.drift_rate_mps2_per_s;
     s.faults.push_back(f);
   }
   if (rate_hz > 0) {
