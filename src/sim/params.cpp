@@ -123,6 +123,7 @@ void validate(const Scenario& s) {
   finite("accelerometer.scale_factor_error", a.scale_factor_error);
   if (!(a.scale_factor_error > -1)) fail("accelerometer.scale_factor_error", a.scale_factor_error, "must be > -1");
   non_negative("accelerometer.adc_resolution_mps2", a.adc_resolution_mps2);
+  non_negative("accelerometer.bias_walk_mps2_per_sqrt_s", a.bias_walk_mps2_per_sqrt_s);
 
   const auto& r = s.reference;
   finite("reference.offset_um", r.offset_um);

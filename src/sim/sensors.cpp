@@ -33,11 +33,15 @@ Accelerometer::Accelerometer(const AccelerometerParams& p, double step_s, std::u
              make_normal(seed, Stream::accel_white)),
       colored_(GaussMarkov::std_from_psd(p.colored_psd_mps2sq_per_hz, p.colored_corner_hz), p.colored_corner_hz,
                step_s, make_normal(seed, Stream::accel_colored)),
+      // The walk's stream is only jumped to when it is used (the jumps cost 1280 draws).
+      walk_(p.bias_walk_mps2_per_sqrt_s > 0 ? make_normal(seed, Stream::accel_bias_walk) : NormalGenerator(seed)),
       colored_on_(p.colored_psd_mps2sq_per_hz > 0),
       through_(p.noise_through_filter && p.filter_order > 0),
+      walk_on_(p.bias_walk_mps2_per_sqrt_s > 0),
       gain_(1 + p.scale_factor_error),
       bias_(p.bias_mps2),
       range_(p.range_mps2),
-      adc_(p.adc_resolution_mps2) {}
+      adc_(p.adc_resolution_mps2),
+      walk_step_(p.bias_walk_mps2_per_sqrt_s * std::sqrt(step_s)) {}
 
 }  // namespace rkse::sim

@@ -1,6 +1,6 @@
 // Accelerometer: measured noise PSD (Welch) against the configured density, the sensor filter
-// against its transfer function, the output chain (sign convention, scale, bias, range, ADC), and
-// the encoder against quantize_count.
+// against its transfer function, the output chain (sign convention, scale, bias, range, ADC), the
+// bias random walk against its variance, and the encoder against quantize_count.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -249,6 +249,42 @@ TEST(Accelerometer, SignScaleBiasRangeAndAdc) {
   EXPECT_NEAR(c.output(), 0.12, 1e-15);
   c.step(-0.126);
   EXPECT_NEAR(c.output(), -0.13, 1e-15);
+}
+
+// Bias random walk: the increments over tau are N(0, K^2 tau), independent. One run of 2^22 steps;
+// for tau = 10 us, 100 us, 1 ms the sample variance of the disjoint increments is within 4 of its
+// standard errors (sqrt(2/n) relative) of K^2 tau, their mean within 4 standard errors of 0, and
+// adjacent increments uncorrelated (|r| < 4 / sqrt(n)). Variance linear in tau over two decades
+// is the walk's sqrt(t) growth.
+TEST(BiasWalk, IncrementsHaveVarianceKSquaredTau) {
+  AccelerometerParams p = quiet();
+  p.bias_mps2 = 0.3;
+  p.bias_walk_mps2_per_sqrt_s = 0.02;
+  const double K = 0.02;
+  Accelerometer acc(p, kH, 11);
+  const std::size_t n = std::size_t{1} << 22;
+  std::vector<double> b(n + 1);
+  b[0] = acc.output();
+  EXPECT_EQ(b[0], 0.3);  // the walk starts at bias_mps2
+  for (std::size_t i = 1; i <= n; ++i) {
+    acc.step(0.0);
+    b[i] = acc.output();
+  }
+  for (std::size_t lag : {10u, 100u, 1000u}) {
+    const std::size_t m = n / lag;
+    double sum = 0, sum2 = 0, cross = 0, prev = 0;
+    for (std::size_t j = 0; j < m; ++j) {
+      const double d = b[(j + 1) * lag] - b[j * lag];
+      sum += d;
+      sum2 += d * d;
+      if (j > 0) cross += d * prev;
+      prev = d;
+    }
+    const double var = K * K * static_cast<double>(lag) * kH, dm = static_cast<double>(m);
+    EXPECT_NEAR(sum2 / dm / var, 1.0, 4 * std::sqrt(2 / dm)) << "lag " << lag;
+    EXPECT_NEAR(sum / dm, 0.0, 4 * std::sqrt(var / dm)) << "lag " << lag;
+    EXPECT_NEAR(cross / (dm - 1) / var, 0.0, 4 / std::sqrt(dm)) << "lag " << lag;
+  }
 }
 
 TEST(Encoder, CountsAreEquationThree) {

@@ -128,3 +128,13 @@ TEST(Scenario, ControlCharactersAreRejectedBeforeParsing) {
   // Also found by the fuzzer: a header that starts with '+' (toml++ asserts only without NDEBUG).
   EXPECT_EQ(error_of("[+encoder]\nresolution_um = 10\n").rfind("x.toml:1: TOML parse error:", 0), 0u);
 }
+
+TEST(Scenario, BiasWalkKey) {
+  const Scenario s = load_scenario_string("[accelerometer]\nbias_walk_mps2_per_sqrt_s = 1e-3\n", "x.toml");
+  EXPECT_EQ(s.accelerometer.bias_walk_mps2_per_sqrt_s, 1e-3);
+  const std::string text = scenario_to_toml(s);
+  EXPECT_NE(text.find("bias_walk_mps2_per_sqrt_s = 0.001\n"), std::string::npos);
+  EXPECT_EQ(scenario_to_toml(load_scenario_string(text, "back")), text);
+  EXPECT_EQ(error_of("[accelerometer]\n\nbias_walk_mps2_per_sqrt_s = -1\n"),
+            "x.toml:3: key 'accelerometer.bias_walk_mps2_per_sqrt_s' = -1: must be >= 0");
+}

@@ -153,3 +153,17 @@ TEST(Trace, EveryModelOptionBitForBit) {
 }
 
 TEST(Trace, PlantAndSensorsAtEveryStepBitForBit) { check("full rate", full_rate_hash(400000), 0x377572f5f95797c7ull); }
+
+// The keys of the sensors' imperfections (compliance, output data rate, latency, permanent jitter,
+// bias walk) at their defaults are off: written out explicitly by scenario_to_toml and read back,
+// the scenario files and the every-option run are the recorded traces above, bit for bit.
+TEST(Trace, ImperfectionKeysAtTheirDefaultsChangeNothing) {
+  const auto again = [](const Scenario& s) {
+    const std::string text = scenario_to_toml(s);
+    for (const char* key : {"bias_walk_mps2_per_sqrt_s = 0.0\n"})
+      EXPECT_NE(text.find(key), std::string::npos) << key;
+    return load_scenario_string(text, "written.toml");
+  };
+  check("paper.toml written", run_hash(again(load_scenario_file(scenario_path("paper.toml")))), 0x58e9a3347b7f493bull);
+  check("every option written", run_hash(again(every_option())), 0x1852a252de73ec59ull);
+}

@@ -121,6 +121,9 @@ struct AccelerometerParams {
   double bias_mps2 = 0.0;
   double scale_factor_error = 0.0;      // output = (1 + error) * filtered a
   double adc_resolution_mps2 = 0.0;     // quantisation step of a_m; 0 = off
+  // Bias instability as a random walk b(t) = bias_mps2 + K W(t) (W a Wiener process), as
+  // datasheets give the "acceleration random walk" K: Var b(t) = K^2 t. 0 = off.
+  double bias_walk_mps2_per_sqrt_s = 0.0;
 
   /// Variance of one noise draw, (m/s^2)^2, whatever the form.
   double white_variance_mps2sq() const noexcept {

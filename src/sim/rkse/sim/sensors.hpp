@@ -2,7 +2,8 @@
 //  - Encoder: eq. (3) through rkse::quantize_count (the project's one quantizer).
 //  - Accelerometer (Section II.B): a_m = sat((1 + s) H(a) + b - n_a) with ADC quantisation;
 //    H = sensor bandwidth (off, 1st order, 2nd-order Butterworth) discretised exactly (ZOH) at
-//    h_sim, n_a = held white samples + optional coloured (first-order Gauss-Markov) component.
+//    h_sim, n_a = held white samples + optional coloured (first-order Gauss-Markov) component;
+//    the bias b may wander as a random walk (bias instability).
 #pragma once
 #include <cmath>
 #include <cstdint>
@@ -136,6 +137,7 @@ class Accelerometer {
     n_white_ = white_.step();
     if (colored_on_) n_colored_ = colored_.step();
     filter_.step(through_ ? a_mps2 - (n_white_ + n_colored_) : a_mps2);
+    if (walk_on_) bias_ += walk_step_ * walk_.next();  // N(0, K^2 h) a step: Var b(t) = K^2 t exactly
   }
   /// Measured acceleration now: a_m = a - n_a through scale, bias, range and ADC.
   double output() const noexcept {
@@ -153,6 +155,8 @@ class Accelerometer {
   /// noise_through_filter is set).
   double noise_mps2() const noexcept { return n_white_ + n_colored_; }
   double filtered_mps2() const noexcept { return filter_.output(); }
+  /// Bias now (bias_mps2 plus the random walk so far).
+  double bias_mps2() const noexcept { return bias_; }
 
  private:
   double unclipped() const noexcept {
@@ -162,8 +166,10 @@ class Accelerometer {
   SensorFilter filter_;
   HeldWhiteNoise white_;
   GaussMarkov colored_;
-  bool colored_on_, through_;
+  NormalGenerator walk_;
+  bool colored_on_, through_, walk_on_;
   double gain_, bias_, range_, adc_;  // gain_ = 1 + scale_factor_error
+  double walk_step_;                  // K sqrt(h_sim)
   double n_white_ = 0, n_colored_ = 0;
 };
 
