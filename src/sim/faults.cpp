@@ -10,7 +10,13 @@ FaultInjector::FaultInjector(const Scenario& s)
       T_(s.loop.estimator_period_s),
       eps_(0.25 * s.loop.step_s),
       n_est_(steps_per(s.loop.estimator_period_s, s.loop.step_s, "loop.estimator_period_s")),
-      rng_(s.seed, static_cast<std::uint32_t>(Stream::fault_timing)) {
+      rng_(s.seed, static_cast<std::uint32_t>(Stream::fault_timing)),
+      jitter_on_(s.loop.estimator_jitter_s > 0),
+      jitter_dist_(s.loop.estimator_jitter_distribution),
+      jitter_steps_(std::llround(s.loop.estimator_jitter_s / s.loop.step_s)),
+      jitter_sigma_steps_(s.loop.estimator_jitter_s / s.loop.step_s),
+      // Jumped to its stream only when used (the jumps cost 1024 draws).
+      jitter_gen_(jitter_on_ ? make_normal(s.seed, Stream::estimator_jitter) : NormalGenerator(s.seed)) {
   const double inf = std::numeric_limits<double>::infinity();
   for (const FaultParams& p : s.faults) {
     Active a;
@@ -65,10 +71,25 @@ std::uint32_t FaultInjector::apply_sensors(double t, Count& count, double& a_m) 
   return bits;
 }
 
+std::int64_t uniform_offset(Xoshiro256ss& rng, std::int64_t j) noexcept {
+  const auto span = static_cast<std::uint64_t>(2 * j + 1);
+  const auto k = static_cast<std::int64_t>(static_cast<std::uint64_t>(rng.uniform() * static_cast<double>(span)));
+  return (k > 2 * j ? 2 * j : k) - j;
+}
+
+std::int64_t FaultInjector::clock_jitter() noexcept {
+  if (jitter_dist_ == JitterDistribution::uniform) return uniform_offset(jitter_gen_.engine(), jitter_steps_);
+  double z = jitter_gen_.next();
+  while (z > 4 || z < -4) z = jitter_gen_.next();  // truncated at +-4 sigma: validate() keeps 8 sigma below T
+  return std::llround(z * jitter_sigma_steps_);
+}
+
 std::int64_t FaultInjector::estimator_tick(std::int64_t m, std::uint32_t& bits) noexcept {
   const std::int64_t nominal = m * n_est_;
   const double t = static_cast<double>(nominal) * h_;
-  std::int64_t offset = 0;
+  // The clock's jitter first and for every sample (also a dropped one), so that a fault never
+  // changes which draw a sample gets; sample 0 starts the clock at t = 0.
+  std::int64_t offset = jitter_on_ && m > 0 ? clock_jitter() : 0;
   for (Active& f : faults_) {
     if (!in_window(f, t)) continue;
     switch (f.p.kind) {
@@ -77,15 +98,10 @@ std::int64_t FaultInjector::estimator_tick(std::int64_t m, std::uint32_t& bits) 
         bits |= fault_bit(f.p.kind);
         break;
       case FaultKind::missing_samples: bits |= fault_bit(f.p.kind); return -1;
-      case FaultKind::jitter: {
-        const std::int64_t j = static_cast<std::int64_t>(std::llround(f.p.jitter_s / h_));
-        // A uniform whole number in [-j, j]: the top 53 bits scaled, exact for any j < 2^52.
-        const auto span = static_cast<std::uint64_t>(2 * j + 1);
-        const auto k = static_cast<std::int64_t>(static_cast<std::uint64_t>(rng_.uniform() * static_cast<double>(span)));
-        offset += (k > 2 * j ? 2 * j : k) - j;
+      case FaultKind::jitter:
+        offset += uniform_offset(rng_, static_cast<std::int64_t>(std::llround(f.p.jitter_s / h_)));
         bits |= fault_bit(f.p.kind);
         break;
-      }
       default: break;
     }
   }

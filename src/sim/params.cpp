@@ -25,6 +25,14 @@ void non_negative(const std::string& n, double x) {
   if (!(x >= 0)) fail(n, x, "must be >= 0");
 }
 
+// A uniform jitter of +-jitter_s (the fault's or the clock's): whole steps, and shorter than T / 2
+// so that the jittered samples keep their order.
+void uniform_jitter(const std::string& n, double jitter_s, const LoopParams& l) {
+  const std::int64_t j = steps_per(jitter_s, l.step_s, n);
+  if (2 * j >= steps_per(l.estimator_period_s, l.step_s, "loop.estimator_period_s"))
+    fail(n, jitter_s, "must be shorter than half of loop.estimator_period_s = " + io::format_double(l.estimator_period_s));
+}
+
 }  // namespace
 
 const char* fault_name(FaultKind k) noexcept {
@@ -105,6 +113,17 @@ void validate(const Scenario& s) {
   positive("loop.duration_s", l.duration_s);
   if (l.duration_s / l.step_s > 1e13) fail("loop.duration_s", l.duration_s, "too many steps");
   non_negative("loop.dac_resolution_v", l.dac_resolution_v);
+  non_negative("loop.estimator_jitter_s", l.estimator_jitter_s);
+  if (l.estimator_jitter_s > 0) {
+    if (l.estimator_jitter_distribution == JitterDistribution::uniform) {
+      uniform_jitter("loop.estimator_jitter_s", l.estimator_jitter_s, l);
+    } else if (2 * std::round(4 * l.estimator_jitter_s / l.step_s) >=
+               static_cast<double>(steps_per(l.estimator_period_s, l.step_s, "loop.estimator_period_s"))) {
+      fail("loop.estimator_jitter_s", l.estimator_jitter_s,
+           "4 standard deviations must be shorter than half of loop.estimator_period_s = " +
+               io::format_double(l.estimator_period_s) + " (the normal is truncated there)");
+    }
+  }
 
   const auto& a = s.accelerometer;
   non_negative("accelerometer.noise_variance_mps2sq", a.noise_variance_mps2sq);
@@ -177,12 +196,7 @@ void validate(const Scenario& s) {
           fail(n + "delay_s", ft.delay_s, "must be shorter than loop.estimator_period_s = " + io::format_double(l.estimator_period_s));
         break;
       }
-      case FaultKind::jitter: {
-        const std::int64_t j = steps_per(ft.jitter_s, l.step_s, n + "jitter_s");
-        if (2 * j >= steps_per(l.estimator_period_s, l.step_s, "loop.estimator_period_s"))
-          fail(n + "jitter_s", ft.jitter_s, "must be shorter than half of loop.estimator_period_s = " + io::format_double(l.estimator_period_s));
-        break;
-      }
+      case FaultKind::jitter: uniform_jitter(n + "jitter_s", ft.jitter_s, l); break;
       case FaultKind::edge_missed:
         if (!s.encoder.edge_capture)
           throw ConfigError(n + "kind", "\"edge_missed\"", "needs encoder.edge_capture = true (there is no capture to miss)");

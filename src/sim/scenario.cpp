@@ -98,6 +98,8 @@ std::vector<Field> fields(Scenario& s) {
   v.push_back(real("loop", "controller_period_s", &l.controller_period_s, C::positive));
   v.push_back(real("loop", "duration_s", &l.duration_s, C::positive));
   v.push_back(real("loop", "dac_resolution_v", &l.dac_resolution_v, C::non_negative));
+  v.push_back(real("loop", "estimator_jitter_s", &l.estimator_jitter_s, C::non_negative));
+  v.push_back(choice("loop", "estimator_jitter_distribution", &l.estimator_jitter_distribution, {"uniform", "gaussian"}));
   auto& r = s.reference;
   v.push_back(choice("reference", "kind", &r.kind, {"none", "sinusoid", "step", "point_to_point"}));
   v.push_back(real("reference", "offset_um", &r.offset_um, C::finite));

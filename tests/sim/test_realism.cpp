@@ -53,3 +53,155 @@ TEST(BiasWalk, InTheLoopItIsTheWalkOfItsOwnStream) {
   EXPECT_GT(largest, 0.01);  // it wandered (std at 20 ms: 0.5 sqrt(0.02) = 0.07 m/s^2)
 }
 
+
+namespace {
+
+constexpr std::int64_t kN = 50;  // T / h_sim
+
+Scenario jittered(JitterDistribution d, double jitter_s, double duration_s) {
+  Scenario s;
+  s.seed = 21;
+  s.loop.duration_s = duration_s;
+  s.loop.estimator_jitter_s = jitter_s;
+  s.loop.estimator_jitter_distribution = d;
+  return s;
+}
+
+// Offsets of the samples from their nominal steps m T; checks h_s against the steps.
+std::vector<std::int64_t> offsets(const std::vector<Sample>& v) {
+  std::vector<std::int64_t> off;
+  for (std::size_t m = 0; m < v.size(); ++m) {
+    off.push_back(v[m].step - static_cast<std::int64_t>(m) * kN);
+    if (m > 0) {
+      EXPECT_EQ(v[m].h_s, static_cast<double>(v[m].step - v[m - 1].step) * kH) << m;
+    }
+    EXPECT_EQ(v[m].faults, 0u);  // a property of the clock, not a fault
+  }
+  return off;
+}
+
+// Pearson's chi-square of integer draws against probabilities p[k - lo], bins with an expected
+// count below 5 pooled with their neighbour towards the centre; returns {chi2, degrees of freedom}.
+std::pair<double, int> chi_square(const std::vector<std::int64_t>& x, std::int64_t lo, const std::vector<double>& p) {
+  std::vector<double> seen(p.size(), 0.0);
+  for (std::int64_t k : x) seen.at(static_cast<std::size_t>(k - lo)) += 1;
+  const double n = static_cast<double>(x.size());
+  double chi2 = 0, e = 0, o = 0;
+  int bins = 0;
+  const std::size_t mid = p.size() / 2;
+  auto close = [&]() {
+    chi2 += (o - e) * (o - e) / e;
+    ++bins;
+    e = o = 0;
+  };
+  for (std::size_t i = 0; i <= mid; ++i) {  // lower half, pooling from the tail inwards
+    e += n * p[i];
+    o += seen[i];
+    if (e >= 5 || i == mid) close();
+  }
+  for (std::size_t i = p.size(); i-- > mid + 1;) {  // upper half, likewise
+    e += n * p[i];
+    o += seen[i];
+    if (e >= 5 || i == mid + 1) close();
+  }
+  return {chi2, bins - 1};
+}
+
+// The 0.999 quantile of chi-square with `dof` degrees of freedom (Wilson-Hilferty, within 0.5 %
+// for dof >= 10).
+double chi_square_999(int dof) {
+  const double k = dof, z = 3.0902;  // the standard normal's 0.999 quantile
+  return k * std::pow(1 - 2 / (9 * k) + z * std::sqrt(2 / (9 * k)), 3);
+}
+
+}  // namespace
+
+// Uniform clock jitter of +-10 us: sample m >= 1 at m T + j_m with j_m = floor(21 u) - 10, u the
+// uniform draws of stream estimator_jitter = 4 (the formula of docs/simulator.md, written here
+// again); the 3999 offsets are uniform on [-10, 10] (chi-square, 20 degrees of freedom, below its
+// 0.999 quantile), with mean 0 and variance j (j + 1) / 3 = 36.67 steps^2 within 4 standard errors.
+TEST(EstimatorJitter, UniformIsTheStreamsDrawsAndUniform) {
+  const auto v = run(jittered(JitterDistribution::uniform, 10e-6, 0.2));
+  ASSERT_EQ(v.size(), 4000u);
+  const auto off = offsets(v);
+  Xoshiro256ss u(21, static_cast<std::uint32_t>(Stream::estimator_jitter));
+  EXPECT_EQ(off[0], 0);  // the clock starts at t = 0
+  for (std::size_t m = 1; m < off.size(); ++m)
+    ASSERT_EQ(off[m], static_cast<std::int64_t>(std::floor(u.uniform() * 21)) - 10) << m;
+  const std::vector<std::int64_t> x(off.begin() + 1, off.end());
+  const auto [chi2, dof] = chi_square(x, -10, std::vector<double>(21, 1.0 / 21));
+  EXPECT_EQ(dof, 20);
+  EXPECT_NEAR(chi_square_999(20), 45.31, 0.2);  // the tables' value
+  EXPECT_LT(chi2, chi_square_999(dof));
+  double sum = 0, sum2 = 0;
+  for (std::int64_t k : x) sum += static_cast<double>(k), sum2 += static_cast<double>(k * k);
+  const double n = static_cast<double>(x.size()), var = 10.0 * 11 / 3;
+  const double mu4 = [] {  // fourth moment of the discrete uniform on [-10, 10]
+    double s = 0;
+    for (int k = -10; k <= 10; ++k) s += std::pow(k, 4) / 21;
+    return s;
+  }();
+  EXPECT_NEAR(sum / n, 0.0, 4 * std::sqrt(var / n));
+  EXPECT_NEAR(sum2 / n, var, 4 * std::sqrt((mu4 - var * var) / n));
+}
+
+// Gaussian clock jitter, sigma = 4 us: j_m = round(sigma z / h), z the normals of stream 4 drawn
+// again while |z| > 4. The 9999 offsets follow the normal truncated at 4 sigma and rounded to the
+// step (probabilities from erfc; chi-square below its 0.999 quantile), variance within 4 standard
+// errors of the distribution's.
+TEST(EstimatorJitter, GaussianIsTheTruncatedRoundedNormal) {
+  const auto v = run(jittered(JitterDistribution::gaussian, 4e-6, 0.5));
+  ASSERT_EQ(v.size(), 10000u);
+  const auto off = offsets(v);
+  NormalGenerator z = make_normal(21, Stream::estimator_jitter);
+  for (std::size_t m = 1; m < off.size(); ++m) {
+    double d = z.next();
+    while (std::fabs(d) > 4) d = z.next();
+    ASSERT_EQ(off[m], std::llround(4 * d)) << m;
+  }
+  const auto Phi = [](double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); };
+  std::vector<double> p;
+  double var = 0, mu4 = 0;
+  for (int k = -16; k <= 16; ++k) {
+    const double lo = std::fmax((k - 0.5) / 4, -4.0), hi = std::fmin((k + 0.5) / 4, 4.0);
+    p.push_back((Phi(hi) - Phi(lo)) / (Phi(4) - Phi(-4)));
+    var += k * k * p.back();
+    mu4 += std::pow(k, 4) * p.back();
+  }
+  const std::vector<std::int64_t> x(off.begin() + 1, off.end());
+  const auto [chi2, dof] = chi_square(x, -16, p);
+  EXPECT_GE(dof, 20);  // (33 values, the tails pooled)
+  EXPECT_LT(chi2, chi_square_999(dof)) << dof;
+  double sum2 = 0;
+  for (std::int64_t k : x) sum2 += static_cast<double>(k * k);
+  const double n = static_cast<double>(x.size());
+  EXPECT_NEAR(var, 16 + 1.0 / 12, 0.05);  // sigma^2 + h^2 / 12, nearly
+  EXPECT_NEAR(sum2 / n, var, 4 * std::sqrt((mu4 - var * var) / n));
+}
+
+// The clock's jitter and a jitter fault add, each from its own stream: with a fault in
+// [50 ms, 100 ms) every sample is at m T + clock_m + fault_m (fault_m from stream fault_timing = 3
+// for the samples whose nominal time is in the window), the clock's draws those of the run without
+// the fault.
+TEST(EstimatorJitter, AddsToTheJitterFaultStreamByStream) {
+  Scenario s = jittered(JitterDistribution::uniform, 10e-6, 0.2);
+  const auto clock_only = offsets(run(s));
+  FaultParams f;
+  f.kind = FaultKind::jitter;
+  f.start_s = 0.05;
+  f.duration_s = 0.05;
+  f.jitter_s = 10e-6;
+  s.faults.push_back(f);
+  const auto v = run(s);
+  ASSERT_EQ(v.size(), clock_only.size());
+  Xoshiro256ss u(21, static_cast<std::uint32_t>(Stream::fault_timing));
+  int in = 0;
+  for (std::size_t m = 0; m < v.size(); ++m) {
+    const bool w = m >= 1000 && m < 2000;
+    in += w;
+    const std::int64_t fault = w ? static_cast<std::int64_t>(std::floor(u.uniform() * 21)) - 10 : 0;
+    ASSERT_EQ(v[m].step, static_cast<std::int64_t>(m) * kN + clock_only[m] + fault) << m;
+    EXPECT_EQ(v[m].faults != 0, w);
+  }
+  EXPECT_EQ(in, 1000);
+}

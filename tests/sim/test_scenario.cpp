@@ -138,3 +138,24 @@ TEST(Scenario, BiasWalkKey) {
   EXPECT_EQ(error_of("[accelerometer]\n\nbias_walk_mps2_per_sqrt_s = -1\n"),
             "x.toml:3: key 'accelerometer.bias_walk_mps2_per_sqrt_s' = -1: must be >= 0");
 }
+
+TEST(Scenario, EstimatorJitterKeys) {
+  const Scenario s = load_scenario_string("[loop]\nestimator_jitter_s = 5e-6\nestimator_jitter_distribution = \"gaussian\"\n", "x.toml");
+  EXPECT_EQ(s.loop.estimator_jitter_s, 5e-6);
+  EXPECT_EQ(s.loop.estimator_jitter_distribution, JitterDistribution::gaussian);
+  const std::string text = scenario_to_toml(s);
+  EXPECT_NE(text.find("estimator_jitter_distribution = \"gaussian\"\n"), std::string::npos);
+  EXPECT_EQ(scenario_to_toml(load_scenario_string(text, "back")), text);
+  EXPECT_EQ(error_of("[loop]\nestimator_jitter_s = 2.5e-5\n"),
+            "x.toml:2: key 'loop.estimator_jitter_s' = 2.5e-05: must be shorter than half of loop.estimator_period_s = 5e-05");
+  EXPECT_EQ(error_of("[loop]\nestimator_jitter_s = 2.5e-7\n"),
+            "x.toml:2: key 'loop.estimator_jitter_s' = 2.5e-07: must be an integer multiple of loop.step_s = 1e-06 (ratio 0.25)");
+  // Gaussian: any standard deviation, but the truncation at 4 sigma must stay within T / 2.
+  EXPECT_EQ(error_of("[loop]\nestimator_jitter_s = 2.5e-7\nestimator_jitter_distribution = \"gaussian\"\n"), "accepted");
+  EXPECT_EQ(error_of("[loop]\nestimator_jitter_distribution = \"gaussian\"\nestimator_jitter_s = 7e-6\n"),
+            "x.toml:3: key 'loop.estimator_jitter_s' = 7e-06: 4 standard deviations must be shorter than half of "
+            "loop.estimator_period_s = 5e-05 (the normal is truncated there)");
+  EXPECT_EQ(error_of("[loop]\nestimator_jitter_distribution = \"cauchy\"\n"),
+            "x.toml:2: key 'loop.estimator_jitter_distribution' = \"cauchy\": must be one of \"uniform\", \"gaussian\"");
+  EXPECT_EQ(error_of("[loop]\nestimator_jitter_s = -1e-6\n"), "x.toml:2: key 'loop.estimator_jitter_s' = -1e-06: must be >= 0");
+}

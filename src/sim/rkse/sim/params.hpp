@@ -141,12 +141,20 @@ struct AccelerometerParams {
   double white_psd_mps2sq_per_hz() const noexcept { return 2 * white_variance_mps2sq() * noise_period_s; }
 };
 
+enum class JitterDistribution : std::uint8_t { uniform, gaussian };
+
 struct LoopParams {
   double step_s = 1e-6;               // h_sim, plant integrator step
   double estimator_period_s = 50e-6;  // T: estimator and reset clock (Section V.C)
   double controller_period_s = 2e-4;  // T_s: controller and DAC update (Section VII)
   double duration_s = 0.2;            // simulated time
   double dac_resolution_v = 0.0;      // DAC quantisation step; 0 = ideal DAC
+  // Permanent timing jitter of the estimator's samples (the firmware's clock, not a fault):
+  // sample m >= 1 is taken at m T + j_m, j_m a whole number of step_s drawn independently.
+  // uniform: j_m uniform in [-jitter, jitter] (a multiple of step_s); gaussian: jitter is the
+  // standard deviation, the normal truncated at +-4 sigma then rounded to step_s. 0 = off.
+  double estimator_jitter_s = 0.0;
+  JitterDistribution estimator_jitter_distribution = JitterDistribution::uniform;
 };
 
 enum class ReferenceKind : std::uint8_t { none, sinusoid, step, point_to_point };

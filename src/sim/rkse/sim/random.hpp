@@ -168,6 +168,7 @@ enum class Stream : std::uint32_t {
   accel_colored = 1,
   disturbance = 2,
   fault_timing = 3,  // [[fault]] kind = "jitter"
+  estimator_jitter = 4,  // loop.estimator_jitter_s
   accel_bias_walk = 5,  // accelerometer.bias_walk_mps2_per_sqrt_s
   user0 = 8,  // first id free for callers (studies)
 };
