@@ -143,6 +143,13 @@ void validate(const Scenario& s) {
   if (!(a.scale_factor_error > -1)) fail("accelerometer.scale_factor_error", a.scale_factor_error, "must be > -1");
   non_negative("accelerometer.adc_resolution_mps2", a.adc_resolution_mps2);
   non_negative("accelerometer.bias_walk_mps2_per_sqrt_s", a.bias_walk_mps2_per_sqrt_s);
+  non_negative("accelerometer.output_rate_hz", a.output_rate_hz);
+  if (a.output_rate_hz * l.step_s > 1)
+    fail("accelerometer.output_rate_hz", a.output_rate_hz,
+         "must be <= 1 / loop.step_s = " + io::format_double(1 / l.step_s) + " (one conversion a plant step at most)");
+  non_negative("accelerometer.latency_s", a.latency_s);
+  if (a.latency_s > 0.1) fail("accelerometer.latency_s", a.latency_s, "must be <= 0.1 s");
+  if (a.latency_s > 0) steps_per(a.latency_s, l.step_s, "accelerometer.latency_s");
 
   const auto& r = s.reference;
   finite("reference.offset_um", r.offset_um);

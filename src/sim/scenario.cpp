@@ -92,6 +92,8 @@ std::vector<Field> fields(Scenario& s) {
   v.push_back(real("accelerometer", "scale_factor_error", &a.scale_factor_error, C::finite));
   v.push_back(real("accelerometer", "adc_resolution_mps2", &a.adc_resolution_mps2, C::non_negative));
   v.push_back(real("accelerometer", "bias_walk_mps2_per_sqrt_s", &a.bias_walk_mps2_per_sqrt_s, C::non_negative));
+  v.push_back(real("accelerometer", "output_rate_hz", &a.output_rate_hz, C::non_negative));
+  v.push_back(real("accelerometer", "latency_s", &a.latency_s, C::non_negative));
   auto& l = s.loop;
   v.push_back(real("loop", "step_s", &l.step_s, C::positive));
   v.push_back(real("loop", "estimator_period_s", &l.estimator_period_s, C::positive));

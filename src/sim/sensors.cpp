@@ -44,4 +44,17 @@ Accelerometer::Accelerometer(const AccelerometerParams& p, double step_s, std::u
       adc_(p.adc_resolution_mps2),
       walk_step_(p.bias_walk_mps2_per_sqrt_s * std::sqrt(step_s)) {}
 
+OutputRegister::OutputRegister(const AccelerometerParams& p, double step_s)
+    : active_(p.output_rate_hz > 0 || p.latency_s > 0),
+      integral_(true),
+      q_(p.output_rate_hz > 0 ? 1 / (p.output_rate_hz * step_s) : 1.0),
+      latency_(std::llround(p.latency_s / step_s)) {
+  const double r = std::round(q_);
+  if (std::fabs(q_ - r) <= 1e-9 * q_) q_ = r;  // 20 kHz at 1 us: 50 steps, not 49.999...
+  else integral_ = false;
+  // Conversions waiting for their latency are at least floor(q) >= 1 steps apart.
+  const auto spacing = static_cast<std::int64_t>(std::floor(q_));
+  ring_.resize(static_cast<std::size_t>(latency_ / (spacing > 1 ? spacing : 1) + 2));
+}
+
 }  // namespace rkse::sim

@@ -17,6 +17,9 @@ RunResult Simulator::run(const EstimatorCallback& on_estimator, const Controller
   Plant plant(s_.plant, s_.friction);
   Encoder encoder(s_.encoder);
   Accelerometer accel(s_.accelerometer, h, s_.seed);
+  OutputRegister accel_reg(s_.accelerometer, h);  // the loop reads through it when it is active
+  const bool held = accel_reg.active();
+  if (held) accel_reg.sample(0, accel);
   Disturbance dist(s_.disturbance, h, s_.seed);
   const Reference reference(s_.reference);
   Pid pid(s_.controller, s_.plant, s_.loop.controller_period_s);
@@ -70,7 +73,8 @@ RunResult Simulator::run(const EstimatorCallback& on_estimator, const Controller
       smp.a_mps2 = plant.acceleration_mps2(f_amp - d);
       smp.count = encoder.count(smp.y_um);
       smp.y_q_um = encoder.position_um(smp.count);
-      smp.a_m_mps2 = accel.output();
+      const OutputRegister::Reading a_m = held ? accel_reg.read(k) : OutputRegister::Reading{accel.output(), false};
+      smp.a_m_mps2 = a_m.a_mps2;
       if (!faults.empty()) {
         smp.faults = faults.apply_sensors(smp.t_s, smp.count, smp.a_m_mps2) | (est ? timing_bits : 0u);
         smp.y_q_um = encoder.position_um(smp.count);
@@ -88,7 +92,7 @@ RunResult Simulator::run(const EstimatorCallback& on_estimator, const Controller
       }
       if (est) {
         smp.h_s = last_est < 0 ? static_cast<double>(n_est_) * h : static_cast<double>(k - last_est) * h;
-        if (accel.saturated()) ++res.accel_saturated_samples;
+        if (held ? a_m.saturated : accel.saturated()) ++res.accel_saturated_samples;
         ++res.estimator_samples;
         if (on_estimator) on_estimator(smp);
         last_est = k;
@@ -119,6 +123,7 @@ RunResult Simulator::run(const EstimatorCallback& on_estimator, const Controller
       d = dist.next(static_cast<double>(k) * h);
       plant.step(f_amp - d, h);
       accel.step(plant.mean_a_mps2());
+      if (held) accel_reg.sample(k + 1, accel);
       if (edges) {
         const double y1 = plant.y_um() + off;
         const Count c1 = edge_encoder.count(y1);

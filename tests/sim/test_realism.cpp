@@ -205,3 +205,76 @@ TEST(EstimatorJitter, AddsToTheJitterFaultStreamByStream) {
   }
   EXPECT_EQ(in, 1000);
 }
+
+namespace {
+
+// The continuous a_m at every plant step: a run sampled every step with the plant independent of
+// the ticks (no controller: u = 0; a sinusoidal force moves the stage).
+Scenario odr_base() {
+  Scenario s;
+  s.seed = 8;
+  s.loop.duration_s = 0.02;
+  s.controller.kind = ControllerKind::none;
+  s.disturbance.kind = DisturbanceKind::sinusoid;
+  s.disturbance.amplitude_n = 30;
+  s.disturbance.frequency_hz = 20;
+  s.accelerometer.range_mps2 = 4;  // the noise (std 2.7 m/s^2) saturates some conversions
+  return s;
+}
+
+std::vector<double> continuous_a_m() {
+  Scenario s = odr_base();
+  s.loop.estimator_period_s = kH;
+  std::vector<double> a;
+  for (const Sample& smp : run(s)) a.push_back(smp.a_m_mps2);
+  EXPECT_EQ(a.size(), 20000u);
+  return a;
+}
+
+struct OdrCase {
+  double odr_hz;
+  std::int64_t num, den;  // conversion period q = num / den plant steps, exactly
+  double latency_s;
+};
+
+}  // namespace
+
+// Output data rate and latency: at every estimator tick k the loop reads the continuous output at
+// the step n_j = ceil(j num / den) of the latest conversion j with n_j + L <= k (0 before any):
+// integer arithmetic here, the register's float arithmetic there. Cases: 6.4 kHz (q = 156.25)
+// with 300 us of latency; 3 kHz (q = 333.33...); the loop's own 20 kHz (then a_m is the continuous
+// output's at the ticks); latency alone (ODR 0). Each conversion is read by floor(q / 50) or
+// ceil(q / 50) ticks in a row, and the saturation count is that of the held readings.
+TEST(OutputRate, HeldConversionsAreTheContinuousOutputAtTheirSteps) {
+  const std::vector<double> cont = continuous_a_m();
+  for (const OdrCase& c : {OdrCase{6400, 625, 4, 300e-6}, OdrCase{3000, 1000, 3, 0}, OdrCase{20000, 50, 1, 0},
+                           OdrCase{0, 1, 1, 100e-6}}) {
+    Scenario s = odr_base();
+    s.accelerometer.output_rate_hz = c.odr_hz;
+    s.accelerometer.latency_s = c.latency_s;
+    std::vector<Sample> v;
+    const RunResult r = Simulator(s).run([&](const Sample& smp) { v.push_back(smp); });
+    ASSERT_TRUE(r.ok());
+    ASSERT_EQ(v.size(), 400u);
+    const std::int64_t L = std::llround(c.latency_s / kH);
+    std::int64_t saturated = 0, last_j = -1, run_length = 0;
+    std::vector<std::int64_t> runs;
+    for (const Sample& smp : v) {
+      // The latest j with ceil(j num / den) + L <= k, i.e. j num <= (k - L) den.
+      const std::int64_t j = smp.step < L ? -1 : (smp.step - L) * c.den / c.num;
+      const double want = j < 0 ? 0.0 : cont[static_cast<std::size_t>((j * c.num + c.den - 1) / c.den)];
+      ASSERT_EQ(smp.a_m_mps2, want) << c.odr_hz << " Hz, t = " << smp.t_s;
+      saturated += std::fabs(smp.a_m_mps2) == 4.0;
+      if (j != last_j && run_length > 0) runs.push_back(run_length), run_length = 0;
+      last_j = j;
+      ++run_length;
+    }
+    EXPECT_EQ(r.accel_saturated_samples, saturated);
+    EXPECT_GT(saturated, 20);
+    const double per_tick = static_cast<double>(c.num) / static_cast<double>(c.den) / kN;
+    for (std::size_t i = 1; i < runs.size(); ++i) {  // the first run may be cut by the latency
+      EXPECT_GE(runs[i], static_cast<std::int64_t>(std::floor(per_tick))) << c.odr_hz;
+      EXPECT_LE(runs[i], static_cast<std::int64_t>(std::ceil(per_tick))) << c.odr_hz;
+    }
+  }
+}

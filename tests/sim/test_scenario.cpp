@@ -159,3 +159,18 @@ TEST(Scenario, EstimatorJitterKeys) {
             "x.toml:2: key 'loop.estimator_jitter_distribution' = \"cauchy\": must be one of \"uniform\", \"gaussian\"");
   EXPECT_EQ(error_of("[loop]\nestimator_jitter_s = -1e-6\n"), "x.toml:2: key 'loop.estimator_jitter_s' = -1e-06: must be >= 0");
 }
+
+TEST(Scenario, OutputRateAndLatencyKeys) {
+  const Scenario s = load_scenario_string("[accelerometer]\noutput_rate_hz = 3200\nlatency_s = 3e-4\n", "x.toml");
+  EXPECT_EQ(s.accelerometer.output_rate_hz, 3200.0);
+  EXPECT_EQ(s.accelerometer.latency_s, 3e-4);
+  const std::string text = scenario_to_toml(s);
+  EXPECT_EQ(scenario_to_toml(load_scenario_string(text, "back")), text);
+  EXPECT_EQ(error_of("[accelerometer]\noutput_rate_hz = 2e6\n"),
+            "x.toml:2: key 'accelerometer.output_rate_hz' = 2e+06: must be <= 1 / loop.step_s = 1e+06 (one "
+            "conversion a plant step at most)");
+  EXPECT_EQ(error_of("[accelerometer]\noutput_rate_hz = -1\n"), "x.toml:2: key 'accelerometer.output_rate_hz' = -1: must be >= 0");
+  EXPECT_EQ(error_of("[accelerometer]\nlatency_s = 2.5e-7\n"),
+            "x.toml:2: key 'accelerometer.latency_s' = 2.5e-07: must be an integer multiple of loop.step_s = 1e-06 (ratio 0.25)");
+  EXPECT_EQ(error_of("[accelerometer]\nlatency_s = 0.2\n"), "x.toml:2: key 'accelerometer.latency_s' = 0.2: must be <= 0.1 s");
+}

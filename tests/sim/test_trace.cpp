@@ -160,7 +160,8 @@ TEST(Trace, PlantAndSensorsAtEveryStepBitForBit) { check("full rate", full_rate_
 TEST(Trace, ImperfectionKeysAtTheirDefaultsChangeNothing) {
   const auto again = [](const Scenario& s) {
     const std::string text = scenario_to_toml(s);
-    for (const char* key : {"bias_walk_mps2_per_sqrt_s = 0.0\n", "estimator_jitter_s = 0.0\n"})
+    for (const char* key : {"bias_walk_mps2_per_sqrt_s = 0.0\n", "estimator_jitter_s = 0.0\n",
+                            "output_rate_hz = 0.0\n", "latency_s = 0.0\n"})
       EXPECT_NE(text.find(key), std::string::npos) << key;
     return load_scenario_string(text, "written.toml");
   };

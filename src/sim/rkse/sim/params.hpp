@@ -124,6 +124,11 @@ struct AccelerometerParams {
   // Bias instability as a random walk b(t) = bias_mps2 + K W(t) (W a Wiener process), as
   // datasheets give the "acceleration random walk" K: Var b(t) = K^2 t. 0 = off.
   double bias_walk_mps2_per_sqrt_s = 0.0;
+  // A digital sensor's output data rate and group delay: a_m is converted at the first plant step
+  // at or after each j / output_rate_hz and read by the loop latency_s later, held between
+  // conversions (sample-and-hold). output_rate_hz = 0: converted every plant step (continuous).
+  double output_rate_hz = 0.0;
+  double latency_s = 0.0;               // a multiple of loop.step_s, <= 0.1 s
 
   /// Variance of one noise draw, (m/s^2)^2, whatever the form.
   double white_variance_mps2sq() const noexcept {

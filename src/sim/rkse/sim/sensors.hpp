@@ -7,6 +7,7 @@
 #pragma once
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 #include "rkse/quantizer.hpp"
 #include "rkse/sim/params.hpp"
@@ -171,6 +172,61 @@ class Accelerometer {
   double gain_, bias_, range_, adc_;  // gain_ = 1 + scale_factor_error
   double walk_step_;                  // K sqrt(h_sim)
   double n_white_ = 0, n_colored_ = 0;
+};
+
+/// The output register of a digital accelerometer (accelerometer.output_rate_hz, latency_s):
+/// conversion j of the output is taken at step n_j = ceil(j q) (q = 1 / (ODR h) steps, 1 when
+/// ODR = 0) and becomes readable at n_j + L (L = latency / h); a read returns the latest readable
+/// conversion, so the loop sees each value until the next one (sample-and-hold), and 0 (the
+/// register's reset value) before the first.
+class OutputRegister {
+ public:
+  struct Reading {
+    double a_mps2 = 0;
+    bool saturated = false;
+  };
+  /// `p` must have passed validate() with loop.step_s = step_s.
+  OutputRegister(const AccelerometerParams& p, double step_s);
+  /// Neither a finite output rate nor a latency: the loop reads the sensor directly.
+  bool active() const noexcept { return active_; }
+  /// The sensor after n plant steps: converted if conversion j falls due at step n.
+  void sample(std::int64_t n, const Accelerometer& a) {
+    if (n < next_) return;
+    advance(n);  // what is readable now supersedes what came before it: at most L / q + 1 wait
+    ring_[(head_ + size_) % ring_.size()] = {n + latency_, {a.output(), a.saturated()}};
+    ++size_;
+    next_ = conversion_step(++j_);
+  }
+  /// The register after n plant steps.
+  const Reading& read(std::int64_t n) noexcept {
+    advance(n);
+    return now_;
+  }
+
+ private:
+  struct Pending {
+    std::int64_t ready;
+    Reading r;
+  };
+  void advance(std::int64_t n) noexcept {
+    for (; size_ > 0 && ring_[head_].ready <= n; --size_) {
+      now_ = ring_[head_].r;
+      head_ = (head_ + 1) % ring_.size();
+    }
+  }
+  // ceil(j q), with q an integer when it is one to 1e-9 and a margin of 1e-6 steps below an integer
+  // against the rounding of j q.
+  std::int64_t conversion_step(std::int64_t j) const noexcept {
+    return static_cast<std::int64_t>(std::ceil(static_cast<double>(j) * q_ - (integral_ ? 0.0 : 1e-6)));
+  }
+
+  bool active_, integral_;
+  double q_;
+  std::int64_t latency_;
+  std::vector<Pending> ring_;
+  std::size_t head_ = 0, size_ = 0;
+  std::int64_t j_ = 0, next_ = 0;
+  Reading now_;
 };
 
 }  // namespace rkse::sim
