@@ -2,6 +2,7 @@
 add_library(rkse_sim STATIC
   params.cpp
   sensors.cpp
+  compliance.cpp
   reference.cpp
   simulator.cpp
   faults.cpp

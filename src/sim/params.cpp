@@ -4,6 +4,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 
 namespace rkse::sim {
 
@@ -24,6 +25,9 @@ void non_negative(const std::string& n, double x) {
   finite(n, x);
   if (!(x >= 0)) fail(n, x, "must be >= 0");
 }
+
+// The coupled mode's rate times the plant step, at most (compliance with a reaction).
+constexpr double kComplianceRateLimit = 0.01;
 
 // A uniform jitter of +-jitter_s (the fault's or the clock's): whole steps, and shorter than T / 2
 // so that the jittered samples keep their order.
@@ -150,6 +154,31 @@ void validate(const Scenario& s) {
   non_negative("accelerometer.latency_s", a.latency_s);
   if (a.latency_s > 0.1) fail("accelerometer.latency_s", a.latency_s, "must be <= 0.1 s");
   if (a.latency_s > 0) steps_per(a.latency_s, l.step_s, "accelerometer.latency_s");
+
+  const auto& cp = s.compliance;
+  positive("compliance.frequency_hz", cp.frequency_hz);
+  non_negative("compliance.damping_ratio", cp.damping_ratio);
+  if (cp.damping_ratio > 10) fail("compliance.damping_ratio", cp.damping_ratio, "must be <= 10");
+  non_negative("compliance.mass_ratio", cp.mass_ratio);
+  if (cp.mass_ratio > 100) fail("compliance.mass_ratio", cp.mass_ratio, "must be <= 100");
+  if (cp.enabled) {
+    // The coupled mode's fastest rate (natural frequency w sqrt(1 + mu), damping zeta sqrt(1 + mu))
+    // resolved by the plant step: the reaction's half-step prediction is explicit. Without a
+    // reaction z is exact; the bound then only keeps the held input's error small, as for the
+    // sensor's bandwidth.
+    const double k = std::sqrt(1 + cp.mass_ratio);
+    const double per_hz = cp.mass_ratio > 0 ? k * std::fmax(1.0, 2 * cp.damping_ratio * k) : std::fmax(1.0, 2 * cp.damping_ratio);
+    const double limit = cp.mass_ratio > 0 ? kComplianceRateLimit : 0.1;
+    if (cp.frequency_hz * per_hz * l.step_s > limit) {
+      char max_hz[32];
+      std::snprintf(max_hz, sizeof max_hz, "%.6g", limit / (per_hz * l.step_s));
+      fail("compliance.frequency_hz", cp.frequency_hz,
+           std::string("must be <= ") + max_hz +
+               (cp.mass_ratio > 0 ? " (the coupled mode, frequency_hz sqrt(1 + mass_ratio) max(1, 2 damping_ratio sqrt(1 + "
+                                    "mass_ratio)), below " + io::format_double(limit) + " / loop.step_s)"
+                                  : " (frequency_hz max(1, 2 damping_ratio) below 0.1 / loop.step_s)"));
+    }
+  }
 
   const auto& r = s.reference;
   finite("reference.offset_um", r.offset_um);

@@ -94,6 +94,14 @@ std::vector<Field> fields(Scenario& s) {
   v.push_back(real("accelerometer", "bias_walk_mps2_per_sqrt_s", &a.bias_walk_mps2_per_sqrt_s, C::non_negative));
   v.push_back(real("accelerometer", "output_rate_hz", &a.output_rate_hz, C::non_negative));
   v.push_back(real("accelerometer", "latency_s", &a.latency_s, C::non_negative));
+  {
+    Field e{"compliance", "enabled", Kind::boolean};
+    e.b = &s.compliance.enabled;
+    v.push_back(e);
+  }
+  v.push_back(real("compliance", "frequency_hz", &s.compliance.frequency_hz, C::positive));
+  v.push_back(real("compliance", "damping_ratio", &s.compliance.damping_ratio, C::non_negative));
+  v.push_back(real("compliance", "mass_ratio", &s.compliance.mass_ratio, C::non_negative));
   auto& l = s.loop;
   v.push_back(real("loop", "step_s", &l.step_s, C::positive));
   v.push_back(real("loop", "estimator_period_s", &l.estimator_period_s, C::positive));

@@ -44,8 +44,19 @@ Accelerometer::Accelerometer(const AccelerometerParams& p, double step_s, std::u
       adc_(p.adc_resolution_mps2),
       walk_step_(p.bias_walk_mps2_per_sqrt_s * std::sqrt(step_s)) {}
 
+void Accelerometer::walk() noexcept {
+  bias_ += walk_step_ * walk_.next();  // N(0, K^2 h) a step: Var b(t) = K^2 t exactly
+}
+
+void OutputRegister::convert(std::int64_t n, const Accelerometer& a) noexcept {
+  advance(n);  // what is readable now supersedes what came before it: at most L / q + 1 wait
+  ring_[(head_ + size_) % ring_.size()] = {n + latency_, {a.output(), a.saturated()}};
+  ++size_;
+  next_ = conversion_step(++j_);
+}
+
 OutputRegister::OutputRegister(const AccelerometerParams& p, double step_s)
-    : active_(p.output_rate_hz > 0 || p.latency_s > 0),
+    : active_(used(p)),
       integral_(true),
       q_(p.output_rate_hz > 0 ? 1 / (p.output_rate_hz * step_s) : 1.0),
       latency_(std::llround(p.latency_s / step_s)) {

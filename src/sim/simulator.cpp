@@ -12,13 +12,26 @@ Simulator::Simulator(const Scenario& s) : s_(s) {
   n_ctl_ = steps_per(s_.loop.controller_period_s, s_.loop.step_s, "loop.controller_period_s");
 }
 
+// Two copies of the loop: the plain one, as it always was, and one with compliance or an output
+// register, whose plant step is a call out of line. A call in the plain copy, or a second copy of
+// Plant::step and the sensors' steps in one function, would keep the compiler from holding the
+// plain loop's state in registers and from inlining its steps (+15 % instructions per step).
 RunResult Simulator::run(const EstimatorCallback& on_estimator, const ControllerCallback& on_controller) const {
+  const bool extended = s_.compliance.enabled || OutputRegister::used(s_.accelerometer);
+  return extended ? run_loop<true>(on_estimator, on_controller) : run_loop<false>(on_estimator, on_controller);
+}
+
+template <bool Extended>
+RunResult Simulator::run_loop(const EstimatorCallback& on_estimator, const ControllerCallback& on_controller) const {
   const double h = s_.loop.step_s;
-  Plant plant(s_.plant, s_.friction);
+  // With compliance the Plant is body 1 (the encoder's) and the accelerometer rides on body 2.
+  Plant plant(s_.compliance.enabled ? Compliance::body1(s_.plant, s_.compliance) : s_.plant, s_.friction);
+  Compliance body2(s_.compliance, s_.plant.effective_mass_kg(), h);
+  const bool reacts = Extended && body2.reacts();
   Encoder encoder(s_.encoder);
   Accelerometer accel(s_.accelerometer, h, s_.seed);
   OutputRegister accel_reg(s_.accelerometer, h);  // the loop reads through it when it is active
-  const bool held = accel_reg.active();
+  const bool held = Extended && accel_reg.active();
   if (held) accel_reg.sample(0, accel);
   Disturbance dist(s_.disturbance, h, s_.seed);
   const Reference reference(s_.reference);
@@ -70,7 +83,7 @@ RunResult Simulator::run(const EstimatorCallback& on_estimator, const Controller
       smp.t_s = static_cast<double>(k) * h;
       smp.y_um = plant.y_um() + s_.encoder.offset_um;  // in the encoder's frame
       smp.v_mps = plant.v_mps();
-      smp.a_mps2 = plant.acceleration_mps2(f_amp - d);
+      smp.a_mps2 = plant.acceleration_mps2(reacts ? f_amp - d + body2.reaction_n() : f_amp - d);  // body 1's
       smp.count = encoder.count(smp.y_um);
       smp.y_q_um = encoder.position_um(smp.count);
       const OutputRegister::Reading a_m = held ? accel_reg.read(k) : OutputRegister::Reading{accel.output(), false};
@@ -121,9 +134,12 @@ RunResult Simulator::run(const EstimatorCallback& on_estimator, const Controller
     if (end > total_steps_) end = total_steps_;
     for (; k < end; ++k) {
       d = dist.next(static_cast<double>(k) * h);
-      plant.step(f_amp - d, h);
-      accel.step(plant.mean_a_mps2());
-      if (held) accel_reg.sample(k + 1, accel);
+      if constexpr (Extended) {  // compliance, output register: out of line (see run())
+        step_bodies_and_sensor(plant, body2, accel, accel_reg, f_amp - d, h, k + 1);
+      } else {
+        plant.step(f_amp - d, h);
+        accel.step(plant.mean_a_mps2());
+      }
       if (edges) {
         const double y1 = plant.y_um() + off;
         const Count c1 = edge_encoder.count(y1);

@@ -278,3 +278,32 @@ TEST(OutputRate, HeldConversionsAreTheContinuousOutputAtTheirSteps) {
     }
   }
 }
+
+// The shipped example with every imperfection on: the same seed gives the same run to the bit,
+// another seed another one; the accelerometer is held (runs of 5 equal readings at 20 kHz after
+// its 0.5 ms delay) and the samples jitter within +-2 us.
+TEST(Realism, ExampleScenarioIsDeterministicForItsSeed) {
+  const Scenario s = load_scenario_file(std::string(RKSE_SOURCE_DIR) + "/scenarios/realistic_sensors.toml");
+  Scenario other = s;
+  other.seed = 2;
+  const auto a = run(s), b = run(s), c = run(other);
+  ASSERT_EQ(a.size(), 4000u);
+  ASSERT_EQ(a.size(), b.size());
+  bool differs = false;
+  std::size_t repeats = 0, moved = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i].step, b[i].step);
+    ASSERT_EQ(a[i].y_um, b[i].y_um);
+    ASSERT_EQ(a[i].a_m_mps2, b[i].a_m_mps2);
+    ASSERT_EQ(a[i].h_s, b[i].h_s);
+    differs = differs || a[i].a_m_mps2 != c[i].a_m_mps2 || a[i].step != c[i].step;
+    repeats += i > 0 && a[i].a_m_mps2 == a[i - 1].a_m_mps2;
+    moved += a[i].step != static_cast<std::int64_t>(i) * kN;
+    EXPECT_LE(std::llabs(a[i].step - static_cast<std::int64_t>(i) * kN), 2);
+  }
+  EXPECT_TRUE(differs);
+  // Conversions every 250 us read at 20 kHz: 4 of 5 samples repeat the one before (a jittered
+  // sample may straddle a conversion, hence a margin); the first 0.5 ms read the reset value 0.
+  EXPECT_NEAR(static_cast<double>(repeats) / static_cast<double>(a.size()), 0.8, 0.02);
+  EXPECT_GT(moved, 3000u);  // 4 of 5 offsets are not 0
+}

@@ -43,7 +43,7 @@ TEST(Scenario, PaperFileIsTheSetupOfTheExperiment) {
 }
 
 TEST(Scenario, OtherShippedScenariosLoad) {
-  for (const char* f : {"step_payload.toml", "point_to_point.toml"})
+  for (const char* f : {"step_payload.toml", "point_to_point.toml", "realistic_sensors.toml"})
     EXPECT_NO_THROW(load_scenario_file(std::string(RKSE_SOURCE_DIR) + "/scenarios/" + f)) << f;
 }
 
@@ -173,4 +173,29 @@ TEST(Scenario, OutputRateAndLatencyKeys) {
   EXPECT_EQ(error_of("[accelerometer]\nlatency_s = 2.5e-7\n"),
             "x.toml:2: key 'accelerometer.latency_s' = 2.5e-07: must be an integer multiple of loop.step_s = 1e-06 (ratio 0.25)");
   EXPECT_EQ(error_of("[accelerometer]\nlatency_s = 0.2\n"), "x.toml:2: key 'accelerometer.latency_s' = 0.2: must be <= 0.1 s");
+}
+
+TEST(Scenario, ComplianceKeys) {
+  const Scenario s = load_scenario_string(
+      "[compliance]\nenabled = true\nfrequency_hz = 180\ndamping_ratio = 0.04\nmass_ratio = 0.3\n", "x.toml");
+  EXPECT_TRUE(s.compliance.enabled);
+  EXPECT_EQ(s.compliance.frequency_hz, 180.0);
+  EXPECT_EQ(s.compliance.damping_ratio, 0.04);
+  EXPECT_EQ(s.compliance.mass_ratio, 0.3);
+  const std::string text = scenario_to_toml(s);
+  EXPECT_NE(text.find("[compliance]\nenabled = true\nfrequency_hz = 180.0\n"), std::string::npos) << text;
+  EXPECT_EQ(scenario_to_toml(load_scenario_string(text, "back")), text);
+  EXPECT_EQ(error_of("[compliance]\nenabled = 1\n"), "x.toml:2: key 'compliance.enabled' = 1: must be a boolean");
+  EXPECT_EQ(error_of("[compliance]\nfrequency_hz = 0\n"), "x.toml:2: key 'compliance.frequency_hz' = 0: must be > 0");
+  EXPECT_EQ(error_of("[compliance]\ndamping_ratio = -0.1\n"), "x.toml:2: key 'compliance.damping_ratio' = -0.1: must be >= 0");
+  EXPECT_EQ(error_of("[compliance]\ndamping_ratio = 11\n"), "x.toml:2: key 'compliance.damping_ratio' = 11: must be <= 10");
+  EXPECT_EQ(error_of("[compliance]\nmass_ratio = 101\n"), "x.toml:2: key 'compliance.mass_ratio' = 101: must be <= 100");
+  EXPECT_EQ(error_of("[compliance]\nmass_ratio = 1\nfrequency_hz = 8000\n"), "accepted");  // off: not checked against the step
+  EXPECT_EQ(error_of("[compliance]\nenabled = true\nmass_ratio = 1\nfrequency_hz = 8000\n"),
+            "x.toml:4: key 'compliance.frequency_hz' = 8000: must be <= 7071.07 (the coupled mode, frequency_hz sqrt(1 + "
+            "mass_ratio) max(1, 2 damping_ratio sqrt(1 + mass_ratio)), below 0.01 / loop.step_s)");
+  EXPECT_EQ(error_of("[compliance]\nenabled = true\nfrequency_hz = 8000\n"), "accepted");  // no reaction: exact
+  EXPECT_EQ(error_of("[compliance]\nenabled = true\ndamping_ratio = 2\nfrequency_hz = 30000\n"),
+            "x.toml:4: key 'compliance.frequency_hz' = 30000: must be <= 25000 (frequency_hz max(1, 2 damping_ratio) "
+            "below 0.1 / loop.step_s)");
 }

@@ -161,10 +161,32 @@ TEST(Trace, ImperfectionKeysAtTheirDefaultsChangeNothing) {
   const auto again = [](const Scenario& s) {
     const std::string text = scenario_to_toml(s);
     for (const char* key : {"bias_walk_mps2_per_sqrt_s = 0.0\n", "estimator_jitter_s = 0.0\n",
-                            "output_rate_hz = 0.0\n", "latency_s = 0.0\n"})
+                            "output_rate_hz = 0.0\n", "latency_s = 0.0\n", "[compliance]\nenabled = false\n"})
       EXPECT_NE(text.find(key), std::string::npos) << key;
     return load_scenario_string(text, "written.toml");
   };
   check("paper.toml written", run_hash(again(load_scenario_file(scenario_path("paper.toml")))), 0x58e9a3347b7f493bull);
   check("every option written", run_hash(again(every_option())), 0x1852a252de73ec59ull);
+}
+
+// Compliance switched off keeps its other keys out of the run: any frequency, damping and mass
+// ratio with enabled = false is the recorded trace.
+TEST(Trace, ComplianceOffIgnoresItsParameters) {
+  Scenario s = load_scenario_file(scenario_path("paper.toml"));
+  s.compliance.frequency_hz = 37;
+  s.compliance.damping_ratio = 0.5;
+  s.compliance.mass_ratio = 2;
+  check("paper.toml, compliance off", run_hash(s), 0x58e9a3347b7f493bull);
+}
+
+// The imperfections on (scenarios/realistic_sensors.toml: compliance with a reaction, a 4 kHz
+// output register with latency, a bias walk, uniform clock jitter; and the gaussian jitter), bit
+// for bit as recorded when they were added (x86-64 Linux, glibc), so that a change that moves
+// any of their bits shows here, as for the rest.
+TEST(Trace, ImperfectionsBitForBit) {
+  Scenario s = load_scenario_file(scenario_path("realistic_sensors.toml"));
+  check("realistic_sensors.toml", run_hash(s), 0xdc7fe7e9762e2815ull);
+  s.loop.estimator_jitter_distribution = JitterDistribution::gaussian;
+  s.compliance.mass_ratio = 0;
+  check("gaussian jitter, no reaction", run_hash(s), 0xdc574b0eb525c5adull);
 }

@@ -96,6 +96,18 @@ struct EncoderParams {
   double edge_latency_s = 0.0;      // constant delay of the capture
 };
 
+/// Compliance between the encoder's body (1: the motor, driven by the force, measured by the
+/// encoder) and the accelerometer's body (2), coupled by a spring-damper (docs/simulator.md
+/// "Compliance"): z = x2 - x1 obeys z'' = -2 zeta w z' - w^2 z - a1, w = 2 pi frequency_hz, and
+/// the accelerometer reads a2 = a1 + z''. With mass_ratio = m2 / m1 > 0 the spring's reaction acts
+/// on body 1 (m1 + m2 = M + m_p), so a closed loop sees the resonance; 0: base excitation only.
+struct ComplianceParams {
+  bool enabled = false;
+  double frequency_hz = 100.0;  // body 2's natural frequency on body 1 held fixed, sqrt(k / m2) / 2 pi
+  double damping_ratio = 0.05;  // c / (2 sqrt(k m2))
+  double mass_ratio = 0.0;      // m2 / m1
+};
+
 /// How the accelerometer's white noise is specified; all three map to (variance, noise period).
 enum class NoiseForm : std::uint8_t {
   variance_per_sample,  // independent N(0, variance) samples drawn every noise_period_s, held
@@ -262,6 +274,7 @@ struct Scenario {
   DisturbanceParams disturbance;
   EncoderParams encoder;
   AccelerometerParams accelerometer;
+  ComplianceParams compliance;
   LoopParams loop;
   ReferenceParams reference;
   ControllerParams controller;

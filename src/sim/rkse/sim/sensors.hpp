@@ -138,7 +138,7 @@ class Accelerometer {
     n_white_ = white_.step();
     if (colored_on_) n_colored_ = colored_.step();
     filter_.step(through_ ? a_mps2 - (n_white_ + n_colored_) : a_mps2);
-    if (walk_on_) bias_ += walk_step_ * walk_.next();  // N(0, K^2 h) a step: Var b(t) = K^2 t exactly
+    if (walk_on_) walk();
   }
   /// Measured acceleration now: a_m = a - n_a through scale, bias, range and ADC.
   double output() const noexcept {
@@ -160,6 +160,7 @@ class Accelerometer {
   double bias_mps2() const noexcept { return bias_; }
 
  private:
+  void walk() noexcept;  // out of line: keeps the common step's loop free of a third normal draw
   double unclipped() const noexcept {
     return gain_ * filter_.output() + bias_ - (through_ ? 0.0 : n_white_ + n_colored_);
   }
@@ -187,15 +188,12 @@ class OutputRegister {
   };
   /// `p` must have passed validate() with loop.step_s = step_s.
   OutputRegister(const AccelerometerParams& p, double step_s);
-  /// Neither a finite output rate nor a latency: the loop reads the sensor directly.
+  /// An output rate or a latency: the loop reads through the register (else the sensor directly).
+  static bool used(const AccelerometerParams& p) noexcept { return p.output_rate_hz > 0 || p.latency_s > 0; }
   bool active() const noexcept { return active_; }
   /// The sensor after n plant steps: converted if conversion j falls due at step n.
-  void sample(std::int64_t n, const Accelerometer& a) {
-    if (n < next_) return;
-    advance(n);  // what is readable now supersedes what came before it: at most L / q + 1 wait
-    ring_[(head_ + size_) % ring_.size()] = {n + latency_, {a.output(), a.saturated()}};
-    ++size_;
-    next_ = conversion_step(++j_);
+  void sample(std::int64_t n, const Accelerometer& a) noexcept {
+    if (n >= next_) convert(n, a);
   }
   /// The register after n plant steps.
   const Reading& read(std::int64_t n) noexcept {
@@ -208,6 +206,7 @@ class OutputRegister {
     std::int64_t ready;
     Reading r;
   };
+  void convert(std::int64_t n, const Accelerometer& a) noexcept;  // out of line: once per conversion
   void advance(std::int64_t n) noexcept {
     for (; size_ > 0 && ring_[head_].ready <= n; --size_) {
       now_ = ring_[head_].r;

@@ -13,6 +13,7 @@
 #include <limits>
 
 #include "rkse/quantizer.hpp"
+#include "rkse/sim/compliance.hpp"
 #include "rkse/sim/disturbance.hpp"
 #include "rkse/sim/faults.hpp"
 #include "rkse/sim/params.hpp"
@@ -30,6 +31,7 @@ struct Sample {
   double y_um = 0;          // true position y in the encoder's frame (y + encoder.offset_um)
   double v_mps = 0;         // true velocity
   double a_mps2 = 0;        // true acceleration at t- (with the input held before this tick)
+                            // (with [compliance]: of body 1, the encoder's; a_m is body 2's)
   Count count = 0;          // encoder count, eq. (3)
   double y_q_um = 0;        // y_q = count * Delta
   double a_m_mps2 = 0;      // accelerometer output a_m
@@ -83,6 +85,9 @@ class Simulator {
   std::int64_t controller_steps() const noexcept { return n_ctl_; }
 
  private:
+  template <bool Extended>
+  RunResult run_loop(const EstimatorCallback& on_estimator, const ControllerCallback& on_controller) const;
+
   Scenario s_;
   std::int64_t total_steps_, n_est_, n_ctl_;
 };
