@@ -6,6 +6,8 @@ project(rkse VERSION 0.1.0 LANGUAGES C CXX)
 # Layers, bottom to top (each depends only on the ones below it):
 #   rkse::core    include/rkse/   real-time, header-only, no heap/exceptions/RTTI
 #   rkse::design  src/design/     design-time math on Eigen (may allocate and throw)
+#   rkse_common   src/common/     the portable random generator, the error metric
+#   rkse_estimators src/estimators/ the registry of estimators, the particle filters
 #   rkse_sim      src/sim/        plant, sensors, multi-rate loop, scenarios
 #   rkse_studies  src/studies/    the paper's studies, sweeps, reports
 #   rkse (CLI)    src/cli/        the command line
@@ -54,10 +56,10 @@ if(RKSE_BUILD_TOOLS)
   find_package(nlohmann_json 3 REQUIRED)
   find_package(CLI11 REQUIRED)
   find_package(Threads REQUIRED)
+  add_subdirectory(src/common)
   add_subdirectory(src/io)
-  add_subdirectory(src/sim)
-  add_subdirectory(src/pf)
   add_subdirectory(src/estimators)
+  add_subdirectory(src/sim)
   add_subdirectory(src/studies)
   add_subdirectory(src/cli)
 endif()

@@ -17,8 +17,8 @@
 #include <type_traits>
 #include <vector>
 
-#include "rkse/pf/particle_filter.hpp"
-#include "rkse/sim/random.hpp"
+#include "rkse/estimators/particle_filter.hpp"
+#include "rkse/common/random.hpp"
 #include "rkse/design/baselines.hpp"
 #include "rkse/design/bias.hpp"
 #include "rkse/design/crossing.hpp"
@@ -46,7 +46,7 @@ struct Input {
 const Input& input() {
   static const Input in = [] {
     Input r;
-    rkse::sim::NormalGenerator noise(2024);
+    rkse::common::NormalGenerator noise(2024);
     const double w = 2 * 3.14159265358979323846 * 4 / (kSamples * kStep), amp_m = 100e-6;
     double last_edge = -1;
     for (std::size_t k = 0; k < kSamples; ++k) {
@@ -187,7 +187,7 @@ void BM_Diff(benchmark::State& state) {
 }
 void BM_Pf(benchmark::State& state) {
   const auto kd = kalman(false, rkse::KalmanGainMode::steady_state);
-  rkse::pf::PfCoeffs<double> c;
+  rkse::estimators::PfCoeffs<double> c;
   c.ky = kd.coeffs.ky;
   c.delta_um = kd.coeffs.delta_um;
   c.step_s = kd.coeffs.step_s;
@@ -195,7 +195,7 @@ void BM_Pf(benchmark::State& state) {
   c.noise_held = kd.coeffs.noise_held;
   c.particles = state.range(0);
   c.soft_um = 0.01 * kDelta;
-  rkse::pf::ParticleFilter<double> e(c);
+  rkse::estimators::ParticleFilter<double> e(c);
   run<double>(state, e);
 }
 

@@ -30,7 +30,7 @@
 #include "rkse/servo.hpp"
 #include "rkse/sim/params.hpp"
 #include "rkse/sim/plant.hpp"
-#include "rkse/sim/random.hpp"
+#include "rkse/common/random.hpp"
 #include "rkse/sim/sensors.hpp"
 
 namespace design = rkse::design;
@@ -171,7 +171,7 @@ void run_servo(rkse::design::Experiment exp, int n, rkse::DiscreteForm form = rk
 }
 
 int main(int argc, char** argv) {
-  rkse::sim::NormalGenerator noise(2024);
+  rkse::common::NormalGenerator noise(2024);
   const double w = 2 * 3.14159265358979323846 * 4 / (4096 * 50e-6);
   double last_edge = -1;
   for (int k = 0; k < 4096; ++k) {

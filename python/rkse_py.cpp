@@ -1,6 +1,6 @@
 // The extension module rkse._rkse behind the Python package rkse (python/rkse/__init__.py).
 // Thin by design: every number comes from the C++ the command line runs -- rkse::design's
-// design_* functions, the core's estimators and sensor guard (driven through pf::AnyEstimator,
+// design_* functions, the core's estimators and sensor guard (driven through estimators::AnyEstimator,
 // as `rkse replay` drives them), the scenario loader and the simulator. This file only converts
 // arguments and numpy arrays and maps the C++ errors to Python exceptions with the same message.
 // Long loops (Estimator.run, simulate) run with the GIL released.
@@ -30,8 +30,8 @@
 #include "rkse/design/names.hpp"
 #include "rkse/io/errors.hpp"
 #include "rkse/io/sample_csv.hpp"
-#include "rkse/pf/any_estimator.hpp"
-#include "rkse/pf/design.hpp"
+#include "rkse/estimators/any_estimator.hpp"
+#include "rkse/estimators/pf_design.hpp"
 #include "rkse/sensor_guard.hpp"
 #include "rkse/sim/output.hpp"
 #include "rkse/sim/scenario.hpp"
@@ -49,7 +49,7 @@ using rkse::Count;
 using rkse::Status;
 namespace design = rkse::design;
 namespace sim = rkse::sim;
-using AnyEstimator = rkse::pf::AnyEstimator<double>;
+using AnyEstimator = rkse::estimators::AnyEstimator<double>;
 
 // ---- exceptions ----------------------------------------------------------------------------
 // Subclasses of ValueError carrying what the C++ error knows (.parameter; .file, .line, .key).
@@ -703,7 +703,7 @@ PYBIND11_MODULE(_rkse, m) {
                                          [](const design::PllDesign& d) { return AnyEstimator::pll(d.coeffs); });
   bind_estimator<Diff, design::DiffDesign>(m, "Diff", "Encoder differentiator (a_m is ignored)",
                                            [](const design::DiffDesign& d) { return AnyEstimator::diff(d.coeffs); });
-  const rkse::pf::PfCoeffs<double> pf0;
+  const rkse::estimators::PfCoeffs<double> pf0;
   py::class_<Pf, Estimator>(m, "Pf",
                             "Particle filter (reference, not real-time): the kkf's noise model (a 2-state KalmanDesign), N\n"
                             "particles, a seed (deterministic for it), the particles' initial velocity spread (m/s; None:\n"
@@ -714,8 +714,8 @@ PYBIND11_MODULE(_rkse, m) {
       .def(py::init([](const design::KalmanDesign& d, std::int64_t particles, std::uint64_t seed,
                        const std::optional<double>& v_std, const std::optional<double>& soft) {
              if (d.spec.bias_state) throw py::value_error("design: the particle filter has no bias state (bias_state=False)");
-             rkse::pf::PfCoeffs<double> c =
-                 soft ? rkse::pf::pf_coeffs(d, particles, seed, *soft) : rkse::pf::pf_coeffs(d, particles, seed);
+             rkse::estimators::PfCoeffs<double> c =
+                 soft ? rkse::estimators::pf_coeffs(d, particles, seed, *soft) : rkse::estimators::pf_coeffs(d, particles, seed);
              if (v_std) {
                design::require_positive("initial_v_std_mps", *v_std);
                c.initial_v_std_mps = *v_std;
@@ -725,7 +725,7 @@ PYBIND11_MODULE(_rkse, m) {
            "design"_a, py::kw_only(), "particles"_a = pf0.particles, "seed"_a = pf0.seed,
            "initial_v_std_mps"_a = py::none(), "soft_fraction"_a = py::none())
       .def_property_readonly("particles", [](const Pf& p) {
-        return std::get<rkse::pf::ParticleFilter<double>>(p.e.variant()).coeffs().particles;
+        return std::get<rkse::estimators::ParticleFilter<double>>(p.e.variant()).coeffs().particles;
       });
 
   const design::GuardSpec g0;

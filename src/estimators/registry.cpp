@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-#include "rkse/pf/design.hpp"
+#include "rkse/estimators/pf_design.hpp"
 
 namespace rkse::estimators {
 
@@ -87,29 +87,29 @@ design::BiasSpec bias_spec(const Kind& k, design::BiasSpec s) {
   return s;
 }
 
-pf::AnyEstimator<double> make(const Kind& k, const Spec& spec) {
+estimators::AnyEstimator<double> make(const Kind& k, const Spec& spec) {
   switch (k.family) {
     case Family::kinematic: {
       const auto c = design::design_kinematic(kinematic_spec(k, spec.kinematic)).coeffs;
-      return k.mode == ResetMode::reset ? pf::AnyEstimator<double>::rkse(c) : pf::AnyEstimator<double>::sse(c);
+      return k.mode == ResetMode::reset ? estimators::AnyEstimator<double>::rkse(c) : estimators::AnyEstimator<double>::sse(c);
     }
     case Family::kalman: {
       const design::KalmanSpec ks = kalman_spec(k, spec.kalman);
-      return pf::AnyEstimator<double>::kkf(design::design_kalman(ks).coeffs, ks.bias_state);
+      return estimators::AnyEstimator<double>::kkf(design::design_kalman(ks).coeffs, ks.bias_state);
     }
-    case Family::pll: return pf::AnyEstimator<double>::pll(design::design_pll(spec.pll).coeffs);
-    case Family::diff: return pf::AnyEstimator<double>::diff(design::design_diff(spec.diff).coeffs);
-    case Family::bias: return pf::AnyEstimator<double>::rkse_bias(design::design_bias(bias_spec(k, spec.bias)).coeffs);
-    case Family::crossing: return pf::AnyEstimator<double>::crossing(design::design_crossing(spec.crossing).coeffs);
+    case Family::pll: return estimators::AnyEstimator<double>::pll(design::design_pll(spec.pll).coeffs);
+    case Family::diff: return estimators::AnyEstimator<double>::diff(design::design_diff(spec.diff).coeffs);
+    case Family::bias: return estimators::AnyEstimator<double>::rkse_bias(design::design_bias(bias_spec(k, spec.bias)).coeffs);
+    case Family::crossing: return estimators::AnyEstimator<double>::crossing(design::design_crossing(spec.crossing).coeffs);
     case Family::pf: {
       design::KalmanSpec ks = spec.kalman;
       ks.bias_state = false;
       ks.mode = KalmanGainMode::steady_state;
-      return pf::AnyEstimator<double>::pf(pf::pf_coeffs(design::design_kalman(ks), spec.particles, spec.seed));
+      return estimators::AnyEstimator<double>::pf(estimators::pf_coeffs(design::design_kalman(ks), spec.particles, spec.seed));
     }
     case Family::bayes:
       throw std::invalid_argument(std::string("estimator '") + k.name +
-                                  "' runs offline over a whole log (rkse::pf::run_bayes), not sample by sample");
+                                  "' runs offline over a whole log (rkse::estimators::run_bayes), not sample by sample");
   }
   throw std::invalid_argument(std::string("estimator '") + k.name + "': unknown family");
 }

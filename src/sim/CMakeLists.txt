@@ -11,9 +11,6 @@ add_library(rkse_sim STATIC
   output.cpp)
 target_include_directories(rkse_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rkse_sim
-  PUBLIC rkse::core rkse_io tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
+  PUBLIC rkse::core rkse_common rkse_io tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
   PRIVATE rkse_warnings)
 target_compile_features(rkse_sim PUBLIC cxx_std_17)
-# The portable normal transform (random.hpp, inline) relies on every a*b+c being rounded twice:
-# no contraction into fused multiply-adds, on any target that has them.
-target_compile_options(rkse_sim PUBLIC $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>)

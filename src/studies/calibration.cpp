@@ -272,7 +272,7 @@ StoredReading load_reading_file(const std::string& path) {
   x.first_reset_at_zero = boolean(r, path, "reading", "first_reset_at_zero");
   x.accel_clip = boolean(r, path, "reading", "accel_clip");
   x.init_zero = boolean(r, path, "reading", "init_zero");
-  for (auto [key, win] : {std::pair<const char*, sim::TimeWindow*>{"rms_window_s", &x.rms_window}, {"max_window_s", &x.max_window}}) {
+  for (auto [key, win] : {std::pair<const char*, common::TimeWindow*>{"rms_window_s", &x.rms_window}, {"max_window_s", &x.max_window}}) {
     const std::string dotted = std::string("reading.") + key;
     if (!r.contains(key)) bad(path, dotted, "missing");
     const json& w = r.at(key);

@@ -9,7 +9,7 @@
 #include "rkse/design/kinematic.hpp"
 #include "rkse/servo.hpp"
 #include "rkse/sim/output.hpp"
-#include "rkse/sim/random.hpp"
+#include "rkse/common/random.hpp"
 #include "rkse/sim/simulator.hpp"
 #include "rkse/studies/estimation_study.hpp"
 
@@ -21,16 +21,16 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kTauPaper = 0.0016;                      // Section VII: tau of eq. (51)
 
-// One run's metrics (the project's one metric, sim::ErrorAccumulator); pooled by pool_runs.
+// One run's metrics (the project's one metric, common::ErrorAccumulator); pooled by pool_runs.
 struct Raw {
-  sim::ErrorStats et, u, du;
+  common::ErrorStats et, u, du;
   std::int64_t clamped = 0;
   bool ok = true;
 };
 
 Indices pool_runs(const std::vector<Raw>& runs) {
   Indices x;
-  std::vector<sim::ErrorStats> et, u, du;
+  std::vector<common::ErrorStats> et, u, du;
   for (const Raw& r : runs) {
     et.push_back(r.et);
     u.push_back(r.u);
@@ -63,7 +63,7 @@ Raw run_one(const ClosedLoopConfig& cfg, const Problem& p, double bandwidth_hz, 
   const std::int64_t k1 = k0 + cfg.samples;
   const double offset = s.encoder.offset_um;
   Raw raw;
-  sim::ErrorAccumulator acc_et, acc_u, acc_du;
+  common::ErrorAccumulator acc_et, acc_u, acc_du;
   double u_prev = 0;
   bool have_prev = false;
   if (trace) trace->clear();

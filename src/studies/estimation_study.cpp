@@ -100,8 +100,8 @@ std::vector<EstimatorCoeffs<double>> make_bank(const sim::Scenario& s, const std
 }
 
 struct JobResult {
-  std::vector<sim::ErrorStats> rkse_rms, rkse_max, rkse_steady, sse_rms, sse_max, sse_steady;
-  sim::ErrorStats q_rms, q_max, q_steady;
+  std::vector<common::ErrorStats> rkse_rms, rkse_max, rkse_steady, sse_rms, sse_max, sse_steady;
+  common::ErrorStats q_rms, q_max, q_steady;
   std::int64_t clipped = 0;
   bool ok = true;
 };
@@ -110,15 +110,15 @@ struct JobResult {
 using Bank = KinematicBank<double, 512>;
 
 JobResult run_job(const sim::Scenario& s, const std::vector<EstimatorCoeffs<double>>& coeffs, const Reading& reading,
-                  const sim::TimeWindow& steady) {
+                  const common::TimeWindow& steady) {
   const std::size_t n = coeffs.size();
   // Lanes 0..n-1 the RKSE of each coefficient set, n..2n-1 the SSE.
   auto bank = std::make_unique<Bank>();
   for (ResetMode m : {ResetMode::reset, ResetMode::none})
     for (const auto& c : coeffs)
       if (bank->add(c, m) != Status::ok) throw std::invalid_argument("estimation sweep: more lanes than the bank holds, or bad coefficients");
-  sim::ErrorBank rms(reading.rms_window, 2 * n), mx(reading.max_window, 2 * n), st(steady, 2 * n);
-  sim::ErrorAccumulator q_rms(reading.rms_window), q_max(reading.max_window), q_st(steady);
+  common::ErrorBank rms(reading.rms_window, 2 * n), mx(reading.max_window, 2 * n), st(steady, 2 * n);
+  common::ErrorAccumulator q_rms(reading.rms_window), q_max(reading.max_window), q_st(steady);
   std::vector<double> e(2 * n);
   bool first = true;
   const double delta = s.encoder.resolution_um;
@@ -166,7 +166,7 @@ Curve make_curve(const std::vector<const JobResult*>& jobs, bool rkse, std::size
   Curve c;
   const std::size_t n = grid.size();
   for (std::size_t i = 0; i < n; ++i) {
-    std::vector<sim::ErrorStats> a, m, st;
+    std::vector<common::ErrorStats> a, m, st;
     for (const JobResult* j : jobs) {
       a.push_back((rkse ? j->rkse_rms : j->sse_rms)[from + i]);
       m.push_back((rkse ? j->rkse_max : j->sse_max)[from + i]);
@@ -185,7 +185,7 @@ Curve make_curve(const std::vector<const JobResult*>& jobs, bool rkse, std::size
   c.best = argmin(c.rms);
   if (steady) c.best_steady = argmin(c.steady);
   for (const JobResult* j : jobs) {
-    const std::vector<sim::ErrorStats>& v = rkse ? j->rkse_rms : j->sse_rms;
+    const std::vector<common::ErrorStats>& v = rkse ? j->rkse_rms : j->sse_rms;
     std::size_t b = 0;
     for (std::size_t i = 1; i < n; ++i)
       if (v[from + i].rms < v[from + b].rms) b = i;
@@ -201,7 +201,7 @@ std::vector<RowResult> run_estimation_sweep(const SweepConfig& cfg, const Readin
     throw std::invalid_argument("estimation sweep: empty bandwidth grid, seeds or amplitudes");
   const std::vector<EstimatorCoeffs<double>> bank =
       make_bank(job_scenario(cfg, reading, cfg.r_um[0], cfg.first_seed), cfg.bandwidths_hz, cfg.other_form);
-  const sim::TimeWindow steady = cfg.steady_window.value_or(sim::TimeWindow{0, 0});
+  const common::TimeWindow steady = cfg.steady_window.value_or(common::TimeWindow{0, 0});
   const std::size_t seeds = static_cast<std::size_t>(cfg.seeds);
   const std::vector<JobResult> results =
       run_jobs(cfg.r_um.size() * seeds, cfg.run, "sweep " + reading.name(), [&](std::size_t j) {
@@ -214,7 +214,7 @@ std::vector<RowResult> run_estimation_sweep(const SweepConfig& cfg, const Readin
     RowResult row;
     row.r_um = cfg.r_um[ri];
     std::vector<const JobResult*> jobs;
-    std::vector<sim::ErrorStats> q, qm, qs;
+    std::vector<common::ErrorStats> q, qm, qs;
     for (std::size_t k = 0; k < seeds; ++k) {
       const JobResult& j = results[ri * seeds + k];
       jobs.push_back(&j);

@@ -24,9 +24,9 @@
 #include "rkse/io/format.hpp"
 #include "rkse/kalman_estimator.hpp"
 #include "rkse/kinematic_estimator.hpp"
-#include "rkse/pf/bayes_filter.hpp"
-#include "rkse/pf/design.hpp"
-#include "rkse/pf/particle_filter.hpp"
+#include "rkse/estimators/bayes_filter.hpp"
+#include "rkse/estimators/pf_design.hpp"
+#include "rkse/estimators/particle_filter.hpp"
 #include "rkse/pll_estimator.hpp"
 #include "rkse/sim/simulator.hpp"
 #include "rkse/studies/estimation_study.hpp"
@@ -318,12 +318,12 @@ struct JobOut {
   bool ok = true;
 };
 
-Stats to_stats(const sim::ErrorAccumulator& y, const sim::ErrorAccumulator& v) {
-  const sim::ErrorStats sy = y.stats(), sv = v.stats();
+Stats to_stats(const common::ErrorAccumulator& y, const common::ErrorAccumulator& v) {
+  const common::ErrorStats sy = y.stats(), sv = v.stats();
   return {sy.rms * sy.rms, sy.max_abs, sv.rms * sv.rms};
 }
 
-JobOut run_bank_job(const sim::Scenario& s, const Bank& b, const sim::TimeWindow& w) {
+JobOut run_bank_job(const sim::Scenario& s, const Bank& b, const common::TimeWindow& w) {
   auto kin = std::make_unique<KinematicBank<double, 1024>>();
   for (std::size_t i = 0; i < b.kin_c.size(); ++i)
     if (kin->add(b.kin_c[i], b.kin_mode[i]) != Status::ok) throw std::invalid_argument("estimator comparison: kinematic bank full or refused");
@@ -343,9 +343,9 @@ JobOut run_bank_job(const sim::Scenario& s, const Bank& b, const sim::TimeWindow
   std::vector<BiasEstimator<double>> bias;
   for (const auto& c : b.bias_c) bias.emplace_back(c);
   const std::size_t n = b.cand.size(), nk = b.kin_c.size(), nq = b.kkf_c.size();
-  sim::ErrorBank ay(w, n), av(w, n);
+  common::ErrorBank ay(w, n), av(w, n);
   std::vector<double> ey(n), ev(n);
-  sim::ErrorAccumulator qy(w), qv(w);
+  common::ErrorAccumulator qy(w), qv(w);
   double max_v = 0;
   bool first = true;
   const double delta = s.encoder.resolution_um;
@@ -412,7 +412,7 @@ JobOut run_bank_job(const sim::Scenario& s, const Bank& b, const sim::TimeWindow
   });
   JobOut out;
   for (std::size_t i = 0; i < n; ++i) {
-    const sim::ErrorStats sy = ay.stats(i), sv = av.stats(i);
+    const common::ErrorStats sy = ay.stats(i), sv = av.stats(i);
     out.est.push_back({sy.rms * sy.rms, sy.max_abs, sv.rms * sv.rms});
   }
   out.quantizer = to_stats(qy, qv);
@@ -426,11 +426,11 @@ JobOut run_bank_job(const sim::Scenario& s, const Bank& b, const sim::TimeWindow
 // can go in operation, not a real-time estimator whose start-up is compared. (Started cold at
 // t = 0 with a few hundred to a thousand particles it is worse in the window: its cloud does not
 // recover fully from the start-up within 0.1 s.)
-JobOut run_pf_job(const sim::Scenario& s, const Bank& b, std::int64_t particles, const sim::TimeWindow& w,
+JobOut run_pf_job(const sim::Scenario& s, const Bank& b, std::int64_t particles, const common::TimeWindow& w,
                   double warm_up_s) {
-  pf::ParticleFilter<double> f(pf::pf_coeffs(b.true_kalman, particles, s.seed + kPfSeedOffset));
+  estimators::ParticleFilter<double> f(estimators::pf_coeffs(b.true_kalman, particles, s.seed + kPfSeedOffset));
   Kkf<double> starter(b.true_kalman.coeffs);
-  std::vector<sim::ErrorAccumulator> ay(1, sim::ErrorAccumulator(w)), av = ay;
+  std::vector<common::ErrorAccumulator> ay(1, common::ErrorAccumulator(w)), av = ay;
   const double t_start = std::max(0.0, w.begin_s - warm_up_s);
   bool first = true, pf_on = false;
   const double delta = s.encoder.resolution_um;
@@ -462,20 +462,20 @@ JobOut run_pf_job(const sim::Scenario& s, const Bank& b, std::int64_t particles,
 // The Bayesian reference on one seed: the same samples as the bank's (the simulation runs on for
 // the smoother's lag past the window; the samples before are the same bit for bit), the filter
 // and the fixed-lag smoother over the whole log, scored on the window. est = {filter, smoother}.
-pf::BayesModel bayes_model_of(const sim::Scenario& s) {
-  return pf::bayes_model(s.loop.estimator_period_s, s.encoder.resolution_um, std::sqrt(s.accelerometer.white_variance_mps2sq()),
+estimators::BayesModel bayes_model_of(const sim::Scenario& s) {
+  return estimators::bayes_model(s.loop.estimator_period_s, s.encoder.resolution_um, std::sqrt(s.accelerometer.white_variance_mps2sq()),
                          s.loop.controller_period_s);
 }
 
-pf::BayesConfig bayes_config(const ComparisonConfig& cfg, std::int64_t particles, std::uint64_t noise_seed) {
-  pf::BayesConfig c;
+estimators::BayesConfig bayes_config(const ComparisonConfig& cfg, std::int64_t particles, std::uint64_t noise_seed) {
+  estimators::BayesConfig c;
   c.particles = particles;
   c.seed = noise_seed + kBayesSeedOffset;
   c.lags_s = {cfg.bayes_lag_s};
   return c;
 }
 
-JobOut run_bayes_job(const ComparisonConfig& cfg, sim::Scenario s, std::int64_t particles, const sim::TimeWindow& w) {
+JobOut run_bayes_job(const ComparisonConfig& cfg, sim::Scenario s, std::int64_t particles, const common::TimeWindow& w) {
   s.loop.duration_s += cfg.bayes_lag_s;
   std::vector<Count> counts;
   std::vector<double> a, y, v, t;
@@ -486,8 +486,8 @@ JobOut run_bayes_job(const ComparisonConfig& cfg, sim::Scenario s, std::int64_t 
     v.push_back(smp.v_mps);
     t.push_back(smp.t_s);
   });
-  const pf::BayesRun r = pf::run_bayes(bayes_model_of(s), bayes_config(cfg, particles, s.seed), counts, a);
-  std::vector<sim::ErrorAccumulator> ay(2, sim::ErrorAccumulator(w)), av = ay;
+  const estimators::BayesRun r = estimators::run_bayes(bayes_model_of(s), bayes_config(cfg, particles, s.seed), counts, a);
+  std::vector<common::ErrorAccumulator> ay(2, common::ErrorAccumulator(w)), av = ay;
   for (std::size_t i = 0; i < t.size(); ++i) {
     if (!w.contains(t[i])) continue;
     ay[0].add(t[i], y[i] - r.y_um[i]);
@@ -568,9 +568,9 @@ std::vector<std::string> default_scenarios() {
 
 std::uint64_t report_seed(const ComparisonConfig& cfg, int k) { return cfg.first_seed + kReportSeedOffset + static_cast<std::uint64_t>(k); }
 
-sim::TimeWindow scenario_window(const ComparisonConfig& cfg, const std::string& name) {
+common::TimeWindow scenario_window(const ComparisonConfig& cfg, const std::string& name) {
   const std::string base = split_rate(name).first;
-  return real_rate_only(base) || is_drift(base) ? sim::TimeWindow{0.1, 0.5} : cfg.window;
+  return real_rate_only(base) || is_drift(base) ? common::TimeWindow{0.1, 0.5} : cfg.window;
 }
 
 sim::Scenario comparison_scenario(const ComparisonConfig& cfg, const std::string& name, std::uint64_t seed) {
@@ -635,7 +635,7 @@ sim::Scenario comparison_scenario(const ComparisonConfig& cfg, const std::string
                                 "before the @)");
   };
   sim::Scenario s = build();
-  const sim::TimeWindow w = scenario_window(cfg, name);
+  const common::TimeWindow w = scenario_window(cfg, name);
   if (drift) {
     sim::FaultParams f;
     f.kind = sim::FaultKind::accel_bias_drift;
@@ -738,7 +738,7 @@ ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
   const std::vector<JobOut> out = run_jobs(jobs.size(), RunOptions{cfg.threads, cfg.quiet}, "estimator comparison", [&](std::size_t j) {
     const Job& job = jobs[j];
     const sim::Scenario s = comparison_scenario(cfg, cfg.scenarios[job.sc], job.seed);
-    const sim::TimeWindow w = scenario_window(cfg, cfg.scenarios[job.sc]);
+    const common::TimeWindow w = scenario_window(cfg, cfg.scenarios[job.sc]);
     switch (job.kind) {
       case JobKind::pf: return run_pf_job(s, banks[job.sc], job.particles, w, cfg.pf_warm_up_s);
       case JobKind::bayes: return run_bayes_job(cfg, s, job.particles, w);
@@ -775,7 +775,7 @@ ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
     }
     sum.quantizer_rms_um = std::sqrt(q_ms / static_cast<double>(n_rep));
     sum.max_counts_per_sample = sum.max_speed_mps * 1e6 /* um per m */ * s0.loop.estimator_period_s / s0.encoder.resolution_um;
-    const sim::TimeWindow win = scenario_window(cfg, sum.name);
+    const common::TimeWindow win = scenario_window(cfg, sum.name);
     sum.description = {{"resolution_um", s0.encoder.resolution_um},
                        {"reference", s0.reference.kind == sim::ReferenceKind::point_to_point ? "point_to_point" : "sinusoid"},
                        {"amplitude_um", s0.reference.amplitude_um},
@@ -852,7 +852,7 @@ ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
     // bayes (est 0) and bayes_smoother (est 1) on every report seed; converged when the RMS over
     // the check seeds moves by < 2 % at 4x particles. ratio_to_bayes of every row: over its seeds.
     if (bayes_on && in_bayes_model(sc)) {
-      const pf::BayesModel bm = bayes_model_of(s0);
+      const estimators::BayesModel bm = bayes_model_of(s0);
       for (std::size_t e = 0; e < 2; ++e) {
         std::vector<const Stats*> ps, base, check;
         std::int64_t regen = 0;
@@ -880,7 +880,7 @@ ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
                       {"rms_change_at_check_particles", change},
                       {"regenerations_in_window", regen},
                       {"prior", "y(0) uniform in the cell of the first count, v(0) uniform in +-" +
-                                    report::fmt_g(pf::BayesConfig{}.prior_v_mps) + " m/s"},
+                                    report::fmt_g(estimators::BayesConfig{}.prior_v_mps) + " m/s"},
                       {"model_newest_v_weight", bm.newest_v_weight},
                       {"model_newest_y_weight", bm.newest_y_weight},
                       {"seed", "noise seed + " + std::to_string(kBayesSeedOffset)}};

@@ -14,15 +14,15 @@
 #include "rkse/detail/count_delta.hpp"
 #include "rkse/io/errors.hpp"
 #include "rkse/io/format.hpp"
-#include "rkse/pf/any_estimator.hpp"
-#include "rkse/pf/design.hpp"
+#include "rkse/estimators/any_estimator.hpp"
+#include "rkse/estimators/pf_design.hpp"
 #include "rkse/sim/output.hpp"
 
 namespace rkse::studies {
 
 namespace {
 
-using pf::EstimatorKind;
+using estimators::EstimatorKind;
 using Json = nlohmann::json;
 
 constexpr unsigned bit(EstimatorKind k) { return 1u << static_cast<unsigned>(k); }
@@ -32,7 +32,7 @@ constexpr unsigned kKinematic = bit(EstimatorKind::sse) | bit(EstimatorKind::rks
 constexpr unsigned kCrossing = bit(EstimatorKind::rkse_ct) | bit(EstimatorKind::rkse_ct_edge);
 constexpr unsigned kAll = [] {
   unsigned b = 0;
-  for (EstimatorKind k : pf::kNamedKinds) b |= bit(k);
+  for (EstimatorKind k : estimators::kNamedKinds) b |= bit(k);
   return b;
 }();
 
@@ -152,7 +152,7 @@ std::string option_name(const ReplayOptions& o, std::string name) {
 }
 
 EstimatorKind kind_of(const ReplayOptions& o) {
-  const auto kind = pf::parse_estimator(o.estimator);
+  const auto kind = estimators::parse_estimator(o.estimator);
   if (!kind) {
     std::string names;
     for (const std::string& n : replay_estimator_names()) names += (names.empty() ? "" : ", ") + n;
@@ -173,7 +173,7 @@ auto renamed(F&& design, const char* from, const char* to) {
   }
 }
 
-pf::AnyEstimator<double> make_estimator(const ReplayOptions& o, const design::KinematicSpec& spec, EstimatorKind kind,
+estimators::AnyEstimator<double> make_estimator(const ReplayOptions& o, const design::KinematicSpec& spec, EstimatorKind kind,
                                         double pf_v_std_mps) {
   design::KalmanSpec ks = o.kalman;
   ks.resolution_um = spec.resolution_um;
@@ -189,21 +189,21 @@ pf::AnyEstimator<double> make_estimator(const ReplayOptions& o, const design::Ki
   ds.ky = spec.ky;
   auto kalman = [&] { return renamed([&] { return design::design_kalman(ks); }, "accel_noise_psd_m2ps3", "accel_noise_psd"); };
   switch (kind) {
-    case EstimatorKind::sse: return pf::AnyEstimator<double>::sse(design::design_kinematic(spec).coeffs);
-    case EstimatorKind::rkse: return pf::AnyEstimator<double>::rkse(design::design_kinematic(spec).coeffs);
+    case EstimatorKind::sse: return estimators::AnyEstimator<double>::sse(design::design_kinematic(spec).coeffs);
+    case EstimatorKind::rkse: return estimators::AnyEstimator<double>::rkse(design::design_kinematic(spec).coeffs);
     case EstimatorKind::kkf:
-    case EstimatorKind::kkf_bias: return pf::AnyEstimator<double>::kkf(kalman().coeffs, ks.bias_state);
+    case EstimatorKind::kkf_bias: return estimators::AnyEstimator<double>::kkf(kalman().coeffs, ks.bias_state);
     case EstimatorKind::pll:
-      return pf::AnyEstimator<double>::pll(renamed([&] { return design::design_pll(ps); }, "bandwidth_hz", "pll_bandwidth_hz").coeffs);
+      return estimators::AnyEstimator<double>::pll(renamed([&] { return design::design_pll(ps); }, "bandwidth_hz", "pll_bandwidth_hz").coeffs);
     case EstimatorKind::diff:
-      return pf::AnyEstimator<double>::diff(renamed([&] { return design::design_diff(ds); }, "cutoff_hz", "diff_cutoff_hz").coeffs);
+      return estimators::AnyEstimator<double>::diff(renamed([&] { return design::design_diff(ds); }, "cutoff_hz", "diff_cutoff_hz").coeffs);
     case EstimatorKind::pf: {
       ks.bias_state = false;
-      pf::PfCoeffs<double> c = pf::pf_coeffs(kalman(), o.particles, o.seed);
+      estimators::PfCoeffs<double> c = estimators::pf_coeffs(kalman(), o.particles, o.seed);
       c.initial_v_std_mps = std::max(c.initial_v_std_mps, pf_v_std_mps);
-      return pf::AnyEstimator<double>::pf(c);
+      return estimators::AnyEstimator<double>::pf(c);
     }
-    case EstimatorKind::rkse_edge: return pf::AnyEstimator<double>::rkse_edge(design::design_kinematic(spec).coeffs);
+    case EstimatorKind::rkse_edge: return estimators::AnyEstimator<double>::rkse_edge(design::design_kinematic(spec).coeffs);
     case EstimatorKind::rkse_ct:
     case EstimatorKind::rkse_ct_edge: {
       design::CrossingSpec cs;
@@ -213,7 +213,7 @@ pf::AnyEstimator<double> make_estimator(const ReplayOptions& o, const design::Ki
       cs.ky = spec.ky;
       cs.edge_resolution_s = o.edge_resolution_s;
       const auto d = renamed([&] { return design::design_crossing(cs); }, "accel_noise_psd_m2ps3", "accel_noise_psd");
-      return pf::AnyEstimator<double>::crossing(d.coeffs, kind == EstimatorKind::rkse_ct_edge);
+      return estimators::AnyEstimator<double>::crossing(d.coeffs, kind == EstimatorKind::rkse_ct_edge);
     }
     case EstimatorKind::rkse_bias: {
       design::BiasSpec bs;
@@ -226,7 +226,7 @@ pf::AnyEstimator<double> make_estimator(const ReplayOptions& o, const design::Ki
       bs.reset_interval_s = spec.reset_interval_s;
       bs.transition = spec.transition;
       bs.direction = spec.direction;
-      return pf::AnyEstimator<double>::rkse_bias(design::design_bias(bs).coeffs);
+      return estimators::AnyEstimator<double>::rkse_bias(design::design_bias(bs).coeffs);
     }
   }
   throw io::InputError("--estimator: '" + o.estimator + "' is not supported");
@@ -363,7 +363,7 @@ void run(E& est, const ReplayOptions& o, const design::KinematicSpec& spec, cons
   bool first = true;
   double t_prev = 0;
   ExitWindow exits(static_cast<std::size_t>(std::ceil(kConvergenceWindowS / spec.step_s)));
-  sim::ErrorAccumulator err_y, err_q, err_v;  // the project's one metric
+  common::ErrorAccumulator err_y, err_q, err_v;  // the project's one metric
   const double half_cell = 0.5 * spec.resolution_um * (1 + 1e-6);
   auto emit = [&](const io::Sample& s) {
     Status st;
@@ -371,7 +371,7 @@ void run(E& est, const ReplayOptions& o, const design::KinematicSpec& spec, cons
       st = est.init(s.count, s.a_m_mps2, sum.initial_y_um - s.y_q_um, sum.initial_v_mps);
       first = false;
     } else {
-      if constexpr (std::is_same<E, pf::AnyEstimator<double>>::value)
+      if constexpr (std::is_same<E, estimators::AnyEstimator<double>>::value)
         st = est.step(s.count, s.a_m_mps2, s.t_s - t_prev, s.t_s - s.t_edge_s);  // edge kinds: step_edge
       else
         st = est.step(s.count, s.a_m_mps2, s.t_s - t_prev);
@@ -401,7 +401,7 @@ void run(E& est, const ReplayOptions& o, const design::KinematicSpec& spec, cons
   for (const io::Sample& s : ahead) emit(s);
   while (auto s = source.next()) emit(*s);
   if (sum.rows > 0 && sum.has_truth) {
-    const sim::ErrorStats e = err_y.stats();
+    const common::ErrorStats e = err_y.stats();
     sum.truth_rms_um = e.rms;
     sum.truth_max_um = e.max_abs;
     sum.truth_max_at_s = e.t_max_s;
@@ -428,7 +428,7 @@ void run(E& est, const ReplayOptions& o, const design::KinematicSpec& spec, cons
 // What replay() checks before it reads a sample: the estimator's name, the resolution, the period.
 EstimatorKind check_options(const ReplayOptions& o) {
   const EstimatorKind kind = kind_of(o);
-  if (pf::uses_edge(kind) && o.guard)
+  if (estimators::uses_edge(kind) && o.guard)
     throw io::InputError(option_name(o, "guard") + ": " + option_name(o, "estimator") + " " + o.estimator +
                          " takes edge times, which the sensor guard does not check (use rkse_ct or rkse behind the guard)");
   design::require_positive("resolution_um", o.spec.resolution_um);
@@ -538,7 +538,7 @@ Given given(const std::string& label, Type type, const OptionValue& value, Choic
 const std::vector<std::string>& replay_estimator_names() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> n;
-    for (EstimatorKind k : pf::kNamedKinds) n.emplace_back(pf::estimator_name(k));
+    for (EstimatorKind k : estimators::kNamedKinds) n.emplace_back(estimators::estimator_name(k));
     return n;
   }();
   return names;
@@ -555,15 +555,15 @@ const std::vector<std::string>& replay_setting_names() {
 
 bool replay_setting_used(std::string_view name, std::string_view estimator) {
   const Setting* s = find_setting(name);
-  const auto kind = pf::parse_estimator(estimator);
+  const auto kind = estimators::parse_estimator(estimator);
   return s && kind && (s->used_by & bit(*kind)) != 0;
 }
 
 std::string replay_setting_users(std::string_view name) {
   std::string users;
   if (const Setting* s = find_setting(name))
-    for (EstimatorKind k : pf::kNamedKinds)
-      if (s->used_by & bit(k)) users += (users.empty() ? "" : ", ") + std::string(pf::estimator_name(k));
+    for (EstimatorKind k : estimators::kNamedKinds)
+      if (s->used_by & bit(k)) users += (users.empty() ? "" : ", ") + std::string(estimators::estimator_name(k));
   return users;
 }
 
@@ -668,7 +668,7 @@ double pf_velocity_spread(const ReplaySummary& sum) {
 
 }  // namespace
 
-pf::AnyEstimator<double> make_replay_estimator(const ReplayOptions& o, const design::KinematicSpec& spec,
+estimators::AnyEstimator<double> make_replay_estimator(const ReplayOptions& o, const design::KinematicSpec& spec,
                                                const ReplaySummary& start) {
   return make_estimator(o, spec, kind_of(o), pf_velocity_spread(start));
 }
@@ -691,14 +691,14 @@ ReplaySummary replay(const ReplayOptions& o, io::SampleSource& source, EstimateS
   design::KinematicSpec spec = o.spec;
   ReplaySummary sum;
   std::vector<io::Sample> ahead;
-  if (pf::uses_edge(kind) && !source.has_edge())
+  if (estimators::uses_edge(kind) && !source.has_edge())
     throw io::InputError(option_name(o, "estimator") + " " + o.estimator + ": the log has no column '" +
                          io::edge_column(source.time_unit()) + "' (the time of the latest count change)");
   const VelocityFit fit = start_log(o, source, ahead, o.guard ? kNoiseRows : 0, sum, spec);
   sink.start(sum);
   if (!ahead.empty()) {
-    pf::AnyEstimator<double> base = make_estimator(o, spec, kind, pf_velocity_spread(sum));
-    if (const auto* p = std::get_if<pf::ParticleFilter<double>>(&base.variant()))
+    estimators::AnyEstimator<double> base = make_estimator(o, spec, kind, pf_velocity_spread(sum));
+    if (const auto* p = std::get_if<estimators::ParticleFilter<double>>(&base.variant()))
       sum.pf_initial_v_std_mps = p->coeffs().initial_v_std_mps;
     if (!o.guard) {
       run(base, o, spec, ahead, source, sink, sum);
@@ -716,7 +716,7 @@ ReplaySummary replay(const ReplayOptions& o, io::SampleSource& source, EstimateS
       g.initial_v_error_mps = std::fabs(sum.initial_v_mps - fit.v_mps) + z * fit.std_mps;
       g.initial_y_error_um = std::fabs(sum.initial_y_um - ahead.front().y_q_um) + 0.5 * spec.resolution_um;
       sum.guard_design = design_guard_flags(g, base.coeffs());
-      SensorGuard<pf::AnyEstimator<double>, double> est(std::move(base), sum.guard_design->config);
+      SensorGuard<estimators::AnyEstimator<double>, double> est(std::move(base), sum.guard_design->config);
       run(est, o, spec, ahead, source, sink, sum);
     }
   }

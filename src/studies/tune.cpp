@@ -159,7 +159,7 @@ TuneResult tune(const TuneOptions& o, const LoadedLog& log) {
     design::KinematicSpec spec = log.spec;  // the log's reading, the kinematic estimators' setting
     spec.bandwidth_hz = opt.spec.bandwidth_hz;
     try {
-      pf::AnyEstimator<double> est = make_replay_estimator(opt, spec, log.start);
+      estimators::AnyEstimator<double> est = make_replay_estimator(opt, spec, log.start);
       const io::Sample& s0 = log.rows[0];
       est.init(s0.count, s0.a_m_mps2, log.start.initial_y_um - s0.y_q_um, log.start.initial_v_mps);
       double se_truth = 0, se_box = 0;

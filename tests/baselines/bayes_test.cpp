@@ -1,4 +1,4 @@
-// The converged Bayesian reference (rkse::pf::run_bayes, issue 17 item 1) against independent
+// The converged Bayesian reference (rkse::estimators::run_bayes, issue 17 item 1) against independent
 // results: the Kalman prediction where the cell never cuts, rejection sampling of the exact
 // posterior on a short log, convergence in the particle count, determinism, bad input.
 #include <gtest/gtest.h>
@@ -8,16 +8,16 @@
 #include <string>
 #include <vector>
 
-#include "rkse/pf/bayes_filter.hpp"
+#include "rkse/estimators/bayes_filter.hpp"
 #include "rkse/quantizer.hpp"
-#include "rkse/sim/random.hpp"
+#include "rkse/common/random.hpp"
 
 namespace {
 
 using rkse::Count;
-using rkse::pf::BayesConfig;
-using rkse::pf::BayesModel;
-using rkse::pf::run_bayes;
+using rkse::estimators::BayesConfig;
+using rkse::estimators::BayesModel;
+using rkse::estimators::run_bayes;
 
 constexpr double kUm = 1e6;  // um per m
 
@@ -37,7 +37,7 @@ struct Log {
 };
 Log sinusoid_log(const BayesModel& m, int samples, double amp_um, double f_hz, std::uint64_t seed) {
   Log l;
-  rkse::sim::NormalGenerator g(seed);
+  rkse::common::NormalGenerator g(seed);
   const double w = 2 * M_PI * f_hz;
   for (int k = 0; k < samples; ++k) {
     const double t = k * m.step_s, y = 0.3 * m.delta_um + amp_um * std::sin(w * t);
@@ -137,7 +137,7 @@ TEST(Bayes, MatchesTheExactPosteriorByRejectionOnAShortLog) {
   const std::vector<int> at = {3, 8, 12, K - 1};
   std::vector<double> sy(at.size(), 0), syy(at.size(), 0), sv(at.size(), 0), svv(at.size(), 0);
   std::vector<double> acc(at.size(), 0);
-  rkse::sim::NormalGenerator g(2024);
+  rkse::common::NormalGenerator g(2024);
   const double h = m.step_s, sig = m.accel_sigma_mps2 * kUm;
   auto o = [&](int k) { return m.newest_y_weight * h * h * a[static_cast<std::size_t>(k)] * kUm; };
   auto ov = [&](int k) { return m.newest_v_weight * h * a[static_cast<std::size_t>(k)] * kUm; };
@@ -279,22 +279,22 @@ TEST(Bayes, BadInputNamesTheField) {
   std::vector<double> an = a;
   an[3] = NAN;
   expect_bad(good, {}, counts, an, "a_m");
-  EXPECT_THROW(rkse::pf::bayes_model(1e-4, 1, 1, -1), std::invalid_argument);
+  EXPECT_THROW(rkse::estimators::bayes_model(1e-4, 1, 1, -1), std::invalid_argument);
 }
 
 // The model's weights (bayes_model): held at the newest sample when the force is updated no
 // faster than the samples, linear for a continuous acceleration, and in between for a PID of
 // 50 us sampled at 4 kHz (checked against a direct integration of the staircase).
 TEST(Bayes, ModelWeightsFromTheControlPeriod) {
-  const auto held = rkse::pf::bayes_model(1e-6, 10, 2.7, 50e-6);
+  const auto held = rkse::estimators::bayes_model(1e-6, 10, 2.7, 50e-6);
   EXPECT_DOUBLE_EQ(held.newest_v_weight, 1);
   EXPECT_DOUBLE_EQ(held.newest_y_weight, 0.5);
-  const auto lin = rkse::pf::bayes_model(1e-6, 10, 2.7, 0);
+  const auto lin = rkse::estimators::bayes_model(1e-6, 10, 2.7, 0);
   EXPECT_DOUBLE_EQ(lin.newest_v_weight, 0.5);
   EXPECT_DOUBLE_EQ(lin.newest_y_weight, 1.0 / 6);
   // 4 kHz, PID every 50 us: 5 segments per interval; the newest (the one before t_k) has weight 1,
   // the older ones on the line between the centres of the two read segments.
-  const auto mid = rkse::pf::bayes_model(250e-6, 1, 1, 50e-6);
+  const auto mid = rkse::estimators::bayes_model(250e-6, 1, 1, 50e-6);
   double wv = 0, wy = 0;
   const int S = 5;
   for (int s = 0; s < S; ++s) {  // segment s covers [s, s+1) of [0, 5]; read: centres -0.5 and 4.5

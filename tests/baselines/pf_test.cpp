@@ -9,9 +9,9 @@
 #include "data.hpp"
 #include "rkse/design/baselines.hpp"
 #include "rkse/kalman_estimator.hpp"
-#include "rkse/pf/any_estimator.hpp"
-#include "rkse/pf/design.hpp"
-#include "rkse/pf/particle_filter.hpp"
+#include "rkse/estimators/any_estimator.hpp"
+#include "rkse/estimators/pf_design.hpp"
+#include "rkse/estimators/particle_filter.hpp"
 
 namespace {
 
@@ -39,7 +39,7 @@ TEST(Pf, RmsAtLeastAsLowAsTheKalmanFilterOnAStationaryCase) {
     const auto t = rkse::test::make_trajectory(10000, s.step_s, 10, 2.5, 4e-4, 0, 1, sigma, seed);
     rkse::Kkf<double> kkf(kd.coeffs);
     const double rms_kkf = rms_error(kkf, t, 2000);
-    rkse::pf::ParticleFilter<double> pf(rkse::pf::pf_coeffs(kd, 2000, 7));
+    rkse::estimators::ParticleFilter<double> pf(rkse::estimators::pf_coeffs(kd, 2000, 7));
     const double rms_pf = rms_error(pf, t, 2000);
     EXPECT_LE(rms_pf, rms_kkf) << "seed " << seed;
     EXPECT_LT(rms_pf, 10 / std::sqrt(12.0));  // better than the quantizer's own error
@@ -54,7 +54,7 @@ TEST(Pf, DeterministicForASeed) {
   const auto kd = design::design_kalman(s);
   const auto t = rkse::test::make_trajectory(2000, s.step_s, 10, 0, 1e-3, 1e-5, 20, 1.0, 1);
   auto run = [&](std::uint64_t seed) {
-    rkse::pf::ParticleFilter<double> pf(rkse::pf::pf_coeffs(kd, 300, seed));
+    rkse::estimators::ParticleFilter<double> pf(rkse::estimators::pf_coeffs(kd, 300, seed));
     pf.init(t.count[0], t.a_m_mps2[0]);
     std::vector<double> out;
     for (std::size_t k = 1; k < t.size(); ++k) {
@@ -74,7 +74,7 @@ TEST(Pf, DeterministicForASeed) {
 
 TEST(Pf, NonFiniteInputsAreFlaggedAndNeverReachTheOutput) {
   const auto kd = design::design_kalman({});
-  rkse::pf::ParticleFilter<double> pf(rkse::pf::pf_coeffs(kd, 200, 1));
+  rkse::estimators::ParticleFilter<double> pf(rkse::estimators::pf_coeffs(kd, 200, 1));
   pf.init(0, 0.0);
   for (int k = 0; k < 20; ++k) pf.step(k / 4, 0.0);
   const double inf = std::numeric_limits<double>::infinity();
@@ -83,16 +83,16 @@ TEST(Pf, NonFiniteInputsAreFlaggedAndNeverReachTheOutput) {
     EXPECT_EQ(pf.step(5, 0.0, bad == 1e305 ? -1.0 : bad), rkse::Status::step_rejected);
     EXPECT_TRUE(std::isfinite(pf.y_um()) && std::isfinite(pf.v_mps()));
   }
-  rkse::pf::PfCoeffs<double> c;
+  rkse::estimators::PfCoeffs<double> c;
   c.particles = 0;
-  EXPECT_EQ(rkse::pf::ParticleFilter<double>().configure(c), rkse::Status::invalid_config);
+  EXPECT_EQ(rkse::estimators::ParticleFilter<double>().configure(c), rkse::Status::invalid_config);
 }
 
 TEST(AnyEstimator, NamesAndDispatch) {
-  EXPECT_EQ(rkse::pf::parse_estimator("pll"), rkse::pf::EstimatorKind::pll);
-  EXPECT_FALSE(rkse::pf::parse_estimator("kalman").has_value());
+  EXPECT_EQ(rkse::estimators::parse_estimator("pll"), rkse::estimators::EstimatorKind::pll);
+  EXPECT_FALSE(rkse::estimators::parse_estimator("kalman").has_value());
   const auto kd = design::design_kalman({});
-  auto any = rkse::pf::AnyEstimator<double>::kkf(kd.coeffs, false);
+  auto any = rkse::estimators::AnyEstimator<double>::kkf(kd.coeffs, false);
   rkse::Kkf<double> direct(kd.coeffs);
   EXPECT_EQ(any.name(), "kkf");
   any.init(5, 0.1);

@@ -48,7 +48,7 @@ std::vector<Row> sinusoid_log(int n, double h) {
 // starts in motion: v(0) = 62.8 mm/s.
 std::vector<Row> motion_log(int n, double h, double sigma, std::uint64_t seed) {
   std::vector<Row> rows;
-  rkse::sim::NormalGenerator noise(seed);
+  rkse::common::NormalGenerator noise(seed);
   const double w1 = 2 * kPi * 3, w2 = 2 * kPi * 40;
   for (int k = 0; k < n; ++k) {
     const double t = k * h;
@@ -215,7 +215,7 @@ TEST(Replay, HeaderErrorsShowInvisibleCharacters) {
 // column in the wrong unit or a --step-s that disagrees is refused naming both numbers.
 TEST(Replay, PeriodIsInferredAndChecked) {
   auto rows = sinusoid_log(400, 50e-6);
-  rkse::sim::Xoshiro256ss rng(7);
+  rkse::common::Xoshiro256ss rng(7);
   for (size_t k = 1; k < rows.size(); ++k) rows[k].t += (rng.uniform() - 0.5) * 2e-6;  // +-1 us jitter
   for (size_t k = 10; k < rows.size(); ++k) rows[k].t += 250e-6;                        // a 6-period gap
   ReplayOptions o;

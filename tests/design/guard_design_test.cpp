@@ -11,7 +11,7 @@
 #include "rkse/design/guard.hpp"
 #include "rkse/kalman_estimator.hpp"
 #include "rkse/sensor_guard.hpp"
-#include "rkse/sim/random.hpp"
+#include "rkse/common/random.hpp"
 
 namespace {
 
@@ -51,7 +51,7 @@ Outcome run(const d::GuardSpec& spec, double h, double delta, double sigma, cons
   ks.step_s = h;
   ks.resolution_um = delta;
   rkse::SensorGuard<rkse::Kkf<double>, double> g(rkse::Kkf<double>(d::design_kalman(ks).coeffs), gd.config);
-  rkse::sim::NormalGenerator noise(seed);
+  rkse::common::NormalGenerator noise(seed);
   auto count = [&](double y) { return quantise ? rkse::quantize_count(y, delta) : static_cast<Count>(std::llround(y / delta)); };
   Outcome r;
   g.init(count(m.y(0)), m.a(0) + sigma * noise.next(), m.y(0) - static_cast<double>(count(m.y(0))) * delta, m.v(0));
@@ -77,7 +77,7 @@ TEST(GuardDesign, NormalQuantileAndRepeatProbability) {
   EXPECT_NEAR(std::erfc(d::normal_two_sided_quantile(0.01) / std::sqrt(2.0)), 0.01, 1e-12);
   // Quantised Gaussian noise: the fraction of identical consecutive samples against the formula.
   for (double q_over_sigma : {0.3, 1.0, 2.5}) {
-    rkse::sim::NormalGenerator g(7);
+    rkse::common::NormalGenerator g(7);
     const double sigma = 1, q = q_over_sigma * sigma;
     int pairs = 0, triples = 0;
     const int n = 400000;
@@ -130,7 +130,7 @@ TEST(GuardDesign, NoiseBoundIsTheVelocityErrorsGaussianStd) {
   c.delta_um = 1e-4;
   rkse::Kkf<double> f(c);
   f.init(0, 0.0);
-  rkse::sim::NormalGenerator noise(3);
+  rkse::common::NormalGenerator noise(3);
   std::vector<double> e;
   for (int k = 1; k < 400000; ++k) {
     f.step(0, sigma * noise.next());

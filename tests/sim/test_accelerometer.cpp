@@ -270,7 +270,7 @@ TEST(Encoder, RememberedCellGivesQuantizeCountsCounts) {
     EncoderParams e;
     e.resolution_um = delta;
     Encoder enc(e);
-    rkse::sim::Xoshiro256ss rng(99);
+    rkse::common::Xoshiro256ss rng(99);
     double y = 0;
     long checked = 0;
     for (int k = 0; k < 200000; ++k) {

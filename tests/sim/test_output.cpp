@@ -11,6 +11,7 @@
 #include "rkse/sim/output.hpp"
 
 using namespace rkse::sim;
+using namespace rkse::common;
 
 namespace {
 

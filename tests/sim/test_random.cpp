@@ -11,7 +11,9 @@
 
 #include "rkse/sim/random.hpp"
 
-using namespace rkse::sim;
+using namespace rkse::common;
+using rkse::sim::Stream;
+using rkse::sim::make_normal;
 
 TEST(Random, SplitMix64ReferenceVector) {
   SplitMix64 g(1234567);

@@ -10,6 +10,7 @@ namespace {
 
 using namespace rkse::studies;
 namespace sim = rkse::sim;
+namespace common = rkse::common;
 
 // A reading of the kind the calibration picks (docs/reproduction.md, "The reading").
 Reading chosen_reading() {
@@ -104,7 +105,7 @@ TEST(EstimationStudy, ReadingChoicesReachTheScenario) {
   EXPECT_GT(s.accelerometer.range_mps2, 1e6);  // unclipped unless the reading says otherwise
   r.accel_clip = true;
   EXPECT_EQ(job_scenario(cfg, r, 150, 7).accelerometer.range_mps2, cfg.base.accelerometer.range_mps2);
-  cfg.steady_window = sim::TimeWindow{0.1, 0.2};
+  cfg.steady_window = common::TimeWindow{0.1, 0.2};
   EXPECT_GE(job_scenario(cfg, r, 150, 7).loop.duration_s, 0.2);
 }
 

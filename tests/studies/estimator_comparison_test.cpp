@@ -17,7 +17,7 @@
 #include "rkse/design/kinematic.hpp"
 #include "rkse/kalman_estimator.hpp"
 #include "rkse/kinematic_estimator.hpp"
-#include "rkse/pf/bayes_filter.hpp"
+#include "rkse/estimators/bayes_filter.hpp"
 #include "rkse/pll_estimator.hpp"
 #include "rkse/sim/output.hpp"
 #include "rkse/sim/simulator.hpp"
@@ -189,17 +189,17 @@ TEST(EstimatorComparisonSingle, BayesRowsMatchAnIndependentRun) {
     t.push_back(smp.t_s);
     y.push_back(smp.y_um);
   });
-  const pf::BayesModel bm = pf::bayes_model(s.loop.estimator_period_s, s.encoder.resolution_um,
+  const estimators::BayesModel bm = estimators::bayes_model(s.loop.estimator_period_s, s.encoder.resolution_um,
                                             std::sqrt(s.accelerometer.white_variance_mps2sq()), s.loop.controller_period_s);
   auto rms = [&](std::int64_t n, bool smoother) {
-    pf::BayesConfig bc;
+    estimators::BayesConfig bc;
     bc.particles = n;
     bc.seed = s.seed + 0xba7e0000;
     bc.lags_s = {c.bayes_lag_s};
-    const pf::BayesRun r = pf::run_bayes(bm, bc, counts, a);
+    const estimators::BayesRun r = estimators::run_bayes(bm, bc, counts, a);
     std::vector<double> e;
     for (std::size_t i = 0; i < y.size(); ++i) e.push_back(y[i] - (smoother ? r.smooth_y_um[0][i] : r.y_um[i]));
-    return sim::error_stats(t, e, c.window).rms;
+    return common::error_stats(t, e, c.window).rms;
   };
   const double f = rms(500, false);
   EXPECT_NEAR(m.at("bayes").rms_um, f, 1e-12 * f);
@@ -275,7 +275,7 @@ TEST(EstimatorComparisonSingle, RowsMatchAnIndependentRunOfEachEstimator) {
       ey.push_back(smp.y_um - est.y_um());
       ev.push_back(smp.v_mps - static_cast<double>(est.v_mps()));
     });
-    const sim::ErrorStats sy = sim::error_stats(t, ey, c.window), sv = sim::error_stats(t, ev, c.window);
+    const common::ErrorStats sy = common::error_stats(t, ey, c.window), sv = common::error_stats(t, ev, c.window);
     EXPECT_NEAR(m.at(name).rms_um, sy.rms, 1e-12 * sy.rms) << name;
     EXPECT_EQ(m.at(name).max_um, sy.max_abs) << name;
     EXPECT_NEAR(m.at(name).rms_v_mps, sv.rms, 1e-12 * sv.rms) << name;
@@ -360,7 +360,7 @@ TEST(EstimatorComparisonSingle, CurrentFormRowsMatchAnIndependentRunAtADriveRate
   const ComparisonResult res = run_estimator_comparison(c);
   const auto m = by_name(res);
   const sim::Scenario s = comparison_scenario(c, "point_to_point@8k", report_seed(c, 0));
-  const sim::TimeWindow w = scenario_window(c, "point_to_point@8k");
+  const common::TimeWindow w = scenario_window(c, "point_to_point@8k");
   design::KinematicSpec ks;
   ks.bandwidth_hz = 60;
   ks.zeta = s.estimator.zeta;
@@ -379,7 +379,7 @@ TEST(EstimatorComparisonSingle, CurrentFormRowsMatchAnIndependentRunAtADriveRate
     ey.push_back(smp.y_um - est.y_um());
     if (w.contains(smp.t_s)) vmax = std::max(vmax, std::fabs(smp.v_mps));
   });
-  const sim::ErrorStats sy = sim::error_stats(t, ey, w);
+  const common::ErrorStats sy = common::error_stats(t, ey, w);
   EXPECT_NEAR(m.at("rkse_current").rms_um, sy.rms, 1e-12 * sy.rms);
   EXPECT_EQ(m.at("rkse_current").tuning.value("transition_reset", std::string()), "if_outside");
   ASSERT_EQ(res.scenarios.size(), 1u);
@@ -422,7 +422,7 @@ TEST(EstimatorComparisonFairness, TuningIsChosenOnTuningSeedsAndReportedOnOthers
       t.push_back(smp.t_s);
       ey.push_back(smp.y_um - e.y_um());
     });
-    return sim::error_stats(t, ey, scenario_window(c, "table3_r100@8k")).rms;
+    return common::error_stats(t, ey, scenario_window(c, "table3_r100@8k")).rms;
   };
   double best_bw = 0, best = 1e300;
   for (double bw : c.bandwidths_hz)

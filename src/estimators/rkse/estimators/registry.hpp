@@ -14,11 +14,11 @@
 #include "rkse/design/bias.hpp"
 #include "rkse/design/crossing.hpp"
 #include "rkse/design/kinematic.hpp"
-#include "rkse/pf/any_estimator.hpp"
+#include "rkse/estimators/any_estimator.hpp"
 
 namespace rkse::estimators {
 
-/// bayes: offline over a whole log (pf::run_bayes), not a step object; make() refuses it.
+/// bayes: offline over a whole log (estimators::run_bayes), not a step object; make() refuses it.
 enum class Family : std::uint8_t { kinematic, kalman, pll, diff, pf, crossing, bias, bayes };
 
 /// One estimator of the registry.
@@ -65,6 +65,6 @@ struct Spec {
 
 /// The estimator of kind k designed from spec (throws DesignError naming the parameter;
 /// std::invalid_argument for an offline kind, Family::bayes).
-pf::AnyEstimator<double> make(const Kind& k, const Spec& spec);
+estimators::AnyEstimator<double> make(const Kind& k, const Spec& spec);
 
 }  // namespace rkse::estimators

@@ -43,7 +43,7 @@ class FaultInjector {
   std::vector<Active> faults_;
   double h_, T_, eps_;
   std::int64_t n_est_;
-  Xoshiro256ss rng_;
+  common::Xoshiro256ss rng_;
 };
 
 }  // namespace rkse::sim

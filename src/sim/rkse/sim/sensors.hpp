@@ -51,7 +51,7 @@ class Encoder {
 /// draws. One-sided PSD below 1/(2 T_n): 2 sigma^2 T_n (exactly sigma^2 T_n (sinc f T_n)^2 * 2).
 class HeldWhiteNoise {
  public:
-  HeldWhiteNoise(double sigma, std::int64_t period_steps, NormalGenerator gen) noexcept
+  HeldWhiteNoise(double sigma, std::int64_t period_steps, common::NormalGenerator gen) noexcept
       : sigma_(sigma), period_(period_steps), gen_(gen) {}
   /// Value over the next plant step.
   double step() noexcept {
@@ -69,7 +69,7 @@ class HeldWhiteNoise {
   std::int64_t period_;
   std::int64_t countdown_ = 0;
   double value_ = 0;
-  NormalGenerator gen_;
+  common::NormalGenerator gen_;
 };
 
 /// First-order Gauss-Markov process: white noise through 1/(1 + s/w_c), sampled exactly:
@@ -78,7 +78,7 @@ class HeldWhiteNoise {
 /// with S0 the input's one-sided PSD, std^2 = S0 pi f_c / 2).
 class GaussMarkov {
  public:
-  GaussMarkov(double std, double corner_hz, double h_s, NormalGenerator gen) noexcept
+  GaussMarkov(double std, double corner_hz, double h_s, common::NormalGenerator gen) noexcept
       : alpha_(std::exp(-kTwoPi * corner_hz * h_s)), drive_(std * std::sqrt(1 - alpha_ * alpha_)), gen_(gen) {
     x_ = std * gen_.next();
   }
@@ -94,7 +94,7 @@ class GaussMarkov {
  private:
   double alpha_, drive_;
   double x_ = 0;
-  NormalGenerator gen_;
+  common::NormalGenerator gen_;
 };
 
 /// Sensor bandwidth H(s): order 0 (off, H = 1), 1: w_c / (s + w_c), 2: Butterworth

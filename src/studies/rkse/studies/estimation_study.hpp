@@ -37,8 +37,8 @@ struct Reading {
   bool accel_clip = false;            // the sensor's +-39.2 m/s^2 range (Sec. II.B hardware) applied;
                                       // Section V.C models "acceleration plus white noise" only
   bool init_zero = true;              // estimators start at [0; 0]; else [y_q(0); 0]
-  sim::TimeWindow rms_window{0.0, 0.1};   // samples counted by RMS(e_y), eq. (32): the paper's run
-  sim::TimeWindow max_window{0.05, 0.1};  // "max|e_y| in steady state": the paper's run after the transient
+  common::TimeWindow rms_window{0.0, 0.1};   // samples counted by RMS(e_y), eq. (32): the paper's run
+  common::TimeWindow max_window{0.05, 0.1};  // "max|e_y| in steady state": the paper's run after the transient
 
   /// A short description built from the fields ("est 1us, noise/1us, pid 200, ...").
   std::string name() const;
@@ -57,7 +57,7 @@ struct SweepConfig {
   bool other_form = false;
   /// Also score every estimator over this window (the simulation is extended to cover it):
   /// Curve::steady. Table III's run is [0, 0.1) s; the steady state is [0.1, 0.2).
-  std::optional<sim::TimeWindow> steady_window;
+  std::optional<common::TimeWindow> steady_window;
 };
 
 /// One estimator over the bandwidth grid, pooled over the seeds.

@@ -53,7 +53,7 @@ struct ComparisonConfig {
   /// 20 mm S-curves at 0.2 m/s), vib150hz_res1um@<k>k (a 150 Hz 30 um vibration on a 1 um
   /// encoder) and stroke2mm_40hz@<k>k (3 Hz 2 mm with 40 Hz 100 um on top). default_scenarios().
   std::vector<std::string> scenarios = default_scenarios();
-  sim::TimeWindow window{0.1, 0.2};         // RMS and max over this window (steady state); the
+  common::TimeWindow window{0.1, 0.2};         // RMS and max over this window (steady state); the
                                             // real-rate-only scenarios use [0.1, 0.5) (scenario_window)
   int tuning_seeds = 4;                     // seeds first_seed.. on which each estimator's tuning is chosen
   int seeds = 4;                            // other seeds (first_seed + 1000 ..) on which it is reported
@@ -72,7 +72,7 @@ struct ComparisonConfig {
   std::int64_t pf_particles = 1000;         // one count (no choice on the data it is reported on)
   double pf_warm_up_s = 0.02;               // pf starts this long before the window (see the .cpp)
   bool kkf_time_varying = true;             // also the time-varying kkf (row kkf_tv)
-  /// bayes, bayes_smoother (pf::run_bayes, the Bayesian reference): this many particles on every
+  /// bayes, bayes_smoother (estimators::run_bayes, the Bayesian reference): this many particles on every
   /// report seed (0: no bayes rows), rerun at 4x on the first bayes_check_seeds report seeds;
   /// "converged" when that changes the RMS pooled over them by < 2 %. The smoother's lag.
   std::int64_t bayes_particles = 1024;
@@ -120,7 +120,7 @@ sim::Scenario comparison_scenario(const ComparisonConfig& cfg, const std::string
 /// The k-th report seed (the tuning seeds are first_seed + k).
 std::uint64_t report_seed(const ComparisonConfig& cfg, int k);
 /// The window over which `name` is scored.
-sim::TimeWindow scenario_window(const ComparisonConfig& cfg, const std::string& name);
+common::TimeWindow scenario_window(const ComparisonConfig& cfg, const std::string& name);
 
 ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg);
 

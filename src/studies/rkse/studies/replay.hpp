@@ -19,7 +19,7 @@
 #include "rkse/design/guard.hpp"
 #include "rkse/design/kinematic.hpp"
 #include "rkse/io/sample_csv.hpp"
-#include "rkse/pf/any_estimator.hpp"
+#include "rkse/estimators/any_estimator.hpp"
 #include "rkse/sensor_guard.hpp"
 
 namespace rkse::studies {
@@ -157,10 +157,10 @@ struct LoadedLog {
 LoadedLog load_log(const ReplayOptions& options, std::istream& in, const std::string& in_name);
 
 /// The replay's estimator `options.estimator` for `spec` (its period the log's) and a log's start.
-pf::AnyEstimator<double> make_replay_estimator(const ReplayOptions& options, const design::KinematicSpec& spec,
+estimators::AnyEstimator<double> make_replay_estimator(const ReplayOptions& options, const design::KinematicSpec& spec,
                                                const ReplaySummary& start);
 
-/// The estimators the replay runs, by name (--estimator), in the order of pf::kNamedKinds.
+/// The estimators the replay runs, by name (--estimator), in the order of estimators::kNamedKinds.
 const std::vector<std::string>& replay_estimator_names();
 /// The settings of the replay's estimators, by name ("bandwidth_hz"; the flag is --bandwidth-hz).
 const std::vector<std::string>& replay_setting_names();

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "rkse/sim/output.hpp"
-#include "rkse/sim/random.hpp"
+#include "rkse/common/random.hpp"
 
 namespace rkse::studies {
 
@@ -16,7 +16,7 @@ namespace rkse::studies {
 /// that every study's seeds give the grid a random alignment against the motion (a reversal falls
 /// anywhere in its cell, not where the paper's round numbers put it).
 inline double alignment_offset_um(std::uint64_t seed, double resolution_um) {
-  sim::Xoshiro256ss rng(seed ^ 0xa11917e5ull);
+  common::Xoshiro256ss rng(seed ^ 0xa11917e5ull);
   return resolution_um * rng.uniform();
 }
 
@@ -50,11 +50,11 @@ struct Pooled {
   SeedSpread max_seeds;    // of the per-seed max |.|
 };
 
-inline Pooled pool_stats(const std::vector<sim::ErrorStats>& per_seed) {
+inline Pooled pool_stats(const std::vector<common::ErrorStats>& per_seed) {
   Pooled p;
   std::vector<double> rms, mx;
   double ms = 0;
-  for (const sim::ErrorStats& s : per_seed) {
+  for (const common::ErrorStats& s : per_seed) {
     ms += s.rms * s.rms;
     p.max = std::max(p.max, s.max_abs);
     rms.push_back(s.rms);

@@ -15,7 +15,7 @@ namespace rkse::studies {
 struct Table3Config {
   SweepConfig sweep;                  // base, r_um, seeds, grid, run options (other_form, steady set by run_table3)
   StoredReading reading;              // scenarios/paper.reading.json
-  sim::TimeWindow steady{0.1, 0.2};   // the steady-state comparison (after the paper's 0.1 s run)
+  common::TimeWindow steady{0.1, 0.2};   // the steady-state comparison (after the paper's 0.1 s run)
   std::string scenario_name;          // for the report
   std::string command;                // the command line, for the report
   bool quick = false;

@@ -13,10 +13,10 @@
 #include "rkse/diff_estimator.hpp"
 #include "rkse/kalman_estimator.hpp"
 #include "rkse/kinematic_estimator.hpp"
-#include "rkse/pf/particle_filter.hpp"
+#include "rkse/estimators/particle_filter.hpp"
 #include "rkse/pll_estimator.hpp"
 
-namespace rkse::pf {
+namespace rkse::estimators {
 
 /// Estimator names of the comparison: sse, rkse, kkf, pll, diff, pf (kkf with the bias state is
 /// "kkf" with a tuning flag; kind kkf_bias here), the crossing-time estimator rkse_ct and the two
@@ -156,4 +156,4 @@ class AnyEstimator {
   Variant v_;
 };
 
-}  // namespace rkse::pf
+}  // namespace rkse::estimators

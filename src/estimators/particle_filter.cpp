@@ -1,9 +1,9 @@
-#include "rkse/pf/particle_filter.hpp"
+#include "rkse/estimators/particle_filter.hpp"
 
-#include "rkse/pf/any_estimator.hpp"
-#include "rkse/pf/design.hpp"
+#include "rkse/estimators/any_estimator.hpp"
+#include "rkse/estimators/pf_design.hpp"
 
-namespace rkse::pf {
+namespace rkse::estimators {
 
 template class ParticleFilter<float>;
 template class ParticleFilter<double>;
@@ -30,4 +30,4 @@ PfCoeffs<double> pf_coeffs(const design::KalmanDesign& kalman, std::int64_t part
   return c;
 }
 
-}  // namespace rkse::pf
+}  // namespace rkse::estimators

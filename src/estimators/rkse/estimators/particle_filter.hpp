@@ -25,9 +25,9 @@
 #include "rkse/kalman_estimator.hpp"
 #include "rkse/quantizer.hpp"
 #include "rkse/status.hpp"
-#include "rkse/sim/random.hpp"  // the project's one portable generator
+#include "rkse/common/random.hpp"  // the project's one portable generator
 
-namespace rkse::pf {
+namespace rkse::estimators {
 
 template <class S>
 struct PfCoeffs {
@@ -78,7 +78,7 @@ class ParticleFilter {
     if (!std::isfinite(y_offset_um) || !std::isfinite(v_mps)) st |= Status::input_rejected;
     const double y0 = std::isfinite(y_offset_um) ? static_cast<double>(y_offset_um) : 0.0;
     const double w0 = std::isfinite(v_mps) ? static_cast<double>(v_mps) * c_.ky : 0.0;
-    rng_ = sim::NormalGenerator(c_.seed);
+    rng_ = common::NormalGenerator(c_.seed);
     count_ = count;
     const double d = c_.delta_um, sw = static_cast<double>(c_.initial_v_std_mps) * c_.ky;
     for (std::size_t i = 0; i < y_.size(); ++i) {
@@ -242,7 +242,7 @@ class ParticleFilter {
   double u_held_ = 0;
   double y_est_ = 0, w_est_ = 0, ess_ = 0;
   std::int64_t resamplings_ = 0;
-  sim::NormalGenerator rng_{1};
+  common::NormalGenerator rng_{1};
 };
 
-}  // namespace rkse::pf
+}  // namespace rkse::estimators

@@ -11,7 +11,7 @@
 //   l00 = sqrt(S2), l10 = S1 / sqrt(S2), l11 = sqrt(j (j - 1) / (2 (2 j + 1))).
 // The bridge: for l < l + i < l + m, E[u_l+i | u_l, u_l+m] = P_i u_l + K_i u_l+m with
 //   K_i = A_i (Phi^(m-i))^T A_m^-1,  P_i = Phi^i - K_i Phi^m  (Phi^k = [[1, k], [0, 1]]).
-#include "rkse/pf/bayes_filter.hpp"
+#include "rkse/estimators/bayes_filter.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -19,9 +19,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "rkse/sim/random.hpp"
+#include "rkse/common/random.hpp"
 
-namespace rkse::pf {
+namespace rkse::estimators {
 
 namespace {
 
@@ -81,10 +81,10 @@ double normal_interval(double a, double b) {
   return 1 - 0.5 * (std::erfc(b * r) + std::erfc(-a * r));
 }
 
-double uniform_open(sim::NormalGenerator& g) { return 1.0 - g.engine().uniform(); }  // (0, 1]
+double uniform_open(common::NormalGenerator& g) { return 1.0 - g.engine().uniform(); }  // (0, 1]
 
 /// Z | a <= Z < b for 0 <= a < b (Robert 1995: a uniform or an exponential proposal).
-double truncated_right(double a, double b, sim::NormalGenerator& g) {
+double truncated_right(double a, double b, common::NormalGenerator& g) {
   const double lam = 0.5 * (a + std::sqrt(a * a + 4));
   const bool uniform = b - a < std::exp(0.5 + a * (a - lam) / 2) / lam;
   for (int it = 0; it < 10000; ++it) {
@@ -92,7 +92,7 @@ double truncated_right(double a, double b, sim::NormalGenerator& g) {
       const double z = a + (b - a) * g.engine().uniform();
       if (g.engine().uniform() <= std::exp((a * a - z * z) / 2)) return z;
     } else {
-      const double z = a - sim::portable_log_positive(uniform_open(g)) / lam;
+      const double z = a - common::portable_log_positive(uniform_open(g)) / lam;
       if (z >= b) continue;
       if (g.engine().uniform() <= std::exp(-(z - lam) * (z - lam) / 2)) return z;
     }
@@ -101,7 +101,7 @@ double truncated_right(double a, double b, sim::NormalGenerator& g) {
 }
 
 /// Z | a <= Z < b for a standard normal Z, a < b.
-double truncated_normal(double a, double b, sim::NormalGenerator& g) {
+double truncated_normal(double a, double b, common::NormalGenerator& g) {
   if (a >= 0) return truncated_right(a, b, g);
   if (b <= 0) return -truncated_right(-b, -a, g);
   if (b - a >= 2.5) {
@@ -932,7 +932,7 @@ class Filter {
   BayesModel m_;
   BayesConfig c_;
   const std::vector<Count>& counts_;
-  sim::NormalGenerator rng_;
+  common::NormalGenerator rng_;
   std::int64_t k_ = 0, n_sub_ = 1, n_ck_ = 1;
   std::size_t n_ = 0;
   double h_ = 0, sig_ = 0, n_min_ = 8;
@@ -1024,4 +1024,4 @@ BayesRun run_bayes(const BayesModel& m, const BayesConfig& c, const std::vector<
   return Filter(m, c, counts, a_m_mps2).run();
 }
 
-}  // namespace rkse::pf
+}  // namespace rkse::estimators

@@ -50,7 +50,7 @@
 
 #include "rkse/quantizer.hpp"
 
-namespace rkse::pf {
+namespace rkse::estimators {
 
 struct BayesModel {
   double step_s = 1e-6;              // h: sample k at t = k h
@@ -99,4 +99,4 @@ struct BayesRun {
 BayesRun run_bayes(const BayesModel& m, const BayesConfig& c, const std::vector<Count>& counts,
                    const std::vector<double>& a_m_mps2);
 
-}  // namespace rkse::pf
+}  // namespace rkse::estimators
