@@ -8,6 +8,7 @@ project(rkse VERSION 0.1.0 LANGUAGES C CXX)
 #   rkse::design  src/design/     design-time math on Eigen (may allocate and throw)
 #   rkse_common   src/common/     the portable random generator, the error metric
 #   rkse_estimators src/estimators/ the registry of estimators, the particle filters
+#   rkse_tools    src/tools/      rkse replay and rkse tune, the features over a log
 #   rkse_sim      src/sim/        plant, sensors, multi-rate loop, scenarios
 #   rkse_studies  src/studies/    the paper's studies, sweeps, reports
 #   rkse (CLI)    src/cli/        the command line
@@ -59,6 +60,7 @@ if(RKSE_BUILD_TOOLS)
   add_subdirectory(src/common)
   add_subdirectory(src/io)
   add_subdirectory(src/estimators)
+  add_subdirectory(src/tools)
   add_subdirectory(src/sim)
   add_subdirectory(src/studies)
   add_subdirectory(src/cli)

@@ -20,9 +20,9 @@ message(STATUS "Python module: for ${Python_EXECUTABLE} ${Python_VERSION}, pybin
 
 pybind11_add_module(rkse_py MODULE NO_EXTRAS rkse_py.cpp)
 set_target_properties(rkse_py PROPERTIES OUTPUT_NAME _rkse LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/rkse)
-target_link_libraries(rkse_py PRIVATE rkse_studies rkse_sim rkse_estimators rkse::design tomlplusplus::tomlplusplus rkse_warnings)
+target_link_libraries(rkse_py PRIVATE rkse_tools rkse_sim rkse_estimators rkse::design tomlplusplus::tomlplusplus rkse_warnings)
 # The static libraries linked into the extension must be position independent.
-set_target_properties(rkse_design rkse_common rkse_io rkse_sim rkse_estimators rkse_studies PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(rkse_design rkse_common rkse_io rkse_sim rkse_estimators rkse_tools PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # Copied at configure time; an edit of __init__.py re-runs the configuration (a POST_BUILD copy
 # would miss an edit that does not rebuild the extension).
 configure_file(rkse/__init__.py ${CMAKE_BINARY_DIR}/python/rkse/__init__.py COPYONLY)

@@ -30,14 +30,14 @@
 #include "rkse/design/names.hpp"
 #include "rkse/io/errors.hpp"
 #include "rkse/io/sample_csv.hpp"
-#include "rkse/estimators/any_estimator.hpp"
 #include "rkse/estimators/pf_design.hpp"
 #include "rkse/sensor_guard.hpp"
 #include "rkse/sim/output.hpp"
 #include "rkse/sim/scenario.hpp"
 #include "rkse/sim/simulator.hpp"
 #include "rkse/status.hpp"
-#include "rkse/studies/replay.hpp"
+#include "rkse/estimators/registry.hpp"
+#include "rkse/tools/replay.hpp"
 #include "rkse/version.h"
 
 namespace py = pybind11;
@@ -221,26 +221,6 @@ struct Stepper {
 
 using Estimator = Stepper<AnyEstimator>;
 using Guard = Stepper<rkse::SensorGuard<AnyEstimator, double>>;
-// The Python classes Sse, Rkse, Kkf, Pll, Diff: an Estimator made from their design.
-struct Sse : Estimator {
-  using Estimator::Estimator;
-};
-struct Rkse : Estimator {
-  using Estimator::Estimator;
-};
-struct Kkf : Estimator {
-  using Estimator::Estimator;
-};
-struct Pll : Estimator {
-  using Estimator::Estimator;
-};
-struct Diff : Estimator {
-  using Estimator::Estimator;
-};
-struct Pf : Estimator {
-  using Estimator::Estimator;
-};
-
 template <class S, class... Extra>
 void bind_stepper(py::class_<S, Extra...>& c) {
   c.def("init", &S::init, "count"_a, "a_m"_a, "y_offset_um"_a = 0.0, "v_mps"_a = 0.0,
@@ -262,11 +242,107 @@ void bind_stepper(py::class_<S, Extra...>& c) {
       .def_property_readonly("status", [](const S& s) { return s.last; }, "Status bits of the last init/step/run sample");
 }
 
-// The Python class T (an Estimator) made from a design by `make`.
-template <class T, class Design>
-void bind_estimator(py::module_& m, const char* name, const char* doc, AnyEstimator (*make)(const Design&)) {
-  py::class_<T, Estimator>(m, name, doc)
-      .def(py::init([make](const Design& d) { return T(make(d)); }), "design"_a);
+// An estimator of registry row `name`: from a design made by rkse.design_* (the row the design's
+// own, checked against `name`'s family: Rkse(design_kinematic(discrete_form="paper")) is
+// rkse_paper), or from keywords: step_s, resolution_um, ky and the row's settings, checked by the
+// registry as `rkse replay` checks its flags.
+namespace est = rkse::estimators;
+rkse::tools::OptionValue option_value(const std::string& name, const py::handle& v);
+
+const est::Kind& family_row(const est::Kind& row, est::Family f, const est::Kind& made) {
+  if (row.family != f)
+    throw py::type_error(std::string(row.python_class) + ": its design comes from another family (" + made.name + ")");
+  return made;
+}
+
+Estimator make_estimator(const std::string& name, const py::object& design, const py::kwargs& kw) {
+  const est::Kind* row = est::find(name);
+  if (!row || !row->on(est::kPythonClass)) throw py::value_error("estimator: '" + name + "' is not one of " + est::names(est::kPythonClass));
+  using V = AnyEstimator::Variant;
+  if (!design.is_none()) {
+    auto none_left = [&](std::initializer_list<const char*> allowed) {
+      for (const auto& [k, v] : kw) {
+        const std::string key = k.cast<std::string>();
+        bool ok = false;
+        for (const char* a : allowed) ok = ok || key == a;
+        if (!ok) throw py::type_error(std::string(row->python_class) + "(design): unexpected keyword '" + key + "' (the design has the settings)");
+      }
+    };
+    if (py::isinstance<design::KinematicDesign>(design)) {
+      none_left({});
+      const auto& d = design.cast<const design::KinematicDesign&>();
+      const est::Kind& k = family_row(*row, est::Family::kinematic, est::kinematic_kind(d.spec.form, row->mode));
+      return Estimator(AnyEstimator(k, V(std::in_place_index<0>, d.coeffs, k.mode)));
+    }
+    if (py::isinstance<design::KalmanDesign>(design)) {
+      const auto& d = design.cast<const design::KalmanDesign&>();
+      if (row->family == est::Family::pf) {
+        none_left({"particles", "seed", "initial_v_std_mps", "soft_fraction"});
+        if (d.spec.bias_state) throw py::value_error("design: the particle filter has no bias state (bias_state=False)");
+        const rkse::estimators::PfCoeffs<double> c0;
+        const auto particles = kw.contains("particles") ? kw["particles"].cast<std::int64_t>() : c0.particles;
+        const auto seed = kw.contains("seed") ? kw["seed"].cast<std::uint64_t>() : c0.seed;
+        rkse::estimators::PfCoeffs<double> c = kw.contains("soft_fraction") && !kw["soft_fraction"].is_none()
+                                                    ? rkse::estimators::pf_coeffs(d, particles, seed, kw["soft_fraction"].cast<double>())
+                                                    : rkse::estimators::pf_coeffs(d, particles, seed);
+        if (kw.contains("initial_v_std_mps") && !kw["initial_v_std_mps"].is_none()) {
+          const double v = kw["initial_v_std_mps"].cast<double>();
+          design::require_positive("initial_v_std_mps", v);
+          c.initial_v_std_mps = v;
+        }
+        return Estimator(AnyEstimator(*row, V(std::in_place_index<5>, c)));
+      }
+      none_left({});
+      const char* made = d.spec.bias_state ? "kkf_bias" : d.spec.mode == rkse::KalmanGainMode::time_varying ? "kkf_tv" : "kkf";
+      const est::Kind& k = family_row(*row, est::Family::kalman, est::kind(made));
+      if (k.bias_state) return Estimator(AnyEstimator(k, V(std::in_place_index<2>, d.coeffs)));
+      return Estimator(AnyEstimator(k, V(std::in_place_index<1>, d.coeffs)));
+    }
+    if (py::isinstance<design::PllDesign>(design)) {
+      none_left({});
+      return Estimator(AnyEstimator(family_row(*row, est::Family::pll, est::kind("pll")),
+                                    V(std::in_place_index<3>, design.cast<const design::PllDesign&>().coeffs)));
+    }
+    if (py::isinstance<design::DiffDesign>(design)) {
+      none_left({});
+      return Estimator(AnyEstimator(family_row(*row, est::Family::diff, est::kind("diff")),
+                                    V(std::in_place_index<4>, design.cast<const design::DiffDesign&>().coeffs)));
+    }
+    throw py::type_error(std::string(row->python_class) + ": design must be a KinematicDesign, KalmanDesign, PllDesign or DiffDesign");
+  }
+  // From keywords, as the replay takes them.
+  est::Scales sc;
+  std::vector<std::pair<std::string, est::Value>> values;
+  bool have_step = false;
+  for (const auto& [k, v] : kw) {
+    const std::string key = k.cast<std::string>();
+    if (key == "step_s" || key == "resolution_um" || key == "ky") {
+      const est::SettingInfo info{key.c_str(), "", est::SettingType::positive, 0, 0, "", nullptr, nullptr, nullptr};
+      double x = 0;
+      try {
+        x = std::get<double>(est::check_setting(info, option_value(key, v), key));
+      } catch (const est::SettingError& e) {
+        throw rkse::io::InputError(e.what());
+      }
+      (key == "step_s" ? sc.step_s : key == "resolution_um" ? sc.resolution_um : sc.ky) = x;
+      have_step = have_step || key == "step_s";
+      continue;
+    }
+    if (!est::find_setting(key)) {
+      std::string list = "step_s, resolution_um, ky";
+      for (const std::string& n : row->settings) list += ", " + n;
+      throw py::type_error(std::string(row->python_class) + "() got an unexpected keyword argument '" + key + "' (its settings: " + list + ")");
+    }
+    values.emplace_back(key, option_value(key, v));
+  }
+  if (!have_step) throw py::type_error(std::string(row->python_class) + "(): step_s (the sample period, s) is required without a design");
+  est::Settings st = est::defaults(*row);
+  try {
+    est::apply_settings(*row, st, values, [](const std::string& n) { return n; }, "estimator");
+  } catch (const est::SettingError& e) {
+    throw rkse::io::InputError(e.what());
+  }
+  return Estimator(est::make(*row, st, sc));
 }
 
 // ---- scenarios -----------------------------------------------------------------------------
@@ -396,7 +472,7 @@ py::dict simulate(const py::handle& scenario, const py::object& seed) {
 
 // ---- replay --------------------------------------------------------------------------------
 // A keyword argument of replay() as the replay's options take it.
-rkse::studies::OptionValue option_value(const std::string& name, const py::handle& v) {
+rkse::tools::OptionValue option_value(const std::string& name, const py::handle& v) {
   if (py::isinstance<py::bool_>(v)) return v.cast<bool>();
   if (py::isinstance<py::int_>(v)) {
     if (v.cast<py::int_>() >= py::int_(0)) {
@@ -422,7 +498,7 @@ rkse::studies::OptionValue option_value(const std::string& name, const py::handl
 
 // The estimates into arrays of the input's length (the source refuses a bad sample, so every
 // sample makes a row).
-struct ArraySink final : rkse::studies::EstimateSink {
+struct ArraySink final : rkse::tools::EstimateSink {
   ArraySink(double* y_out, double* v_out, std::uint32_t* status_out) : y(y_out), v(v_out), st(status_out) {}
   void row(const rkse::io::Sample&, double y_hat, double v_hat, Status s) override {
     y[k] = y_hat;
@@ -439,7 +515,7 @@ struct ArraySink final : rkse::studies::EstimateSink {
 py::dict replay(const py::handle& t_obj, const py::handle& y_obj, const py::handle& a_obj, const std::string& estimator,
                 const py::handle& y_true_obj, const py::handle& v_true_obj, const py::handle& t_edge_obj,
                 const py::kwargs& kwargs) {
-  namespace studies = rkse::studies;
+  namespace studies = rkse::tools;
   namespace io = rkse::io;
   studies::ReplayOptions o;
   o.estimator = estimator;
@@ -483,7 +559,7 @@ py::dict replay(const py::handle& t_obj, const py::handle& y_obj, const py::hand
   c.v_true_mps = v_true ? v_true->data() : nullptr;
   c.t_edge_s = t_edge ? t_edge->data() : nullptr;
   c.size = static_cast<std::size_t>(n);
-  io::SampleArrays source(c, o.spec.resolution_um, "resolution_um");
+  io::SampleArrays source(c, o.resolution_um, "resolution_um");
   py::array_t<double> y_hat(n), v_hat(n);
   py::array_t<std::uint32_t> status(n);
   ArraySink sink(y_hat.mutable_data(), v_hat.mutable_data(), status.mutable_data());
@@ -689,44 +765,49 @@ PYBIND11_MODULE(_rkse, m) {
       py::kw_only(), "cutoff_hz"_a = f0.cutoff_hz, "resolution_um"_a = f0.resolution_um, "step_s"_a = f0.step_s, "ky"_a = f0.ky,
       "The diff design: finite difference through a first-order low-pass of corner cutoff_hz.");
 
-  // Estimators (double core objects). The base class Estimator has the methods.
-  py::class_<Estimator> est(m, "Estimator", "An estimator of the project (double); made by Sse, Rkse, Kkf, Pll, Diff or Pf");
+  // Estimators (double core objects): one class, Estimator, made for a registry row; the package
+  // (python/rkse/__init__.py) makes one Python class per row on the Python surface from registry().
+  py::class_<Estimator> est(m, "Estimator",
+                            "An estimator of the registry (double): Estimator(name, design=None, **settings). The package's\n"
+                            "classes (rkse.Rkse, rkse.RkseCt, rkse.Kkf, ...; rkse.registry()) call it with their row's name.");
+  est.def(py::init(&make_estimator), "estimator"_a, "design"_a = py::none());
   bind_stepper(est);
-  est.def_property_readonly("name", [](const Estimator& e) { return std::string(e.e.name()); }, "sse, rkse, kkf, pll, diff, pf or rkse_bias");
-  using KD = design::KinematicDesign;
-  bind_estimator<Sse, KD>(m, "Sse", "Standard state estimator, eq. (15)-(16)", [](const KD& d) { return AnyEstimator::sse(d.coeffs); });
-  bind_estimator<Rkse, KD>(m, "Rkse", "Reset kinematic state estimator, eq. (17)-(28)",
-                           [](const KD& d) { return AnyEstimator::rkse(d.coeffs); });
-  bind_estimator<Kkf, design::KalmanDesign>(m, "Kkf", "Kinematic Kalman filter (2 states, or 3 with design.spec['bias_state'])",
-                                            [](const design::KalmanDesign& d) { return AnyEstimator::kkf(d.coeffs, d.spec.bias_state); });
-  bind_estimator<Pll, design::PllDesign>(m, "Pll", "Encoder tracking loop (a_m is ignored)",
-                                         [](const design::PllDesign& d) { return AnyEstimator::pll(d.coeffs); });
-  bind_estimator<Diff, design::DiffDesign>(m, "Diff", "Encoder differentiator (a_m is ignored)",
-                                           [](const design::DiffDesign& d) { return AnyEstimator::diff(d.coeffs); });
-  const rkse::estimators::PfCoeffs<double> pf0;
-  py::class_<Pf, Estimator>(m, "Pf",
-                            "Particle filter (reference, not real-time): the kkf's noise model (a 2-state KalmanDesign), N\n"
-                            "particles, a seed (deterministic for it), the particles' initial velocity spread (m/s; None:\n"
-                            "the design's initial_v_std_mps; the "
-                            "position spread is the encoder's cell) and the likelihood's roll-off outside the cell as a\n"
-                            "fraction of Delta (None: pf_coeffs' 0.01). `rkse replay --estimator pf` widens the velocity spread to cover the log's\n"
-                            "fitted velocity (docs/estimators.md, Initial state).")
-      .def(py::init([](const design::KalmanDesign& d, std::int64_t particles, std::uint64_t seed,
-                       const std::optional<double>& v_std, const std::optional<double>& soft) {
-             if (d.spec.bias_state) throw py::value_error("design: the particle filter has no bias state (bias_state=False)");
-             rkse::estimators::PfCoeffs<double> c =
-                 soft ? rkse::estimators::pf_coeffs(d, particles, seed, *soft) : rkse::estimators::pf_coeffs(d, particles, seed);
-             if (v_std) {
-               design::require_positive("initial_v_std_mps", *v_std);
-               c.initial_v_std_mps = *v_std;
-             }
-             return Pf(AnyEstimator::pf(c));
-           }),
-           "design"_a, py::kw_only(), "particles"_a = pf0.particles, "seed"_a = pf0.seed,
-           "initial_v_std_mps"_a = py::none(), "soft_fraction"_a = py::none())
-      .def_property_readonly("particles", [](const Pf& p) {
-        return std::get<rkse::estimators::ParticleFilter<double>>(p.e.variant()).coeffs().particles;
-      });
+  est.def_property_readonly("name", [](const Estimator& e) { return std::string(e.e.name()); }, "Its registry row (rkse.registry())")
+      .def_property_readonly("particles", [](const Estimator& e) -> py::object {
+        if (const auto* p = std::get_if<rkse::estimators::ParticleFilter<double>>(&e.e.variant())) return py::int_(p->coeffs().particles);
+        return py::none();
+      }, "pf: the number of particles (None for the others)");
+  m.def(
+      "registry",
+      [] {
+        py::list rows;
+        const std::pair<est::Surface, const char*> surfaces[] = {
+            {est::kReplay, "replay"},   {est::kPythonClass, "python_class"}, {est::kCapi, "capi"}, {est::kEmitC, "emit_c"},
+            {est::kComparison, "comparison"}, {est::kFaultStudy, "fault_study"}, {est::kBench, "bench"}};
+        for (const est::Kind& k : est::kinds()) {
+          py::list on;
+          for (const auto& [bit, label] : surfaces)
+            if (k.on(bit)) on.append(label);
+          rows.append(py::dict("name"_a = k.name, "python_class"_a = k.python_class ? py::object(py::str(k.python_class)) : py::none(),
+                               "c_name"_a = k.c_name ? py::object(py::str(k.c_name)) : py::none(), "realtime"_a = k.realtime,
+                               "edge"_a = k.edge, "settings"_a = k.settings, "tuned"_a = k.tuned, "surfaces"_a = on,
+                               "what"_a = k.what));
+        }
+        return rows;
+      },
+      "Every estimator of the registry (src/estimators/registry.cpp): name, python_class, c_name, realtime,\n"
+      "edge (reads the edge-time column), settings (the keywords it takes), tuned (what rkse.tune chooses),\n"
+      "surfaces (where it is offered) and what.");
+  m.def(
+      "settings",
+      [] {
+        py::list rows;
+        for (const est::SettingInfo& s : est::setting_table())
+          rows.append(py::dict("name"_a = s.name, "unit"_a = s.unit, "help"_a = s.help,
+                               "alias_of"_a = s.alias_of ? py::object(py::str(s.alias_of)) : py::none()));
+        return rows;
+      },
+      "Every estimator setting of the registry: name (the keyword and JSON key; the flag is --name-with-dashes), unit, help.");
 
   const design::GuardSpec g0;
   py::class_<Guard> guard(m, "SensorGuard",
@@ -752,11 +833,11 @@ PYBIND11_MODULE(_rkse, m) {
               g.accel_range_mps2 = range;
               g.edge_allowance_um = glitch;
               g.accel_stuck_samples = dropout;
-              g.tracker_hz = tracker_hz.value_or(rkse::studies::default_tracker_hz(e.e.coeffs().step_s));
+              g.tracker_hz = tracker_hz.value_or(rkse::tools::default_tracker_hz(e.e.coeffs().step_s));
               g.bias_tau_s = bias_tau_s;
               g.initial_v_error_mps = v_error;
               g.initial_y_error_um = y_error;
-              const design::GuardDesign d = rkse::studies::design_guard_flags(g, e.e.coeffs(), "");
+              const design::GuardDesign d = rkse::tools::design_guard_flags(g, e.e.coeffs(), "");
               return Guard(rkse::SensorGuard<AnyEstimator, double>(e.e, d.config));
             }),
             "estimator"_a, py::kw_only(), "accel_noise_mps2"_a, "adc_step_mps2"_a = g0.adc_step_mps2,
@@ -783,7 +864,7 @@ PYBIND11_MODULE(_rkse, m) {
   m.def(
       "scenario_toml", [](const py::handle& scenario) { return sim::scenario_to_toml(scenario_arg(scenario)); }, "scenario"_a,
       "Every parameter of a scenario (path or dict) as TOML, defaults filled in; raises ScenarioError.");
-  m.def("replay", &replay, "t_s"_a, "y_q_um"_a, "a_m_mps2"_a, "estimator"_a = rkse::studies::ReplayOptions{}.estimator,
+  m.def("replay", &replay, "t_s"_a, "y_q_um"_a, "a_m_mps2"_a, "estimator"_a = rkse::tools::ReplayOptions{}.estimator,
         py::kw_only(), "y_true_um"_a = py::none(), "v_true_mps"_a = py::none(), "t_edge_s"_a = py::none(),
         "`rkse replay` on arrays, in C++ with the GIL released: the sample times t_s (s, strictly\n"
         "increasing), the encoder positions y_q_um (um, whole resolution steps) and the measured\n"

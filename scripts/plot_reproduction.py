@@ -144,10 +144,10 @@ def fig_rates(out):
     with open(os.path.join(out, "rates.csv"), newline="") as f:
         rows = list(csv.DictReader(f))
     fig, ax = plt.subplots(figsize=(7.5, 4.6))
-    styles = (("quantizer_rms_um", "raw encoder", "k", "x"), ("sse_rms_um", "sse (paper form)", "r", "v"),
-              ("rkse_rms_um", "rkse (paper form)", "m", "s"), ("kkf_rms_um", "kkf", "g", "^"),
-              ("sse_current_rms_um", "sse (current form)", "orange", "D"),
-              ("rkse_current_rms_um", "rkse (current form)", "b", "o"),
+    styles = (("quantizer_rms_um", "raw encoder", "k", "x"), ("sse_paper_rms_um", "sse_paper", "r", "v"),
+              ("rkse_paper_rms_um", "rkse_paper", "m", "s"), ("kkf_rms_um", "kkf", "g", "^"),
+              ("sse_rms_um", "sse", "orange", "D"),
+              ("rkse_rms_um", "rkse", "b", "o"),
               ("rkse_edge_rms_um", "rkse_edge (edge times)", "c", "P"),
               ("rkse_ct_rms_um", "rkse_ct (crossing time)", "purple", "*"),
               ("rkse_ct_edge_rms_um", "rkse_ct_edge", "brown", "X"),

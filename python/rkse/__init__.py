@@ -4,8 +4,11 @@ The numbers come from the same C++ as the `rkse` command line (the extension rks
 
   design_kinematic(...)       SSE/RKSE design, as `rkse design --json`
   design_kalman / design_pll / design_diff    the baselines' designs
-  Sse, Rkse, Kkf, Pll, Diff   estimators of the real-time core (double), made from a design
-  Pf(kalman_design, particles=, seed=)   the particle filter (reference), the same way:
+  registry()                  every estimator: name, Python class, settings, surfaces
+  Rkse, RksePaper, Sse, RkseCt, RkseEdge, RkseCtEdge, RkseBias, Kkf, KkfTv, KkfBias, Pll, Diff, Pf, ...
+                              one class per estimator of the registry (double), made from a
+                              design (Rkse(design_kinematic(...))) or from keywords
+                              (RkseCt(step_s=1e-4, resolution_um=10, accel_noise_psd=...)):
                               .init(count, a_m), .step(count, a_m, h_s=None), .y_um, .v_mps,
                               .status, .run(counts, a_m, t_s=None) over numpy arrays
   SensorGuard(estimator, ...) the same behind the sensor guard
@@ -27,31 +30,47 @@ from ._rkse import (
     __version__,
     ConfigError,
     DesignError,
-    Diff,
     DiffDesign,
     Estimator,
     InputError,
     KalmanDesign,
     KinematicDesign,
-    Kkf,
-    Pf,
-    Pll,
     PllDesign,
-    Rkse,
     ScenarioError,
     SensorGuard,
-    Sse,
     design_diff,
     design_kalman,
     design_kinematic,
     design_pll,
     read_log,
+    registry,
     replay,
+    settings,
     simulate,
 )
 
 Status = _enum.IntFlag("Status", [("OK", 0)] + [(name.upper(), bit) for name, bit in _rkse.status_flags])
 Status.__doc__ = "Status flags of every step (include/rkse/status.hpp); combine with |, test with &."
+
+
+def _estimator_class(row):
+    """The Python class of one registry row: an Estimator made with the row's name."""
+    name = row["name"]
+
+    def __init__(self, design=None, **settings):
+        Estimator.__init__(self, name, design, **settings)
+
+    keywords = ", ".join(["step_s", "resolution_um", "ky"] + row["settings"])
+    doc = (f"{row['what']} (registry row '{name}').\n\n"
+           f"{row['python_class']}(design) from a design of its family, or {row['python_class']}(step_s=..., **settings)\n"
+           f"with the keywords {keywords} (the flags of `rkse replay --estimator {name}` with '_').")
+    return type(row["python_class"], (Estimator,), {"__init__": __init__, "__doc__": doc, "__module__": __name__})
+
+
+for _row in registry():
+    if "python_class" in _row["surfaces"]:
+        globals()[_row["python_class"]] = _estimator_class(_row)
+del _row
 
 
 def load_scenario(scenario):

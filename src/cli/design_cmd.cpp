@@ -72,7 +72,7 @@ void add_guard_flags(CLI::App* cmd, GuardFlags& f, const std::string& what) {
   f.dropout = cmd->add_option("--guard-dropout-samples", f.dropout_samples,
                               "guard: identical a_m samples taken as a dropout (default: derived from the noise and the ADC "
                               "step; 0: off)")
-                  ->check(CLI::Range(0, studies::kMaxDropoutSamples))->needs(on);
+                  ->check(CLI::Range(0, tools::kMaxDropoutSamples))->needs(on);
   f.tracker = cmd->add_option("--guard-tracker-hz", f.tracker_hz,
                               "guard: encoder-only acceleration tracker, Hz (the accelerometer fallback; default 250, at most "
                               "a quarter of the sample rate; 0: off)")
@@ -247,8 +247,8 @@ void add_design_command(CLI::App& app) {
     std::optional<design::GuardDesign> gd;
     if (guard->on) {
       design::GuardSpec g = guard_spec_from(*guard);
-      if (!guard->tracker->count()) g.tracker_hz = studies::default_tracker_hz(d.coeffs.estimator.step_s);
-      gd = studies::design_guard_flags(g, d.coeffs.estimator);
+      if (!guard->tracker->count()) g.tracker_hz = tools::default_tracker_hz(d.coeffs.estimator.step_s);
+      gd = tools::design_guard_flags(g, d.coeffs.estimator);
       provenance += ", --guard";
     }
     io::AtomicFile out(*emit);

@@ -4,20 +4,20 @@
 
 #include "rkse/design/guard.hpp"
 #include "rkse/design/kinematic.hpp"
-#include "rkse/studies/replay.hpp"
+#include "rkse/tools/replay.hpp"
 
 #include <fstream>
 #include <istream>
 #include <vector>
 
 namespace rkse::cli {
-/// Adds `rkse design`, `rkse replay` and `rkse reproduce` to the app; the callbacks run the commands.
+/// Adds `rkse design`, `rkse replay`, `rkse tune` and `rkse reproduce` to the app; the callbacks run the commands.
 void add_design_command(CLI::App& app);
 void add_replay_command(CLI::App& app);
 void add_reproduce_command(CLI::App& app);
 void add_tune_command(CLI::App& app);
 
-/// The kinematic estimator's flags, shared by `rkse design` and `rkse replay`.
+/// The kinematic estimator's flags of `rkse design`.
 struct EstimatorFlags {
   double bandwidth_hz = 30, zeta = 0.707, resolution_um = 10, ky = 1e6, reset_interval_s = 0;
   std::string direction = "paper";
@@ -41,18 +41,4 @@ void add_guard_flags(CLI::App* cmd, GuardFlags& f, const std::string& what);
 /// The spec with the flags given (noise, ADC step, tracker: only when given); throws
 /// io::InputError for a dropout run of 1.
 design::GuardSpec guard_spec_from(const GuardFlags& f);
-/// The log and estimator flags of `rkse replay` and `rkse tune`: the input and how to read it,
-/// the estimator (one of `estimators`) and its settings. options_from() checks that every setting
-/// given is used by the chosen estimator (an error otherwise) and builds the replay's options.
-struct LogFlags {
-  CLI::App* cmd = nullptr;
-  EstimatorFlags estimator;
-  studies::ReplayOptions options;
-  std::string input, kalman_mode = "steady", time_unit, position_unit;
-  double step_s = 0, init_y = 0, init_v = 0;
-};
-void add_log_flags(CLI::App* cmd, LogFlags& f, const std::vector<std::string>& estimators);
-studies::ReplayOptions options_from(const LogFlags& f);
-/// The input stream of --input (standard input for "-"); exit-2 errors for a folder or no file.
-std::istream& open_input(const std::string& input, std::ifstream& file);
 }  // namespace rkse::cli

@@ -17,10 +17,12 @@
 
 #include "cli_common.hpp"
 #include "design_cmd.hpp"
+#include "log_flags.hpp"
 #include "rkse/design/names.hpp"
 #include "rkse/io/atomic_file.hpp"
 #include "rkse/io/errors.hpp"
-#include "rkse/studies/replay.hpp"
+#include "rkse/io/format.hpp"
+#include "rkse/tools/replay.hpp"
 
 extern char** environ;
 
@@ -101,16 +103,6 @@ bool regular_input(const std::string& input) {
   return rc == 0 && S_ISREG(st.st_mode);
 }
 
-// "--pll-bandwidth-hz" -> "pll_bandwidth_hz"
-std::string setting_of(const CLI::Option* opt) {
-  const auto names = opt->get_lnames();
-  if (names.empty()) return {};
-  std::string s = names.front();
-  for (char& c : s)
-    if (c == '-') c = '_';
-  return s;
-}
-
 // Four significant digits for the human line (the summary file has every digit).
 std::string g4(double x) {
   char buf[32];
@@ -118,7 +110,7 @@ std::string g4(double x) {
   return buf;
 }
 
-void print_summary(const studies::ReplaySummary& s, const studies::ReplayOptions& o) {
+void print_summary(const tools::ReplaySummary& s, const tools::ReplayOptions& o) {
   std::cerr << "rkse replay: " << o.estimator << ", " << s.rows << " rows, period " << g4(s.step_s) << " s ("
             << s.step_source << "), initial v " << g4(s.initial_v_mps) << " m/s (" << s.initial_v_source
             << "), " << s.transition_resets << " transition resets, " << s.saturation_resets << " saturation resets, "
@@ -151,38 +143,41 @@ std::vector<std::string> names_of(std::string (*choices)()) {
 
 void add_log_flags(CLI::App* cmd, LogFlags& f, const std::vector<std::string>& estimators) {
   f.cmd = cmd;
-  studies::ReplayOptions* opt = &f.options;
-  add_estimator_flags(cmd, f.estimator);
+  tools::ReplayOptions* opt = &f.options;
   std::string names;
   for (const std::string& e : estimators) names += (names.empty() ? "" : ", ") + e;
   cmd->add_option("--estimator", opt->estimator, "Estimator: " + names)->check(CLI::IsMember(estimators))->capture_default_str();
-  cmd->add_option("--pll-bandwidth-hz", opt->pll.bandwidth_hz, "pll: loop bandwidth w/(2 pi), Hz (its -3 dB point is 2.48 times this)")
-      ->check(PositiveFinite)->capture_default_str();
-  cmd->add_option("--diff-cutoff-hz", opt->diff.cutoff_hz, "diff: corner of the velocity low-pass, Hz")
-      ->check(PositiveFinite)->capture_default_str();
-  cmd->add_option("--bias-bandwidth-hz", opt->bias_bandwidth_hz,
-                  "rkse_bias: the real pole of its bias state, Hz (how fast a bias is learnt)")
-      ->check(PositiveFinite)->capture_default_str();
-  cmd->add_option("--accel-noise-psd", opt->kalman.accel_noise_psd_m2ps3,
-                  "kkf/pf/rkse_ct/rkse_ct_edge: accelerometer white-noise density q_a (two-sided), (m/s^2)^2/Hz; from a "
-                  "datasheet's n ug/sqrt(Hz): (n * 9.80665e-6)^2 / 2")->check(PositiveFinite)->capture_default_str();
-  cmd->add_option("--edge-resolution-s", opt->edge_resolution_s,
-                  "rkse_ct_edge: period of the clock that timestamps the encoder edges (column t_edge_<unit>), s")
-      ->check(NonNegativeFinite)->capture_default_str();
-  cmd->add_option("--kalman-mode", f.kalman_mode, "kkf: steady (DARE gain) or time-varying")
-      ->check(CLI::IsMember(design::choice_names(design::kKalmanModeNames)))->capture_default_str();
-  cmd->add_flag("--bias-state", opt->kalman.bias_state, "kkf: estimate an accelerometer bias (3 states)");
-  cmd->add_option("--particles", opt->particles, "pf: number of particles")->check(CLI::Range(1, 10000000))->capture_default_str();
-  // CLI11 2.1 reads "-1" into an unsigned as 2^64 - 1 and saturates beyond it: refused here.
-  const CLI::Validator unsigned_int(
-      [](std::string& s) {
-        errno = 0;
-        const bool digits = !s.empty() && s.find_first_not_of("0123456789") == std::string::npos;
-        if (digits) std::strtoull(s.c_str(), nullptr, 10);
-        return digits && errno != ERANGE ? std::string() : "value " + s + " must be an integer from 0 to 2^64 - 1";
-      },
-      "an integer >= 0");
-  cmd->add_option("--seed", opt->seed, "pf: random seed, 0 to 2^64 - 1")->check(unsigned_int)->capture_default_str();
+  // Every estimator setting of the registry, as text: the registry checks it for the estimator.
+  const estimators::Settings d;
+  for (const estimators::SettingInfo& st : estimators::setting_table()) {
+    std::string flag = st.name;
+    for (char& c : flag)
+      if (c == '_') c = '-';
+    std::string help = std::string(st.help);
+    if (*st.unit) help += ", " + std::string(st.unit);
+    if (st.type == estimators::SettingType::choice) {
+      std::string list;
+      for (const std::string& c : st.choices()) list += (list.empty() ? "" : "|") + c;
+      help += " (" + list + ")";
+    }
+    if (!st.alias_of) {
+      std::visit(
+          [&](const auto& v) {
+            using V = std::decay_t<decltype(v)>;
+            if constexpr (std::is_same<V, std::string>::value) {
+              if (!v.empty()) help += " [default: " + v + "]";
+            } else if constexpr (std::is_same<V, double>::value) {
+              help += " [default: " + io::format_double(v) + "]";
+            } else if constexpr (!std::is_same<V, bool>::value) {
+              help += " [default: " + std::to_string(v) + "]";
+            }
+          },
+          st.get(d));
+    }
+    cmd->add_option("--" + flag, f.settings[st.name], help)->option_text(st.type == estimators::SettingType::choice ? "TEXT" : "NUMBER");
+  }
+  cmd->add_option("--resolution-um", f.resolution_um, "Encoder resolution Delta, um")->check(PositiveFinite)->capture_default_str();
+  cmd->add_option("--ky", f.ky, "Position scale k_y, um per m")->check(PositiveFinite)->capture_default_str();
   cmd->add_option("--input", f.input, "Input CSV (- for standard input)")->required();
   cmd->add_option("--step-s", f.step_s, "Nominal sample period, s (default: the log's, the median of its first intervals)")
       ->check(PositiveFinite);
@@ -198,23 +193,30 @@ void add_log_flags(CLI::App* cmd, LogFlags& f, const std::vector<std::string>& e
   cmd->add_flag("--skip-bad-rows", opt->skip_bad_rows, "Skip, count and report bad rows instead of stopping");
 }
 
-studies::ReplayOptions options_from(const LogFlags& f) {
-  studies::ReplayOptions o = f.options;
-  // A setting the chosen estimator does not use is an error, not silence.
-  for (const CLI::Option* op : f.cmd->get_options()) {
-    const std::string s = setting_of(op);
-    if (op->count() > 0 && !studies::replay_setting_users(s).empty() && !studies::replay_setting_used(s, o.estimator))
-      throw io::InputError("--" + op->get_lnames().front() + ": --estimator " + o.estimator +
-                           " does not use it (a setting of " + studies::replay_setting_users(s) + ")");
+tools::ReplayOptions options_from(const LogFlags& f) {
+  tools::ReplayOptions o = f.options;
+  // The settings given, in the order of the table, checked by the registry for the estimator (a
+  // setting it does not take is an error, not silence).
+  for (const estimators::SettingInfo& st : estimators::setting_table()) {
+    std::string flag = st.name;
+    for (char& c : flag)
+      if (c == '_') c = '-';
+    if (f.cmd->get_option("--" + flag)->count() > 0) o.settings.emplace_back(st.name, estimators::Value(f.settings.at(st.name)));
   }
-  o.kalman.mode = design::parse_choice(design::kKalmanModeNames, f.kalman_mode).value_or(KalmanGainMode::steady_state);
-  o.spec = spec_from(f.estimator, 0);
+  o.resolution_um = f.resolution_um;
+  o.ky = f.ky;
   if (f.cmd->get_option("--step-s")->count()) o.step_s = f.step_s;
   o.resolution_given = f.cmd->get_option("--resolution-um")->count() > 0;
-  if (f.cmd->get_option("--initial-y-um")->count()) o.initial_y_um = f.init_y;
+  if (f.cmd->get_option("--initial-y-um")->count()) {
+    if (tools::replay_kind(o).family == estimators::Family::diff)
+      throw io::InputError("--initial-y-um: --estimator " + o.estimator +
+                           " does not use it (a setting of every estimator but diff: its position is the reading)");
+    o.initial_y_um = f.init_y;
+  }
   if (f.cmd->get_option("--initial-v-mps")->count()) o.initial_v_mps = f.init_v;
   if (!f.time_unit.empty()) o.time_unit = io::parse_time_unit(f.time_unit);
   if (!f.position_unit.empty()) o.position_unit = io::parse_position_unit(f.position_unit);
+  tools::replay_settings(o);  // checked now: exit 2 before any input is read
   return o;
 }
 
@@ -233,7 +235,7 @@ void add_replay_command(CLI::App& app) {
   auto summary = std::make_shared<std::string>();
   auto png = std::make_shared<std::string>();
   CLI::App* cmd = app.add_subcommand("replay", "Run an estimator over a CSV log (t_s,y_q_um,a_m_mps2; docs/estimators.md)");
-  add_log_flags(cmd, *log, studies::replay_estimator_names());
+  add_log_flags(cmd, *log, estimators::name_list(estimators::kReplay));
   cmd->add_option("--output", *output,
                   "Output CSV t_s,y_hat_um,v_hat_mps (- for standard output: rows as they come in, for live data)")
       ->capture_default_str();
@@ -244,10 +246,10 @@ void add_replay_command(CLI::App& app) {
                   "Run the estimator behind the sensor guard, its thresholds derived from the log (noise, ADC step) and "
                   "the sensor flags (docs/estimators.md, sensor faults)");
   cmd->callback([=] {
-    studies::ReplayOptions o = options_from(*log);
+    tools::ReplayOptions o = options_from(*log);
     const std::string& input = log->input;
     if (guard->on) {
-      studies::ReplayOptions::Guard g;
+      tools::ReplayOptions::Guard g;
       g.spec = guard_spec_from(*guard);
       if (guard->noise->count()) g.accel_noise_mps2 = guard->noise_mps2;
       if (guard->adc->count()) g.adc_step_mps2 = guard->adc_mps2;
@@ -279,12 +281,12 @@ void add_replay_command(CLI::App& app) {
     io::AtomicFile out(*output);
     std::unique_ptr<io::AtomicFile> trace;
     if (!png->empty()) trace = std::make_unique<io::AtomicFile>(*png + ".data.csv");  // never committed: removed
-    const studies::ReplaySummary s =
-        studies::replay(o, *in, input == "-" ? "<stdin>" : input, out.stream(), trace ? &trace->stream() : nullptr);
+    const tools::ReplaySummary s =
+        tools::replay(o, *in, input == "-" ? "<stdin>" : input, out.stream(), trace ? &trace->stream() : nullptr);
     out.commit();
     if (!summary->empty()) {
       io::AtomicFile js(*summary);
-      js.stream() << studies::summary_json(s, o).dump(2) << '\n';
+      js.stream() << tools::summary_json(s, o).dump(2) << '\n';
       js.commit();
     }
     print_summary(s, o);

@@ -73,14 +73,10 @@ bool parse_r(const std::string& name, const std::string& prefix, double& r_um) {
   return true;
 }
 
-// The estimator names of the comparison, in the order of the rows. sse, rkse, rkse_balanced: the
-// paper's discrete form; *_current: the current form (its default transition rule, if_outside);
-// rkse_current_boundary: the current form with the paper's transition rule (26).
+// The estimator names of the comparison, in the order of the rows: the registry's rows on the
+// comparison surface (sse, rkse: the current form; *_paper: the paper's discrete form).
 const std::vector<std::string>& estimator_order() {
-  static const std::vector<std::string> names{"sse",           "sse_current",           "rkse",
-                                              "rkse_current",  "rkse_current_boundary", "rkse_balanced",
-                                              "rkse_balanced_current", "rkse_edge", "rkse_ct", "rkse_ct_edge", "rkse_bias", "kkf", "kkf_tv", "pll", "diff", "pf",
-                                              "bayes", "bayes_smoother"};
+  static const std::vector<std::string> names = estimators::name_list(estimators::kComparison);
   return names;
 }
 
@@ -170,12 +166,6 @@ design::AccelNoiseModel noise_model(const sim::Scenario& s) {
 
 json grid_json(const std::vector<double>& g) { return {{"min", g.front()}, {"max", g.back()}, {"points", g.size()}}; }
 
-const char* direction_name(design::ResetDirection d) {
-  return d == design::ResetDirection::balanced_lyapunov ? "balanced_lyapunov"
-         : d == design::ResetDirection::position_only  ? "position_only"
-                                                        : "paper_lyapunov";
-}
-
 Bank make_bank(const ComparisonConfig& cfg, const sim::Scenario& s) {
   Bank b;
   const double h = s.loop.estimator_period_s, delta = s.encoder.resolution_um;
@@ -184,13 +174,11 @@ Bank make_bank(const ComparisonConfig& cfg, const sim::Scenario& s) {
   for (const estimators::Kind& k : estimators::kinds()) {
     if (k.family != estimators::Family::kinematic || k.edge != edge) continue;
     for (double bw : cfg.bandwidths_hz) {
-      design::KinematicSpec spec;
-      spec.bandwidth_hz = bw;
-      spec.zeta = s.estimator.zeta;
-      spec.resolution_um = delta;
-      spec.step_s = h;
-      spec.reset_interval_s = T;
-      const design::KinematicDesign d = design::design_kinematic(estimators::kinematic_spec(k, spec));
+      estimators::Settings st = estimators::defaults(k);
+      st.bandwidth_hz = bw;
+      st.zeta = s.estimator.zeta;
+      st.reset_interval_s = T;
+      const design::KinematicDesign d = design::design_kinematic(estimators::kinematic_spec(k, st, {delta, h, 1e6}));
       if (edge) {
         b.kin_edge_c.push_back(d.coeffs);
       } else {
@@ -200,7 +188,7 @@ Bank make_bank(const ComparisonConfig& cfg, const sim::Scenario& s) {
       json t = {{"bandwidth_hz", bw}, {"zeta", s.estimator.zeta}, {"grid_hz", grid_json(cfg.bandwidths_hz)}};
       if (k.form == DiscreteForm::current) t["discrete_form"] = "current";  // (absent: the paper's form)
       if (k.mode == ResetMode::reset) {
-        t["reset_direction"] = direction_name(k.direction);
+        t["reset_direction"] = design::reset_direction_name(k.direction);
         t["reset_interval_s"] = T;
         if (k.form == DiscreteForm::current) t["transition_reset"] = design::transition_name(*d.spec.transition);
         if (edge) t["edge_resolution_s"] = s.encoder.edge_resolution_s;
@@ -287,19 +275,18 @@ Bank make_bank(const ComparisonConfig& cfg, const sim::Scenario& s) {
   for (const estimators::Kind& k : estimators::kinds()) {
     if (k.family != estimators::Family::bias) continue;
     for (double bw : cfg.bandwidths_hz) {
-      design::BiasSpec bs;
-      bs.bandwidth_hz = bw;
-      bs.bias_bandwidth_hz = bw * kBiasPoleRatio;
-      bs.zeta = s.estimator.zeta;
-      bs.resolution_um = delta;
-      bs.step_s = h;
-      bs.reset_interval_s = T;
-      const design::BiasDesign d = design::design_bias(estimators::bias_spec(k, bs));
+      estimators::Settings st = estimators::defaults(k);
+      st.bandwidth_hz = bw;
+      st.bias_bandwidth_hz = bw * kBiasPoleRatio;
+      st.zeta = s.estimator.zeta;
+      st.reset_interval_s = T;
+      const design::BiasSpec bs = estimators::bias_spec(k, st, {delta, h, 1e6});
+      const design::BiasDesign d = design::design_bias(bs);
       b.bias_c.push_back(d.coeffs);
       b.cand.push_back({k.name, bw,
                         {{"bandwidth_hz", bw}, {"zeta", bs.zeta}, {"bias_bandwidth_hz", bs.bias_bandwidth_hz},
                          {"grid_hz", grid_json(cfg.bandwidths_hz)}, {"discrete_form", "current"},
-                         {"reset_direction", direction_name(k.direction)}, {"reset_interval_s", T},
+                         {"reset_direction", design::reset_direction_name(k.direction)}, {"reset_interval_s", T},
                          {"transition_reset", design::transition_name(*d.spec.transition)}}});
     }
   }
@@ -910,7 +897,7 @@ ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
 // 2 cores; docs/performance.md). ns/step: CPU time, double, Release -O3, `rkse_bench
 // --benchmark_filter='BM_Step/<name>/double$' --benchmark_min_time=0.3`. Instructions/step:
 // `scripts/callgrind-steps.sh build <names>` (the edge figures include ~3 instructions of the
-// benchmark's age lookup). rkse_balanced and the *_current_* variants run the same step as their
+// benchmark's age lookup). The *_balanced and *_boundary variants run the same step as their
 // base (only the coefficients differ). pf: 5.0 / 49.8 / 513 us per step at N = 100 / 1000 / 10000
 // (BM_Step/pf/double/N, 2026-12-13), linear in N, so N * 50 ns is used for other N.
 StepCost step_cost(const std::string& estimator, std::int64_t pf_particles) {
@@ -918,10 +905,10 @@ StepCost step_cost(const std::string& estimator, std::int64_t pf_particles) {
     const char* name;
     double ns, ir;
   };
-  static constexpr C kCosts[] = {{"sse", 5.45, 49.8},           {"rkse", 5.75, 62.6},
-                                 {"rkse_balanced", 5.75, 62.6},  {"sse_current", 6.27, 49.9},
-                                 {"rkse_current", 5.65, 62.7},   {"rkse_current_boundary", 5.65, 62.7},
-                                 {"rkse_balanced_current", 5.65, 62.7},
+  static constexpr C kCosts[] = {{"sse_paper", 5.45, 49.8},     {"rkse_paper", 5.75, 62.6},
+                                 {"rkse_paper_balanced", 5.75, 62.6}, {"sse", 6.27, 49.9},
+                                 {"rkse", 5.65, 62.7},          {"rkse_boundary", 5.65, 62.7},
+                                 {"rkse_balanced", 5.65, 62.7},
                                  {"rkse_ct", 5.65, 97.6},        {"rkse_edge", 3.85, 66.8},
                                  {"rkse_ct_edge", 5.33, 101.1},  {"rkse_bias", 6.11, 103.6},
                                  {"kkf", 6.30, 64.5},            {"kkf_tv", 17.0, 162.5},
@@ -1014,8 +1001,8 @@ void write_comparison_markdown(const ComparisonResult& r, std::ostream& md) {
      << "(The paper's Table III window, the first 0.1 s from a zero initial state, mostly measures convergence from a "
      << "wrong initial state: docs/reproduction.md, \"Transient and steady state\".)\n\n"
      << "Tuning: a log grid per estimator, the point with the smallest RMS(e_y) pooled over " << c.seeds
-     << " noise seeds kept: sse / rkse / rkse_balanced f_n " << fmt_g(c.bandwidths_hz.front()) << "-" << fmt_g(c.bandwidths_hz.back())
-     << " Hz (" << c.bandwidths_hz.size() << " points, zeta 0.707; rkse = the paper's Lyapunov H, rkse_balanced = "
+     << " noise seeds kept: sse / rkse and their variants f_n " << fmt_g(c.bandwidths_hz.front()) << "-" << fmt_g(c.bandwidths_hz.back())
+     << " Hz (" << c.bandwidths_hz.size() << " points, zeta 0.707; the reset direction H is the paper's Lyapunov one, *_balanced = "
      << "`ResetDirection::balanced_lyapunov`); pll w/2pi " << fmt_g(c.pll_bandwidths_hz.front()) << "-"
      << fmt_g(c.pll_bandwidths_hz.back()) << " Hz (" << c.pll_bandwidths_hz.size() << " points); kkf assumed accelerometer "
      << "noise density " << fmt_g(c.kkf_noise_ratios.front()) << "-" << fmt_g(c.kkf_noise_ratios.back()) << " times the true one ("
@@ -1064,8 +1051,8 @@ void write_comparison_markdown(const ComparisonResult& r, std::ostream& md) {
   md << "### RMS(e_y) in um, every scenario\n\n"
      << "Scenario names: the paper's reading (estimators every 1 us), or `@<k>k`: estimators and accelerometer at k kHz "
      << "(the same noise density). \"cells/sample\" is the largest |v| h / Delta in the window: how many encoder cells "
-     << "the stage moves between two estimator samples. `*_current`: the current discrete form (predict with a_m, "
-     << "correct with the newest count; docs/estimators.md); without the suffix: the paper's form. Best of each row "
+     << "the stage moves between two estimator samples. sse, rkse: the current discrete form (predict with a_m, "
+     << "correct with the newest count; docs/estimators.md); `*_paper`: the paper's form. Best of each row "
      << "in bold (the offline bayes rows aside).\n\n| scenario | cells/sample |";
   for (const std::string& c : cols) md << " " << header(c) << " |";
   md << " quantizer |\n|---|---:|";
@@ -1134,7 +1121,7 @@ void write_comparison_markdown(const ComparisonResult& r, std::ostream& md) {
   md << "Cost per sample: ns/step is the CPU time of `BM_Step/<estimator>/double` (`rkse_bench "
      << "--benchmark_filter=BM_Step --benchmark_min_time=0.3`, one session, 2 cores at load 0.4; docs/performance.md), "
      << "instructions/step from callgrind, `scripts/callgrind-steps.sh build <names>` (RKSE / SSE = 1.26 in the paper "
-     << "form; rkse_ct / rkse_current = 1.56). Variants with other coefficients (rkse_balanced, *_boundary) run their "
+     << "form; rkse_ct / rkse = 1.56). Variants with other coefficients (*_balanced, *_boundary) run their "
      << "base's step. pf: BM_Step/pf/double/N is 5.0 / 49.8 / 513 us at N = 100 / 1000 / 10000, linear in N; other N "
      << "are scaled at 50 ns per particle.\n";
 
@@ -1198,8 +1185,8 @@ void write_comparison_outputs(const ComparisonResult& r, const std::string& dir,
   // moved per sample, Delta and the RMS of the estimators compared there (not the bias-drift
   // scenarios: the figure is about speed, and bayes there is outside its model).
   {
-    const std::vector<std::string> est{"sse",     "sse_current", "rkse",         "rkse_current",
-                                        "rkse_edge", "rkse_ct",    "rkse_ct_edge", "kkf", "bayes"};
+    const std::vector<std::string> est{"sse_paper", "sse",     "rkse_paper",   "rkse",
+                                        "rkse_edge", "rkse_ct", "rkse_ct_edge", "kkf", "bayes"};
     io::AtomicFile c((std::filesystem::path(dir) / "rates.csv").string());
     c.stream() << "scenario,cells_per_sample,resolution_um";
     for (const std::string& e : est) c.stream() << "," << e << "_rms_um";

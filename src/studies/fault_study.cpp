@@ -10,16 +10,10 @@
 #include <sstream>
 #include <type_traits>
 
-#include "rkse/bias_estimator.hpp"
-#include "rkse/crossing_estimator.hpp"
 #include "rkse/design/baselines.hpp"
-#include "rkse/design/bias.hpp"
-#include "rkse/design/crossing.hpp"
 #include "rkse/design/guard.hpp"
-#include "rkse/design/kinematic.hpp"
+#include "rkse/estimators/registry.hpp"
 #include "rkse/io/atomic_file.hpp"
-#include "rkse/kalman_estimator.hpp"
-#include "rkse/kinematic_estimator.hpp"
 #include "rkse/sensor_guard.hpp"
 #include "rkse/sim/simulator.hpp"
 
@@ -88,15 +82,17 @@ struct Bank {
   std::vector<std::function<double()>> y;
 };
 
-// edge: the estimator takes the age of the latest encoder edge (step_edge; NaN before the first).
+// Any estimator of the registry (AnyEstimator: the edge rows step with the edge's age) or one
+// behind the guard.
 template <class E>
-void add(Bank& b, const std::string& name, std::shared_ptr<E> e, bool edge = false) {
+void add(Bank& b, const std::string& name, std::shared_ptr<E> e) {
   b.names.push_back(name);
-  b.step.push_back([e, edge](const sim::Sample& s, bool first) {
+  b.step.push_back([e](const sim::Sample& s, bool first) {
     if (first) return e->init(s.count, s.a_m_mps2, 0, 0);
-    if constexpr (std::is_same<E, KinematicEstimator<double>>::value || std::is_same<E, CrossingEstimator<double>>::value)
-      if (edge) return e->step_edge(s.count, s.a_m_mps2, s.t_s - s.t_edge_s, s.h_s);
-    return e->step(s.count, s.a_m_mps2, s.h_s);
+    if constexpr (std::is_same<E, estimators::AnyEstimator<double>>::value)
+      return e->step(s.count, s.a_m_mps2, s.h_s, s.t_s - s.t_edge_s);
+    else
+      return e->step(s.count, s.a_m_mps2, s.h_s);
   });
   b.y.push_back([e] { return e->y_um(); });
 }
@@ -143,48 +139,20 @@ std::vector<FaultRow> run_fault_study(const FaultStudyConfig& cfg) {
 
   const double T = sine.loop.estimator_period_s;
   const double delta = sine.encoder.resolution_um;
-  design::KinematicSpec ks;
-  ks.bandwidth_hz = 40;
-  ks.step_s = T;
-  ks.resolution_um = delta;
-  ks.form = sine.estimator.form;  // the scenario's ([estimator] discrete_form)
-  ks.transition = sine.estimator.transition;
-  const auto kin = design::design_kinematic(ks).coeffs;
-  // The other discrete form (its default transition rule): rows rkse_<form>, rkse_<form>_guarded.
-  design::KinematicSpec ko = ks;
-  ko.form = ks.form == DiscreteForm::paper ? DiscreteForm::current : DiscreteForm::paper;
-  ko.transition.reset();
-  const auto kin_other = design::design_kinematic(ko).coeffs;
-  const std::string other = std::string("rkse_") + design::form_name(ko.form);
-  design::KalmanSpec kk;
-  kk.step_s = T;
-  kk.resolution_um = delta;
-  kk.accel_noise_psd_m2ps3 = design::accel_psd_from_sample_std(std::sqrt(sine.accelerometer.noise_variance_mps2sq), T);
-  const auto kal = design::design_kalman(kk).coeffs;
-  kk.bias_state = true;
-  kk.bias_walk_psd_m2ps5 = cfg.kkf_bias_walk_psd_m2ps5;
-  const auto kal_bias = design::design_kalman(kk).coeffs;
-  kk.bias_walk_psd_m2ps5 = cfg.kkf_bias_fast_walk_psd_m2ps5;
-  const auto kal_bias_fast = design::design_kalman(kk).coeffs;
-  design::BiasSpec bs;
-  bs.bandwidth_hz = ks.bandwidth_hz;
-  bs.bias_bandwidth_hz = cfg.bias_bandwidth_hz;
-  bs.step_s = T;
-  bs.resolution_um = delta;
-  bs.transition = sine.estimator.transition;
-  const auto kin_bias = design::design_bias(bs).coeffs;
-  // The edge-timestamp estimators: the current form's RKSE (rkse_edge) and the crossing-time
-  // estimator (rkse_ct_edge) with the same noise density as kkf.
-  design::KinematicSpec ke = ks;
-  ke.form = DiscreteForm::current;
-  ke.transition = TransitionRule::if_outside;
-  const auto kin_edge = design::design_kinematic(ke).coeffs;
-  design::CrossingSpec cs;
-  cs.step_s = T;
-  cs.resolution_um = delta;
-  cs.accel_noise_psd_m2ps3 = kk.accel_noise_psd_m2ps3;
-  cs.edge_resolution_s = sine.encoder.edge_resolution_s;
-  const auto crossing = design::design_crossing(cs).coeffs;
+  // The registry's rows on the fault-study surface, made by its one factory for this setup: f_n
+  // 40 Hz; kkf, rkse_ct_edge the accelerometer's noise density per sample; rkse_bias its bias pole;
+  // kkf_bias the design's bias walk (and kkf_bias_fast a faster one); the 1 us edge capture.
+  const estimators::Scales scales{delta, T, 1e6};
+  const double q_a = design::accel_psd_from_sample_std(std::sqrt(sine.accelerometer.noise_variance_mps2sq), T);
+  const auto settings_for = [&](const estimators::Kind& k) {
+    estimators::Settings st = estimators::defaults(k);
+    st.bandwidth_hz = 40;
+    st.accel_noise_psd = q_a;
+    st.bias_bandwidth_hz = cfg.bias_bandwidth_hz;
+    st.bias_walk_psd = cfg.kkf_bias_walk_psd_m2ps5;
+    st.edge_resolution_s = sine.encoder.edge_resolution_s;
+    return st;
+  };
   // The guard knows the range of the simulated sensor (accelerometer.range_mps2), not an
   // injected lower clip level; each guard is designed for the estimator it guards.
   const double v_peak = cfg.r_um * 1e-6 * 2 * sim::kPi * sine.reference.frequency_hz;
@@ -192,26 +160,26 @@ std::vector<FaultRow> run_fault_study(const FaultStudyConfig& cfg) {
     const design::GuardSpec gb = guard_spec(cfg, sine, range_mps2, v_peak);
     design::GuardSpec g = gb;
     g.bias_tau_s = 0;
+    using A = estimators::AnyEstimator<double>;
+    using Guarded = SensorGuard<A, double>;
     Bank b;
-    using KE = KinematicEstimator<double>;
-    auto guarded_kin = [&](const EstimatorCoeffs<double>& c, const design::GuardSpec& spec) {
-      return std::make_shared<SensorGuard<KE, double>>(KE(c, ResetMode::reset), design::design_guard(spec, c).config);
-    };
-    add(b, "sse", std::make_shared<KE>(kin, ResetMode::none));
-    add(b, "rkse", std::make_shared<KE>(kin, ResetMode::reset));
-    add(b, "rkse_guarded", guarded_kin(kin, g));
-    add(b, "rkse_guarded_bias", guarded_kin(kin, gb));
-    add(b, "kkf", std::make_shared<Kkf<double>>(kal));
-    add(b, "kkf_guarded",
-        std::make_shared<SensorGuard<Kkf<double>, double>>(Kkf<double>(kal), design::design_guard(g, kal).config));
-    add(b, other, std::make_shared<KE>(kin_other, ResetMode::reset));
-    add(b, other + "_guarded", guarded_kin(kin_other, g));
-    // With edge times, not guarded (the guard has no step_edge: docs/estimators.md "Sensor faults").
-    add(b, "rkse_bias", std::make_shared<BiasEstimator<double>>(kin_bias));
-    add(b, "kkf_bias", std::make_shared<KkfBias<double>>(kal_bias));
-    add(b, "kkf_bias_fast", std::make_shared<KkfBias<double>>(kal_bias_fast));
-    add(b, "rkse_edge", std::make_shared<KE>(kin_edge, ResetMode::reset), true);
-    add(b, "rkse_ct_edge", std::make_shared<CrossingEstimator<double>>(crossing), true);
+    for (const estimators::Kind& k : estimators::kinds()) {
+      if (!k.on(estimators::kFaultStudy)) continue;
+      const A e = estimators::make(k, settings_for(k), scales);
+      add(b, k.name, std::make_shared<A>(e));
+      // Behind the guard (not the edge estimators: the guard has no step_edge,
+      // docs/estimators.md "Sensor faults"): the RKSEs and kkf, and rkse_paper with the guard's
+      // bias estimate too.
+      const bool rkse = k.family == estimators::Family::kinematic && k.mode == ResetMode::reset;
+      if (k.edge || (!rkse && std::string(k.name) != "kkf")) continue;
+      add(b, std::string(k.name) + "_guarded", std::make_shared<Guarded>(e, design::design_guard(g, e.coeffs()).config));
+      if (std::string(k.name) == "rkse_paper")
+        add(b, "rkse_paper_guarded_bias", std::make_shared<Guarded>(e, design::design_guard(gb, e.coeffs()).config));
+    }
+    // kkf_bias_fast: kkf_bias with a bias walk that learns a bias on rkse_bias's time scale.
+    estimators::Settings fast = settings_for(estimators::kind("kkf_bias"));
+    fast.bias_walk_psd = cfg.kkf_bias_fast_walk_psd_m2ps5;
+    add(b, "kkf_bias_fast", std::make_shared<A>(estimators::make(estimators::kind("kkf_bias"), fast, scales)));
     return b;
   };
   const auto simulate = [&](const sim::Scenario& sc) {
@@ -340,8 +308,8 @@ void write_fault_outputs(const std::vector<FaultRow>& rows, const FaultStudyConf
      << "the estimator behind `rkse::SensorGuard`, its thresholds derived for that estimator by `rkse::design::design_guard` "
      << "(docs/estimators.md \"Sensor faults\": the consistency interval of the counts, re-anchor after 3 samples, the "
      << "dropout run from the noise, the sensor's range, encoder-only acceleration tracker at " << cfg.encoder_accel_hz
-     << " Hz as the fallback); `rkse_guarded_bias` adds the bias estimate (time constant " << cfg.bias_tau_s
-     << " s). `rkse` is the scenario's discrete form, the `rkse_<form>` rows the other one. `rkse_edge`, `rkse_ct_edge`: "
+     << " Hz as the fallback); `rkse_paper_guarded_bias` adds the bias estimate (time constant " << cfg.bias_tau_s
+     << " s). `rkse`, the current discrete form; `sse_paper`, `rkse_paper` the paper's. `rkse_edge`, `rkse_ct_edge`: "
      << "the current-form RKSE and the crossing-time estimator with the encoder's edge times (1 us capture clock; "
      << "docs/estimators.md \"Edge timestamps\"; not guarded: the guard has no step_edge). `rkse_bias`: the RKSE with a "
      << "bias state (docs/estimators.md, bias pole " << cfg.bias_bandwidth_hz

@@ -142,13 +142,12 @@ std::string samples_csv(const std::vector<io::Sample>& rows) {
   return s;
 }
 
-std::vector<std::pair<std::string, ReplayOptions>> guard_clean_estimators(std::int64_t pf_particles) {
-  std::vector<std::pair<std::string, ReplayOptions>> v;
+std::vector<std::pair<std::string, tools::ReplayOptions>> guard_clean_estimators(std::int64_t pf_particles) {
+  std::vector<std::pair<std::string, tools::ReplayOptions>> v;
   for (const char* e : {"sse", "rkse", "rkse_paper", "kkf", "pll", "diff", "pf"}) {
-    ReplayOptions o;
-    o.estimator = std::string(e) == "rkse_paper" ? "rkse" : e;
-    if (std::string(e) == "rkse_paper") o.spec.form = DiscreteForm::paper;
-    o.particles = pf_particles;
+    tools::ReplayOptions o;
+    o.estimator = e;
+    if (std::string(e) == "pf") o.settings.emplace_back("particles", estimators::Value(pf_particles));
     v.emplace_back(e, o);
   }
   return v;
@@ -177,12 +176,12 @@ std::vector<GuardCleanRow> run_guard_clean(const GuardCleanConfig& cfg) {
       row.max_abs_a_m = max_a;
       row.max_cells_per_sample = max_cells;
       for (bool guard : {false, true}) {
-        ReplayOptions o = base;
-        o.spec.resolution_um = s.encoder.resolution_um;
-        if (guard) o.guard = ReplayOptions::Guard{};
+        tools::ReplayOptions o = base;
+        o.resolution_um = s.encoder.resolution_um;
+        if (guard) o.guard = tools::ReplayOptions::Guard{};
         std::istringstream in(csv);
         std::ostringstream out;
-        (guard ? row.guarded : row.plain) = replay(o, in, log.name, out);
+        (guard ? row.guarded : row.plain) = tools::replay(o, in, log.name, out);
       }
       rows.push_back(row);
     }

@@ -19,7 +19,7 @@
 #include "rkse/studies/guard_clean.hpp"
 #include "rkse/studies/report_kit.hpp"
 #include "rkse/studies/table3.hpp"
-#include "rkse/studies/tune.hpp"
+#include "rkse/studies/tune_validation.hpp"
 
 namespace rkse::studies {
 

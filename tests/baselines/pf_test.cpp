@@ -9,7 +9,7 @@
 #include "data.hpp"
 #include "rkse/design/baselines.hpp"
 #include "rkse/kalman_estimator.hpp"
-#include "rkse/estimators/any_estimator.hpp"
+#include "rkse/estimators/registry.hpp"
 #include "rkse/estimators/pf_design.hpp"
 #include "rkse/estimators/particle_filter.hpp"
 
@@ -88,11 +88,18 @@ TEST(Pf, NonFiniteInputsAreFlaggedAndNeverReachTheOutput) {
   EXPECT_EQ(rkse::estimators::ParticleFilter<double>().configure(c), rkse::Status::invalid_config);
 }
 
-TEST(AnyEstimator, NamesAndDispatch) {
-  EXPECT_EQ(rkse::estimators::parse_estimator("pll"), rkse::estimators::EstimatorKind::pll);
-  EXPECT_FALSE(rkse::estimators::parse_estimator("kalman").has_value());
-  const auto kd = design::design_kalman({});
-  auto any = rkse::estimators::AnyEstimator<double>::kkf(kd.coeffs, false);
+TEST(AnyEstimator, RegistryMakesTheCoreObjectBitForBit) {
+  // The registry's factory against the core object built by hand from the same design.
+  namespace est = rkse::estimators;
+  EXPECT_EQ(est::find("pll")->family, est::Family::pll);
+  EXPECT_EQ(est::find("kalman"), nullptr);
+  est::Settings s = est::defaults(est::kind("kkf"));
+  s.accel_noise_psd = 3e-6;
+  const est::Scales sc{10, 50e-6, 1e6};
+  auto any = est::make(est::kind("kkf"), s, sc);
+  design::KalmanSpec ks;
+  ks.accel_noise_psd_m2ps3 = 3e-6;
+  const auto kd = design::design_kalman(ks);
   rkse::Kkf<double> direct(kd.coeffs);
   EXPECT_EQ(any.name(), "kkf");
   any.init(5, 0.1);

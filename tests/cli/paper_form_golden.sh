@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# With --discrete-form paper, rkse's outputs are byte for byte those of the release before the
+# In the paper form (rkse design --discrete-form paper; rkse replay --estimator sse_paper / rkse_paper), rkse's outputs are byte for byte those of the release before the
 # current form existed (commit 693836b): golden/paper_form.sha256 holds their checksums, made by
 # that build on golden/log20k.csv (a 20 kHz log: 3 Hz 2 mm + 40 Hz 100 um sine, 10 um encoder).
 # The emitted C header gained fields (k1, k2, form, transition); every line the old one had must
@@ -12,13 +12,14 @@ R="--initial-v-mps 0"  # the old start (the replay may estimate the initial velo
 "$rkse" design $P > design.txt
 "$rkse" design $P --json > design.json
 "$rkse" design $P --json --bandwidth-hz 120 --step-s 1e-4 --reset-direction balanced > design_bal.json
-for e in sse rkse; do "$rkse" replay $P $R --estimator $e --input "$golden/log20k.csv" --output replay_$e.csv 2>/dev/null; done
+# The paper form is the rows sse_paper and rkse_paper of the registry (no --discrete-form in replay).
+for e in sse rkse; do "$rkse" replay $R --estimator ${e}_paper --input "$golden/log20k.csv" --output replay_$e.csv 2>/dev/null; done
 # pll and diff have their own flags now; 30 Hz was their old default (the shared --bandwidth-hz).
 "$rkse" replay $R --estimator kkf --input "$golden/log20k.csv" --output replay_kkf.csv 2>/dev/null
 "$rkse" replay $R --estimator pll --pll-bandwidth-hz 30 --input "$golden/log20k.csv" --output replay_pll.csv 2>/dev/null
 "$rkse" replay $R --estimator diff --diff-cutoff-hz 30 --input "$golden/log20k.csv" --output replay_diff.csv 2>/dev/null
-"$rkse" replay $P $R --estimator rkse --bandwidth-hz 80 --reset-interval-s 2e-4 --input "$golden/log20k.csv" --output replay_rkse_t.csv 2>/dev/null
-"$rkse" replay $P $R --estimator sse --guard --input "$golden/log20k.csv" --output replay_sse_guard.csv 2>/dev/null
+"$rkse" replay $R --estimator rkse_paper --bandwidth-hz 80 --reset-interval-s 2e-4 --input "$golden/log20k.csv" --output replay_rkse_t.csv 2>/dev/null
+"$rkse" replay $R --estimator sse_paper --guard --input "$golden/log20k.csv" --output replay_sse_guard.csv 2>/dev/null
 status=0
 # design.json is checked against golden/design_paper.json instead: three numbers of it moved in
 # their last digits when the Lyapunov solve stopped symmetrising P in place (Eigen aliasing:

@@ -2,6 +2,8 @@
 // CSVs and units, the period inference, the truth column, the initial state, the convergence
 // check, long gaps, and constant memory for a long log.
 #include <gtest/gtest.h>
+
+#include <type_traits>
 #include <sys/resource.h>
 
 #include <cmath>
@@ -18,14 +20,21 @@
 #include "rkse/io/format.hpp"
 #include "rkse/io/sample_csv.hpp"
 #include "rkse/sim/random.hpp"
-#include "rkse/studies/replay.hpp"
+#include "rkse/tools/replay.hpp"
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 using rkse::io::format_double;
-using rkse::studies::ReplayOptions;
-using rkse::studies::ReplaySummary;
+using rkse::tools::ReplayOptions;
+using rkse::tools::ReplaySummary;
+
+// A setting by name, as the command line's flag gives it (the registry checks it).
+template <class T>
+void set(ReplayOptions& o, const char* name, T v) {
+  if constexpr (std::is_integral<T>::value) o.settings.emplace_back(name, rkse::estimators::Value(static_cast<std::int64_t>(v)));
+  else o.settings.emplace_back(name, rkse::estimators::Value(static_cast<double>(v)));
+}
 
 struct Row {
   double t, y, v, yq, a;  // truth y (um) and v (m/s), reading y_q (um), a_m (m/s^2)
@@ -76,7 +85,7 @@ std::vector<std::vector<double>> parse_output(const std::string& text) {
   std::istringstream in(text);
   std::string line;
   std::getline(in, line);
-  EXPECT_EQ(line, rkse::studies::kEstimateHeader);
+  EXPECT_EQ(line, rkse::tools::kEstimateHeader);
   std::vector<std::vector<double>> out;
   while (std::getline(in, line)) {
     std::vector<double> v;
@@ -94,11 +103,17 @@ struct Result {
   std::vector<std::vector<double>> est;
 };
 
-Result run(const ReplayOptions& o, const std::string& csv) {
+// The replay of `csv` with the settings of `given` that its estimator takes (a test sets one bundle
+// for several estimators; the refusal of the others is the bad-input table's).
+Result run(const ReplayOptions& given, const std::string& csv) {
+  ReplayOptions o = given;
+  o.settings.clear();
+  for (const auto& s : given.settings)
+    if (rkse::estimators::kind(o.estimator).takes(s.first)) o.settings.push_back(s);
   std::istringstream in(csv);
   std::ostringstream out;
   Result r;
-  r.sum = rkse::studies::replay(o, in, "mem", out);
+  r.sum = rkse::tools::replay(o, in, "mem", out);
   r.text = out.str();
   r.est = parse_output(r.text);
   return r;
@@ -125,7 +140,7 @@ TEST(Replay, MatchesDirectSteppingOfTheCoreBitForBit) {
     EXPECT_EQ(r.sum.rows, rows.size());
     EXPECT_DOUBLE_EQ(r.sum.step_s, 50e-6);
     ASSERT_EQ(r.est.size(), rows.size());
-    auto spec = o.spec;
+    rkse::design::KinematicSpec spec;  // rkse replay's defaults
     spec.step_s = r.sum.step_s;
     rkse::KinematicEstimator<double> e(rkse::design::design_kinematic(spec).coeffs,
                                        std::string(name) == "rkse" ? rkse::ResetMode::reset : rkse::ResetMode::none);
@@ -192,7 +207,7 @@ TEST(Replay, HeaderErrorsShowInvisibleCharacters) {
     std::istringstream in(csv);
     std::ostringstream out;
     try {
-      rkse::studies::replay(ReplayOptions{}, in, "log.csv", out);
+      rkse::tools::replay(ReplayOptions{}, in, "log.csv", out);
     } catch (const rkse::io::InputError& e) {
       return std::string(e.what());
     }
@@ -260,7 +275,7 @@ TEST(Replay, TruthColumnScoresTheEstimate) {
   const auto rows = motion_log(4000, 50e-6, 0.38, 3);
   ReplayOptions o;
   o.estimator = "kkf";
-  o.kalman.accel_noise_psd_m2ps3 = 0.38 * 0.38 * 50e-6;
+  set(o, "accel_noise_psd", 0.38 * 0.38 * 50e-6);
   const Result r = run(o, to_csv(rows, true, true));
   ASSERT_TRUE(r.sum.has_truth);
   ASSERT_TRUE(r.sum.has_v_truth);
@@ -305,8 +320,8 @@ TEST(Replay, InitialVelocityIsFittedToTheFirstTransitions) {
   for (const char* name : {"sse", "kkf", "pll", "diff", "pf"}) {
     ReplayOptions p;
     p.estimator = name;
-    p.particles = 100;
-    p.pll.bandwidth_hz = 300;
+    set(p, "particles", std::int64_t{100});
+    set(p, "pll_bandwidth_hz", 300);
     const Result x = run(p, to_csv(std::vector<Row>(rows.begin(), rows.begin() + 200)));
     // The pf's estimate is the mean of its particles (spread s, 100 of them).
     const double tol = p.estimator == "pf" ? 4 * x.sum.pf_initial_v_std_mps / 10 : 1e-12;
@@ -320,11 +335,11 @@ TEST(Replay, InitialVelocityIsFittedToTheFirstTransitions) {
 TEST(Replay, ParticleFilterStartedInMotionConverges) {
   const auto rows = motion_log(10000, 50e-6, 0.38, 5);  // 0.5 s
   ReplayOptions o;
-  o.kalman.accel_noise_psd_m2ps3 = 0.38 * 0.38 * 50e-6;  // the log's noise (held per sample)
+  set(o, "accel_noise_psd", 0.38 * 0.38 * 50e-6);  // the log's noise (held per sample)
   o.estimator = "kkf";
   const double kkf = rms_error(rows, run(o, to_csv(rows)).est, 0.05);
   o.estimator = "pf";
-  o.particles = 500;
+  set(o, "particles", std::int64_t{500});
   for (const std::optional<double> v0 : {std::optional<double>(), std::optional<double>(0.0)}) {
     o.initial_v_mps = v0;
     const Result r = run(o, to_csv(rows));
@@ -342,9 +357,9 @@ TEST(Replay, ConvergenceWarningFiresOnlyWhenTheEstimateIsWorseThanTheEncoder) {
   const auto rows = motion_log(8000, 50e-6, 0.38, 6);  // 0.4 s
   const std::string csv = to_csv(rows, true);
   ReplayOptions good;
-  good.kalman.accel_noise_psd_m2ps3 = 0.38 * 0.38 * 50e-6;
-  good.pll.bandwidth_hz = 300;
-  good.particles = 300;
+  set(good, "accel_noise_psd", 0.38 * 0.38 * 50e-6);
+  set(good, "pll_bandwidth_hz", 300);
+  set(good, "particles", std::int64_t{300});
   for (const char* name : {"sse", "rkse", "kkf", "pll", "diff", "pf"}) {
     good.estimator = name;
     const Result r = run(good, csv);
@@ -355,7 +370,7 @@ TEST(Replay, ConvergenceWarningFiresOnlyWhenTheEstimateIsWorseThanTheEncoder) {
   }
   ReplayOptions bad = good;
   bad.estimator = "sse";
-  bad.spec.bandwidth_hz = 2;
+  set(bad, "bandwidth_hz", 2);
   bad.initial_v_mps = -kMotionV0;
   const Result slow = run(bad, csv);
   EXPECT_FALSE(slow.sum.converged);
@@ -363,7 +378,7 @@ TEST(Replay, ConvergenceWarningFiresOnlyWhenTheEstimateIsWorseThanTheEncoder) {
   EXPECT_NE(slow.sum.warnings[0].find("'sse' has not converged"), std::string::npos) << slow.sum.warnings[0];
   EXPECT_GT(rms_error(rows, slow.est, 0.3), 10 / std::sqrt(12.0)) << "the warning is true";
   bad.estimator = "pll";
-  bad.pll.bandwidth_hz = 30;
+  set(bad, "pll_bandwidth_hz", 30);
   bad.initial_v_mps.reset();
   const Result pll = run(bad, csv);
   EXPECT_FALSE(pll.sum.converged);
@@ -376,10 +391,10 @@ TEST(Replay, LongGapIsCountedAndPropagated) {
   auto rows = motion_log(6000, 50e-6, 0.0, 1);
   rows.erase(rows.begin() + 2000, rows.begin() + 2100);
   ReplayOptions o;
-  o.pll.bandwidth_hz = 300;
+  set(o, "pll_bandwidth_hz", 300);
   for (const char* name : {"sse", "rkse", "kkf", "pll", "diff", "pf"}) {
     o.estimator = name;
-    o.particles = 200;
+    set(o, "particles", std::int64_t{200});
     const Result r = run(o, to_csv(rows));
     EXPECT_EQ(r.sum.rediscretized, 1u) << name;
     EXPECT_EQ(r.sum.refused_steps, 0u) << name;
@@ -404,17 +419,23 @@ TEST(Replay, DesignErrorsNameTheReplaySetting) {
   };
   ReplayOptions o;
   o.estimator = "pll";
-  o.pll.bandwidth_hz = 5000;  // k_p h = 3.1 at 50 us
+  set(o, "pll_bandwidth_hz", 5000);  // k_p h = 3.1 at 50 us
   EXPECT_EQ(parameter(o), "pll_bandwidth_hz");
   o.estimator = "diff";
-  o.diff.cutoff_hz = 20000;  // above Nyquist
+  set(o, "diff_cutoff_hz", 20000);  // above Nyquist
   EXPECT_EQ(parameter(o), "diff_cutoff_hz");
+  // A value outside the setting's own range is refused before any design, naming the flag.
   o.estimator = "kkf";
-  o.kalman.accel_noise_psd_m2ps3 = 0;
-  EXPECT_EQ(parameter(o), "accel_noise_psd");
-  EXPECT_TRUE(rkse::studies::replay_setting_used("pll_bandwidth_hz", "pll"));
-  EXPECT_FALSE(rkse::studies::replay_setting_used("bandwidth_hz", "pll"));
-  EXPECT_EQ(rkse::studies::replay_setting_users("accel_noise_psd"), "kkf, pf, rkse_ct, rkse_ct_edge");
+  set(o, "accel_noise_psd", 0);
+  try {
+    run(o, csv);
+    ADD_FAILURE() << "accel_noise_psd 0 accepted";
+  } catch (const rkse::io::InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "--accel-noise-psd: value 0 must be a finite number > 0");
+  }
+  EXPECT_TRUE(rkse::estimators::kind("pll").takes("pll_bandwidth_hz"));
+  EXPECT_FALSE(rkse::estimators::kind("pll").takes("bandwidth_hz"));
+  EXPECT_EQ(rkse::estimators::setting_users("accel_noise_psd"), "rkse_ct, rkse_ct_edge, kkf, kkf_tv, kkf_bias, pf");
 }
 
 TEST(Replay, EstimatorsWithExactAccelerationBeatTheQuantizer) {
@@ -423,7 +444,7 @@ TEST(Replay, EstimatorsWithExactAccelerationBeatTheQuantizer) {
     ReplayOptions o;
     o.estimator = name;
     // With a noise-free a_m the best bandwidth is low: the L term only pulls towards y_q.
-    o.spec.bandwidth_hz = 3;
+    set(o, "bandwidth_hz", 3);
     o.initial_v_mps = 50e-6 * 2 * kPi * 10;  // the true initial velocity (flag --initial-v-mps)
     const Result r = run(o, to_csv(rows));
     double sq = 0;
@@ -444,7 +465,7 @@ TEST(Replay, GuardHoldsBackAGlitchInALog) {
   for (int k = 5000; k < 5400; ++k) rows[k].a = rows[5000].a;
   ReplayOptions o;
   o.estimator = "rkse";
-  o.spec.bandwidth_hz = 10;
+  set(o, "bandwidth_hz", 10);
   o.initial_v_mps = 50e-6 * 2 * kPi * 10;
   auto worst = [&](bool want_guard) {
     const Result r = run(o, to_csv(rows));
@@ -480,7 +501,7 @@ TEST(Replay, SkipBadRowsCountsThem) {
   ReplayOptions o;
   o.skip_bad_rows = true;
   std::ostringstream out;
-  const auto sum = rkse::studies::replay(o, in, "log.csv", out);
+  const auto sum = rkse::tools::replay(o, in, "log.csv", out);
   EXPECT_EQ(sum.rows, 4u);
   EXPECT_EQ(sum.bad_rows, 5u);
   EXPECT_EQ(sum.first_bad.rfind("log.csv:3:", 0), 0u) << sum.first_bad;
@@ -488,7 +509,7 @@ TEST(Replay, SkipBadRowsCountsThem) {
   EXPECT_NE(sum.warnings[0].find("5 bad rows skipped"), std::string::npos);
   std::istringstream in2("t_s,y_q_um,a_m_mps2\n0,0,0\n1e-3,abc,0\n");
   o.skip_bad_rows = false;
-  EXPECT_THROW(rkse::studies::replay(o, in2, "log.csv", out), rkse::io::InputError);
+  EXPECT_THROW(rkse::tools::replay(o, in2, "log.csv", out), rkse::io::InputError);
 }
 
 // A log of n rows generated on the fly, so the test itself holds no file in memory.
@@ -533,12 +554,12 @@ TEST(Replay, StreamsInConstantMemory) {
   {
     GeneratedLog warm(1000);
     std::istream in(&warm);
-    rkse::studies::replay(o, in, "gen", out);
+    rkse::tools::replay(o, in, "gen", out);
   }
   const long before = max_rss_kb();
   GeneratedLog big(2000000);  // 2e6 rows, ~60 MB of text
   std::istream in(&big);
-  const auto sum = rkse::studies::replay(o, in, "gen", out, &out);  // with the plot's trace too
+  const auto sum = rkse::tools::replay(o, in, "gen", out, &out);  // with the plot's trace too
   EXPECT_EQ(sum.rows, 2000000u);
   EXPECT_LT(max_rss_kb() - before, 8 * 1024) << "replay must not hold the log in memory";
 }
@@ -549,12 +570,12 @@ TEST(Replay, EveryEstimatorRuns) {
   for (const char* name : {"sse", "rkse", "kkf", "pll", "diff", "pf", "rkse_ct", "rkse_bias"}) {
     ReplayOptions o;
     o.estimator = name;
-    o.spec.bandwidth_hz = 3;
-    o.bias_bandwidth_hz = 0.5;
-    o.pll.bandwidth_hz = 40;
-    o.diff.cutoff_hz = 500;
-    o.kalman.accel_noise_psd_m2ps3 = 1e-9;  // nearly noise-free a_m
-    o.particles = 300;
+    set(o, "bandwidth_hz", 3);
+    set(o, "bias_bandwidth_hz", 0.5);
+    set(o, "pll_bandwidth_hz", 40);
+    set(o, "diff_cutoff_hz", 500);
+    set(o, "accel_noise_psd", 1e-9);  // nearly noise-free a_m
+    set(o, "particles", std::int64_t{300});
     o.initial_v_mps = 50e-6 * 2 * kPi * 10;
     const Result r = run(o, to_csv(rows));
     ASSERT_EQ(r.est.size(), rows.size()) << name;
@@ -610,18 +631,18 @@ TEST(Replay, EdgeKindsEqualTheCoreAndUseTheEdgeTimes) {
   for (const char* name : {"rkse", "rkse_edge", "rkse_ct", "rkse_ct_edge"}) {
     ReplayOptions o;
     o.estimator = name;
-    o.spec.bandwidth_hz = 30;
-    o.kalman.accel_noise_psd_m2ps3 = rkse::design::accel_psd_from_sample_std(0.05, h);
+    set(o, "bandwidth_hz", 30);
+    set(o, "accel_noise_psd", rkse::design::accel_psd_from_sample_std(0.05, h));
     const Result r = run(o, csv);
     ASSERT_EQ(r.est.size(), rows.size()) << name;
     rms[name] = rms_error(rows, r.est, 0.2);
-    auto spec = o.spec;
+    rkse::design::KinematicSpec spec;  // rkse replay's defaults, f_n 30 Hz
     spec.step_s = r.sum.step_s;
     const bool ct = std::string(name).rfind("rkse_ct", 0) == 0, with_edge = std::string(name).find("edge") != std::string::npos;
     rkse::design::CrossingSpec cs;
-    cs.accel_noise_psd_m2ps3 = o.kalman.accel_noise_psd_m2ps3;
+    cs.accel_noise_psd_m2ps3 = rkse::design::accel_psd_from_sample_std(0.05, h);
     cs.step_s = spec.step_s;
-    cs.edge_resolution_s = o.edge_resolution_s;
+    cs.edge_resolution_s = with_edge ? rkse::estimators::Settings{}.edge_resolution_s : 0.0;
     rkse::KinematicEstimator<double> ke(rkse::design::design_kinematic(spec).coeffs, rkse::ResetMode::reset);
     rkse::CrossingEstimator<double> ce(rkse::design::design_crossing(cs).coeffs);
     for (size_t k = 0; k < rows.size(); ++k) {
@@ -654,8 +675,7 @@ TEST(Replay, BiasStateRecoversFromABiasStepInALog) {
   for (const char* name : {"rkse_bias", "rkse"}) {
     ReplayOptions o;
     o.estimator = name;
-    o.spec.bandwidth_hz = 40;
-    o.spec.form = rkse::DiscreteForm::current;
+    set(o, "bandwidth_hz", 40);
     o.initial_v_mps = 50e-6 * 2 * kPi * 10;
     const Result r = run(o, to_csv(rows));
     before[i] = rms_error(rows, r.est, 0.2, 0.5);
@@ -664,9 +684,8 @@ TEST(Replay, BiasStateRecoversFromABiasStepInALog) {
   }
   EXPECT_LT(after[0], 1.2 * before[0]) << "rkse_bias: back to its error before the step";
   EXPECT_GT(after[1], 2 * before[1]) << "rkse: the bias stays a position error";
-  EXPECT_TRUE(rkse::studies::replay_setting_used("bias_bandwidth_hz", "rkse_bias"));
-  EXPECT_FALSE(rkse::studies::replay_setting_used("bias_bandwidth_hz", "rkse"));
-  EXPECT_FALSE(rkse::studies::replay_setting_used("discrete_form", "rkse_bias"));
+  EXPECT_TRUE(rkse::estimators::kind("rkse_bias").takes("bias_bandwidth_hz"));
+  EXPECT_FALSE(rkse::estimators::kind("rkse").takes("bias_bandwidth_hz"));
 }
 
 }  // namespace

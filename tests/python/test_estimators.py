@@ -112,9 +112,9 @@ def write_log(path, tr, n=None):
 
 REPLAY_FLAGS = {
     "sse": ["--estimator", "sse"], "rkse": ["--estimator", "rkse"], "kkf": ["--estimator", "kkf"],
-    "rkse_paper": ["--estimator", "rkse", "--discrete-form", "paper"],
+    "rkse_paper": ["--estimator", "rkse_paper"],
     "rkse_if_outside": ["--estimator", "rkse", "--transition-reset", "if_outside"],
-    "kkf_bias": ["--estimator", "kkf", "--bias-state"], "kkf_tv": ["--estimator", "kkf", "--kalman-mode", "time-varying"],
+    "kkf_bias": ["--estimator", "kkf_bias"], "kkf_tv": ["--estimator", "kkf_tv"],
     "pll": ["--estimator", "pll"], "diff": ["--estimator", "diff"],
     "pf": ["--estimator", "pf", "--particles", "200", "--seed", "3"],  # the log starts at rest: the same spread
 }

@@ -66,11 +66,13 @@ CASES = {
     "sse": ("sse", {}),
     "sse_50hz": ("sse", {"bandwidth_hz": 50.0, "zeta": 0.9}),
     "rkse": ("rkse", {}),
-    "rkse_paper_form": ("rkse", {"discrete_form": "paper"}),
-    "rkse_current_boundary_balanced": ("rkse", {"discrete_form": "current", "transition_reset": "boundary",
+    "rkse_paper_form": ("rkse_paper", {}),
+    "rkse_current_boundary_balanced": ("rkse", {"transition_reset": "boundary",
                                                 "reset_direction": "balanced", "reset_interval_s": 0.001}),
     "kkf": ("kkf", {}),
-    "kkf_tv_bias": ("kkf", {"kalman_mode": "time-varying", "bias_state": True, "accel_noise_psd": 2e-5}),
+    "kkf_tv": ("kkf_tv", {"accel_noise_psd": 2e-5}),
+    "kkf_bias": ("kkf_bias", {"accel_noise_psd": 2e-5, "bias_walk_psd": 1e-5}),
+    "rkse_ct_density": ("rkse_ct", {"accel_noise_density_ug": 400.0, "input_hold": "newest"}),
     "pll": ("pll", {"pll_bandwidth_hz": 300.0}),
     "diff": ("diff", {"diff_cutoff_hz": 400.0}),
     "pf": ("pf", {"particles": 300, "seed": 7}),
@@ -143,13 +145,14 @@ def test_glitches_are_held_back_as_by_the_cli(tmp_path, moving):
 
 # A valid value of every estimator setting.
 VALUES = {"bandwidth_hz": 40.0, "zeta": 0.8, "reset_interval_s": 0.001, "reset_direction": "balanced",
-          "discrete_form": "paper", "transition_reset": "boundary", "pll_bandwidth_hz": 300.0,
-          "diff_cutoff_hz": 500.0, "accel_noise_psd": 1e-05, "kalman_mode": "time-varying", "bias_state": True,
+          "transition_reset": "boundary", "pll_bandwidth_hz": 300.0,
+          "diff_cutoff_hz": 500.0, "accel_noise_psd": 1e-05, "accel_noise_density_ug": 300.0, "bias_walk_psd": 1e-5,
+          "input_hold": "zoh",
           "particles": 50, "seed": 3, "resolution_um": 10.0, "ky": 1000000.0, "initial_y_um": 20.0,
           "initial_v_mps": 0.01, "bias_bandwidth_hz": 5.0}
 
 
-@pytest.mark.parametrize("estimator", ["sse", "rkse", "kkf", "pll", "diff", "pf", "rkse_bias"])
+@pytest.mark.parametrize("estimator", ["sse", "rkse", "rkse_paper", "kkf", "kkf_bias", "pll", "diff", "pf", "rkse_bias", "rkse_ct"])
 def test_settings_are_used_or_refused_as_by_the_cli(tmp_path, moving, estimator):
     # The command line decides which settings an estimator takes; rkse.replay takes the same ones
     # (with the same result) and refuses the others, naming the keyword.
@@ -181,18 +184,18 @@ BAD = [  # (estimator, settings, the Python message)
     ("rkse", {"bandwidth_hz": 0.0}, "bandwidth_hz: value 0 must be a finite number > 0"),
     ("rkse", {"zeta": float("inf")}, "zeta: value inf must be a finite number"),
     ("rkse", {"reset_interval_s": -0.001}, "reset_interval_s: value -0.001 must be a finite number >= 0"),
-    ("rkse", {"discrete_form": "tustin"}, "discrete_form: value 'tustin' is not one of current, paper"),
+    ("rkse_ct", {"input_hold": "cubic"}, "input_hold: value 'cubic' is not one of zoh, foh, newest"),
     ("rkse", {"reset_direction": "sideways"}, "reset_direction: value 'sideways' is not one of paper, balanced, position"),
     ("rkse", {"transition_reset": "never"}, "transition_reset: value 'never' is not one of boundary, if_outside"),
-    ("kkf", {"kalman_mode": "adaptive"}, "kalman_mode: value 'adaptive' is not one of steady, time-varying"),
-    ("kkf", {"bias_state": 1}, "bias_state: value 1 is not a boolean"),
+    ("kkf", {"accel_noise_psd": 1e-6, "accel_noise_density_ug": 100.0},
+     "accel_noise_density_ug: give it or accel_noise_psd, not both"),
     ("kkf", {"accel_noise_psd": 0.0}, "accel_noise_psd: value 0 must be a finite number > 0"),
     ("pll", {"pll_bandwidth_hz": -5.0}, "pll_bandwidth_hz: value -5 must be a finite number > 0"),
     ("diff", {"diff_cutoff_hz": 0.0}, "diff_cutoff_hz: value 0 must be a finite number > 0"),
     ("pf", {"particles": 0}, r"particles: value 0 not in \[1 - 10000000\]"),
     ("pf", {"particles": 20000000}, r"particles: value 20000000 not in \[1 - 10000000\]"),
     ("pf", {"particles": 50.0}, "particles: value 50 is not an integer"),
-    ("pf", {"seed": -1}, "seed: value -1 must be >= 0"),
+    ("pf", {"seed": -1}, "seed: value -1 must be an integer from 0 to 2\\^64 - 1"),
     ("rkse", {"resolution_um": 0.0}, "resolution_um: value 0 must be a finite number > 0"),
     ("rkse", {"ky": -1.0}, "ky: value -1 must be a finite number > 0"),
     ("rkse", {"step_s": 0.0}, "step_s: value 0 must be a finite number > 0"),
@@ -281,7 +284,9 @@ def test_array_arguments(tmp_path, moving):
         rkse.replay(d["t_s"], d["y_q_um"], d["a_m_mps2"], bandwidth_hz=[30.0])
     with pytest.raises(ValueError, match="^bandwidth_hz: value 'fast' is not a number$"):
         rkse.replay(d["t_s"], d["y_q_um"], d["a_m_mps2"], bandwidth_hz="fast")
-    with pytest.raises(ValueError, match="^estimator: 'ekf' is not one of sse, rkse, kkf, pll, diff, pf, rkse_ct, rkse_edge, rkse_ct_edge, rkse_bias$"):
+    replayable = ", ".join(r["name"] for r in rkse.registry() if "replay" in r["surfaces"])
+    assert replayable.startswith("sse_paper, sse, rkse_paper, rkse, ") and "bayes" not in replayable
+    with pytest.raises(ValueError, match=f"^estimator: 'ekf' is not one of {replayable}$"):
         rkse.replay(d["t_s"], d["y_q_um"], d["a_m_mps2"], "ekf")
     # numpy scalars are their values; 2**64 is out of range.
     out = rkse.replay(d["t_s"], d["y_q_um"], d["a_m_mps2"], "pf", particles=np.int32(40), seed=np.uint64(2 ** 63 + 1))

@@ -62,8 +62,8 @@ ComparisonResult* EstimatorComparison::result_ = nullptr;
 
 TEST_F(EstimatorComparison, EveryEstimatorHasOneRowWithFiniteMetrics) {
   const auto m = by_name(*result_);
-  for (const char* name : {"sse", "sse_current", "rkse", "rkse_current", "rkse_current_boundary", "rkse_balanced",
-                           "rkse_balanced_current", "rkse_edge", "rkse_ct", "rkse_ct_edge", "rkse_bias", "kkf", "kkf_tv", "pll", "diff", "pf",
+  for (const char* name : {"sse_paper", "sse", "rkse_paper", "rkse", "rkse_boundary", "rkse_paper_balanced",
+                           "rkse_balanced", "rkse_edge", "rkse_ct", "rkse_ct_edge", "rkse_bias", "kkf", "kkf_tv", "pll", "diff", "pf",
                            "bayes", "bayes_smoother"}) {
     ASSERT_EQ(m.count(name), 1u) << name;
     const ComparisonRow& r = m.at(name);
@@ -97,13 +97,13 @@ TEST_F(EstimatorComparison, EveryEstimatorBeatsTheQuantizerExceptDiffWhichIsIt) 
 // (docs/estimators.md): on the same data it is well ahead of the RKSE with the paper's H.
 TEST_F(EstimatorComparison, CrossingTimeRkseBeatsTheFixedDirectionRkse) {
   const auto m = by_name(*result_);
-  EXPECT_LT(m.at("rkse_ct").rms_um, 0.8 * m.at("rkse_current").rms_um);
   EXPECT_LT(m.at("rkse_ct").rms_um, 0.8 * m.at("rkse").rms_um);
+  EXPECT_LT(m.at("rkse_ct").rms_um, 0.8 * m.at("rkse_paper").rms_um);
 }
 
 TEST_F(EstimatorComparison, AccelerometerEstimatorsBeatEncoderOnlyOnes) {
   const auto m = by_name(*result_);
-  for (const char* with_a : {"rkse", "kkf"})
+  for (const char* with_a : {"rkse_paper", "kkf"})
     for (const char* encoder_only : {"pll", "diff"}) {
       EXPECT_LT(m.at(with_a).rms_um, m.at(encoder_only).rms_um) << with_a << " vs " << encoder_only;
       EXPECT_LT(m.at(with_a).rms_v_mps, m.at(encoder_only).rms_v_mps) << with_a << " vs " << encoder_only;
@@ -154,7 +154,7 @@ TEST_F(EstimatorComparison, BayesRowsAndTheRatioToBayes) {
   // estimators (rkse_ct, at 0.77x here, and pf, on one seed, aside: docs/estimators.md, "The
   // Bayesian reference", on where an estimator beats it).
   EXPECT_LT(m.at("bayes_smoother").rms_um, b.rms_um);
-  for (const char* name : {"rkse", "rkse_current", "kkf", "kkf_tv", "pll"})
+  for (const char* name : {"rkse_paper", "rkse", "kkf", "kkf_tv", "pll"})
     EXPECT_LT(b.rms_um, m.at(name).rms_um + (m.at(name).rms_seeds.max - m.at(name).rms_seeds.min)) << name;
   const nlohmann::json j = to_json(*result_);
   for (const auto& row : j.at("rows")) {
@@ -280,9 +280,9 @@ TEST(EstimatorComparisonSingle, RowsMatchAnIndependentRunOfEachEstimator) {
     EXPECT_EQ(m.at(name).max_um, sy.max_abs) << name;
     EXPECT_NEAR(m.at(name).rms_v_mps, sv.rms, 1e-12 * sv.rms) << name;
   };
-  check("sse", KinematicEstimator<double>(paper, ResetMode::none));
-  check("rkse", KinematicEstimator<double>(paper, ResetMode::reset));
-  check("rkse_balanced", KinematicEstimator<double>(balanced, ResetMode::reset));
+  check("sse_paper", KinematicEstimator<double>(paper, ResetMode::none));
+  check("rkse_paper", KinematicEstimator<double>(paper, ResetMode::reset));
+  check("rkse_paper_balanced", KinematicEstimator<double>(balanced, ResetMode::reset));
   check("kkf", Kkf<double>(kkf_c));
   check("pll", PllEstimator<double>(pll_c));
   design::BiasSpec bs;  // rkse_bias: the same f_n, its bias pole at f_n / 4
@@ -380,8 +380,8 @@ TEST(EstimatorComparisonSingle, CurrentFormRowsMatchAnIndependentRunAtADriveRate
     if (w.contains(smp.t_s)) vmax = std::max(vmax, std::fabs(smp.v_mps));
   });
   const common::ErrorStats sy = common::error_stats(t, ey, w);
-  EXPECT_NEAR(m.at("rkse_current").rms_um, sy.rms, 1e-12 * sy.rms);
-  EXPECT_EQ(m.at("rkse_current").tuning.value("transition_reset", std::string()), "if_outside");
+  EXPECT_NEAR(m.at("rkse").rms_um, sy.rms, 1e-12 * sy.rms);
+  EXPECT_EQ(m.at("rkse").tuning.value("transition_reset", std::string()), "if_outside");
   ASSERT_EQ(res.scenarios.size(), 1u);
   EXPECT_NEAR(res.scenarios[0].max_counts_per_sample, vmax * 1e6 * 125e-6 / s.encoder.resolution_um, 1e-12);
 }
@@ -430,7 +430,7 @@ TEST(EstimatorComparisonFairness, TuningIsChosenOnTuningSeedsAndReportedOnOthers
       best = r;
       best_bw = bw;
     }
-  const ComparisonRow& row = m.at("rkse");
+  const ComparisonRow& row = m.at("rkse_paper");
   EXPECT_EQ(row.tuning.value("bandwidth_hz", 0.0), best_bw);        // chosen on the tuning seed
   EXPECT_NEAR(row.rms_um_tuning, best, 1e-12 * best);
   EXPECT_NEAR(row.rms_um, rms_at(best_bw, report_seed(c, 0)), 1e-12 * best);  // reported on the other
@@ -455,7 +455,7 @@ TEST(EstimatorComparisonSingle, DriftScenarioHasNoBayesFloorAndFavoursTheBiasSta
   ASSERT_EQ(drift.count("rkse_bias"), 1u);
   EXPECT_TRUE(std::isnan(drift.at("rkse_bias").ratio_to_bayes));
   EXPECT_TRUE(std::isfinite(clean.at("rkse_bias").ratio_to_bayes));
-  EXPECT_LT(drift.at("rkse_bias").rms_um, 0.8 * drift.at("rkse").rms_um);
+  EXPECT_LT(drift.at("rkse_bias").rms_um, 0.8 * drift.at("rkse_paper").rms_um);
 }
 
 TEST(EstimatorComparisonFairness, EverySeedHasItsOwnEncoderAlignment) {

@@ -10,11 +10,12 @@
 
 #include "rkse/io/errors.hpp"
 #include "rkse/io/format.hpp"
-#include "rkse/studies/tune.hpp"
+#include "rkse/studies/tune_validation.hpp"
 
 namespace {
 
 using namespace rkse::studies;
+using namespace rkse::tools;
 
 // A reduced validation set, chosen by rule before running it: four motions (a fast sine, the
 // issue's stroke, S-curves, fast moves), 4 and 20 kHz, 1x and 4x noise, and the stroke on a 1 um
@@ -84,7 +85,7 @@ TEST(Tune, WithATruthColumnItTunesOnTheTruth) {
   }
   // The replay at the chosen setting, its RMS against the truth over the same rows.
   ReplayOptions ro = o.replay;
-  ro.spec.bandwidth_hz = r.value;
+  ro.settings.emplace_back("bandwidth_hz", rkse::estimators::Value(r.value));
   std::istringstream in2(csv);
   std::ostringstream out;
   replay(ro, in2, "mem", out);

@@ -3,6 +3,7 @@
 // (diff). Each function validates its spec, throws DesignError naming the offending parameter,
 // and returns the plain coefficient struct the real-time core consumes.
 #pragma once
+#include <cmath>
 #include <complex>
 #include <vector>
 
@@ -24,6 +25,18 @@ enum class AccelNoiseModel {
 
 /// Two-sided density q_a ((m/s^2)^2/Hz = m^2/s^3) of a held sample noise of std sigma over h.
 double accel_psd_from_sample_std(double sigma_mps2, double step_s);
+
+/// Standard gravity, m/s^2 per g (the unit of a datasheet's noise density).
+inline constexpr double kStandardGravityMps2 = 9.80665;
+/// The datasheet's noise density n (ug/sqrt(Hz), one-sided amplitude spectral density, as
+/// datasheets print it) as the two-sided PSD q_a the estimators take: q_a = (n 9.80665e-6)^2 / 2
+/// ((m/s^2)^2/Hz). The one conversion (docs/estimators.md "Settings").
+inline double accel_psd_from_density_ug(double ug_per_sqrt_hz) {
+  const double a = ug_per_sqrt_hz * 1e-6 * kStandardGravityMps2;
+  return 0.5 * a * a;
+}
+/// Its inverse: n = sqrt(2 q_a) / 9.80665e-6.
+inline double accel_density_ug_from_psd(double q_a) { return std::sqrt(2 * q_a) / (1e-6 * kStandardGravityMps2); }
 
 struct KalmanSpec {
   double accel_noise_psd_m2ps3 = 1.25e-7;  // q_a (default: sigma = 0.05 m/s^2 per 50 us sample)

@@ -14,7 +14,7 @@
 
 #include "rkse/io/sample_csv.hpp"
 #include "rkse/sim/params.hpp"
-#include "rkse/studies/replay.hpp"
+#include "rkse/tools/replay.hpp"
 
 namespace rkse::studies {
 
@@ -44,7 +44,7 @@ std::string samples_csv(const std::vector<io::Sample>& rows);
 
 /// The estimators of the set: sse, rkse (the current form), rkse_paper (the paper's form), kkf,
 /// pll, diff, pf (`pf_particles` particles), each at the replay's default setting.
-std::vector<std::pair<std::string, ReplayOptions>> guard_clean_estimators(std::int64_t pf_particles);
+std::vector<std::pair<std::string, tools::ReplayOptions>> guard_clean_estimators(std::int64_t pf_particles);
 
 struct GuardCleanConfig {
   sim::Scenario base;  // the paper's setup (sim::Scenario{} = scenarios/paper.toml)
@@ -57,7 +57,7 @@ struct GuardCleanConfig {
 
 struct GuardCleanRow {
   std::string log, estimator;
-  ReplaySummary plain, guarded;
+  tools::ReplaySummary plain, guarded;
   double max_abs_a_m = 0;           // over the log, m/s^2
   double max_cells_per_sample = 0;  // max |c(k) - c(k-1)|
   std::uint64_t flagged() const {   // samples the guard acted on

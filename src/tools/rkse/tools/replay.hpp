@@ -1,5 +1,6 @@
-// Run any estimator of the project over a log of samples (rkse replay; docs/estimators.md
-// "Replay"). Streams: constant memory for any log size (a bounded read-ahead at the start infers
+// Run any estimator of the registry over a log of samples (rkse replay; docs/estimators.md
+// "Replay"): the feature the command line and the Python module share (src/tools, below the
+// studies). Streams: constant memory for any log size (a bounded read-ahead at the start infers
 // the sample period and the initial velocity). One replay for every source and destination: a
 // CSV log to CSV (the command line) or arrays to arrays (the Python module's rkse.replay).
 #pragma once
@@ -14,15 +15,12 @@
 #include <variant>
 #include <vector>
 
-#include "rkse/design/baselines.hpp"
-#include "rkse/design/bias.hpp"
 #include "rkse/design/guard.hpp"
-#include "rkse/design/kinematic.hpp"
+#include "rkse/estimators/registry.hpp"
 #include "rkse/io/sample_csv.hpp"
-#include "rkse/estimators/any_estimator.hpp"
 #include "rkse/sensor_guard.hpp"
 
-namespace rkse::studies {
+namespace rkse::tools {
 
 inline constexpr const char* kEstimateHeader = "t_s,y_hat_um,v_hat_mps";
 
@@ -41,21 +39,18 @@ inline constexpr double kConvergenceWindowS = 0.1;
 inline constexpr std::uint64_t kConvergenceMinRows = 16;
 
 struct ReplayOptions {
-  std::string estimator = "rkse";   // one of replay_estimator_names()
-  design::KinematicSpec spec;       // sse/rkse; resolution_um and ky for every estimator
-                                    // (spec.step_s is not read: see step_s)
+  std::string estimator = "rkse";   // a registry row on the replay surface (estimators::name_list(kReplay))
+  /// The estimator's settings by name, as given (a flag's text or a keyword's value): checked and
+  /// applied over the row's defaults by the registry (estimators::apply_settings); one the
+  /// estimator does not take is an error.
+  std::vector<std::pair<std::string, estimators::Value>> settings;
+  double resolution_um = 10;        // Delta (positions in counts need it given: resolution_given)
+  double ky = 1e6;                  // um per m
   std::optional<double> step_s;     // nominal period, s; default: the log's (checked against it)
-  design::KalmanSpec kalman;        // kkf and pf (noise densities); step, resolution, k_y from spec
-  design::PllSpec pll;              // pll: bandwidth_hz; step, resolution, k_y from spec
-  design::DiffSpec diff;            // diff: cutoff_hz; step, resolution, k_y from spec
-  double bias_bandwidth_hz = design::BiasSpec{}.bias_bandwidth_hz;  // rkse_bias: its third pole (the rest from spec)
-  std::int64_t particles = 1000;    // pf
-  std::uint64_t seed = 1;           // pf
-  double edge_resolution_s = 1e-6;  // rkse_ct_edge: the edge capture clock's period (its timing error)
   std::optional<double> initial_y_um, initial_v_mps;  // default: y_q(0), the log's first transitions
   std::optional<io::TimeUnit> time_unit;              // default: the header's time column
   std::optional<io::PositionUnit> position_unit;      // default: the header's position column
-  bool resolution_given = true;     // false: spec.resolution_um is a default (refused with counts)
+  bool resolution_given = true;     // false: resolution_um is a default (refused with counts)
   bool skip_bad_rows = false;
   bool flush_rows = false;          // flush `out` after every row (live data through a pipe)
   // Set: the estimator runs behind rkse::SensorGuard, designed by rkse::design::design_guard for
@@ -143,48 +138,48 @@ class EstimateSink {
 };
 
 /// The replay over any source of samples. `source` must check its samples against
-/// options.spec.resolution_um (the CSV overload makes its reader so).
+/// options.resolution_um (the CSV overload makes its reader so).
 ReplaySummary replay(const ReplayOptions& options, io::SampleSource& source, EstimateSink& sink);
 
 /// A log read whole into memory (rkse tune): its rows, and in `start` what the replay finds at its
-/// start (period, units, truth columns, initial state; rows, bad_rows); spec has the period.
+/// start (period, units, truth columns, initial state; rows, bad_rows); scales has the period.
 /// The same reading and checks as replay(); throws as replay() does.
 struct LoadedLog {
   std::vector<io::Sample> rows;
   ReplaySummary start;
-  design::KinematicSpec spec;
+  estimators::Scales scales;
 };
 LoadedLog load_log(const ReplayOptions& options, std::istream& in, const std::string& in_name);
 
-/// The replay's estimator `options.estimator` for `spec` (its period the log's) and a log's start.
-estimators::AnyEstimator<double> make_replay_estimator(const ReplayOptions& options, const design::KinematicSpec& spec,
-                                               const ReplaySummary& start);
+/// The registry row options.estimator names (io::InputError naming --estimator otherwise, or
+/// one not on the replay surface).
+const estimators::Kind& replay_kind(const ReplayOptions& options);
+/// The row's settings: its defaults with options.settings applied (io::InputError naming the
+/// setting as a flag or keyword).
+estimators::Settings replay_settings(const ReplayOptions& options);
+/// The replay's estimator for settings `s`, the log's scales and start (the particle filter's
+/// initial velocity spread covers the start's velocity fit). Design errors name the setting.
+estimators::AnyEstimator<double> make_replay_estimator(const ReplayOptions& options, const estimators::Settings& s,
+                                                       const estimators::Scales& scales, const ReplaySummary& start);
 
-/// The estimators the replay runs, by name (--estimator), in the order of estimators::kNamedKinds.
-const std::vector<std::string>& replay_estimator_names();
-/// The settings of the replay's estimators, by name ("bandwidth_hz"; the flag is --bandwidth-hz).
-const std::vector<std::string>& replay_setting_names();
-/// Whether `estimator` uses setting `name` (false for unknown names).
-bool replay_setting_used(std::string_view name, std::string_view estimator);
-/// The estimators that use setting `name`, for messages: "sse, rkse".
-std::string replay_setting_users(std::string_view name);
+/// A value given by name (the Python module's keyword arguments, the command line's flag text).
+using OptionValue = estimators::Value;
 
-/// A value of a replay option given by name (the Python module's keyword arguments).
-using OptionValue = std::variant<bool, std::int64_t, std::uint64_t, double, std::string>;
-
-/// Sets options by name: every replay_setting_names() entry, and step_s, guard (a bool) and the
-/// guard's settings guard_glitch_um, guard_accel_noise_mps2, guard_adc_step_mps2,
-/// guard_accel_bias_mps2, guard_accel_range_mps2, guard_dropout_samples, guard_tracker_hz,
-/// guard_bias_tau_s (the --guard-* flags' names with '_', the same meanings), checked as the
-/// flags are: a number finite (> 0, >= 0 as the flag's check), a choice one of its names,
-/// particles in [1, 10^7], a dropout run 0 or in [2, 10^6]. A setting that options.estimator
-/// (set first) does not use, or a guard_* setting without guard = true, is refused as by the
-/// command line. Throws io::InputError "name: ..." naming the keyword.
+/// Sets options by name: every setting of the registry's table (estimators::setting_table(),
+/// checked against options.estimator, set first), and the replay's own: step_s, resolution_um,
+/// ky, initial_y_um, initial_v_mps, guard (a bool) and the guard's settings guard_glitch_um,
+/// guard_accel_noise_mps2, guard_adc_step_mps2, guard_accel_bias_mps2, guard_accel_range_mps2,
+/// guard_dropout_samples, guard_tracker_hz, guard_bias_tau_s (the --guard-* flags' names with
+/// '_', the same meanings), checked as the flags are. A setting the estimator does not take, or a
+/// guard_* setting without guard = true, is refused as by the command line. Throws
+/// io::InputError "name: ..." naming the keyword (or the flag, without keyword_names).
 void set_replay_options(ReplayOptions& options, const std::vector<std::pair<std::string, OptionValue>>& values);
 /// The names set_replay_options accepts.
 std::vector<std::string> replay_option_names();
+/// An option as the messages name it: the flag (--step-s) or, with keyword_names, the keyword.
+std::string option_label(const ReplayOptions& options, const std::string& name);
 
 /// The summary file of `rkse replay --summary` (docs/estimators.md "Replay": the schema).
 nlohmann::json summary_json(const ReplaySummary& summary, const ReplayOptions& options);
 
-}  // namespace rkse::studies
+}  // namespace rkse::tools

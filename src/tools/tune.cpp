@@ -1,4 +1,4 @@
-#include "rkse/studies/tune.hpp"
+#include "rkse/tools/tune.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,40 +8,26 @@
 
 #include "rkse/design/errors.hpp"
 #include "rkse/design/guard.hpp"
-#include "rkse/io/atomic_file.hpp"
 #include "rkse/io/errors.hpp"
 #include "rkse/io/format.hpp"
 #include "rkse/kalman_estimator.hpp"
 #include "rkse/sensor_guard.hpp"
-#include "rkse/studies/progress.hpp"
 
-namespace rkse::studies {
+namespace rkse::tools {
 
 namespace {
 
 using nlohmann::json;
 constexpr double kPi = 3.14159265358979323846;
 
-// The tunable estimators and their setting (the replay's names), in one place.
-struct Tunable {
-  const char* estimator;
-  const char* setting;
-};
-constexpr Tunable kTunable[] = {
-    {"sse", "bandwidth_hz"}, {"rkse", "bandwidth_hz"}, {"kkf", "accel_noise_psd"}, {"pll", "pll_bandwidth_hz"}};
-
-// The replay's default of a setting, for the tie break.
-double default_value(const std::string& setting) {
-  const ReplayOptions d;
-  if (setting == "bandwidth_hz") return d.spec.bandwidth_hz;
-  if (setting == "pll_bandwidth_hz") return d.pll.bandwidth_hz;
-  return d.kalman.accel_noise_psd_m2ps3;
+// The rows rkse tune sets: those with one tuned setting that has a grid here.
+bool has_grid(const std::string& setting) {
+  return setting == "bandwidth_hz" || setting == "pll_bandwidth_hz" || setting == "accel_noise_psd";
 }
 
-void set_value(ReplayOptions& o, const std::string& setting, double v) {
-  if (setting == "bandwidth_hz") o.spec.bandwidth_hz = v;
-  else if (setting == "pll_bandwidth_hz") o.pll.bandwidth_hz = v;
-  else o.kalman.accel_noise_psd_m2ps3 = v;
+// The row's default of a setting, for the tie break.
+double default_value(const estimators::Kind& k, const std::string& setting) {
+  return std::get<double>(estimators::setting_value(estimators::defaults(k), setting));
 }
 
 std::vector<double> log_points(double lo, double hi, int n) {
@@ -69,20 +55,21 @@ double log_noise(const std::vector<io::Sample>& rows) {
 }  // namespace
 
 const char* tuned_setting(const std::string& estimator) {
-  for (const Tunable& t : kTunable)
-    if (estimator == t.estimator) return t.setting;
-  return nullptr;
+  const estimators::Kind* k = estimators::find(estimator);
+  if (!k || !k->on(estimators::kReplay) || k->edge || k->tuned.size() != 1 || !has_grid(k->tuned[0])) return nullptr;
+  return k->tuned[0].c_str();
 }
 
 std::string tuned_estimators() {
   std::string s;
-  for (const Tunable& t : kTunable) s += (s.empty() ? "" : "|") + std::string(t.estimator);
+  for (const std::string& n : estimators::name_list(estimators::kReplay))
+    if (tuned_setting(n)) s += (s.empty() ? "" : "|") + n;
   return s;
 }
 
 std::vector<ConsistentInterval> leave_one_out_intervals(const LoadedLog& log) {
   const std::size_t n = log.rows.size();
-  const double delta = log.spec.resolution_um, ky = log.spec.ky, h = log.spec.step_s;
+  const double delta = log.scales.resolution_um, ky = log.scales.ky, h = log.scales.step_s;
   std::vector<ConsistentInterval> out(n);
   if (n < 3) return out;
   // The guard's interval (docs/estimators.md "Sensor faults"), forward and backward in time: its
@@ -151,15 +138,14 @@ TuneResult tune(const TuneOptions& o, const LoadedLog& log) {
   r.scored_rows = k1 - k0;
   const std::vector<ConsistentInterval> box = r.has_truth ? std::vector<ConsistentInterval>() : leave_one_out_intervals(log);
   const double sigma = log_noise(log.rows);
-  for (double value : grid_for(setting, log.spec.step_s, sigma, std::max(2, o.points))) {
+  const estimators::Kind& kind = replay_kind(o.replay);
+  for (double value : grid_for(setting, log.scales.step_s, sigma, std::max(2, o.points))) {
     TunePoint p;
     p.value = value;
     ReplayOptions opt = o.replay;
-    set_value(opt, setting, value);
-    design::KinematicSpec spec = log.spec;  // the log's reading, the kinematic estimators' setting
-    spec.bandwidth_hz = opt.spec.bandwidth_hz;
+    opt.settings.emplace_back(setting, estimators::Value(value));
     try {
-      estimators::AnyEstimator<double> est = make_replay_estimator(opt, spec, log.start);
+      estimators::AnyEstimator<double> est = make_replay_estimator(opt, replay_settings(opt), log.scales, log.start);
       const io::Sample& s0 = log.rows[0];
       est.init(s0.count, s0.a_m_mps2, log.start.initial_y_um - s0.y_q_um, log.start.initial_v_mps);
       double se_truth = 0, se_box = 0;
@@ -185,7 +171,7 @@ TuneResult tune(const TuneOptions& o, const LoadedLog& log) {
   for (const TunePoint& p : r.grid)
     if (p.valid) best = std::min(best, p.score);
   if (!std::isfinite(best)) throw io::InputError("--estimator: no setting of the grid could be designed for this log");
-  const double def = default_value(setting);
+  const double def = default_value(kind, setting);
   double pick_dist = std::numeric_limits<double>::infinity();
   for (const TunePoint& p : r.grid) {
     if (!p.valid || p.score > best) continue;
@@ -211,119 +197,4 @@ json tune_json(const TuneResult& r) {
   return j;
 }
 
-std::vector<CleanLog> tune_validation_logs() {
-  std::vector<CleanLog> v;
-  for (const CleanLog& l : guard_clean_logs()) {
-    if (l.motion == "standstill" || l.motion.find("_adc") != std::string::npos) continue;
-    v.push_back(l);
-    if (l.motion == "stroke2mm_40hz")
-      for (double res : {1.0, 20.0}) {
-        CleanLog r = l;
-        r.resolution_um = res;
-        r.name = l.name + "_res" + io::format_double(res) + "um";
-        v.push_back(r);
-      }
-  }
-  return v;
-}
-
-std::vector<TuneValidationRow> run_tune_validation(const TuneValidationConfig& cfg_in) {
-  TuneValidationConfig cfg = cfg_in;
-  if (cfg.logs.empty()) cfg.logs = tune_validation_logs();
-  // One job per log (its simulation and every estimator's tune), on the runner's threads; the rows
-  // are gathered in the logs' order.
-  const auto per_log = run_jobs(cfg.logs.size(), cfg.run, "tune validation", [&](std::size_t i) {
-    const CleanLog& l = cfg.logs[i];
-    const sim::Scenario s = clean_log_scenario(cfg.base, l, cfg.seed, cfg.duration_s);
-    const std::string csv = samples_csv(simulate_clean_log(s));
-    std::vector<TuneValidationRow> rows;
-    for (const std::string& e : cfg.estimators) {
-      TuneOptions o;
-      o.points = cfg.points;
-      const bool paper = e.size() > 6 && e.compare(e.size() - 6, 6, "_paper") == 0;
-      o.replay.estimator = paper ? e.substr(0, e.size() - 6) : e;
-      if (paper) o.replay.spec.form = DiscreteForm::paper;
-      o.replay.spec.resolution_um = s.encoder.resolution_um;
-      std::istringstream in(csv);
-      const LoadedLog log = load_log(o.replay, in, l.name);
-      o.use_truth = false;  // the criterion as on a log without a truth column
-      const TuneResult t = tune(o, log);
-      TuneValidationRow row;
-      row.log = l.name;
-      row.estimator = e;
-      row.setting = t.setting;
-      row.tuned_value = t.value;
-      row.oracle_rms_um = std::numeric_limits<double>::infinity();
-      for (const TunePoint& p : t.grid) {
-        if (!p.valid) continue;
-        if (p.value == t.value) row.tuned_rms_um = p.truth_rms_um;
-        if (p.truth_rms_um < row.oracle_rms_um) {
-          row.oracle_rms_um = p.truth_rms_um;
-          row.oracle_value = p.value;
-        }
-      }
-      rows.push_back(row);
-    }
-    return rows;
-  });
-  std::vector<TuneValidationRow> rows;
-  for (const auto& r : per_log) rows.insert(rows.end(), r.begin(), r.end());
-  return rows;
-}
-
-void write_tune_outputs(const std::vector<TuneValidationRow>& rows, const TuneValidationConfig& cfg, const std::string& dir,
-                        std::ostream& md) {
-  json j;
-  j["settings"] = {{"duration_s", cfg.duration_s}, {"seed", cfg.seed}, {"points", cfg.points}};
-  j["rows"] = json::array();
-  for (const TuneValidationRow& r : rows)
-    j["rows"].push_back({{"log", r.log},
-                         {"estimator", r.estimator},
-                         {"setting", r.setting},
-                         {"tuned_value", r.tuned_value},
-                         {"oracle_value", r.oracle_value},
-                         {"tuned_rms_um", r.tuned_rms_um},
-                         {"oracle_rms_um", r.oracle_rms_um},
-                         {"ratio", r.ratio()}});
-  io::AtomicFile f(dir + "/tune.json");
-  f.write(j.dump(2) + "\n");
-  f.commit();
-  auto g3 = [](double x) {
-    std::ostringstream s;
-    s << std::setprecision(3) << x;
-    return s.str();
-  };
-  std::vector<std::string> names;
-  for (const TuneValidationRow& r : rows)
-    if (std::find(names.begin(), names.end(), r.estimator) == names.end()) names.push_back(r.estimator);
-  md << "\n## Tuning without a truth column (rkse tune)\n\n`rkse tune` on " << rows.size() / std::max<std::size_t>(1, names.size())
-     << " simulated logs of " << cfg.duration_s << " s with the truth hidden (the moving motions of the guard's clean set at "
-     << "4, 8, 20 kHz with 1x and 4x the paper's accelerometer noise, the 2 mm stroke also on 1 um and 20 um encoders), "
-     << "each estimator over a grid of " << cfg.points << " settings: the RMS against the truth at the setting the criterion "
-     << "chose, over the best RMS of the grid (the oracle). Data: tune.json.\n\n"
-     << "| estimator | logs | within 10 % | median ratio | worst ratio | worst log |\n|---|---|---|---|---|---|\n";
-  for (const std::string& n : names) {
-    std::vector<double> ratios;
-    double worst = 0;
-    std::string worst_log;
-    std::size_t within = 0;
-    for (const TuneValidationRow& r : rows) {
-      if (r.estimator != n) continue;
-      ratios.push_back(r.ratio());
-      within += r.ratio() <= 1.10;
-      if (r.ratio() > worst) {
-        worst = r.ratio();
-        worst_log = r.log;
-      }
-    }
-    std::sort(ratios.begin(), ratios.end());
-    md << "| " << n << " | " << ratios.size() << " | " << within << " | " << g3(ratios[ratios.size() / 2]) << " | " << g3(worst)
-       << " | " << worst_log << " |\n";
-  }
-  md << "\n| log | estimator | setting | tuned | oracle | RMS tuned (um) | RMS oracle (um) | ratio |\n|---|---|---|---|---|---|---|---|\n";
-  for (const TuneValidationRow& r : rows)
-    md << "| " << r.log << " | " << r.estimator << " | " << r.setting << " | " << g3(r.tuned_value) << " | " << g3(r.oracle_value)
-       << " | " << g3(r.tuned_rms_um) << " | " << g3(r.oracle_rms_um) << " | " << g3(r.ratio()) << " |\n";
-}
-
-}  // namespace rkse::studies
+}  // namespace rkse::tools

@@ -1,4 +1,4 @@
-#include "rkse/studies/replay.hpp"
+#include "rkse/tools/replay.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,139 +8,65 @@
 #include <type_traits>
 #include <vector>
 
-#include "rkse/design/crossing.hpp"
+#include "rkse/common/metrics.hpp"
 #include "rkse/design/errors.hpp"
-#include "rkse/design/names.hpp"
 #include "rkse/detail/count_delta.hpp"
 #include "rkse/io/errors.hpp"
 #include "rkse/io/format.hpp"
-#include "rkse/estimators/any_estimator.hpp"
-#include "rkse/estimators/pf_design.hpp"
-#include "rkse/sim/output.hpp"
 
-namespace rkse::studies {
+namespace rkse::tools {
 
 namespace {
 
-using estimators::EstimatorKind;
 using Json = nlohmann::json;
+using estimators::Family;
+using estimators::Kind;
+using estimators::SettingType;
+using estimators::Value;
 
-constexpr unsigned bit(EstimatorKind k) { return 1u << static_cast<unsigned>(k); }
-constexpr unsigned kBias = bit(EstimatorKind::rkse_bias);
-constexpr unsigned kResets = bit(EstimatorKind::rkse) | bit(EstimatorKind::rkse_edge) | kBias;  // the RKSEs' reset settings
-constexpr unsigned kKinematic = bit(EstimatorKind::sse) | bit(EstimatorKind::rkse) | bit(EstimatorKind::rkse_edge);
-constexpr unsigned kCrossing = bit(EstimatorKind::rkse_ct) | bit(EstimatorKind::rkse_ct_edge);
-constexpr unsigned kAll = [] {
-  unsigned b = 0;
-  for (EstimatorKind k : estimators::kNamedKinds) b |= bit(k);
-  return b;
-}();
-
-// rkse_bias exists in the current form only.
-DiscreteForm form_of(const ReplayOptions& o) { return o.estimator == "rkse_bias" ? DiscreteForm::current : o.spec.form; }
-
-// How a setting's value is checked (as the flag's CLI11 check) and what it holds.
-enum class Type { positive, non_negative, finite, choice, flag, particles, seed, run_length };
-
-// A value given by name (set_replay_options), checked against its Type.
-struct Given {
-  double x = 0;
-  std::uint64_t u = 0;
-  bool b = false;
-  std::string s;
-};
-using Setter = void (*)(ReplayOptions&, const Given&);
-using Choices = std::vector<std::string> (*)();
-
-// The one list of the replay's settings: which estimators use each, its value for the summary
-// (nullptr: not an estimator setting, e.g. the initial state, reported on its own), and how it
-// is set by name.
-struct Setting {
-  const char* name;
-  unsigned used_by;
-  Json (*value)(const ReplayOptions&);
-  Type type;
-  Setter set;
-  Choices choices = nullptr;
-};
-const Setting kSettings[] = {
-    {"bandwidth_hz", kKinematic | kBias, [](const ReplayOptions& o) { return Json(o.spec.bandwidth_hz); }, Type::positive,
-     [](ReplayOptions& o, const Given& g) { o.spec.bandwidth_hz = g.x; }},
-    {"zeta", kKinematic | kBias, [](const ReplayOptions& o) { return Json(o.spec.zeta); }, Type::positive,
-     [](ReplayOptions& o, const Given& g) { o.spec.zeta = g.x; }},
-    {"reset_interval_s", kResets, [](const ReplayOptions& o) { return Json(o.spec.reset_interval_s); },
-     Type::non_negative, [](ReplayOptions& o, const Given& g) { o.spec.reset_interval_s = g.x; }},
-    {"reset_direction", kResets, [](const ReplayOptions& o) { return Json(design::reset_direction_name(o.spec.direction)); },
-     Type::choice, [](ReplayOptions& o, const Given& g) { o.spec.direction = design::parse_reset_direction("reset_direction", g.s); },
-     [] { return design::choice_names(design::kResetDirectionNames); }},
-    {"discrete_form", kKinematic, [](const ReplayOptions& o) { return Json(design::form_name(o.spec.form)); }, Type::choice,
-     [](ReplayOptions& o, const Given& g) { o.spec.form = design::parse_form("discrete_form", g.s); },
-     [] { return design::choice_names(design::kDiscreteFormNames); }},
-    {"transition_reset", kResets,
-     [](const ReplayOptions& o) { return Json(design::transition_name(o.spec.transition.value_or(design::default_transition(form_of(o))))); },
-     Type::choice, [](ReplayOptions& o, const Given& g) { o.spec.transition = design::parse_transition("transition_reset", g.s); },
-     [] { return design::choice_names(design::kTransitionRuleNames); }},
-    {"bias_bandwidth_hz", kBias, [](const ReplayOptions& o) { return Json(o.bias_bandwidth_hz); }, Type::positive,
-     [](ReplayOptions& o, const Given& g) { o.bias_bandwidth_hz = g.x; }},
-    {"pll_bandwidth_hz", bit(EstimatorKind::pll), [](const ReplayOptions& o) { return Json(o.pll.bandwidth_hz); }, Type::positive,
-     [](ReplayOptions& o, const Given& g) { o.pll.bandwidth_hz = g.x; }},
-    {"diff_cutoff_hz", bit(EstimatorKind::diff), [](const ReplayOptions& o) { return Json(o.diff.cutoff_hz); }, Type::positive,
-     [](ReplayOptions& o, const Given& g) { o.diff.cutoff_hz = g.x; }},
-    {"accel_noise_psd", bit(EstimatorKind::kkf) | bit(EstimatorKind::pf) | kCrossing,
-     [](const ReplayOptions& o) { return Json(o.kalman.accel_noise_psd_m2ps3); }, Type::positive,
-     [](ReplayOptions& o, const Given& g) { o.kalman.accel_noise_psd_m2ps3 = g.x; }},
-    {"edge_resolution_s", bit(EstimatorKind::rkse_ct_edge), [](const ReplayOptions& o) { return Json(o.edge_resolution_s); },
-     Type::non_negative, [](ReplayOptions& o, const Given& g) { o.edge_resolution_s = g.x; }},
-    {"kalman_mode", bit(EstimatorKind::kkf),
-     [](const ReplayOptions& o) { return Json(design::choice_name(design::kKalmanModeNames, o.kalman.mode)); }, Type::choice,
-     [](ReplayOptions& o, const Given& g) { o.kalman.mode = design::require_choice(design::kKalmanModeNames, "kalman_mode", g.s); },
-     [] { return design::choice_names(design::kKalmanModeNames); }},
-    {"bias_state", bit(EstimatorKind::kkf), [](const ReplayOptions& o) { return Json(o.kalman.bias_state); }, Type::flag,
-     [](ReplayOptions& o, const Given& g) { o.kalman.bias_state = g.b; }},
-    {"particles", bit(EstimatorKind::pf), [](const ReplayOptions& o) { return Json(o.particles); }, Type::particles,
-     [](ReplayOptions& o, const Given& g) { o.particles = static_cast<std::int64_t>(g.u); }},
-    {"seed", bit(EstimatorKind::pf), [](const ReplayOptions& o) { return Json(o.seed); }, Type::seed,
-     [](ReplayOptions& o, const Given& g) { o.seed = g.u; }},
-    {"resolution_um", kAll, [](const ReplayOptions& o) { return Json(o.spec.resolution_um); }, Type::positive,
-     [](ReplayOptions& o, const Given& g) { o.spec.resolution_um = g.x; }},
-    {"ky", kAll, [](const ReplayOptions& o) { return Json(o.spec.ky); }, Type::positive,
-     [](ReplayOptions& o, const Given& g) { o.spec.ky = g.x; }},
-    {"initial_y_um", kAll & ~bit(EstimatorKind::diff), nullptr, Type::finite,  // diff's position is the reading
-     [](ReplayOptions& o, const Given& g) { o.initial_y_um = g.x; }},
-    {"initial_v_mps", kAll, nullptr, Type::finite, [](ReplayOptions& o, const Given& g) { o.initial_v_mps = g.x; }},
-};
-
-// The replay's other options (every estimator's): the period and the sensor guard. The guard's
-// are the --guard-* flags of `rkse replay` (cli::add_guard_flags), the same meanings.
+// The replay's own options (beside the registry's estimator settings): the scales, the period,
+// the initial state and the sensor guard. The guard's are the --guard-* flags of `rkse replay`
+// (cli::add_guard_flags), the same meanings.
 struct Option {
   const char* name;
-  Type type;
-  Setter set;
+  SettingType type;
+  void (*set)(ReplayOptions&, const Value&);
   bool needs_guard;
+  bool (*applies)(const Kind&) = nullptr;  // nullptr: every estimator
 };
+double num(const Value& v) { return std::get<double>(v); }
 const Option kOptions[] = {
-    {"step_s", Type::positive, [](ReplayOptions& o, const Given& g) { o.step_s = g.x; }, false},
-    {"guard", Type::flag,
-     [](ReplayOptions& o, const Given& g) {
-       if (g.b) o.guard = ReplayOptions::Guard{};
+    {"step_s", SettingType::positive, [](ReplayOptions& o, const Value& v) { o.step_s = num(v); }, false},
+    {"resolution_um", SettingType::positive, [](ReplayOptions& o, const Value& v) { o.resolution_um = num(v); }, false},
+    {"ky", SettingType::positive, [](ReplayOptions& o, const Value& v) { o.ky = num(v); }, false},
+    {"initial_y_um", SettingType::finite, [](ReplayOptions& o, const Value& v) { o.initial_y_um = num(v); }, false,
+     [](const Kind& k) { return k.family != Family::diff; }},  // diff's position is the reading
+    {"initial_v_mps", SettingType::finite, [](ReplayOptions& o, const Value& v) { o.initial_v_mps = num(v); }, false},
+    {"guard", SettingType::flag,
+     [](ReplayOptions& o, const Value& v) {
+       if (std::get<bool>(v)) o.guard = ReplayOptions::Guard{};
        else o.guard.reset();
      },
      false},
-    {"guard_glitch_um", Type::non_negative, [](ReplayOptions& o, const Given& g) { o.guard->spec.edge_allowance_um = g.x; }, true},
-    {"guard_accel_noise_mps2", Type::non_negative, [](ReplayOptions& o, const Given& g) { o.guard->accel_noise_mps2 = g.x; }, true},
-    {"guard_adc_step_mps2", Type::non_negative, [](ReplayOptions& o, const Given& g) { o.guard->adc_step_mps2 = g.x; }, true},
-    {"guard_accel_bias_mps2", Type::non_negative, [](ReplayOptions& o, const Given& g) { o.guard->spec.accel_bias_mps2 = g.x; }, true},
-    {"guard_accel_range_mps2", Type::non_negative, [](ReplayOptions& o, const Given& g) { o.guard->spec.accel_range_mps2 = g.x; }, true},
-    {"guard_dropout_samples", Type::run_length,
-     [](ReplayOptions& o, const Given& g) { o.guard->spec.accel_stuck_samples = static_cast<int>(g.u); }, true},
-    {"guard_tracker_hz", Type::non_negative, [](ReplayOptions& o, const Given& g) { o.guard->tracker_hz = g.x; }, true},
-    {"guard_bias_tau_s", Type::non_negative, [](ReplayOptions& o, const Given& g) { o.guard->spec.bias_tau_s = g.x; }, true},
+    {"guard_glitch_um", SettingType::non_negative, [](ReplayOptions& o, const Value& v) { o.guard->spec.edge_allowance_um = num(v); }, true},
+    {"guard_accel_noise_mps2", SettingType::non_negative, [](ReplayOptions& o, const Value& v) { o.guard->accel_noise_mps2 = num(v); }, true},
+    {"guard_adc_step_mps2", SettingType::non_negative, [](ReplayOptions& o, const Value& v) { o.guard->adc_step_mps2 = num(v); }, true},
+    {"guard_accel_bias_mps2", SettingType::non_negative, [](ReplayOptions& o, const Value& v) { o.guard->spec.accel_bias_mps2 = num(v); }, true},
+    {"guard_accel_range_mps2", SettingType::non_negative, [](ReplayOptions& o, const Value& v) { o.guard->spec.accel_range_mps2 = num(v); }, true},
+    {"guard_dropout_samples", SettingType::integer,
+     [](ReplayOptions& o, const Value& v) { o.guard->spec.accel_stuck_samples = static_cast<int>(std::get<std::int64_t>(v)); }, true},
+    {"guard_tracker_hz", SettingType::non_negative, [](ReplayOptions& o, const Value& v) { o.guard->tracker_hz = num(v); }, true},
+    {"guard_bias_tau_s", SettingType::non_negative, [](ReplayOptions& o, const Value& v) { o.guard->spec.bias_tau_s = num(v); }, true},
 };
 
-const Setting* find_setting(std::string_view name) {
-  for (const Setting& s : kSettings)
-    if (name == s.name) return &s;
-  return nullptr;
+// The replay's own options, checked as the registry checks a setting; a dropout run is 0 or at
+// least 2.
+Value check_option(const Option& op, const Value& value, const std::string& label) {
+  const estimators::SettingInfo info{op.name, "", op.type, 0, static_cast<double>(kMaxDropoutSamples), "", nullptr, nullptr, nullptr};
+  const Value v = estimators::check_setting(info, value, label);
+  if (op.type == SettingType::integer && std::get<std::int64_t>(v) == 1)
+    throw io::InputError(label + ": value 1 is not a run (0: off, or at least 2)");
+  return v;
 }
 
 // An option as the messages name it: the flag (--step-s) or the keyword (step_s).
@@ -149,87 +75,6 @@ std::string option_name(const ReplayOptions& o, std::string name) {
   for (char& c : name)
     if (c == '_') c = '-';
   return "--" + name;
-}
-
-EstimatorKind kind_of(const ReplayOptions& o) {
-  const auto kind = estimators::parse_estimator(o.estimator);
-  if (!kind) {
-    std::string names;
-    for (const std::string& n : replay_estimator_names()) names += (names.empty() ? "" : ", ") + n;
-    throw io::InputError(option_name(o, "estimator") + ": '" + o.estimator + "' is not one of " + names);
-  }
-  return *kind;
-}
-
-// A design error under the name of the replay's setting (pll's "bandwidth_hz" is the flag
-// --pll-bandwidth-hz).
-template <class F>
-auto renamed(F&& design, const char* from, const char* to) {
-  try {
-    return design();
-  } catch (const design::DesignError& e) {
-    if (e.parameter() != from) throw;
-    throw design::DesignError(to, std::string(e.what()).substr(e.parameter().size() + 2));
-  }
-}
-
-estimators::AnyEstimator<double> make_estimator(const ReplayOptions& o, const design::KinematicSpec& spec, EstimatorKind kind,
-                                        double pf_v_std_mps) {
-  design::KalmanSpec ks = o.kalman;
-  ks.resolution_um = spec.resolution_um;
-  ks.step_s = spec.step_s;
-  ks.ky = spec.ky;
-  design::PllSpec ps = o.pll;
-  ps.resolution_um = spec.resolution_um;
-  ps.step_s = spec.step_s;
-  ps.ky = spec.ky;
-  design::DiffSpec ds = o.diff;
-  ds.resolution_um = spec.resolution_um;
-  ds.step_s = spec.step_s;
-  ds.ky = spec.ky;
-  auto kalman = [&] { return renamed([&] { return design::design_kalman(ks); }, "accel_noise_psd_m2ps3", "accel_noise_psd"); };
-  switch (kind) {
-    case EstimatorKind::sse: return estimators::AnyEstimator<double>::sse(design::design_kinematic(spec).coeffs);
-    case EstimatorKind::rkse: return estimators::AnyEstimator<double>::rkse(design::design_kinematic(spec).coeffs);
-    case EstimatorKind::kkf:
-    case EstimatorKind::kkf_bias: return estimators::AnyEstimator<double>::kkf(kalman().coeffs, ks.bias_state);
-    case EstimatorKind::pll:
-      return estimators::AnyEstimator<double>::pll(renamed([&] { return design::design_pll(ps); }, "bandwidth_hz", "pll_bandwidth_hz").coeffs);
-    case EstimatorKind::diff:
-      return estimators::AnyEstimator<double>::diff(renamed([&] { return design::design_diff(ds); }, "cutoff_hz", "diff_cutoff_hz").coeffs);
-    case EstimatorKind::pf: {
-      ks.bias_state = false;
-      estimators::PfCoeffs<double> c = estimators::pf_coeffs(kalman(), o.particles, o.seed);
-      c.initial_v_std_mps = std::max(c.initial_v_std_mps, pf_v_std_mps);
-      return estimators::AnyEstimator<double>::pf(c);
-    }
-    case EstimatorKind::rkse_edge: return estimators::AnyEstimator<double>::rkse_edge(design::design_kinematic(spec).coeffs);
-    case EstimatorKind::rkse_ct:
-    case EstimatorKind::rkse_ct_edge: {
-      design::CrossingSpec cs;
-      cs.accel_noise_psd_m2ps3 = ks.accel_noise_psd_m2ps3;
-      cs.resolution_um = spec.resolution_um;
-      cs.step_s = spec.step_s;
-      cs.ky = spec.ky;
-      cs.edge_resolution_s = o.edge_resolution_s;
-      const auto d = renamed([&] { return design::design_crossing(cs); }, "accel_noise_psd_m2ps3", "accel_noise_psd");
-      return estimators::AnyEstimator<double>::crossing(d.coeffs, kind == EstimatorKind::rkse_ct_edge);
-    }
-    case EstimatorKind::rkse_bias: {
-      design::BiasSpec bs;
-      bs.bandwidth_hz = spec.bandwidth_hz;
-      bs.zeta = spec.zeta;
-      bs.bias_bandwidth_hz = o.bias_bandwidth_hz;
-      bs.ky = spec.ky;
-      bs.resolution_um = spec.resolution_um;
-      bs.step_s = spec.step_s;
-      bs.reset_interval_s = spec.reset_interval_s;
-      bs.transition = spec.transition;
-      bs.direction = spec.direction;
-      return estimators::AnyEstimator<double>::rkse_bias(design::design_bias(bs).coeffs);
-    }
-  }
-  throw io::InputError("--estimator: '" + o.estimator + "' is not supported");
 }
 
 // Six significant digits: a period of 0.050000000000000044 s reads 0.05 s in a message.
@@ -358,7 +203,7 @@ class ExitWindow {
 };
 
 template <class E>
-void run(E& est, const ReplayOptions& o, const design::KinematicSpec& spec, const std::vector<io::Sample>& ahead,
+void run(E& est, const ReplayOptions& o, const estimators::Scales& spec, const std::vector<io::Sample>& ahead,
          io::SampleSource& source, EstimateSink& sink, ReplaySummary& sum) {
   bool first = true;
   double t_prev = 0;
@@ -425,13 +270,15 @@ void run(E& est, const ReplayOptions& o, const design::KinematicSpec& spec, cons
   }
 }
 
-// What replay() checks before it reads a sample: the estimator's name, the resolution, the period.
-EstimatorKind check_options(const ReplayOptions& o) {
-  const EstimatorKind kind = kind_of(o);
-  if (estimators::uses_edge(kind) && o.guard)
+// What replay() checks before it reads a sample: the estimator's name, its settings, the
+// resolution, the period.
+const Kind& check_options(const ReplayOptions& o) {
+  const Kind& kind = replay_kind(o);
+  replay_settings(o);
+  if (kind.edge && o.guard)
     throw io::InputError(option_name(o, "guard") + ": " + option_name(o, "estimator") + " " + o.estimator +
                          " takes edge times, which the sensor guard does not check (use rkse_ct or rkse behind the guard)");
-  design::require_positive("resolution_um", o.spec.resolution_um);
+  design::require_positive("resolution_um", o.resolution_um);
   if (o.step_s) design::require_positive("step_s", *o.step_s);
   return kind;
 }
@@ -483,89 +330,29 @@ class CsvSink final : public EstimateSink {
   std::string line_;
 };
 
-// A value given by name, checked as the flag's check does (CLI11's messages: "value -1 must be a
-// finite number > 0").
-Given given(const std::string& label, Type type, const OptionValue& value, Choices choices) {
-  Given g;
-  const auto* text = std::get_if<std::string>(&value);
-  const auto* flag = std::get_if<bool>(&value);
-  const auto* i64 = std::get_if<std::int64_t>(&value);
-  const auto* u64 = std::get_if<std::uint64_t>(&value);
-  const auto* real = std::get_if<double>(&value);
-  const std::string shown = text ? "'" + *text + "'" : flag ? (*flag ? "true" : "false") : i64 ? std::to_string(*i64)
-                          : u64 ? std::to_string(*u64) : io::format_double(*real);
-  auto fail = [&](const std::string& why) { throw io::InputError(label + ": value " + shown + " " + why); };
-  switch (type) {
-    case Type::positive:
-    case Type::non_negative:
-    case Type::finite: {
-      if (!(i64 || u64 || real)) fail("is not a number");
-      g.x = i64 ? static_cast<double>(*i64) : u64 ? static_cast<double>(*u64) : *real;
-      if (!std::isfinite(g.x)) fail("must be a finite number");
-      if (type == Type::positive && !(g.x > 0)) fail("must be a finite number > 0");
-      if (type == Type::non_negative && !(g.x >= 0)) fail("must be a finite number >= 0");
-      break;
-    }
-    case Type::choice: {
-      const std::vector<std::string> names = choices();
-      std::string list;
-      for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
-      if (!text || std::find(names.begin(), names.end(), *text) == names.end()) fail("is not one of " + list);
-      g.s = *text;
-      break;
-    }
-    case Type::flag:
-      if (!flag) fail("is not a boolean");
-      g.b = *flag;
-      break;
-    case Type::particles:
-    case Type::seed:
-    case Type::run_length: {
-      if (!(i64 || u64)) fail("is not an integer");
-      if (i64 && *i64 < 0) fail("must be >= 0");
-      g.u = i64 ? static_cast<std::uint64_t>(*i64) : *u64;
-      if (type == Type::particles && !(g.u >= 1 && g.u <= 10000000)) fail("not in [1 - 10000000]");
-      if (type == Type::run_length && g.u > static_cast<std::uint64_t>(kMaxDropoutSamples)) fail("not in [0 - " + std::to_string(kMaxDropoutSamples) + "]");
-      if (type == Type::run_length && g.u == 1) fail("is not a run (0: off, or at least 2)");
-      break;
-    }
-  }
-  return g;
-}
-
 }  // namespace
 
-const std::vector<std::string>& replay_estimator_names() {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> n;
-    for (EstimatorKind k : estimators::kNamedKinds) n.emplace_back(estimators::estimator_name(k));
-    return n;
-  }();
-  return names;
+const Kind& replay_kind(const ReplayOptions& o) {
+  const Kind* k = estimators::find(o.estimator);
+  if (!k || !k->on(estimators::kReplay))
+    throw io::InputError(option_name(o, "estimator") + ": '" + o.estimator + "' is not one of " +
+                         estimators::names(estimators::kReplay));
+  return *k;
 }
 
-const std::vector<std::string>& replay_setting_names() {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> n;
-    for (const Setting& s : kSettings) n.emplace_back(s.name);
-    return n;
-  }();
-  return names;
+estimators::Settings replay_settings(const ReplayOptions& o) {
+  const Kind& k = replay_kind(o);
+  estimators::Settings s = estimators::defaults(k);
+  try {
+    estimators::apply_settings(k, s, o.settings, [&](const std::string& n) { return option_name(o, n); },
+                               option_name(o, "estimator"));
+  } catch (const estimators::SettingError& e) {
+    throw io::InputError(e.what());
+  }
+  return s;
 }
 
-bool replay_setting_used(std::string_view name, std::string_view estimator) {
-  const Setting* s = find_setting(name);
-  const auto kind = estimators::parse_estimator(estimator);
-  return s && kind && (s->used_by & bit(*kind)) != 0;
-}
-
-std::string replay_setting_users(std::string_view name) {
-  std::string users;
-  if (const Setting* s = find_setting(name))
-    for (EstimatorKind k : estimators::kNamedKinds)
-      if (s->used_by & bit(k)) users += (users.empty() ? "" : ", ") + std::string(estimators::estimator_name(k));
-  return users;
-}
+std::string option_label(const ReplayOptions& o, const std::string& name) { return option_name(o, name); }
 
 double default_tracker_hz(double step_s) { return std::min(250.0, 0.25 / step_s); }
 
@@ -613,7 +400,7 @@ namespace {
 // log has them), the period, the initial state (docs/estimators.md "Replay"). Fills sum and
 // spec.step_s; returns the fit.
 VelocityFit start_log(const ReplayOptions& o, io::SampleSource& source, std::vector<io::Sample>& ahead,
-                      std::size_t min_rows, ReplaySummary& sum, design::KinematicSpec& spec) {
+                      std::size_t min_rows, ReplaySummary& sum, estimators::Scales& spec) {
   sum.time_unit = source.time_unit();
   sum.position_unit = source.position_unit();
   sum.has_truth = source.has_y_true();
@@ -654,7 +441,7 @@ io::SampleReader open_reader(const ReplayOptions& o, std::istream& in, const std
   io::SampleFormat format;
   format.time_unit = o.time_unit;
   format.position_unit = o.position_unit;
-  format.resolution_um = o.spec.resolution_um;
+  format.resolution_um = o.resolution_um;
   format.resolution_given = o.resolution_given;
   format.skip_bad_rows = o.skip_bad_rows;
   return io::SampleReader(in, in_name, format);
@@ -666,19 +453,33 @@ double pf_velocity_spread(const ReplaySummary& sum) {
   return std::fabs(sum.initial_v_mps - sum.log_v_mps) + 3 * sum.log_v_std_mps;
 }
 
+estimators::Scales scales_of(const ReplayOptions& o) {
+  estimators::Scales sc;
+  sc.resolution_um = o.resolution_um;
+  sc.ky = o.ky;
+  return sc;
+}
+
 }  // namespace
 
-estimators::AnyEstimator<double> make_replay_estimator(const ReplayOptions& o, const design::KinematicSpec& spec,
-                                               const ReplaySummary& start) {
-  return make_estimator(o, spec, kind_of(o), pf_velocity_spread(start));
+estimators::AnyEstimator<double> make_replay_estimator(const ReplayOptions& o, const estimators::Settings& s,
+                                                       const estimators::Scales& scales, const ReplaySummary& start) {
+  const Kind& k = replay_kind(o);
+  estimators::AnyEstimator<double> e = estimators::make(k, s, scales);
+  if (const auto* p = std::get_if<estimators::ParticleFilter<double>>(&e.variant())) {
+    estimators::PfCoeffs<double> c = p->coeffs();
+    c.initial_v_std_mps = std::max(c.initial_v_std_mps, pf_velocity_spread(start));
+    return estimators::AnyEstimator<double>(k, estimators::AnyEstimator<double>::Variant(std::in_place_index<5>, c));
+  }
+  return e;
 }
 
 LoadedLog load_log(const ReplayOptions& o, std::istream& in, const std::string& in_name) {
   check_options(o);
   LoadedLog log;
-  log.spec = o.spec;
+  log.scales = scales_of(o);
   io::SampleReader reader = open_reader(o, in, in_name);
-  start_log(o, reader, log.rows, 0, log.start, log.spec);
+  start_log(o, reader, log.rows, 0, log.start, log.scales);
   while (auto s = reader.next()) log.rows.push_back(*s);
   log.start.rows = log.rows.size();
   log.start.bad_rows = reader.bad_rows();
@@ -687,17 +488,18 @@ LoadedLog load_log(const ReplayOptions& o, std::istream& in, const std::string& 
 }
 
 ReplaySummary replay(const ReplayOptions& o, io::SampleSource& source, EstimateSink& sink) {
-  const EstimatorKind kind = check_options(o);
-  design::KinematicSpec spec = o.spec;
+  const Kind& kind = check_options(o);
+  const estimators::Settings settings = replay_settings(o);
+  estimators::Scales spec = scales_of(o);
   ReplaySummary sum;
   std::vector<io::Sample> ahead;
-  if (estimators::uses_edge(kind) && !source.has_edge())
+  if (kind.edge && !source.has_edge())
     throw io::InputError(option_name(o, "estimator") + " " + o.estimator + ": the log has no column '" +
                          io::edge_column(source.time_unit()) + "' (the time of the latest count change)");
   const VelocityFit fit = start_log(o, source, ahead, o.guard ? kNoiseRows : 0, sum, spec);
   sink.start(sum);
   if (!ahead.empty()) {
-    estimators::AnyEstimator<double> base = make_estimator(o, spec, kind, pf_velocity_spread(sum));
+    estimators::AnyEstimator<double> base = make_replay_estimator(o, settings, spec, sum);
     if (const auto* p = std::get_if<estimators::ParticleFilter<double>>(&base.variant()))
       sum.pf_initial_v_std_mps = p->coeffs().initial_v_std_mps;
     if (!o.guard) {
@@ -742,30 +544,37 @@ ReplaySummary replay(const ReplayOptions& o, std::istream& in, const std::string
 }
 
 void set_replay_options(ReplayOptions& o, const std::vector<std::pair<std::string, OptionValue>>& values) {
-  const EstimatorKind kind = kind_of(o);
+  const Kind& kind = replay_kind(o);
   // The guard first: its settings need it.
   for (int pass = 0; pass < 2; ++pass)
     for (const auto& [name, value] : values) {
       if ((name == "guard") != (pass == 0)) continue;
       const std::string label = option_name(o, name);
-      const Setting* setting = find_setting(name);
       const Option* option = nullptr;
       for (const Option& op : kOptions)
         if (name == op.name) option = &op;
-      if (!setting && !option) throw io::InputError(label + ": not a setting of the replay");
-      if (setting && !(setting->used_by & bit(kind)))
-        throw io::InputError(label + ": " + option_name(o, "estimator") + " " + o.estimator + " does not use it (a setting of " +
-                             replay_setting_users(name) + ")");
-      if (option && option->needs_guard && !o.guard)
+      if (!option) {
+        if (!estimators::find_setting(name)) throw io::InputError(label + ": not a setting of the replay");
+        o.settings.emplace_back(name, value);  // checked against the estimator below
+        continue;
+      }
+      if (option->applies && !option->applies(kind))
+        throw io::InputError(label + ": " + option_name(o, "estimator") + " " + o.estimator +
+                             " does not use it (a setting of every estimator but diff: its position is the reading)");
+      if (option->needs_guard && !o.guard)
         throw io::InputError(label + ": needs " + option_name(o, "guard") + (o.keyword_names ? "=True" : ""));
-      const Type type = setting ? setting->type : option->type;
-      const Given g = given(label, type, value, setting ? setting->choices : nullptr);
-      (setting ? setting->set : option->set)(o, g);
+      try {
+        option->set(o, check_option(*option, value, label));
+      } catch (const estimators::SettingError& e) {
+        throw io::InputError(e.what());
+      }
     }
+  replay_settings(o);  // every estimator setting checked now, naming the keyword
 }
 
 std::vector<std::string> replay_option_names() {
-  std::vector<std::string> n = replay_setting_names();
+  std::vector<std::string> n;
+  for (const estimators::SettingInfo& s : estimators::setting_table()) n.emplace_back(s.name);
   for (const Option& op : kOptions) n.emplace_back(op.name);
   return n;
 }
@@ -780,9 +589,17 @@ Json summary_json(const ReplaySummary& s, const ReplayOptions& o) {
   j["time_unit"] = std::string(io::unit_name(s.time_unit));
   j["position_unit"] = std::string(io::unit_name(s.position_unit));
   j["estimator"] = o.estimator;
+  // The estimator's settings as used (its row's defaults and what was given), and the scales.
   Json settings = Json::object();
-  for (const Setting& st : kSettings)
-    if (st.value && replay_setting_used(st.name, o.estimator)) settings[st.name] = st.value(o);
+  const Kind& kind = replay_kind(o);
+  const estimators::Settings used = replay_settings(o);
+  for (const std::string& name : kind.settings) {
+    const estimators::SettingInfo* info = estimators::find_setting(name);
+    if (info->alias_of) continue;  // another unit of a setting listed under its own name
+    std::visit([&](const auto& v) { settings[name] = v; }, info->get(used));
+  }
+  settings["resolution_um"] = o.resolution_um;
+  settings["ky"] = o.ky;
   j["settings"] = settings;
   j["initial"] = {{"y_um", s.initial_y_um},
                   {"v_mps", s.initial_v_mps},
@@ -844,4 +661,4 @@ Json summary_json(const ReplaySummary& s, const ReplayOptions& o) {
   return j;
 }
 
-}  // namespace rkse::studies
+}  // namespace rkse::tools
