@@ -16,7 +16,7 @@ FaultInjector::FaultInjector(const Scenario& s)
       jitter_steps_(std::llround(s.loop.estimator_jitter_s / s.loop.step_s)),
       jitter_sigma_steps_(s.loop.estimator_jitter_s / s.loop.step_s),
       // Jumped to its stream only when used (the jumps cost 1024 draws).
-      jitter_gen_(jitter_on_ ? make_normal(s.seed, Stream::estimator_jitter) : NormalGenerator(s.seed)) {
+      jitter_gen_(jitter_on_ ? make_normal(s.seed, Stream::estimator_jitter) : common::NormalGenerator(s.seed)) {
   const double inf = std::numeric_limits<double>::infinity();
   for (const FaultParams& p : s.faults) {
     Active a;
@@ -71,7 +71,7 @@ std::uint32_t FaultInjector::apply_sensors(double t, Count& count, double& a_m) 
   return bits;
 }
 
-std::int64_t uniform_offset(Xoshiro256ss& rng, std::int64_t j) noexcept {
+std::int64_t uniform_offset(common::Xoshiro256ss& rng, std::int64_t j) noexcept {
   const auto span = static_cast<std::uint64_t>(2 * j + 1);
   const auto k = static_cast<std::int64_t>(static_cast<std::uint64_t>(rng.uniform() * static_cast<double>(span)));
   return (k > 2 * j ? 2 * j : k) - j;

@@ -24,9 +24,9 @@
 #include "rkse/io/format.hpp"
 #include "rkse/kalman_estimator.hpp"
 #include "rkse/kinematic_estimator.hpp"
-#include "rkse/pf/bayes_filter.hpp"
-#include "rkse/pf/design.hpp"
-#include "rkse/pf/particle_filter.hpp"
+#include "rkse/estimators/bayes_filter.hpp"
+#include "rkse/estimators/pf_design.hpp"
+#include "rkse/estimators/particle_filter.hpp"
 #include "rkse/pll_estimator.hpp"
 #include "rkse/sim/simulator.hpp"
 #include "rkse/studies/estimation_study.hpp"
@@ -73,14 +73,10 @@ bool parse_r(const std::string& name, const std::string& prefix, double& r_um) {
   return true;
 }
 
-// The estimator names of the comparison, in the order of the rows. sse, rkse, rkse_balanced: the
-// paper's discrete form; *_current: the current form (its default transition rule, if_outside);
-// rkse_current_boundary: the current form with the paper's transition rule (26).
+// The estimator names of the comparison, in the order of the rows: the registry's rows on the
+// comparison surface (sse, rkse: the current form; *_paper: the paper's discrete form).
 const std::vector<std::string>& estimator_order() {
-  static const std::vector<std::string> names{"sse",           "sse_current",           "rkse",
-                                              "rkse_current",  "rkse_current_boundary", "rkse_balanced",
-                                              "rkse_balanced_current", "rkse_edge", "rkse_ct", "rkse_ct_edge", "rkse_bias", "kkf", "kkf_tv", "pll", "diff", "pf",
-                                              "bayes", "bayes_smoother"};
+  static const std::vector<std::string> names = estimators::name_list(estimators::kComparison);
   return names;
 }
 
@@ -170,12 +166,6 @@ design::AccelNoiseModel noise_model(const sim::Scenario& s) {
 
 json grid_json(const std::vector<double>& g) { return {{"min", g.front()}, {"max", g.back()}, {"points", g.size()}}; }
 
-const char* direction_name(design::ResetDirection d) {
-  return d == design::ResetDirection::balanced_lyapunov ? "balanced_lyapunov"
-         : d == design::ResetDirection::position_only  ? "position_only"
-                                                        : "paper_lyapunov";
-}
-
 Bank make_bank(const ComparisonConfig& cfg, const sim::Scenario& s) {
   Bank b;
   const double h = s.loop.estimator_period_s, delta = s.encoder.resolution_um;
@@ -184,13 +174,11 @@ Bank make_bank(const ComparisonConfig& cfg, const sim::Scenario& s) {
   for (const estimators::Kind& k : estimators::kinds()) {
     if (k.family != estimators::Family::kinematic || k.edge != edge) continue;
     for (double bw : cfg.bandwidths_hz) {
-      design::KinematicSpec spec;
-      spec.bandwidth_hz = bw;
-      spec.zeta = s.estimator.zeta;
-      spec.resolution_um = delta;
-      spec.step_s = h;
-      spec.reset_interval_s = T;
-      const design::KinematicDesign d = design::design_kinematic(estimators::kinematic_spec(k, spec));
+      estimators::Settings st = estimators::defaults(k);
+      st.bandwidth_hz = bw;
+      st.zeta = s.estimator.zeta;
+      st.reset_interval_s = T;
+      const design::KinematicDesign d = design::design_kinematic(estimators::kinematic_spec(k, st, {delta, h, 1e6}));
       if (edge) {
         b.kin_edge_c.push_back(d.coeffs);
       } else {
@@ -200,7 +188,7 @@ Bank make_bank(const ComparisonConfig& cfg, const sim::Scenario& s) {
       json t = {{"bandwidth_hz", bw}, {"zeta", s.estimator.zeta}, {"grid_hz", grid_json(cfg.bandwidths_hz)}};
       if (k.form == DiscreteForm::current) t["discrete_form"] = "current";  // (absent: the paper's form)
       if (k.mode == ResetMode::reset) {
-        t["reset_direction"] = direction_name(k.direction);
+        t["reset_direction"] = design::reset_direction_name(k.direction);
         t["reset_interval_s"] = T;
         if (k.form == DiscreteForm::current) t["transition_reset"] = design::transition_name(*d.spec.transition);
         if (edge) t["edge_resolution_s"] = s.encoder.edge_resolution_s;
@@ -287,19 +275,18 @@ Bank make_bank(const ComparisonConfig& cfg, const sim::Scenario& s) {
   for (const estimators::Kind& k : estimators::kinds()) {
     if (k.family != estimators::Family::bias) continue;
     for (double bw : cfg.bandwidths_hz) {
-      design::BiasSpec bs;
-      bs.bandwidth_hz = bw;
-      bs.bias_bandwidth_hz = bw * kBiasPoleRatio;
-      bs.zeta = s.estimator.zeta;
-      bs.resolution_um = delta;
-      bs.step_s = h;
-      bs.reset_interval_s = T;
-      const design::BiasDesign d = design::design_bias(estimators::bias_spec(k, bs));
+      estimators::Settings st = estimators::defaults(k);
+      st.bandwidth_hz = bw;
+      st.bias_bandwidth_hz = bw * kBiasPoleRatio;
+      st.zeta = s.estimator.zeta;
+      st.reset_interval_s = T;
+      const design::BiasSpec bs = estimators::bias_spec(k, st, {delta, h, 1e6});
+      const design::BiasDesign d = design::design_bias(bs);
       b.bias_c.push_back(d.coeffs);
       b.cand.push_back({k.name, bw,
                         {{"bandwidth_hz", bw}, {"zeta", bs.zeta}, {"bias_bandwidth_hz", bs.bias_bandwidth_hz},
                          {"grid_hz", grid_json(cfg.bandwidths_hz)}, {"discrete_form", "current"},
-                         {"reset_direction", direction_name(k.direction)}, {"reset_interval_s", T},
+                         {"reset_direction", design::reset_direction_name(k.direction)}, {"reset_interval_s", T},
                          {"transition_reset", design::transition_name(*d.spec.transition)}}});
     }
   }
@@ -318,12 +305,12 @@ struct JobOut {
   bool ok = true;
 };
 
-Stats to_stats(const sim::ErrorAccumulator& y, const sim::ErrorAccumulator& v) {
-  const sim::ErrorStats sy = y.stats(), sv = v.stats();
+Stats to_stats(const common::ErrorAccumulator& y, const common::ErrorAccumulator& v) {
+  const common::ErrorStats sy = y.stats(), sv = v.stats();
   return {sy.rms * sy.rms, sy.max_abs, sv.rms * sv.rms};
 }
 
-JobOut run_bank_job(const sim::Scenario& s, const Bank& b, const sim::TimeWindow& w) {
+JobOut run_bank_job(const sim::Scenario& s, const Bank& b, const common::TimeWindow& w) {
   auto kin = std::make_unique<KinematicBank<double, 1024>>();
   for (std::size_t i = 0; i < b.kin_c.size(); ++i)
     if (kin->add(b.kin_c[i], b.kin_mode[i]) != Status::ok) throw std::invalid_argument("estimator comparison: kinematic bank full or refused");
@@ -343,9 +330,9 @@ JobOut run_bank_job(const sim::Scenario& s, const Bank& b, const sim::TimeWindow
   std::vector<BiasEstimator<double>> bias;
   for (const auto& c : b.bias_c) bias.emplace_back(c);
   const std::size_t n = b.cand.size(), nk = b.kin_c.size(), nq = b.kkf_c.size();
-  sim::ErrorBank ay(w, n), av(w, n);
+  common::ErrorBank ay(w, n), av(w, n);
   std::vector<double> ey(n), ev(n);
-  sim::ErrorAccumulator qy(w), qv(w);
+  common::ErrorAccumulator qy(w), qv(w);
   double max_v = 0;
   bool first = true;
   const double delta = s.encoder.resolution_um;
@@ -412,7 +399,7 @@ JobOut run_bank_job(const sim::Scenario& s, const Bank& b, const sim::TimeWindow
   });
   JobOut out;
   for (std::size_t i = 0; i < n; ++i) {
-    const sim::ErrorStats sy = ay.stats(i), sv = av.stats(i);
+    const common::ErrorStats sy = ay.stats(i), sv = av.stats(i);
     out.est.push_back({sy.rms * sy.rms, sy.max_abs, sv.rms * sv.rms});
   }
   out.quantizer = to_stats(qy, qv);
@@ -426,11 +413,11 @@ JobOut run_bank_job(const sim::Scenario& s, const Bank& b, const sim::TimeWindow
 // can go in operation, not a real-time estimator whose start-up is compared. (Started cold at
 // t = 0 with a few hundred to a thousand particles it is worse in the window: its cloud does not
 // recover fully from the start-up within 0.1 s.)
-JobOut run_pf_job(const sim::Scenario& s, const Bank& b, std::int64_t particles, const sim::TimeWindow& w,
+JobOut run_pf_job(const sim::Scenario& s, const Bank& b, std::int64_t particles, const common::TimeWindow& w,
                   double warm_up_s) {
-  pf::ParticleFilter<double> f(pf::pf_coeffs(b.true_kalman, particles, s.seed + kPfSeedOffset));
+  estimators::ParticleFilter<double> f(estimators::pf_coeffs(b.true_kalman, particles, s.seed + kPfSeedOffset));
   Kkf<double> starter(b.true_kalman.coeffs);
-  std::vector<sim::ErrorAccumulator> ay(1, sim::ErrorAccumulator(w)), av = ay;
+  std::vector<common::ErrorAccumulator> ay(1, common::ErrorAccumulator(w)), av = ay;
   const double t_start = std::max(0.0, w.begin_s - warm_up_s);
   bool first = true, pf_on = false;
   const double delta = s.encoder.resolution_um;
@@ -462,20 +449,20 @@ JobOut run_pf_job(const sim::Scenario& s, const Bank& b, std::int64_t particles,
 // The Bayesian reference on one seed: the same samples as the bank's (the simulation runs on for
 // the smoother's lag past the window; the samples before are the same bit for bit), the filter
 // and the fixed-lag smoother over the whole log, scored on the window. est = {filter, smoother}.
-pf::BayesModel bayes_model_of(const sim::Scenario& s) {
-  return pf::bayes_model(s.loop.estimator_period_s, s.encoder.resolution_um, std::sqrt(s.accelerometer.white_variance_mps2sq()),
+estimators::BayesModel bayes_model_of(const sim::Scenario& s) {
+  return estimators::bayes_model(s.loop.estimator_period_s, s.encoder.resolution_um, std::sqrt(s.accelerometer.white_variance_mps2sq()),
                          s.loop.controller_period_s);
 }
 
-pf::BayesConfig bayes_config(const ComparisonConfig& cfg, std::int64_t particles, std::uint64_t noise_seed) {
-  pf::BayesConfig c;
+estimators::BayesConfig bayes_config(const ComparisonConfig& cfg, std::int64_t particles, std::uint64_t noise_seed) {
+  estimators::BayesConfig c;
   c.particles = particles;
   c.seed = noise_seed + kBayesSeedOffset;
   c.lags_s = {cfg.bayes_lag_s};
   return c;
 }
 
-JobOut run_bayes_job(const ComparisonConfig& cfg, sim::Scenario s, std::int64_t particles, const sim::TimeWindow& w) {
+JobOut run_bayes_job(const ComparisonConfig& cfg, sim::Scenario s, std::int64_t particles, const common::TimeWindow& w) {
   s.loop.duration_s += cfg.bayes_lag_s;
   std::vector<Count> counts;
   std::vector<double> a, y, v, t;
@@ -486,8 +473,8 @@ JobOut run_bayes_job(const ComparisonConfig& cfg, sim::Scenario s, std::int64_t 
     v.push_back(smp.v_mps);
     t.push_back(smp.t_s);
   });
-  const pf::BayesRun r = pf::run_bayes(bayes_model_of(s), bayes_config(cfg, particles, s.seed), counts, a);
-  std::vector<sim::ErrorAccumulator> ay(2, sim::ErrorAccumulator(w)), av = ay;
+  const estimators::BayesRun r = estimators::run_bayes(bayes_model_of(s), bayes_config(cfg, particles, s.seed), counts, a);
+  std::vector<common::ErrorAccumulator> ay(2, common::ErrorAccumulator(w)), av = ay;
   for (std::size_t i = 0; i < t.size(); ++i) {
     if (!w.contains(t[i])) continue;
     ay[0].add(t[i], y[i] - r.y_um[i]);
@@ -568,9 +555,9 @@ std::vector<std::string> default_scenarios() {
 
 std::uint64_t report_seed(const ComparisonConfig& cfg, int k) { return cfg.first_seed + kReportSeedOffset + static_cast<std::uint64_t>(k); }
 
-sim::TimeWindow scenario_window(const ComparisonConfig& cfg, const std::string& name) {
+common::TimeWindow scenario_window(const ComparisonConfig& cfg, const std::string& name) {
   const std::string base = split_rate(name).first;
-  return real_rate_only(base) || is_drift(base) ? sim::TimeWindow{0.1, 0.5} : cfg.window;
+  return real_rate_only(base) || is_drift(base) ? common::TimeWindow{0.1, 0.5} : cfg.window;
 }
 
 sim::Scenario comparison_scenario(const ComparisonConfig& cfg, const std::string& name, std::uint64_t seed) {
@@ -635,7 +622,7 @@ sim::Scenario comparison_scenario(const ComparisonConfig& cfg, const std::string
                                 "before the @)");
   };
   sim::Scenario s = build();
-  const sim::TimeWindow w = scenario_window(cfg, name);
+  const common::TimeWindow w = scenario_window(cfg, name);
   if (drift) {
     sim::FaultParams f;
     f.kind = sim::FaultKind::accel_bias_drift;
@@ -738,7 +725,7 @@ ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
   const std::vector<JobOut> out = run_jobs(jobs.size(), RunOptions{cfg.threads, cfg.quiet}, "estimator comparison", [&](std::size_t j) {
     const Job& job = jobs[j];
     const sim::Scenario s = comparison_scenario(cfg, cfg.scenarios[job.sc], job.seed);
-    const sim::TimeWindow w = scenario_window(cfg, cfg.scenarios[job.sc]);
+    const common::TimeWindow w = scenario_window(cfg, cfg.scenarios[job.sc]);
     switch (job.kind) {
       case JobKind::pf: return run_pf_job(s, banks[job.sc], job.particles, w, cfg.pf_warm_up_s);
       case JobKind::bayes: return run_bayes_job(cfg, s, job.particles, w);
@@ -775,7 +762,7 @@ ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
     }
     sum.quantizer_rms_um = std::sqrt(q_ms / static_cast<double>(n_rep));
     sum.max_counts_per_sample = sum.max_speed_mps * 1e6 /* um per m */ * s0.loop.estimator_period_s / s0.encoder.resolution_um;
-    const sim::TimeWindow win = scenario_window(cfg, sum.name);
+    const common::TimeWindow win = scenario_window(cfg, sum.name);
     sum.description = {{"resolution_um", s0.encoder.resolution_um},
                        {"reference", s0.reference.kind == sim::ReferenceKind::point_to_point ? "point_to_point" : "sinusoid"},
                        {"amplitude_um", s0.reference.amplitude_um},
@@ -852,7 +839,7 @@ ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
     // bayes (est 0) and bayes_smoother (est 1) on every report seed; converged when the RMS over
     // the check seeds moves by < 2 % at 4x particles. ratio_to_bayes of every row: over its seeds.
     if (bayes_on && in_bayes_model(sc)) {
-      const pf::BayesModel bm = bayes_model_of(s0);
+      const estimators::BayesModel bm = bayes_model_of(s0);
       for (std::size_t e = 0; e < 2; ++e) {
         std::vector<const Stats*> ps, base, check;
         std::int64_t regen = 0;
@@ -880,7 +867,7 @@ ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
                       {"rms_change_at_check_particles", change},
                       {"regenerations_in_window", regen},
                       {"prior", "y(0) uniform in the cell of the first count, v(0) uniform in +-" +
-                                    report::fmt_g(pf::BayesConfig{}.prior_v_mps) + " m/s"},
+                                    report::fmt_g(estimators::BayesConfig{}.prior_v_mps) + " m/s"},
                       {"model_newest_v_weight", bm.newest_v_weight},
                       {"model_newest_y_weight", bm.newest_y_weight},
                       {"seed", "noise seed + " + std::to_string(kBayesSeedOffset)}};
@@ -910,7 +897,7 @@ ComparisonResult run_estimator_comparison(const ComparisonConfig& cfg_in) {
 // 2 cores; docs/performance.md). ns/step: CPU time, double, Release -O3, `rkse_bench
 // --benchmark_filter='BM_Step/<name>/double$' --benchmark_min_time=0.3`. Instructions/step:
 // `scripts/callgrind-steps.sh build <names>` (the edge figures include ~3 instructions of the
-// benchmark's age lookup). rkse_balanced and the *_current_* variants run the same step as their
+// benchmark's age lookup). The *_balanced and *_boundary variants run the same step as their
 // base (only the coefficients differ). pf: 5.0 / 49.8 / 513 us per step at N = 100 / 1000 / 10000
 // (BM_Step/pf/double/N, 2026-12-13), linear in N, so N * 50 ns is used for other N.
 StepCost step_cost(const std::string& estimator, std::int64_t pf_particles) {
@@ -918,10 +905,10 @@ StepCost step_cost(const std::string& estimator, std::int64_t pf_particles) {
     const char* name;
     double ns, ir;
   };
-  static constexpr C kCosts[] = {{"sse", 5.45, 49.8},           {"rkse", 5.75, 62.6},
-                                 {"rkse_balanced", 5.75, 62.6},  {"sse_current", 6.27, 49.9},
-                                 {"rkse_current", 5.65, 62.7},   {"rkse_current_boundary", 5.65, 62.7},
-                                 {"rkse_balanced_current", 5.65, 62.7},
+  static constexpr C kCosts[] = {{"sse_paper", 5.45, 49.8},     {"rkse_paper", 5.75, 62.6},
+                                 {"rkse_paper_balanced", 5.75, 62.6}, {"sse", 6.27, 49.9},
+                                 {"rkse", 5.65, 62.7},          {"rkse_boundary", 5.65, 62.7},
+                                 {"rkse_balanced", 5.65, 62.7},
                                  {"rkse_ct", 5.65, 97.6},        {"rkse_edge", 3.85, 66.8},
                                  {"rkse_ct_edge", 5.33, 101.1},  {"rkse_bias", 6.11, 103.6},
                                  {"kkf", 6.30, 64.5},            {"kkf_tv", 17.0, 162.5},
@@ -1014,8 +1001,8 @@ void write_comparison_markdown(const ComparisonResult& r, std::ostream& md) {
      << "(The paper's Table III window, the first 0.1 s from a zero initial state, mostly measures convergence from a "
      << "wrong initial state: docs/reproduction.md, \"Transient and steady state\".)\n\n"
      << "Tuning: a log grid per estimator, the point with the smallest RMS(e_y) pooled over " << c.seeds
-     << " noise seeds kept: sse / rkse / rkse_balanced f_n " << fmt_g(c.bandwidths_hz.front()) << "-" << fmt_g(c.bandwidths_hz.back())
-     << " Hz (" << c.bandwidths_hz.size() << " points, zeta 0.707; rkse = the paper's Lyapunov H, rkse_balanced = "
+     << " noise seeds kept: sse / rkse and their variants f_n " << fmt_g(c.bandwidths_hz.front()) << "-" << fmt_g(c.bandwidths_hz.back())
+     << " Hz (" << c.bandwidths_hz.size() << " points, zeta 0.707; the reset direction H is the paper's Lyapunov one, *_balanced = "
      << "`ResetDirection::balanced_lyapunov`); pll w/2pi " << fmt_g(c.pll_bandwidths_hz.front()) << "-"
      << fmt_g(c.pll_bandwidths_hz.back()) << " Hz (" << c.pll_bandwidths_hz.size() << " points); kkf assumed accelerometer "
      << "noise density " << fmt_g(c.kkf_noise_ratios.front()) << "-" << fmt_g(c.kkf_noise_ratios.back()) << " times the true one ("
@@ -1064,8 +1051,8 @@ void write_comparison_markdown(const ComparisonResult& r, std::ostream& md) {
   md << "### RMS(e_y) in um, every scenario\n\n"
      << "Scenario names: the paper's reading (estimators every 1 us), or `@<k>k`: estimators and accelerometer at k kHz "
      << "(the same noise density). \"cells/sample\" is the largest |v| h / Delta in the window: how many encoder cells "
-     << "the stage moves between two estimator samples. `*_current`: the current discrete form (predict with a_m, "
-     << "correct with the newest count; docs/estimators.md); without the suffix: the paper's form. Best of each row "
+     << "the stage moves between two estimator samples. sse, rkse: the current discrete form (predict with a_m, "
+     << "correct with the newest count; docs/estimators.md); `*_paper`: the paper's form. Best of each row "
      << "in bold (the offline bayes rows aside).\n\n| scenario | cells/sample |";
   for (const std::string& c : cols) md << " " << header(c) << " |";
   md << " quantizer |\n|---|---:|";
@@ -1134,7 +1121,7 @@ void write_comparison_markdown(const ComparisonResult& r, std::ostream& md) {
   md << "Cost per sample: ns/step is the CPU time of `BM_Step/<estimator>/double` (`rkse_bench "
      << "--benchmark_filter=BM_Step --benchmark_min_time=0.3`, one session, 2 cores at load 0.4; docs/performance.md), "
      << "instructions/step from callgrind, `scripts/callgrind-steps.sh build <names>` (RKSE / SSE = 1.26 in the paper "
-     << "form; rkse_ct / rkse_current = 1.56). Variants with other coefficients (rkse_balanced, *_boundary) run their "
+     << "form; rkse_ct / rkse = 1.56). Variants with other coefficients (*_balanced, *_boundary) run their "
      << "base's step. pf: BM_Step/pf/double/N is 5.0 / 49.8 / 513 us at N = 100 / 1000 / 10000, linear in N; other N "
      << "are scaled at 50 ns per particle.\n";
 
@@ -1198,8 +1185,8 @@ void write_comparison_outputs(const ComparisonResult& r, const std::string& dir,
   // moved per sample, Delta and the RMS of the estimators compared there (not the bias-drift
   // scenarios: the figure is about speed, and bayes there is outside its model).
   {
-    const std::vector<std::string> est{"sse",     "sse_current", "rkse",         "rkse_current",
-                                        "rkse_edge", "rkse_ct",    "rkse_ct_edge", "kkf", "bayes"};
+    const std::vector<std::string> est{"sse_paper", "sse",     "rkse_paper",   "rkse",
+                                        "rkse_edge", "rkse_ct", "rkse_ct_edge", "kkf", "bayes"};
     io::AtomicFile c((std::filesystem::path(dir) / "rates.csv").string());
     c.stream() << "scenario,cells_per_sample,resolution_um";
     for (const std::string& e : est) c.stream() << "," << e << "_rms_um";

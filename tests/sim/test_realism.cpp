@@ -16,6 +16,8 @@
 #include "sim_helpers.hpp"
 
 using namespace rkse::sim;
+using rkse::common::NormalGenerator;
+using rkse::common::Xoshiro256ss;
 
 namespace {
 

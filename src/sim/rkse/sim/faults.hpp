@@ -14,7 +14,7 @@
 namespace rkse::sim {
 
 /// A uniform whole number in [-j, j]: the top 53 bits of one draw scaled, exact for any j < 2^52.
-std::int64_t uniform_offset(Xoshiro256ss& rng, std::int64_t j) noexcept;
+std::int64_t uniform_offset(common::Xoshiro256ss& rng, std::int64_t j) noexcept;
 
 class FaultInjector {
  public:
@@ -52,13 +52,13 @@ class FaultInjector {
   std::vector<Active> faults_;
   double h_, T_, eps_;
   std::int64_t n_est_;
-  Xoshiro256ss rng_;
+  common::Xoshiro256ss rng_;
   // Permanent jitter: its own stream (estimator_jitter), so faults never shift its draws.
   bool jitter_on_;
   JitterDistribution jitter_dist_;
   std::int64_t jitter_steps_;     // uniform: the half-width in steps
   double jitter_sigma_steps_;     // gaussian: the standard deviation in steps
-  NormalGenerator jitter_gen_;
+  common::NormalGenerator jitter_gen_;
 };
 
 }  // namespace rkse::sim
