@@ -38,6 +38,7 @@
 #include "rkse/status.hpp"
 #include "rkse/estimators/registry.hpp"
 #include "rkse/tools/replay.hpp"
+#include "rkse/tools/tune.hpp"
 #include "rkse/version.h"
 
 namespace py = pybind11;
@@ -512,64 +513,139 @@ struct ArraySink final : rkse::tools::EstimateSink {
   std::size_t k = 0;
 };
 
-py::dict replay(const py::handle& t_obj, const py::handle& y_obj, const py::handle& a_obj, const std::string& estimator,
-                const py::handle& y_true_obj, const py::handle& v_true_obj, const py::handle& t_edge_obj,
-                const py::kwargs& kwargs) {
-  namespace studies = rkse::tools;
+// A log given as arrays (rkse.replay, rkse.tune): the replay's options from the keywords, the
+// arrays (kept alive here) and a source of checked samples over them.
+struct ArrayLog {
+  rkse::tools::ReplayOptions o;
+  py::array_t<double> t, y, a;
+  std::optional<py::array_t<double>> y_true, v_true, t_edge;
+  rkse::io::SampleArrays::Columns c;
+  py::ssize_t n = 0;
+  rkse::io::SampleArrays source() const { return rkse::io::SampleArrays(c, o.resolution_um, "resolution_um"); }
+};
+
+ArrayLog array_log(const char* function, const py::handle& t_obj, const py::handle& y_obj, const py::handle& a_obj,
+                   const std::string& estimator, const py::handle& y_true_obj, const py::handle& v_true_obj,
+                   const py::handle& t_edge_obj, const py::kwargs& kwargs) {
   namespace io = rkse::io;
-  studies::ReplayOptions o;
-  o.estimator = estimator;
-  o.keyword_names = true;
-  const std::vector<std::string> names = studies::replay_option_names();
-  std::vector<std::pair<std::string, studies::OptionValue>> values;
+  ArrayLog L;
+  L.o.estimator = estimator;
+  L.o.keyword_names = true;
+  const std::vector<std::string> names = rkse::tools::replay_option_names();
+  std::vector<std::pair<std::string, rkse::tools::OptionValue>> values;
   for (const auto& [k, v] : kwargs) {
     const std::string name = k.cast<std::string>();
     if (std::find(names.begin(), names.end(), name) == names.end()) {
       std::string list;
-      for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
-      throw py::type_error("replay() got an unexpected keyword argument '" + name + "' (the settings: " + list + ")");
+      for (const std::string& nm : names) list += (list.empty() ? "" : ", ") + nm;
+      throw py::type_error(std::string(function) + "() got an unexpected keyword argument '" + name + "' (the settings: " + list + ")");
     }
     values.emplace_back(name, option_value(name, v));
   }
-  studies::set_replay_options(o, values);
+  rkse::tools::set_replay_options(L.o, values);
   auto column = [](const py::handle& obj, const std::string& name, const char* unit) {
     return vector_arg<double>(obj, name.c_str(), "iuf", (std::string("real numbers (") + unit + ")").c_str());
   };
-  const auto t = column(t_obj, io::time_column(io::TimeUnit::s), "s");
-  const auto y = column(y_obj, io::position_column(io::PositionUnit::um), "um");
-  const auto a = column(a_obj, io::kAccelColumn, "m/s^2");
-  std::optional<py::array_t<double>> y_true, v_true;
-  if (!y_true_obj.is_none()) y_true = column(y_true_obj, io::truth_column(io::PositionUnit::um), "um");
-  if (!v_true_obj.is_none()) v_true = column(v_true_obj, io::kTrueVelocityColumn, "m/s");
-  std::optional<py::array_t<double>> t_edge;
-  if (!t_edge_obj.is_none()) t_edge = column(t_edge_obj, io::edge_column(io::TimeUnit::s), "s; NaN: no edge");
-  const py::ssize_t n = t.shape(0);
+  L.t = column(t_obj, io::time_column(io::TimeUnit::s), "s");
+  L.y = column(y_obj, io::position_column(io::PositionUnit::um), "um");
+  L.a = column(a_obj, io::kAccelColumn, "m/s^2");
+  if (!y_true_obj.is_none()) L.y_true = column(y_true_obj, io::truth_column(io::PositionUnit::um), "um");
+  if (!v_true_obj.is_none()) L.v_true = column(v_true_obj, io::kTrueVelocityColumn, "m/s");
+  if (!t_edge_obj.is_none()) L.t_edge = column(t_edge_obj, io::edge_column(io::TimeUnit::s), "s; NaN: no edge");
+  L.n = L.t.shape(0);
   const std::pair<std::string, const py::array_t<double>*> others[] = {
-      {io::position_column(io::PositionUnit::um), &y}, {io::kAccelColumn, &a},
-      {io::truth_column(io::PositionUnit::um), y_true ? &*y_true : nullptr}, {io::kTrueVelocityColumn, v_true ? &*v_true : nullptr},
-      {io::edge_column(io::TimeUnit::s), t_edge ? &*t_edge : nullptr}};
+      {io::position_column(io::PositionUnit::um), &L.y}, {io::kAccelColumn, &L.a},
+      {io::truth_column(io::PositionUnit::um), L.y_true ? &*L.y_true : nullptr},
+      {io::kTrueVelocityColumn, L.v_true ? &*L.v_true : nullptr},
+      {io::edge_column(io::TimeUnit::s), L.t_edge ? &*L.t_edge : nullptr}};
   for (const auto& [name, arr] : others)
-    if (arr && arr->shape(0) != n)
-      throw py::value_error(name + ": " + std::to_string(arr->shape(0)) + " samples, t_s has " + std::to_string(n));
-  io::SampleArrays::Columns c;
-  c.t_s = t.data();
-  c.y_q_um = y.data();
-  c.a_m_mps2 = a.data();
-  c.y_true_um = y_true ? y_true->data() : nullptr;
-  c.v_true_mps = v_true ? v_true->data() : nullptr;
-  c.t_edge_s = t_edge ? t_edge->data() : nullptr;
-  c.size = static_cast<std::size_t>(n);
-  io::SampleArrays source(c, o.resolution_um, "resolution_um");
-  py::array_t<double> y_hat(n), v_hat(n);
-  py::array_t<std::uint32_t> status(n);
+    if (arr && arr->shape(0) != L.n)
+      throw py::value_error(name + ": " + std::to_string(arr->shape(0)) + " samples, t_s has " + std::to_string(L.n));
+  L.c.t_s = L.t.data();
+  L.c.y_q_um = L.y.data();
+  L.c.a_m_mps2 = L.a.data();
+  L.c.y_true_um = L.y_true ? L.y_true->data() : nullptr;
+  L.c.v_true_mps = L.v_true ? L.v_true->data() : nullptr;
+  L.c.t_edge_s = L.t_edge ? L.t_edge->data() : nullptr;
+  L.c.size = static_cast<std::size_t>(L.n);
+  return L;
+}
+
+py::object json_to_python(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
+
+py::dict replay(const py::handle& t_obj, const py::handle& y_obj, const py::handle& a_obj, const std::string& estimator,
+                const py::handle& y_true_obj, const py::handle& v_true_obj, const py::handle& t_edge_obj,
+                const py::kwargs& kwargs) {
+  const ArrayLog L = array_log("replay", t_obj, y_obj, a_obj, estimator, y_true_obj, v_true_obj, t_edge_obj, kwargs);
+  rkse::io::SampleArrays source = L.source();
+  py::array_t<double> y_hat(L.n), v_hat(L.n);
+  py::array_t<std::uint32_t> status(L.n);
   ArraySink sink(y_hat.mutable_data(), v_hat.mutable_data(), status.mutable_data());
-  studies::ReplaySummary sum;
+  rkse::tools::ReplaySummary sum;
   {
     py::gil_scoped_release nogil;
-    sum = studies::replay(o, source, sink);
+    sum = rkse::tools::replay(L.o, source, sink);
   }
-  const py::object summary = py::module_::import("json").attr("loads")(studies::summary_json(sum, o).dump());
-  return py::dict("y_hat_um"_a = y_hat, "v_hat_mps"_a = v_hat, "status"_a = status, "summary"_a = summary);
+  return py::dict("y_hat_um"_a = y_hat, "v_hat_mps"_a = v_hat, "status"_a = status,
+                  "summary"_a = json_to_python(rkse::tools::summary_json(sum, L.o)));
+}
+
+// rkse tune on arrays: the same dict as `rkse tune --json`.
+py::object tune(const py::handle& t_obj, const py::handle& y_obj, const py::handle& a_obj, const std::string& estimator,
+                int points, int surrogates, std::uint64_t tune_seed, bool use_truth, const py::handle& y_true_obj,
+                const py::handle& v_true_obj, const py::handle& t_edge_obj, const py::kwargs& kwargs) {
+  const ArrayLog L = array_log("tune", t_obj, y_obj, a_obj, estimator, y_true_obj, v_true_obj, t_edge_obj, kwargs);
+  rkse::tools::TuneOptions o;
+  o.replay = L.o;
+  if (points < 2 || points > 1000) throw rkse::io::InputError("points: value " + std::to_string(points) + " not in [2 - 1000]");
+  if (surrogates < 1 || surrogates > 100)
+    throw rkse::io::InputError("surrogates: value " + std::to_string(surrogates) + " not in [1 - 100]");
+  o.points = points;
+  o.surrogates = surrogates;
+  o.seed = tune_seed;
+  o.use_truth = use_truth;
+  rkse::io::SampleArrays source = L.source();
+  nlohmann::json j;
+  {
+    py::gil_scoped_release nogil;
+    const rkse::tools::LoadedLog log = rkse::tools::load_log(o.replay, source);
+    j = rkse::tools::tune_json(rkse::tools::tune(o, log));
+  }
+  return json_to_python(j);
+}
+
+// The twin rkse tune tunes on (log_twin.hpp): its trajectory and accelerometer model, and
+// `surrogates` of its surrogate logs.
+py::dict log_twin(const py::handle& t_obj, const py::handle& y_obj, const py::handle& a_obj, double resolution_um,
+                  int surrogates, std::uint64_t tune_seed) {
+  py::dict kw;
+  kw["resolution_um"] = resolution_um;
+  const ArrayLog L = array_log("log_twin", t_obj, y_obj, a_obj, "rkse", py::none(), py::none(), py::none(), kw);
+  rkse::io::SampleArrays source = L.source();
+  const rkse::tools::LoadedLog log = rkse::tools::load_log(L.o, source);
+  const rkse::tools::LogTwin tw = rkse::tools::identify_twin(log);
+  auto arr = [](const std::vector<double>& v) { return py::array_t<double>(static_cast<py::ssize_t>(v.size()), v.data()); };
+  py::list sur;
+  for (int i = 0; i < surrogates; ++i) {
+    const std::vector<rkse::io::Sample> rows = rkse::tools::surrogate_log(tw, tune_seed, static_cast<std::uint64_t>(i), 0.0);
+    std::vector<double> t, y, a, yt, vt, te;
+    for (const auto& r : rows) {
+      t.push_back(r.t_s);
+      y.push_back(r.y_q_um);
+      a.push_back(r.a_m_mps2);
+      yt.push_back(r.y_true_um);
+      vt.push_back(r.v_true_mps);
+      te.push_back(r.t_edge_s);
+    }
+    sur.append(py::dict("t_s"_a = arr(t), "y_q_um"_a = arr(y), "a_m_mps2"_a = arr(a), "y_true_um"_a = arr(yt),
+                        "v_true_mps"_a = arr(vt), "t_edge_s"_a = arr(te)));
+  }
+  const rkse::tools::AccelErrorModel& m = tw.accel;
+  return py::dict("t_s"_a = arr(tw.t_s), "y_um"_a = arr(tw.y_um), "v_mps"_a = arr(tw.v_mps), "a_mps2"_a = arr(tw.a_mps2),
+                  "accelerometer"_a = py::dict("white_std_mps2"_a = m.white_std_mps2, "adc_step_mps2"_a = m.adc_step_mps2,
+                                               "lag_s"_a = m.lag_s, "scale_error"_a = m.scale_error, "bias_mps2"_a = m.bias_mps2,
+                                               "seen_band_hz"_a = m.band_hz, "freq_hz"_a = arr(m.freq_hz), "psd"_a = arr(m.psd)),
+                  "surrogates"_a = sur);
 }
 
 // A log read by rkse replay's reader (the same columns, units and checks) into arrays.
@@ -877,6 +953,19 @@ PYBIND11_MODULE(_rkse, m) {
         "given. Returns {'y_hat_um', 'v_hat_mps' (float64), 'status' (uint32, rkse.Status bits),\n"
         "'summary' (the dict of `rkse replay --summary`)}; the estimates equal the command line's\n"
         "output on the same data bit for bit.");
+  m.def("tune", &tune, "t_s"_a, "y_q_um"_a, "a_m_mps2"_a, "estimator"_a = rkse::tools::ReplayOptions{}.estimator, py::kw_only(),
+        "points"_a = rkse::tools::TuneOptions{}.points, "surrogates"_a = rkse::tools::TuneOptions{}.surrogates,
+        "tune_seed"_a = rkse::tools::TuneOptions{}.seed, "use_truth"_a = true, "y_true_um"_a = py::none(),
+        "v_true_mps"_a = py::none(), "t_edge_s"_a = py::none(),
+        "`rkse tune` on arrays (docs/estimators.md \"Tuning\"): the estimator's settings chosen on surrogates of\n"
+        "the log (or on its truth y_true_um when given and use_truth); a setting given as a keyword (the\n"
+        "replay's, bandwidth_hz=...) is held fixed. Returns the dict of `rkse tune --json`, equal to it\n"
+        "on the same data: estimator, setting, criterion, score, decided, reason, accelerometer, grid.");
+  m.def("log_twin", &log_twin, "t_s"_a, "y_q_um"_a, "a_m_mps2"_a, py::kw_only(), "resolution_um"_a = 10.0,
+        "surrogates"_a = 1, "tune_seed"_a = rkse::tools::TuneOptions{}.seed,
+        "What rkse tune tunes on: the log's twin (its smoothed trajectory t_s, y_um, v_mps, a_mps2 and the\n"
+        "accelerometer model identified from the log) and `surrogates` of its surrogate logs (dicts of\n"
+        "t_s, y_q_um, a_m_mps2 and their truth y_true_um, v_true_mps, t_edge_s).");
   m.def("read_log", &read_log, "path"_a, py::kw_only(), "time_unit"_a = py::none(), "position_unit"_a = py::none(),
         "resolution_um"_a = py::none(), "skip_bad_rows"_a = false,
         "A log as `rkse replay` reads it (the same reader: columns by name in any order, units from\n"

@@ -14,6 +14,9 @@ The numbers come from the same C++ as the `rkse` command line (the extension rks
   SensorGuard(estimator, ...) the same behind the sensor guard
   replay(t_s, y_q_um, a_m_mps2, estimator="rkse", **settings)   `rkse replay` on arrays:
                               estimates, status bits and the --summary dict
+  tune(t_s, y_q_um, a_m_mps2, estimator="rkse", **fixed)   `rkse tune` on arrays: the
+                              --json dict (settings, criterion, decided, the accelerometer)
+  log_twin(t_s, y_q_um, a_m_mps2, ...)   what rkse tune tunes on: the log's twin, surrogates
   read_log(path, ...)         a log as `rkse replay` reads it, as arrays
   simulate(scenario, seed=None)   a scenario's trace as numpy arrays
   load_scenario(scenario)     every parameter of a scenario (TOML path or dict) as a dict
@@ -42,11 +45,13 @@ from ._rkse import (
     design_kalman,
     design_kinematic,
     design_pll,
+    log_twin,
     read_log,
     registry,
     replay,
     settings,
     simulate,
+    tune,
 )
 
 Status = _enum.IntFlag("Status", [("OK", 0)] + [(name.upper(), bit) for name, bit in _rkse.status_flags])

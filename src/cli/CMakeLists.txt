@@ -13,3 +13,10 @@ foreach(f scripts/plot_replay.py scripts/plot_reproduction.py scenarios/paper.re
   configure_file(${PROJECT_SOURCE_DIR}/${f} ${CMAKE_BINARY_DIR}/share/rkse/${name} COPYONLY)
   install(FILES ${PROJECT_SOURCE_DIR}/${f} DESTINATION ${CMAKE_INSTALL_DATADIR}/rkse)
 endforeach()
+# The validation logs of rkse tune and the sensor guard, at <prefix>/share/rkse/scenarios/validation
+# (installed with every scenario by the top-level install of scenarios/).
+file(GLOB RKSE_VALIDATION_SCENARIOS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/validation/*.toml)
+foreach(f ${RKSE_VALIDATION_SCENARIOS})
+  get_filename_component(name ${f} NAME)
+  configure_file(${f} ${CMAKE_BINARY_DIR}/share/rkse/scenarios/validation/${name} COPYONLY)
+endforeach()

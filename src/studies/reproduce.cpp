@@ -20,6 +20,7 @@
 #include "rkse/studies/report_kit.hpp"
 #include "rkse/studies/table3.hpp"
 #include "rkse/studies/tune_validation.hpp"
+#include "rkse/studies/validation_logs.hpp"
 
 namespace rkse::studies {
 
@@ -138,9 +139,9 @@ int reproduce(const ReproduceOptions& o) {
   }
   if (all || o.only == "tune") {  // rkse tune against the truth (issue 13 item 10): tune.json
     TuneValidationConfig tc;
-    tc.base = base;
+    tc.logs = load_validation_scenarios((std::filesystem::path(o.data_dir) / "scenarios" / "validation").string());
     tc.run = run;
-    if (o.quick) tc.duration_s = 0.3;
+    if (o.quick) tc.seeds = {1, 2};
     write_tune_outputs(run_tune_validation(tc), tc, dir.string(), md);
   }
   report::write_file(dir / "report.md", md.str());

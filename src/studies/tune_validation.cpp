@@ -4,69 +4,98 @@
 #include <cmath>
 #include <iomanip>
 #include <limits>
+#include <map>
 #include <sstream>
 
 #include "rkse/io/atomic_file.hpp"
 #include "rkse/io/format.hpp"
 #include "rkse/studies/progress.hpp"
+#include "rkse/studies/report_kit.hpp"
+#include "rkse/studies/validation_logs.hpp"
 
 namespace rkse::studies {
 
-using nlohmann::json;
-using tools::TuneOptions;
-using tools::TuneResult;
-using tools::TunePoint;
-using tools::LoadedLog;
+namespace {
 
-std::vector<CleanLog> tune_validation_logs() {
-  std::vector<CleanLog> v;
-  for (const CleanLog& l : guard_clean_logs()) {
-    if (l.motion == "standstill" || l.motion.find("_adc") != std::string::npos) continue;
-    v.push_back(l);
-    if (l.motion == "stroke2mm_40hz")
-      for (double res : {1.0, 20.0}) {
-        CleanLog r = l;
-        r.resolution_um = res;
-        r.name = l.name + "_res" + io::format_double(res) + "um";
-        v.push_back(r);
-      }
-  }
-  return v;
+using nlohmann::json;
+constexpr int kOracleRefine = 6;  // points between the truth's best and each neighbour
+
+// The RMS against the truth of the estimator `opt` sets up, on the log.
+double truth_score(const tools::TuneOptions& o, const tools::LoadedLog& log, const tools::ReplayOptions& opt) {
+  return tools::score_on_truth(tools::make_replay_estimator(opt, tools::replay_settings(opt), log.scales, log.start), log, o);
 }
 
-std::vector<TuneValidationRow> run_tune_validation(const TuneValidationConfig& cfg_in) {
-  TuneValidationConfig cfg = cfg_in;
-  if (cfg.logs.empty()) cfg.logs = tune_validation_logs();
-  // One job per log (its simulation and every estimator's tune), on the runner's threads; the rows
-  // are gathered in the logs' order.
-  const auto per_log = run_jobs(cfg.logs.size(), cfg.run, "tune validation", [&](std::size_t i) {
-    const CleanLog& l = cfg.logs[i];
-    const sim::Scenario s = clean_log_scenario(cfg.base, l, cfg.seed, cfg.duration_s);
-    const std::string csv = samples_csv(simulate_clean_log(s));
+}  // namespace
+
+std::vector<TuneValidationRow> run_tune_validation(const TuneValidationConfig& cfg) {
+  struct Job {
+    const sim::Scenario* s;
+    std::uint64_t seed;
+  };
+  std::vector<Job> jobs;
+  for (const sim::Scenario& s : cfg.logs)
+    for (std::uint64_t seed : cfg.seeds) jobs.push_back({&s, seed});
+  // One job per log instance (its simulation and every estimator's tune), on the runner's threads;
+  // the rows are gathered in the jobs' order.
+  const auto per_log = run_jobs(jobs.size(), cfg.run, "tune validation", [&](std::size_t i) {
+    const sim::Scenario s = validation_instance(*jobs[i].s, jobs[i].seed);
+    const std::vector<io::Sample> samples = simulate_log(s);
+    const std::string csv = log_csv(samples);
+    double enc = 0;
+    const std::size_t k0 = static_cast<std::size_t>(cfg.tune.warm_up_fraction * static_cast<double>(samples.size()));
+    for (std::size_t k = k0; k < samples.size(); ++k) enc += std::pow(samples[k].y_q_um - samples[k].y_true_um, 2);
+    enc = std::sqrt(enc / static_cast<double>(samples.size() - k0));
     std::vector<TuneValidationRow> rows;
     for (const std::string& e : cfg.estimators) {
-      TuneOptions o;
-      o.points = cfg.points;
+      tools::TuneOptions o = cfg.tune;
       o.replay.estimator = e;
       o.replay.resolution_um = s.encoder.resolution_um;
       std::istringstream in(csv);
-      const LoadedLog log = tools::load_log(o.replay, in, l.name);
+      const tools::LoadedLog log = tools::load_log(o.replay, in, s.name);
       o.use_truth = false;  // the criterion as on a log without a truth column
-      const TuneResult t = tools::tune(o, log);
+      const tools::TuneResult t = tools::tune(o, log);
       TuneValidationRow row;
-      row.log = l.name;
+      row.log = s.name;
+      row.seed = jobs[i].seed;
       row.estimator = e;
-      row.setting = t.setting;
-      row.tuned_value = t.value;
-      row.oracle_rms_um = std::numeric_limits<double>::infinity();
-      for (const TunePoint& p : t.grid) {
+      row.setting = tools::tune_json(t)["setting"].dump();
+      row.decided = t.decided;
+      row.reason = t.reason;
+      row.encoder_rms_um = enc;
+      // The oracle: the truth's best of the grid, refined between its neighbours in the first
+      // setting (the others at the truth's best).
+      const tools::TunePoint* best = nullptr;
+      for (const tools::TunePoint& p : t.grid) {
         if (!p.valid) continue;
-        if (p.value == t.value) row.tuned_rms_um = p.truth_rms_um;
-        if (p.truth_rms_um < row.oracle_rms_um) {
-          row.oracle_rms_um = p.truth_rms_um;
-          row.oracle_value = p.value;
-        }
+        if (p.setting == t.setting) row.tuned_rms = p.truth_rms;
+        if (!best || p.truth_rms < best->truth_rms) best = &p;
       }
+      row.oracle_rms = best ? best->truth_rms : std::numeric_limits<double>::infinity();
+      if (best && std::holds_alternative<double>(best->setting[0].second)) {
+        // neighbours of the best first value among the grid's first values
+        std::vector<double> firsts;
+        for (const tools::TunePoint& p : t.grid)
+          if (p.valid && std::holds_alternative<double>(p.setting[0].second)) firsts.push_back(std::get<double>(p.setting[0].second));
+        std::sort(firsts.begin(), firsts.end());
+        firsts.erase(std::unique(firsts.begin(), firsts.end()), firsts.end());
+        const double b = std::get<double>(best->setting[0].second);
+        const auto it = std::lower_bound(firsts.begin(), firsts.end(), b);
+        const double lo = it == firsts.begin() ? b : *(it - 1), hi = it + 1 == firsts.end() ? b : *(it + 1);
+        for (int side : {-1, 1})
+          for (int j = 1; j <= kOracleRefine; ++j) {
+            const double edge = side < 0 ? lo : hi;
+            if (edge == b) continue;
+            const double v = b * std::pow(edge / b, static_cast<double>(j) / (kOracleRefine + 1));
+            tools::ReplayOptions opt = o.replay;
+            opt.settings.emplace_back(best->setting[0].first, estimators::Value(v));
+            for (std::size_t q = 1; q < best->setting.size(); ++q) opt.settings.push_back(best->setting[q]);
+            try {
+              row.oracle_rms = std::min(row.oracle_rms, truth_score(o, log, opt));
+            } catch (const std::exception&) {
+            }
+          }
+      }
+      row.oracle_rms = std::min(row.oracle_rms, row.tuned_rms);
       rows.push_back(row);
     }
     return rows;
@@ -79,56 +108,79 @@ std::vector<TuneValidationRow> run_tune_validation(const TuneValidationConfig& c
 void write_tune_outputs(const std::vector<TuneValidationRow>& rows, const TuneValidationConfig& cfg, const std::string& dir,
                         std::ostream& md) {
   json j;
-  j["settings"] = {{"duration_s", cfg.duration_s}, {"seed", cfg.seed}, {"points", cfg.points}};
+  json logs = json::array();
+  for (const sim::Scenario& s : cfg.logs) logs.push_back(s.name);
+  j["settings"] = {{"logs", logs},
+                   {"seeds", cfg.seeds},
+                   {"points", cfg.tune.points},
+                   {"surrogates", cfg.tune.surrogates},
+                   {"warm_up_fraction", cfg.tune.warm_up_fraction},
+                   {"oracle", "the truth's best of the tune's grid, refined " + std::to_string(kOracleRefine) +
+                                  " points towards each neighbour"}};
   j["rows"] = json::array();
   for (const TuneValidationRow& r : rows)
     j["rows"].push_back({{"log", r.log},
+                         {"seed", r.seed},
                          {"estimator", r.estimator},
-                         {"setting", r.setting},
-                         {"tuned_value", r.tuned_value},
-                         {"oracle_value", r.oracle_value},
-                         {"tuned_rms_um", r.tuned_rms_um},
-                         {"oracle_rms_um", r.oracle_rms_um},
-                         {"ratio", r.ratio()}});
+                         {"setting", json::parse(r.setting)},
+                         {"tuned_rms", r.tuned_rms},
+                         {"oracle_rms", r.oracle_rms},
+                         {"encoder_rms_um", r.encoder_rms_um},
+                         {"ratio", r.ratio()},
+                         {"decided", r.decided},
+                         {"reason", r.decided ? json(nullptr) : json(r.reason)}});
   io::AtomicFile f(dir + "/tune.json");
   f.write(j.dump(2) + "\n");
   f.commit();
-  auto g3 = [](double x) {
-    std::ostringstream s;
-    s << std::setprecision(3) << x;
-    return s.str();
-  };
-  std::vector<std::string> names;
-  for (const TuneValidationRow& r : rows)
-    if (std::find(names.begin(), names.end(), r.estimator) == names.end()) names.push_back(r.estimator);
-  md << "\n## Tuning without a truth column (rkse tune)\n\n`rkse tune` on " << rows.size() / std::max<std::size_t>(1, names.size())
-     << " simulated logs of " << cfg.duration_s << " s with the truth hidden (the moving motions of the guard's clean set at "
-     << "4, 8, 20 kHz with 1x and 4x the paper's accelerometer noise, the 2 mm stroke also on 1 um and 20 um encoders), "
-     << "each estimator over a grid of " << cfg.points << " settings: the RMS against the truth at the setting the criterion "
-     << "chose, over the best RMS of the grid (the oracle). Data: tune.json.\n\n"
-     << "| estimator | logs | within 10 % | median ratio | worst ratio | worst log |\n|---|---|---|---|---|---|\n";
-  for (const std::string& n : names) {
+  using report::fmt;
+  md << "\n## Tuning without a truth column (rkse tune)\n\n`rkse tune` on the " << cfg.logs.size()
+     << " validation logs of scenarios/validation/ (accelerometers filtered, coloured, biased, scaled, quantised, on "
+     << "a compliant bracket, read at their own rate; 0.05-8 cells per sample; 1-20 kHz) at " << cfg.seeds.size()
+     << " seeds each (each with its own noise and encoder grid offset), the truth hidden: the RMS against the truth "
+     << "at the setting rkse tune chose, over the best RMS of a fine grid (the oracle; m/s for diff, whose position is the "
+     << "reading). " << cfg.tune.surrogates << " surrogates, " << cfg.tune.points << " grid points. Data: tune.json.\n\n"
+     << "| estimator | logs | within 10 % | median ratio | worst ratio | worst log | undecided |\n|---|---|---|---|---|---|---|\n";
+  for (const std::string& n : cfg.estimators) {
     std::vector<double> ratios;
     double worst = 0;
     std::string worst_log;
-    std::size_t within = 0;
+    std::size_t within = 0, undecided = 0;
     for (const TuneValidationRow& r : rows) {
       if (r.estimator != n) continue;
       ratios.push_back(r.ratio());
       within += r.ratio() <= 1.10;
+      undecided += !r.decided;
       if (r.ratio() > worst) {
         worst = r.ratio();
         worst_log = r.log;
       }
     }
+    if (ratios.empty()) continue;
     std::sort(ratios.begin(), ratios.end());
-    md << "| " << n << " | " << ratios.size() << " | " << within << " | " << g3(ratios[ratios.size() / 2]) << " | " << g3(worst)
-       << " | " << worst_log << " |\n";
+    md << "| " << n << " | " << ratios.size() << " | " << within << " | " << fmt(ratios[ratios.size() / 2], 3) << " | "
+       << fmt(worst, 3) << " | " << worst_log << " | " << undecided << " |\n";
   }
-  md << "\n| log | estimator | setting | tuned | oracle | RMS tuned (um) | RMS oracle (um) | ratio |\n|---|---|---|---|---|---|---|---|\n";
-  for (const TuneValidationRow& r : rows)
-    md << "| " << r.log << " | " << r.estimator << " | " << r.setting << " | " << g3(r.tuned_value) << " | " << g3(r.oracle_value)
-       << " | " << g3(r.tuned_rms_um) << " | " << g3(r.oracle_rms_um) << " | " << g3(r.ratio()) << " |\n";
+  // Per log and estimator over the seeds: the mean RMS tuned over the mean RMS of the oracle.
+  md << "\nPer log, the mean over the seeds of the tuned RMS over the mean of the oracle's (the encoder's grid offset "
+     << "decides much of one log's oracle on a stage that dwells; the mean over offsets is what a setting can be "
+     << "judged by):\n\n| log |";
+  for (const std::string& n : cfg.estimators) md << " " << n << " |";
+  md << "\n|---|";
+  for (std::size_t i = 0; i < cfg.estimators.size(); ++i) md << "---:|";
+  md << "\n";
+  for (const sim::Scenario& s : cfg.logs) {
+    md << "| " << s.name << " |";
+    for (const std::string& n : cfg.estimators) {
+      double tu = 0, orc = 0;
+      for (const TuneValidationRow& r : rows)
+        if (r.estimator == n && r.log.compare(0, s.name.size() + 1, s.name + "#") == 0) {
+          tu += r.tuned_rms;
+          orc += r.oracle_rms;
+        }
+      md << " " << fmt(orc > 0 ? tu / orc : 1.0, 3) << " |";
+    }
+    md << "\n";
+  }
 }
 
 }  // namespace rkse::studies

@@ -368,7 +368,7 @@ design::GuardDesign design_guard_flags(const design::GuardSpec& spec, double del
   }
 }
 
-AccelNoise estimate_accel_noise(const std::vector<io::Sample>& rows) {
+AccelNoise estimate_accel_noise(const std::vector<io::Sample>& rows, bool upper_bound) {
   AccelNoise n;
   n.samples = rows.size();
   if (rows.size() < 3) return n;
@@ -382,7 +382,7 @@ AccelNoise estimate_accel_noise(const std::vector<io::Sample>& rows) {
     for (double x : d2) ss += x * x;
     spread = std::sqrt(ss / static_cast<double>(d2.size()));
   }
-  n.sigma_mps2 = spread / std::sqrt(6.0) * (1 + 4.7 / std::sqrt(static_cast<double>(d2.size())));
+  n.sigma_mps2 = spread / std::sqrt(6.0) * (upper_bound ? 1 + 4.7 / std::sqrt(static_cast<double>(d2.size())) : 1.0);
   std::vector<double> a;
   for (const io::Sample& r : rows) a.push_back(r.a_m_mps2);
   std::sort(a.begin(), a.end());
@@ -474,17 +474,51 @@ estimators::AnyEstimator<double> make_replay_estimator(const ReplayOptions& o, c
   return e;
 }
 
-LoadedLog load_log(const ReplayOptions& o, std::istream& in, const std::string& in_name) {
+LoadedLog load_log(const ReplayOptions& o, io::SampleSource& source) {
   check_options(o);
   LoadedLog log;
   log.scales = scales_of(o);
-  io::SampleReader reader = open_reader(o, in, in_name);
-  start_log(o, reader, log.rows, 0, log.start, log.scales);
-  while (auto s = reader.next()) log.rows.push_back(*s);
+  start_log(o, source, log.rows, 0, log.start, log.scales);
+  while (auto s = source.next()) log.rows.push_back(*s);
   log.start.rows = log.rows.size();
-  log.start.bad_rows = reader.bad_rows();
-  log.start.first_bad = reader.first_bad();
+  log.start.bad_rows = source.bad_rows();
+  log.start.first_bad = source.first_bad();
   return log;
+}
+
+LoadedLog load_log(const ReplayOptions& o, std::istream& in, const std::string& in_name) {
+  check_options(o);
+  io::SampleReader reader = open_reader(o, in, in_name);
+  return load_log(o, reader);
+}
+
+namespace {
+// Rows already in memory as a source (rkse tune's surrogate logs).
+class RowSource final : public io::SampleSource {
+ public:
+  RowSource(const std::vector<io::Sample>& rows, bool truth, bool v_truth) : rows_(rows), truth_(truth), v_truth_(v_truth) {}
+  std::optional<io::Sample> next() override {
+    if (i_ >= rows_.size()) return std::nullopt;
+    return rows_[i_++];
+  }
+  io::TimeUnit time_unit() const override { return io::TimeUnit::s; }
+  io::PositionUnit position_unit() const override { return io::PositionUnit::um; }
+  bool has_y_true() const override { return truth_; }
+  bool has_v_true() const override { return v_truth_; }
+  bool has_edge() const override { return false; }
+  std::string time_field(std::uint64_t line) const override { return "t_s[" + std::to_string(line) + "]: "; }
+  std::string time_unit_hint() const override { return ""; }
+
+ private:
+  const std::vector<io::Sample>& rows_;
+  std::size_t i_ = 0;
+  bool truth_, v_truth_;
+};
+}  // namespace
+
+LoadedLog load_rows(const ReplayOptions& o, std::vector<io::Sample> rows, bool has_truth, bool has_v_truth) {
+  RowSource source(rows, has_truth, has_v_truth);
+  return load_log(o, source);
 }
 
 ReplaySummary replay(const ReplayOptions& o, io::SampleSource& source, EstimateSink& sink) {

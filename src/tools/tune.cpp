@@ -2,33 +2,23 @@
 
 #include <algorithm>
 #include <cmath>
-#include <iomanip>
 #include <limits>
-#include <sstream>
 
 #include "rkse/design/errors.hpp"
-#include "rkse/design/guard.hpp"
+#include "rkse/design/names.hpp"
 #include "rkse/io/errors.hpp"
 #include "rkse/io/format.hpp"
-#include "rkse/kalman_estimator.hpp"
-#include "rkse/sensor_guard.hpp"
 
 namespace rkse::tools {
 
 namespace {
 
 using nlohmann::json;
+using estimators::Value;
 constexpr double kPi = 3.14159265358979323846;
-
-// The rows rkse tune sets: those with one tuned setting that has a grid here.
-bool has_grid(const std::string& setting) {
-  return setting == "bandwidth_hz" || setting == "pll_bandwidth_hz" || setting == "accel_noise_psd";
-}
-
-// The row's default of a setting, for the tie break.
-double default_value(const estimators::Kind& k, const std::string& setting) {
-  return std::get<double>(estimators::setting_value(estimators::defaults(k), setting));
-}
+constexpr int kRefinePoints = 4;           // between the best coarse point and each neighbour
+constexpr double kFlatFraction = 0.01;     // a criterion that moves less than this over the grid is flat
+constexpr std::uint64_t kMinTransitions = 10;  // fewer count changes: the log shows no motion to tune on
 
 std::vector<double> log_points(double lo, double hi, int n) {
   std::vector<double> v;
@@ -36,151 +26,265 @@ std::vector<double> log_points(double lo, double hi, int n) {
   return v;
 }
 
-// The grid of a setting for a log: bandwidths from 1 Hz to a tenth of the sample rate (the pll:
-// to its design limit k_p h < 1); the kkf's density 1e-6 .. 1e4 times that of the log's noise.
-std::vector<double> grid_for(const std::string& setting, double h, double sigma_mps2, int n) {
-  if (setting == "bandwidth_hz") return log_points(1, 0.1 / h, n);
-  if (setting == "pll_bandwidth_hz") return log_points(1, 0.99 / (4 * kPi * h), n);
-  const double q0 = std::max(sigma_mps2 * sigma_mps2 * h, 1e-14);
-  return log_points(1e-6 * q0, 1e4 * q0, n);
+// What a tuned setting's grid is made from: the period, the log's white accelerometer noise, and
+// the values the other settings have at this point (bias_bandwidth_hz is a fraction of f_n).
+struct GridContext {
+  double step_s = 0, white_psd = 0;
+  const estimators::Settings* current = nullptr;
+  int points = 16;
+};
+
+// The grid of each setting rkse tune sets (the registry's rows name them in Kind::tuned). A
+// continuous one is log-spaced and refined around its best point; the others are listed.
+struct GridRule {
+  const char* setting;
+  bool continuous;
+  std::vector<Value> (*values)(const GridContext&);
+};
+std::vector<Value> as_values(const std::vector<double>& v) { return {v.begin(), v.end()}; }
+const GridRule kGrids[] = {
+    // Bandwidths from 1 Hz to a tenth of the sample rate (the pll: its design limit k_p h < 1; the
+    // diff's corner: below Nyquist).
+    {"bandwidth_hz", true, [](const GridContext& c) { return as_values(log_points(1, 0.1 / c.step_s, c.points)); }},
+    {"pll_bandwidth_hz", true, [](const GridContext& c) { return as_values(log_points(1, 0.99 / (4 * kPi * c.step_s), c.points)); }},
+    {"diff_cutoff_hz", true, [](const GridContext& c) { return as_values(log_points(1, 0.45 / c.step_s, c.points)); }},
+    // The density 1e-3 .. 1e6 times that of the white part (a coloured error wants more).
+    {"accel_noise_psd", true,
+     [](const GridContext& c) {
+       const double q0 = std::max(c.white_psd, 1e-14);
+       return as_values(log_points(1e-3 * q0, 1e6 * q0, c.points + c.points / 2));
+     }},
+    // The bias pole as a fraction of f_n; the bias walk over eight decades.
+    {"bias_bandwidth_hz", false,
+     [](const GridContext& c) {
+       std::vector<Value> v;
+       for (double r : {0.02, 0.05, 0.1, 0.2, 0.5}) v.emplace_back(r * c.current->bandwidth_hz);
+       return v;
+     }},
+    {"bias_walk_psd", false, [](const GridContext&) { return as_values(log_points(1e-8, 1e0, 5)); }},
+    {"input_hold", false,
+     [](const GridContext&) {
+       std::vector<Value> v;
+       for (const std::string& n : design::choice_names(design::kInputHoldNames)) v.emplace_back(n);
+       return v;
+     }},
+};
+const GridRule* grid_rule(const std::string& setting) {
+  for (const GridRule& g : kGrids)
+    if (setting == g.setting) return &g;
+  return nullptr;
 }
 
-// The first rows' accelerometer noise (the replay's estimate).
-double log_noise(const std::vector<io::Sample>& rows) {
-  return estimate_accel_noise(std::vector<io::Sample>(rows.begin(), rows.begin() + static_cast<std::ptrdiff_t>(
-                                                                       std::min(rows.size(), kNoiseRows))))
-      .sigma_mps2;
+// Scores one setting on a log with its truth: the RMS of the position (or, for diff, whose
+// position is the reading, of the velocity) after the warm-up.
+double truth_rms(const estimators::AnyEstimator<double>& proto, const LoadedLog& log, std::size_t k0, bool velocity) {
+  estimators::AnyEstimator<double> est = proto;
+  const std::size_t n = log.rows.size();
+  const io::Sample& s0 = log.rows[0];
+  est.init(s0.count, s0.a_m_mps2, log.start.initial_y_um - s0.y_q_um, log.start.initial_v_mps);
+  double se = 0;
+  for (std::size_t k = 1; k < n; ++k) {
+    const io::Sample& s = log.rows[k];
+    est.step(s.count, s.a_m_mps2, s.t_s - log.rows[k - 1].t_s, s.t_s - s.t_edge_s);
+    if (k < k0) continue;
+    const double e = velocity ? est.v_mps() - s.v_true_mps : est.y_um() - s.y_true_um;
+    se += e * e;
+  }
+  return std::sqrt(se / static_cast<double>(n - k0));
+}
+
+// The value of setting `name` in the row's settings, as JSON.
+json to_json(const Value& v) {
+  return std::visit([](const auto& x) { return json(x); }, v);
+}
+
+// Distance of a point from the row's defaults (the tie break): log ratio of the continuous
+// settings, 1 for another choice.
+double distance_from_default(const TunePoint& p, const estimators::Settings& d) {
+  double dist = 0;
+  for (const auto& [name, v] : p.setting) {
+    const Value dv = estimators::setting_value(d, name);
+    if (const double* x = std::get_if<double>(&v)) dist += std::fabs(std::log(*x / std::get<double>(dv)));
+    else dist += v == dv ? 0.0 : 1.0;
+  }
+  return dist;
 }
 
 }  // namespace
 
-const char* tuned_setting(const std::string& estimator) {
-  const estimators::Kind* k = estimators::find(estimator);
-  if (!k || !k->on(estimators::kReplay) || k->edge || k->tuned.size() != 1 || !has_grid(k->tuned[0])) return nullptr;
-  return k->tuned[0].c_str();
-}
-
-std::string tuned_estimators() {
-  std::string s;
-  for (const std::string& n : estimators::name_list(estimators::kReplay))
-    if (tuned_setting(n)) s += (s.empty() ? "" : "|") + n;
-  return s;
-}
-
-std::vector<ConsistentInterval> leave_one_out_intervals(const LoadedLog& log) {
+double score_on_truth(const estimators::AnyEstimator<double>& est, const LoadedLog& log, const TuneOptions& o) {
   const std::size_t n = log.rows.size();
-  const double delta = log.scales.resolution_um, ky = log.scales.ky, h = log.scales.step_s;
-  std::vector<ConsistentInterval> out(n);
-  if (n < 3) return out;
-  // The guard's interval (docs/estimators.md "Sensor faults"), forward and backward in time: its
-  // reference predictor and bounds for the log's noise; the range and dropout checks off (the
-  // interval is all that is wanted here).
-  design::GuardSpec gs;
-  gs.accel_noise_mps2 = log_noise(log.rows);
-  gs.accel_range_mps2 = 0;
-  gs.dropout_check = false;
-  gs.edge_allowance_um = 0;  // the cells themselves: the tightest box (a reference, not a fault test)
-  std::vector<double> lf(n), uf(n), lb(n), ub(n), ev(n), v(n);
-  for (int pass = 0; pass < 2; ++pass) {
-    design::GuardSpec g = gs;
-    if (pass == 0) {  // the start as the replay's; the end's velocity is not known: the backward check waits to settle
-      const double z = design::normal_two_sided_quantile(g.false_alarm_probability);
-      g.initial_v_error_mps = std::fabs(log.start.initial_v_mps - log.start.log_v_mps) + z * log.start.log_v_std_mps;
-    }
-    const design::GuardDesign gd = design::design_guard(g, delta, h, ky);
-    SensorGuard<Kkf<double>, double> guard(Kkf<double>(design::guard_reference(g, delta, h, ky).coeffs), gd.config);
-    auto at = [&](std::size_t i) { return pass == 0 ? i : n - 1 - i; };
-    const io::Sample& s0 = log.rows[at(0)];
-    guard.init(s0.count, s0.a_m_mps2, pass == 0 ? log.start.initial_y_um - s0.y_q_um : 0.0, pass == 0 ? log.start.initial_v_mps : 0.0);
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t k = at(i);
-      if (i > 0) guard.step(log.rows[k].count, log.rows[k].a_m_mps2, std::fabs(log.rows[k].t_s - log.rows[at(i - 1)].t_s));
-      (pass == 0 ? lf : lb)[k] = guard.lower_bound_um();
-      (pass == 0 ? uf : ub)[k] = guard.upper_bound_um();
-      if (pass == 0) {
-        ev[k] = guard.velocity_error_bound_mps();
-        v[k] = guard.reference_v_mps();
-      }
-    }
-  }
-  // For y(k): the forward interval at k-1 and the backward one at k+1, each moved one period with
-  // the reference's velocity (widened by its bound), intersected: every reading but c(k).
-  for (std::size_t k = 1; k + 1 < n; ++k) {
-    const double h1 = log.rows[k].t_s - log.rows[k - 1].t_s, h2 = log.rows[k + 1].t_s - log.rows[k].t_s;
-    const double d1 = ky * (v[k - 1] * h1 + 0.5 * log.rows[k - 1].a_m_mps2 * h1 * h1);
-    const double d2 = ky * (v[k] * h2 + 0.5 * log.rows[k].a_m_mps2 * h2 * h2);
-    const double e1 = ky * h1 * ev[k - 1], e2 = ky * h2 * ev[k];
-    const double f_lo = lf[k - 1] + d1 - e1, f_hi = uf[k - 1] + d1 + e1, b_lo = lb[k + 1] - d2 - e2, b_hi = ub[k + 1] - d2 + e2;
-    double lo = std::max(f_lo, b_lo), hi = std::min(f_hi, b_hi);
-    if (!(lo <= hi)) {  // the two disagree (a fault, or a bound exceeded): their hull
-      lo = std::min(f_lo, b_lo);
-      hi = std::max(f_hi, b_hi);
-    }
-    out[k] = {0.5 * (lo + hi), 0.5 * (hi - lo)};
-  }
-  return out;
+  const std::size_t k0 = std::max<std::size_t>(1, static_cast<std::size_t>(o.warm_up_fraction * static_cast<double>(n)));
+  return truth_rms(est, log, k0, est.kind().family == estimators::Family::diff);
+}
+
+std::vector<std::string> tuned_estimators() {
+  std::vector<std::string> v;
+  for (const estimators::Kind& k : estimators::kinds())
+    if (k.on(estimators::kReplay) && !k.tuned.empty()) v.emplace_back(k.name);
+  return v;
 }
 
 TuneResult tune(const TuneOptions& o, const LoadedLog& log) {
-  const char* setting = tuned_setting(o.replay.estimator);
-  if (setting == nullptr)
-    throw io::InputError("--estimator: '" + o.replay.estimator + "' is not one rkse tune sets (" + tuned_estimators() + ")");
+  const estimators::Kind& kind = replay_kind(o.replay);
+  if (kind.tuned.empty())
+    throw io::InputError(option_label(o.replay, "estimator") + ": '" + o.replay.estimator +
+                         "' is not one rkse tune sets (" + [] {
+                           std::string s;
+                           for (const std::string& n : tuned_estimators()) s += (s.empty() ? "" : ", ") + n;
+                           return s;
+                         }() + ")");
+  // The tuned settings the user did not give (a setting given is held fixed).
+  std::vector<std::string> tuned;
+  for (const std::string& s : kind.tuned) {
+    bool given = false;
+    for (const auto& g : o.replay.settings) {
+      const estimators::SettingInfo* info = estimators::find_setting(g.first);
+      given = given || g.first == s || (info && info->alias_of && s == info->alias_of);
+    }
+    if (!given) tuned.push_back(s);
+  }
+  if (tuned.empty())
+    throw io::InputError(option_label(o.replay, tuned_estimators().empty() ? "estimator" : kind.tuned.front()) +
+                         ": every setting rkse tune chooses for " + o.replay.estimator + " is given; nothing to tune");
   const std::size_t n = log.rows.size();
   const std::size_t k0 = std::max<std::size_t>(1, static_cast<std::size_t>(o.warm_up_fraction * static_cast<double>(n)));
-  if (n < 3 || k0 + 2 > n) throw io::InputError("--input: " + std::to_string(n) + " rows: too few to tune on");
+  if (n < 64 || k0 + 16 > n) throw io::InputError("--input: " + std::to_string(n) + " rows: too few to tune on (at least 64)");
+  const bool velocity = kind.family == estimators::Family::diff;  // its position is the reading
   TuneResult r;
   r.estimator = o.replay.estimator;
-  r.setting = setting;
-  r.has_truth = log.start.has_truth && o.use_truth;
-  r.criterion = r.has_truth ? "truth_rms_um" : "leave_one_out_rms_um";
+  r.tuned = tuned;
+  r.has_truth = log.start.has_truth && o.use_truth && (!velocity || log.start.has_v_truth);
+  r.criterion = std::string(r.has_truth ? "truth_rms_" : "surrogate_rms_") + (velocity ? "v_mps" : "um");
   r.rows = n;
-  const std::size_t k1 = n - 1;  // the last row has no reading after it
-  r.scored_rows = k1 - k0;
-  const std::vector<ConsistentInterval> box = r.has_truth ? std::vector<ConsistentInterval>() : leave_one_out_intervals(log);
-  const double sigma = log_noise(log.rows);
-  const estimators::Kind& kind = replay_kind(o.replay);
-  for (double value : grid_for(setting, log.scales.step_s, sigma, std::max(2, o.points))) {
+  r.scored_rows = n - k0;
+  // Without the truth: the surrogates of the log's twin, each read as the replay reads a log.
+  std::vector<LoadedLog> surrogates;
+  double white_psd = 0;
+  if (!r.has_truth) {
+    const LogTwin twin = identify_twin(log);
+    r.accel = twin.accel;
+    white_psd = twin.accel.white_std_mps2 * twin.accel.white_std_mps2 * twin.step_s;
+    const double edge_res = kind.edge ? replay_settings(o.replay).edge_resolution_s : -1.0;
+    for (int i = 0; i < std::max(1, o.surrogates); ++i)
+      surrogates.push_back(load_rows(o.replay, surrogate_log(twin, o.seed, static_cast<std::uint64_t>(i), edge_res), true, true));
+  } else {
+    const AccelNoise noise = estimate_accel_noise(log.rows, false);
+    white_psd = noise.sigma_mps2 * noise.sigma_mps2 * log.scales.step_s;
+  }
+  const bool truth_column = log.start.has_truth && (!velocity || log.start.has_v_truth);
+  // One point: its settings over the fixed ones, scored.
+  auto evaluate = [&](const std::vector<std::pair<std::string, Value>>& values) {
     TunePoint p;
-    p.value = value;
+    p.setting = values;
     ReplayOptions opt = o.replay;
-    opt.settings.emplace_back(setting, estimators::Value(value));
+    for (const auto& v : values) opt.settings.push_back(v);
     try {
-      estimators::AnyEstimator<double> est = make_replay_estimator(opt, replay_settings(opt), log.scales, log.start);
-      const io::Sample& s0 = log.rows[0];
-      est.init(s0.count, s0.a_m_mps2, log.start.initial_y_um - s0.y_q_um, log.start.initial_v_mps);
-      double se_truth = 0, se_box = 0;
-      for (std::size_t k = 1; k < k1; ++k) {
-        const io::Sample& s = log.rows[k];
-        est.step(s.count, s.a_m_mps2, s.t_s - log.rows[k - 1].t_s);
-        if (k < k0) continue;
-        const double y = est.y_um();
-        if (log.start.has_truth) se_truth += (y - s.y_true_um) * (y - s.y_true_um);
-        if (!box.empty()) se_box += (y - box[k].mid_um) * (y - box[k].mid_um) + box[k].half_um * box[k].half_um / 3;
+      const estimators::AnyEstimator<double> est = make_replay_estimator(opt, replay_settings(opt), log.scales, log.start);
+      if (truth_column) p.truth_rms = truth_rms(est, log, k0, velocity);
+      if (r.has_truth) {
+        p.score = p.truth_rms;
+      } else {
+        double s1 = 0, s2 = 0;
+        for (const LoadedLog& s : surrogates) {
+          const double x = truth_rms(make_replay_estimator(opt, replay_settings(opt), s.scales, s.start), s, k0, velocity);
+          s1 += x;
+          s2 += x * x;
+        }
+        const double m = static_cast<double>(surrogates.size());
+        p.score = s1 / m;
+        p.spread = std::sqrt(std::max(0.0, s2 / m - p.score * p.score));
       }
-      const double m = static_cast<double>(r.scored_rows);
-      p.truth_rms_um = std::sqrt(se_truth / m);
-      p.score = r.has_truth ? p.truth_rms_um : std::sqrt(se_box / m);
       p.valid = std::isfinite(p.score);
     } catch (const design::DesignError&) {
       p.valid = false;  // beyond this estimator's design at this rate
+    } catch (const io::InputError&) {
+      p.valid = false;
     }
-    r.grid.push_back(p);
+    return p;
+  };
+  // The grid: the first tuned setting's values, each with every value of the second.
+  const estimators::Settings defaults = replay_settings(o.replay);
+  GridContext ctx;
+  ctx.step_s = log.scales.step_s;
+  ctx.white_psd = white_psd;
+  ctx.points = std::max(2, o.points);
+  const GridRule* first = grid_rule(tuned[0]);
+  const GridRule* second = tuned.size() > 1 ? grid_rule(tuned[1]) : nullptr;
+  if (!first || (tuned.size() > 1 && !second) || tuned.size() > 2)
+    throw io::InputError("--estimator: rkse tune has no grid for the settings of " + o.replay.estimator);
+  ctx.current = &defaults;
+  const std::vector<Value> primary = first->values(ctx);
+  auto sweep_second = [&](const Value& v1) {
+    std::vector<TunePoint> pts;
+    estimators::Settings cur = defaults;
+    estimators::find_setting(tuned[0])->set(cur, v1);
+    GridContext c2 = ctx;
+    c2.current = &cur;
+    if (!second) {
+      pts.push_back(evaluate({{tuned[0], v1}}));
+    } else {
+      for (const Value& v2 : second->values(c2)) pts.push_back(evaluate({{tuned[0], v1}, {tuned[1], v2}}));
+    }
+    return pts;
+  };
+  for (const Value& v1 : primary)
+    for (TunePoint& p : sweep_second(v1)) r.grid.push_back(std::move(p));
+  auto best_of = [&](const std::vector<TunePoint>& pts) -> const TunePoint* {
+    const TunePoint* b = nullptr;
+    for (const TunePoint& p : pts) {
+      if (!p.valid) continue;
+      if (!b || p.score < b->score || (p.score == b->score && distance_from_default(p, defaults) < distance_from_default(*b, defaults)))
+        b = &p;
+    }
+    return b;
+  };
+  const TunePoint* coarse = best_of(r.grid);
+  if (!coarse) throw io::InputError("--estimator: no setting of the grid could be designed for this log");
+  // Refinement of a continuous first setting between the best coarse value and its neighbours.
+  const double v_best = first->continuous ? std::get<double>(coarse->setting[0].second) : 0.0;
+  const auto pos = std::find_if(primary.begin(), primary.end(), [&](const Value& v) { return v == coarse->setting[0].second; });
+  const bool at_edge = first->continuous && (pos == primary.begin() || pos + 1 == primary.end());
+  if (first->continuous && primary.size() > 1) {
+    const double step = std::pow(std::get<double>(primary.back()) / std::get<double>(primary.front()),
+                                 1.0 / static_cast<double>(primary.size() - 1));
+    std::vector<std::pair<std::string, Value>> fixed_second;
+    if (second) fixed_second.push_back(coarse->setting[1]);
+    for (int side : {-1, 1})
+      for (int i = 1; i <= kRefinePoints; ++i) {
+        const double v = v_best * std::pow(step, side * static_cast<double>(i) / (kRefinePoints + 1));
+        if (v < std::get<double>(primary.front()) || v > std::get<double>(primary.back())) continue;
+        std::vector<std::pair<std::string, Value>> values{{tuned[0], Value(v)}};
+        values.insert(values.end(), fixed_second.begin(), fixed_second.end());
+        r.grid.push_back(evaluate(values));
+      }
   }
-  // The smallest score; an exact tie (no information) goes to the value nearest the replay's default.
-  double best = std::numeric_limits<double>::infinity();
+  const TunePoint* best = best_of(r.grid);
+  r.setting = best->setting;
+  r.score = best->score;
+  // Whether the log decided it (docs/estimators.md "Tuning"): the stage moved, the criterion is not
+  // flat, the choice is not the grid's edge.
+  double lo = std::numeric_limits<double>::infinity(), hi = 0;
   for (const TunePoint& p : r.grid)
-    if (p.valid) best = std::min(best, p.score);
-  if (!std::isfinite(best)) throw io::InputError("--estimator: no setting of the grid could be designed for this log");
-  const double def = default_value(kind, setting);
-  double pick_dist = std::numeric_limits<double>::infinity();
-  for (const TunePoint& p : r.grid) {
-    if (!p.valid || p.score > best) continue;
-    const double d = std::fabs(std::log(p.value / def));
-    if (d < pick_dist) {
-      pick_dist = d;
-      r.value = p.value;
-      r.score = p.score;
+    if (p.valid) {
+      lo = std::min(lo, p.score);
+      hi = std::max(hi, p.score);
     }
+  std::uint64_t transitions = 0;
+  for (std::size_t k = 1; k < n; ++k) transitions += log.rows[k].count != log.rows[k - 1].count;
+  auto label = [&](const std::string& s) { return option_label(o.replay, s); };
+  if (transitions < kMinTransitions) {
+    r.decided = false;
+    r.reason = "the encoder changed count " + std::to_string(transitions) +
+               " times: the log does not show enough motion to tune on (a stage at rest?)";
+  } else if (hi - lo <= kFlatFraction * lo) {
+    r.decided = false;
+    r.reason = "the criterion is flat: every setting of the grid scores within " + std::to_string(static_cast<int>(kFlatFraction * 100)) +
+               " % of the best";
+  } else if (at_edge) {
+    r.decided = false;
+    r.reason = label(tuned[0]) + " is at the edge of its grid (" + io::format_double(std::get<double>(primary.front())) + " - " +
+               io::format_double(std::get<double>(primary.back())) + ")";
   }
   return r;
 }
@@ -188,13 +292,34 @@ TuneResult tune(const TuneOptions& o, const LoadedLog& log) {
 json tune_json(const TuneResult& r) {
   json j;
   j["estimator"] = r.estimator;
-  j["setting"] = {{r.setting, r.value}};
+  json s = json::object();
+  for (const auto& [name, v] : r.setting) s[name] = to_json(v);
+  j["setting"] = s;
   j["criterion"] = r.criterion;
   j["score"] = r.score;
+  j["decided"] = r.decided;
+  j["reason"] = r.decided ? json(nullptr) : json(r.reason);
+  j["rows"] = r.rows;
+  j["scored_rows"] = r.scored_rows;
+  if (r.accel) {
+    const AccelErrorModel& m = *r.accel;
+    j["accelerometer"] = {{"white_std_mps2", m.white_std_mps2}, {"adc_step_mps2", m.adc_step_mps2},
+                          {"lag_s", m.lag_s},                   {"scale_error", m.scale_error},
+                          {"bias_mps2", m.bias_mps2},           {"seen_band_hz", m.band_hz},
+                          {"noise_std_mps2", m.noise_std_mps2()}};
+  }
   json g = json::array();
-  for (const TunePoint& p : r.grid) g.push_back({{"value", p.value}, {"score", p.valid ? json(p.score) : json(nullptr)}});
+  for (const TunePoint& p : r.grid) {
+    json ps = json::object();
+    for (const auto& [name, v] : p.setting) ps[name] = to_json(v);
+    g.push_back({{"setting", ps}, {"score", p.valid ? json(p.score) : json(nullptr)}, {"spread", p.spread}});
+  }
   j["grid"] = g;
   return j;
+}
+
+void apply_tuned(const TuneResult& r, ReplayOptions& o) {
+  for (const auto& v : r.setting) o.settings.push_back(v);
 }
 
 }  // namespace rkse::tools

@@ -184,16 +184,16 @@ TEST_F(ReplayCli, TuneJsonAndItsChoice) {
   write_file(dir_ / "t.csv", log(8000, true));
   ASSERT_EQ(rkse("tune --estimator sse --points 12 --json --input " + path("t.csv")), 0) << stderr_lines().front();
   const auto j = nlohmann::json::parse(read_file(dir_ / "stdout"));
-  for (const char* key : {"estimator", "setting", "criterion", "score", "grid"}) EXPECT_TRUE(j.contains(key)) << key;
+  for (const char* key : {"estimator", "setting", "criterion", "score", "decided", "reason", "grid"}) EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["estimator"], "sse");
   EXPECT_EQ(j["criterion"], "truth_rms_um");
-  ASSERT_EQ(j["grid"].size(), 12u);
+  ASSERT_EQ(j["grid"].size(), 12u + 8u);  // the coarse grid and the refinement around its best
   const double chosen = j["setting"]["bandwidth_hz"].get<double>();
   double best = 1e300;
   for (const auto& p : j["grid"]) best = std::min(best, p["score"].get<double>());
   EXPECT_EQ(j["score"].get<double>(), best);
   ASSERT_EQ(rkse("tune --estimator sse --points 12 --json --no-truth --input " + path("t.csv")), 0);
-  EXPECT_EQ(nlohmann::json::parse(read_file(dir_ / "stdout"))["criterion"], "leave_one_out_rms_um");
+  EXPECT_EQ(nlohmann::json::parse(read_file(dir_ / "stdout"))["criterion"], "surrogate_rms_um");
   ASSERT_EQ(rkse("tune --estimator sse --points 12 --input " + path("t.csv")), 0);
   char flag[64];
   std::snprintf(flag, sizeof flag, "--estimator sse --bandwidth-hz %.4g ", chosen);

@@ -86,13 +86,13 @@ design::GuardDesign design_guard_flags(const design::GuardSpec& spec, const Coef
 }
 
 /// The accelerometer's white-noise std from the second differences of a_m (robust: 1.4826
-/// median |d2| / sqrt 6, times 1 + 4.7 / sqrt(n) as an upper confidence bound) and its
-/// quantisation step (the smallest gap between distinct values), from the first samples of a log.
+/// median |d2| / sqrt 6; with upper_bound, times 1 + 4.7 / sqrt(n), an upper confidence bound)
+/// and its quantisation step (the smallest gap between distinct values), from the rows given.
 struct AccelNoise {
   double sigma_mps2 = 0, adc_step_mps2 = 0;
   std::size_t samples = 0;
 };
-AccelNoise estimate_accel_noise(const std::vector<io::Sample>& rows);
+AccelNoise estimate_accel_noise(const std::vector<io::Sample>& rows, bool upper_bound = true);
 
 struct ReplaySummary {
   std::uint64_t rows = 0, bad_rows = 0, transition_resets = 0, saturation_resets = 0, rediscretized = 0,
@@ -150,6 +150,12 @@ struct LoadedLog {
   estimators::Scales scales;
 };
 LoadedLog load_log(const ReplayOptions& options, std::istream& in, const std::string& in_name);
+/// The same from any source (the Python module's arrays); it must check its samples against
+/// options.resolution_um.
+LoadedLog load_log(const ReplayOptions& options, io::SampleSource& source);
+/// The same from rows already read (a surrogate log of rkse tune): the period, the initial state
+/// as the replay finds them.
+LoadedLog load_rows(const ReplayOptions& options, std::vector<io::Sample> rows, bool has_truth, bool has_v_truth);
 
 /// The registry row options.estimator names (io::InputError naming --estimator otherwise, or
 /// one not on the replay surface).
