@@ -574,9 +574,19 @@ ArrayLog array_log(const char* function, const py::handle& t_obj, const py::hand
 py::object json_to_python(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
 
 py::dict replay(const py::handle& t_obj, const py::handle& y_obj, const py::handle& a_obj, const std::string& estimator,
-                const py::handle& y_true_obj, const py::handle& v_true_obj, const py::handle& t_edge_obj,
+                const py::handle& y_true_obj, const py::handle& v_true_obj, const py::handle& t_edge_obj, bool tune_first,
                 const py::kwargs& kwargs) {
-  const ArrayLog L = array_log("replay", t_obj, y_obj, a_obj, estimator, y_true_obj, v_true_obj, t_edge_obj, kwargs);
+  ArrayLog L = array_log("replay", t_obj, y_obj, a_obj, estimator, y_true_obj, v_true_obj, t_edge_obj, kwargs);
+  if (tune_first) {  // `rkse replay --tune`: the settings rkse tune chooses on these arrays first
+    rkse::io::SampleArrays first = L.source();
+    rkse::tools::TuneOptions t;
+    t.replay = L.o;
+    const rkse::tools::TuneResult r = rkse::tools::tune(t, rkse::tools::load_log(L.o, first));
+    rkse::tools::apply_tuned(r, L.o);
+    nlohmann::json j = rkse::tools::tune_json(r);
+    j.erase("grid");
+    L.o.tuned = j;
+  }
   rkse::io::SampleArrays source = L.source();
   py::array_t<double> y_hat(L.n), v_hat(L.n);
   py::array_t<std::uint32_t> status(L.n);
@@ -941,7 +951,7 @@ PYBIND11_MODULE(_rkse, m) {
       "scenario_toml", [](const py::handle& scenario) { return sim::scenario_to_toml(scenario_arg(scenario)); }, "scenario"_a,
       "Every parameter of a scenario (path or dict) as TOML, defaults filled in; raises ScenarioError.");
   m.def("replay", &replay, "t_s"_a, "y_q_um"_a, "a_m_mps2"_a, "estimator"_a = rkse::tools::ReplayOptions{}.estimator,
-        py::kw_only(), "y_true_um"_a = py::none(), "v_true_mps"_a = py::none(), "t_edge_s"_a = py::none(),
+        py::kw_only(), "y_true_um"_a = py::none(), "v_true_mps"_a = py::none(), "t_edge_s"_a = py::none(), "tune"_a = false,
         "`rkse replay` on arrays, in C++ with the GIL released: the sample times t_s (s, strictly\n"
         "increasing), the encoder positions y_q_um (um, whole resolution steps) and the measured\n"
         "accelerations a_m_mps2 (m/s^2), optionally the truth y_true_um and v_true_mps and the time of\n"
@@ -950,7 +960,8 @@ PYBIND11_MODULE(_rkse, m) {
         "initial_v_mps=..., guard=True, guard_glitch_um=...; docs/estimators.md \"Replay\"), refused as\n"
         "there: one the estimator does not use is an InputError (a ValueError) naming it. The period\n"
         "is inferred from the times and the initial velocity fitted to the first transitions unless\n"
-        "given. Returns {'y_hat_um', 'v_hat_mps' (float64), 'status' (uint32, rkse.Status bits),\n"
+        "given; tune=True chooses the settings rkse tune would first (`rkse replay --tune`). Returns\n"
+        "{'y_hat_um', 'v_hat_mps' (float64), 'status' (uint32, rkse.Status bits),\n"
         "'summary' (the dict of `rkse replay --summary`)}; the estimates equal the command line's\n"
         "output on the same data bit for bit.");
   m.def("tune", &tune, "t_s"_a, "y_q_um"_a, "a_m_mps2"_a, "estimator"_a = rkse::tools::ReplayOptions{}.estimator, py::kw_only(),

@@ -23,6 +23,7 @@
 #include "rkse/io/errors.hpp"
 #include "rkse/io/format.hpp"
 #include "rkse/tools/replay.hpp"
+#include "rkse/tools/tune.hpp"
 
 extern char** environ;
 
@@ -125,6 +126,9 @@ void print_summary(const tools::ReplaySummary& s, const tools::ReplayOptions& o)
               << " dropout samples";
   std::cerr << '\n';
   for (const std::string& w : s.warnings) std::cerr << "rkse replay: warning: " << w << '\n';
+  for (const std::string& n : s.notes) std::cerr << "rkse replay: note: " << n << '\n';
+  if (!s.setting_warning.empty()) std::cerr << "rkse replay: warning: " << s.setting_warning << '\n';
+  if (o.tuned) std::cerr << "rkse replay: settings tuned from the log: " << (*o.tuned)["setting"].dump() << '\n';
 }
 
 std::vector<std::string> names_of(std::string (*choices)()) {
@@ -241,6 +245,10 @@ void add_replay_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--summary", *summary, "Write the run's summary as JSON to this file (- for standard output)");
   cmd->add_option("--plot", *png, "Write a PNG: counts, estimate (and truth) against time, a zoom on a reversal, the velocity");
+  auto tune = std::make_shared<bool>(false);
+  cmd->add_flag("--tune", *tune,
+                "Choose the settings rkse tune would (those not given) from the log first, then replay with them (a file: "
+                "the log is read twice)");
   auto guard = std::make_shared<GuardFlags>();
   add_guard_flags(cmd, *guard,
                   "Run the estimator behind the sensor guard, its thresholds derived from the log (noise, ADC step) and "
@@ -273,6 +281,19 @@ void add_replay_command(CLI::App& app) {
       io::require_not_input("--plot", *png, "--output", *output);
       if (!summary->empty()) io::require_not_input("--plot", *png, "--summary", *summary);
       script = plot_script();
+    }
+    if (*tune) {
+      if (input == "-") throw io::InputError("--tune: needs a file (--input -: the log would have to be read twice)");
+      std::ifstream tf;
+      const tools::LoadedLog lg = tools::load_log(o, open_input(input, tf), input);
+      tools::TuneOptions t;
+      t.replay = o;
+      const tools::TuneResult r = tools::tune(t, lg);
+      tools::apply_tuned(r, o);
+      nlohmann::json j = tools::tune_json(r);
+      j.erase("grid");
+      o.tuned = j;
+      if (!r.decided) std::cerr << "rkse replay: warning: --tune: the log does not decide the setting: " << r.reason << '\n';
     }
     std::ifstream file;
     std::istream* in = &open_input(input, file);

@@ -61,16 +61,34 @@ int find_column(const std::vector<std::string>& names, const std::string& want) 
 
 // The column of one kind (time, position, truth): the one for `given`, or else the only one of
 // the candidates present. Returns -1 when absent and not required.
+// A unit given by its flag overrides the header's: when the header has another unit's column of
+// the kind and only that one, its values are read in the flag's unit, the column's own unit goes to
+// `header_unit` and `note` says so.
 template <class Unit, std::size_t N>
 int unit_column(const std::vector<std::string>& names, const std::array<Unit, N>& units, std::string (*column)(Unit),
                 std::optional<Unit> given, const char* what, const char* flag, bool required, Unit& unit,
-                const std::string& where) {
+                const std::string& where, Unit* header_unit = nullptr, std::string* note = nullptr) {
   std::string all;
   for (Unit u : units) all += (all.empty() ? "" : ", ") + column(u);
   if (given) {
     unit = *given;
+    if (header_unit) *header_unit = *given;
     const int c = find_column(names, column(*given));
     if (c < 0 && required) {
+      int other = -1, found = 0;
+      Unit other_unit = *given;
+      for (Unit u : units)
+        if (find_column(names, column(u)) >= 0) {
+          other = find_column(names, column(u));
+          other_unit = u;
+          ++found;
+        }
+      if (found == 1 && header_unit && note) {
+        *header_unit = other_unit;
+        *note = "the column '" + column(other_unit) + "' is read in " + std::string(unit_name(*given)) + " (" + flag + " " +
+                std::string(unit_name(*given)) + " overrides the header's unit)";
+        return other;
+      }
       std::string others;
       for (Unit u : units)
         if (find_column(names, column(u)) >= 0) others = "; the header has '" + column(u) + "' (" + flag + " " + std::string(unit_name(u)) + ")";
@@ -197,9 +215,15 @@ SampleReader::SampleReader(std::istream& in, std::string name, const SampleForma
         throw InputError(where + "column " + quoted(names_[i]) + " appears twice (fields " + std::to_string(j + 1) +
                          " and " + std::to_string(i + 1) + ")");
   try {
-    col_t_ = unit_column(names_, kTimeUnits, time_column, f_.time_unit, "time", "--time-unit", true, time_unit_, where);
+    std::string note_t, note_y;
+    PositionUnit header_y = PositionUnit::um;
+    col_t_ = unit_column(names_, kTimeUnits, time_column, f_.time_unit, "time", "--time-unit", true, time_unit_, where,
+                         &header_time_unit_, &note_t);
+    if (!f_.time_unit) header_time_unit_ = time_unit_;
     col_y_ = unit_column(names_, kPositionUnits, position_column, f_.position_unit, "position", "--position-unit", true,
-                         position_unit_, where);
+                         position_unit_, where, &header_y, &note_y);
+    for (const std::string* n : {&note_t, &note_y})
+      if (!n->empty()) notes_.push_back(*n);
     col_y_true_ = unit_column(names_, kPositionUnits, truth_column, std::optional<PositionUnit>(), "truth",
                               nullptr, false, truth_unit_, where);
   } catch (const InputError& e) {
@@ -208,11 +232,12 @@ SampleReader::SampleReader(std::istream& in, std::string name, const SampleForma
   col_a_ = find_column(names_, kAccelColumn);
   if (col_a_ < 0) throw InputError(where + "no column '" + kAccelColumn + "'" + in_header);
   col_v_true_ = find_column(names_, kTrueVelocityColumn);
-  col_edge_ = find_column(names_, edge_column(time_unit_));
+  // The edge column is named in the time column's own unit (read in the time's unit).
+  col_edge_ = find_column(names_, edge_column(header_time_unit_));
   for (TimeUnit u : kTimeUnits)
-    if (u != time_unit_ && find_column(names_, edge_column(u)) >= 0)
+    if (u != header_time_unit_ && find_column(names_, edge_column(u)) >= 0)
       throw InputError(where + "column '" + edge_column(u) + "' is not in the unit of the time column '" +
-                       time_column(time_unit_) + "' (name it '" + edge_column(time_unit_) + "')" + in_header);
+                       time_column(header_time_unit_) + "' (name it '" + edge_column(header_time_unit_) + "')" + in_header);
   const bool counts = position_unit_ == PositionUnit::counts || (has_y_true() && truth_unit_ == PositionUnit::counts);
   if (counts && !f_.resolution_given)
     throw InputError(where + "positions in counts need the encoder resolution: give --resolution-um");

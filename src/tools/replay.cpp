@@ -403,6 +403,7 @@ VelocityFit start_log(const ReplayOptions& o, io::SampleSource& source, std::vec
                       std::size_t min_rows, ReplaySummary& sum, estimators::Scales& spec) {
   sum.time_unit = source.time_unit();
   sum.position_unit = source.position_unit();
+  sum.notes = source.notes();
   sum.has_truth = source.has_y_true();
   sum.has_v_truth = source.has_v_true();
   // Read-ahead (bounded): the period from the first intervals, then the initial-velocity window.
@@ -558,6 +559,31 @@ ReplaySummary replay(const ReplayOptions& o, io::SampleSource& source, EstimateS
   }
   sum.bad_rows = source.bad_rows();
   sum.first_bad = source.first_bad();
+  // Where the settings came from (docs/estimators.md "Tuning": the defaults cannot know the sensor).
+  std::vector<std::string> left;
+  for (const std::string& t : kind.tuned) {
+    bool given = false;
+    for (const auto& g : o.settings) {
+      const estimators::SettingInfo* info = estimators::find_setting(g.first);
+      given = given || g.first == t || (info && info->alias_of && t == info->alias_of);
+    }
+    if (!given) left.push_back(t);
+  }
+  sum.setting_source = o.tuned ? "tuned" : left.empty() ? "given" : "default";
+  if (sum.setting_source == "default") {
+    std::string list;
+    for (const std::string& t : left) {
+      list += (list.empty() ? "" : ", ") + t + " = ";  // the settings' names: the same summary for flags and keywords
+      std::visit([&](const auto& v) {
+        using V = std::decay_t<decltype(v)>;
+        if constexpr (std::is_same<V, std::string>::value) list += v;
+        else if constexpr (std::is_same<V, double>::value) list += io::format_double(v);
+        else list += std::to_string(v);
+      }, estimators::setting_value(settings, t));
+    }
+    sum.setting_warning = "the defaults " + list + " may not fit this log's sensors: `rkse tune` chooses " +
+                          (left.size() > 1 ? "them" : "it") + " from the log (or `rkse replay --tune`)";
+  }
   if (sum.refused_steps > 0)
     sum.warnings.push_back(std::to_string(sum.refused_steps) + " samples refused by the estimator (unusable period): " +
                            "it kept its state over them");
@@ -654,6 +680,10 @@ Json summary_json(const ReplaySummary& s, const ReplayOptions& o) {
                       {"cell_exits", s.convergence_cell_exits},
                       {"limit_fraction", 1 / std::sqrt(12.0)}};
   j["warnings"] = s.warnings;
+  j["notes"] = s.notes;
+  j["setting_source"] = s.setting_source;
+  j["setting_warning"] = s.setting_warning.empty() ? Json(nullptr) : Json(s.setting_warning);
+  if (o.tuned) j["tune"] = *o.tuned;
   j["guard"] = {{"enabled", o.guard.has_value()},
                 {"glitches", s.encoder_glitches},
                 {"reanchors", s.encoder_reanchors},

@@ -81,3 +81,23 @@ def test_datasheet_density_and_errors(log):
         rkse.tune(t, y, a, "rkse", points=1)
     with pytest.raises(TypeError, match="tune\\(\\) got an unexpected keyword argument 'bandwidth'"):
         rkse.tune(t, y, a, "rkse", bandwidth=3.0)
+
+
+def test_replay_says_where_its_settings_come_from(tmp_path, log):
+    # Defaults: said, with the warning naming rkse tune; --tune: the tuned settings, as rkse.tune
+    # chooses them, and the same estimates from Python and the command line.
+    write_csv(tmp_path / "log.csv", log)
+    t, y, a = log["t_s"], log["y_q_um"], log["a_m_mps2"]
+    d = rkse.replay(t, y, a, "rkse")["summary"]
+    assert d["setting_source"] == "default" and "rkse tune" in d["setting_warning"]
+    assert rkse.replay(t, y, a, "rkse", bandwidth_hz=50.0)["summary"]["setting_source"] == "given"
+    r = rkse.replay(t, y, a, "rkse", tune=True)
+    assert r["summary"]["setting_source"] == "tuned" and r["summary"]["setting_warning"] is None
+    chosen = rkse.tune(t, y, a, "rkse")["setting"]
+    assert r["summary"]["tune"]["setting"] == chosen == {"bandwidth_hz": r["summary"]["settings"]["bandwidth_hz"]}
+    cli("replay", "--tune", "--input", tmp_path / "log.csv", "--output", tmp_path / "est.csv", "--summary", tmp_path / "s.json")
+    assert json.loads((tmp_path / "s.json").read_text()) == r["summary"]
+    est = np.loadtxt(tmp_path / "est.csv", delimiter=",", skiprows=1)
+    np.testing.assert_array_equal(est[:, 1], r["y_hat_um"])
+    p = cli("replay", "--tune", "--input", "-", "--output", tmp_path / "x.csv", check=False)
+    assert p.returncode == 2 and "--tune: needs a file" in p.stderr

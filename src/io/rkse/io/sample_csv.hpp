@@ -120,6 +120,8 @@ class SampleSource {
   virtual std::string time_field(std::uint64_t line) const = 0;
   /// The end of a message about an implausible period: which unit to check.
   virtual std::string time_unit_hint() const = 0;
+  /// What the source decided that the user should know (a unit flag overriding the header's).
+  virtual std::vector<std::string> notes() const { return {}; }
   /// Bad rows skipped, and the first one's message.
   virtual std::uint64_t bad_rows() const { return 0; }
   virtual std::string first_bad() const { return {}; }
@@ -136,6 +138,7 @@ class SampleReader final : public SampleSource {
   std::string first_bad() const override { return first_bad_; }
   const std::string& name() const { return name_; }
   TimeUnit time_unit() const override { return time_unit_; }
+  std::vector<std::string> notes() const override { return notes_; }
   PositionUnit position_unit() const override { return position_unit_; }
   /// Header name of the time column (for messages about times).
   const std::string& time_column_name() const { return names_[col_t_]; }
@@ -150,7 +153,8 @@ class SampleReader final : public SampleSource {
   std::istream& in_;
   std::string name_;
   SampleFormat f_;
-  TimeUnit time_unit_ = TimeUnit::s;
+  TimeUnit time_unit_ = TimeUnit::s, header_time_unit_ = TimeUnit::s;  // the values' unit; the time column's name's
+  std::vector<std::string> notes_;
   PositionUnit position_unit_ = PositionUnit::um, truth_unit_ = PositionUnit::um;
   std::vector<std::string> names_, fields_;
   int col_t_ = -1, col_y_ = -1, col_a_ = -1, col_y_true_ = -1, col_v_true_ = -1, col_edge_ = -1;

@@ -65,6 +65,9 @@ struct ReplayOptions {
   std::optional<Guard> guard;
   // Messages name the options as flags (--step-s) or, for the Python module, as keywords (step_s).
   bool keyword_names = false;
+  // The settings came from rkse tune on this log (`rkse replay --tune`): its --json summary
+  // (without the grid) for the replay's summary.
+  std::optional<nlohmann::json> tuned;
 };
 
 /// The default encoder-only tracker of `rkse replay --guard`: 250 Hz, at most a quarter of the rate.
@@ -117,6 +120,11 @@ struct ReplaySummary {
   bool has_truth = false, has_v_truth = false;
   double truth_rms_um = 0, truth_max_um = 0, truth_max_at_s = 0, truth_rms_v_mps = 0, quantizer_rms_um = 0;
   std::vector<std::string> warnings;
+  std::vector<std::string> notes;     // what the reader decided (a unit flag overriding the header's)
+  // Where the settings rkse tune would choose came from: "given" (every one of them), "tuned" (from
+  // this log: `rkse replay --tune`), or "default" -- then setting_warning says that the defaults
+  // may not fit the log's sensors and names rkse tune (empty for estimators with nothing to tune).
+  std::string setting_source, setting_warning;
   std::optional<design::GuardDesign> guard_design;  // with --guard
   std::string guard_noise_source, guard_adc_source;  // "log" or "option"
 };
