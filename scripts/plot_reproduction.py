@@ -31,11 +31,13 @@ def save(fig, path):
 
 def fig8(out):
     d = read(os.path.join(out, "fig8.csv"))
+    # The columns name the estimators as the registry does (rkse_paper, sse_paper in the paper's form).
+    rk, ss = [k for k in d if k.endswith("_rms_um") and k != "quantizer_rms_um"]
     fig, ax = plt.subplots(figsize=(7, 4.2))
-    ax.semilogx(d["bandwidth_hz"], d["rkse_rms_um"], "b-", label="RKSE")
-    ax.semilogx(d["bandwidth_hz"], d["sse_rms_um"], "r--", label="SSE")
+    ax.semilogx(d["bandwidth_hz"], d[rk], "b-", label=rk[:-len("_rms_um")] + " (RKSE)")
+    ax.semilogx(d["bandwidth_hz"], d[ss], "r--", label=ss[:-len("_rms_um")] + " (SSE)")
     ax.semilogx(d["bandwidth_hz"], d["quantizer_rms_um"], "k:", label="quantizer")
-    for key, color in (("rkse_rms_um", "b"), ("sse_rms_um", "r")):
+    for key, color in ((rk, "b"), (ss, "r")):
         i = min(range(len(d[key])), key=d[key].__getitem__)
         ax.plot(d["bandwidth_hz"][i], d[key][i], color + "o")
         ax.annotate(f"{d[key][i]:.3f} um @ {d['bandwidth_hz'][i]:.0f} Hz", (d["bandwidth_hz"][i], d[key][i]),
@@ -54,11 +56,12 @@ def fig9(out):
     d = read(os.path.join(out, "fig9.csv"))
     t = [x * 1e3 for x in d["t_s"]]
     fig, axes = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
-    for ax, key, title in ((axes[0], "rkse_y_hat_um", "(a) RKSE"), (axes[1], "sse_y_hat_um", "(b) SSE")):
+    rk, ss = [k for k in d if k.endswith("_y_hat_um")]
+    for ax, key, title in ((axes[0], rk, "(a) RKSE, " + rk[:-len("_y_hat_um")]), (axes[1], ss, "(b) SSE, " + ss[:-len("_y_hat_um")])):
         ax.plot(t, d["y_um"], "k-", lw=1.2, label="actual y")
         ax.step(t, d["y_q_um"], "g-", where="post", lw=0.8, label="quantized y_q")
-        ax.plot(t, d[key], "b-" if "rkse" in key else "r-", lw=1, label="estimate y_hat")
-        if "rkse" in key:
+        ax.plot(t, d[key], "b-" if key == rk else "r-", lw=1, label="estimate y_hat")
+        if key == rk:
             rt = [ti for ti, f in zip(t, d["transition_reset"]) if f > 0]
             ry = [yi for yi, f in zip(d[key], d["transition_reset"]) if f > 0]
             ax.plot(rt, ry, "m.", ms=4, label="transition reset")

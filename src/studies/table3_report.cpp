@@ -6,6 +6,7 @@
 
 #include "rkse/design/kinematic.hpp"
 #include "rkse/studies/report_kit.hpp"
+#include "rkse/estimators/registry.hpp"
 #include "rkse/studies/table3.hpp"
 
 namespace rkse::studies {
@@ -92,7 +93,13 @@ int write_table3_outputs(const Table3Result& res, const std::filesystem::path& d
   const auto& paper = paper_table3();
   const int seeds = cfg.sweep.seeds;
   const DiscreteForm form = cfg.sweep.base.estimator.form;
-  const char* other = design::form_name(form == DiscreteForm::paper ? DiscreteForm::current : DiscreteForm::paper);
+  const DiscreteForm other_form = form == DiscreteForm::paper ? DiscreteForm::current : DiscreteForm::paper;
+  const char* other = design::form_name(other_form);
+  // The estimators' names are the registry's rows for the form (rkse_paper, sse_paper in the
+  // paper's form: Table III's RKSE and SSE; rkse, sse in the current form).
+  const std::string rk = estimators::kinematic_kind(form, ResetMode::reset).name, ss = estimators::kinematic_kind(form, ResetMode::none).name;
+  const std::string rk_o = estimators::kinematic_kind(other_form, ResetMode::reset).name,
+                    ss_o = estimators::kinematic_kind(other_form, ResetMode::none).name;
   auto paper_row = [&](double r) -> const PaperRow& {
     for (const PaperRow& p : paper)
       if (p.r == r) return p;
@@ -103,8 +110,8 @@ int write_table3_outputs(const Table3Result& res, const std::filesystem::path& d
   json jrows = json::array();
   for (const RowResult& r : rows) {
     jrows.push_back({{"r_um", r.r_um},
-                     {"rkse", est_json(r.rkse, g, seeds)},
-                     {"sse", est_json(r.sse, g, seeds)},
+                     {rk, est_json(r.rkse, g, seeds)},
+                     {ss, est_json(r.sse, g, seeds)},
                      {"quantizer", {{"rms_um", r.quantizer.rms},
                                     {"rms_um_std", r.quantizer.rms_seeds.std},
                                     {"max_um", r.quantizer_max.max_seeds.mean},
@@ -113,8 +120,8 @@ int write_table3_outputs(const Table3Result& res, const std::filesystem::path& d
                      {"clipped_samples", total(r.clipped_samples)},
                      {"clipped_samples_per_seed", r.clipped_samples},
                      {"simulation_ok", r.runs_ok},
-                     {"other_form", {{"discrete_form", other}, {"rkse", est_json(r.rkse_other, g, seeds)},
-                                     {"sse", est_json(r.sse_other, g, seeds)}}}});
+                     {"other_form", {{"discrete_form", other}, {rk_o, est_json(r.rkse_other, g, seeds)},
+                                     {ss_o, est_json(r.sse_other, g, seeds)}}}});
   }
 
   // ---- claims and targets ----
@@ -168,11 +175,11 @@ int write_table3_outputs(const Table3Result& res, const std::filesystem::path& d
 
   // ---- fig8.csv, fig9.csv ----
   std::ostringstream f8;
-  f8 << "bandwidth_hz,rkse_rms_um,sse_rms_um,quantizer_rms_um\n";
+  f8 << "bandwidth_hz," << rk << "_rms_um," << ss << "_rms_um,quantizer_rms_um\n";
   for (std::size_t i = 0; i < g.size(); ++i)
     f8 << g[i] << ',' << rows[0].rkse.rms[i].rms << ',' << rows[0].sse.rms[i].rms << ',' << rows[0].quantizer.rms << '\n';
   std::ostringstream f9;
-  f9 << std::setprecision(10) << "t_s,y_um,y_q_um,rkse_y_hat_um,sse_y_hat_um,transition_reset,saturation_reset\n";
+  f9 << std::setprecision(10) << "t_s,y_um,y_q_um," << rk << "_y_hat_um," << ss << "_y_hat_um,transition_reset,saturation_reset\n";
   for (const TraceRow& t : res.trace)
     f9 << t.t_s << ',' << t.y_um << ',' << t.y_q_um << ',' << t.rkse_um << ',' << t.sse_um << ',' << t.transition_reset << ','
        << t.saturation_reset << '\n';
