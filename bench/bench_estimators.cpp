@@ -17,6 +17,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "rkse/constants.hpp"
 #include "rkse/estimators/particle_filter.hpp"
 #include "rkse/common/random.hpp"
 #include "rkse/design/baselines.hpp"
@@ -47,7 +48,7 @@ const Input& input() {
   static const Input in = [] {
     Input r;
     rkse::common::NormalGenerator noise(2024);
-    const double w = 2 * 3.14159265358979323846 * 4 / (kSamples * kStep), amp_m = 100e-6;
+    const double w = rkse::kTwoPi * 4 / (kSamples * kStep), amp_m = 100e-6;
     double last_edge = -1;
     for (std::size_t k = 0; k < kSamples; ++k) {
       const double t = static_cast<double>(k) * kStep;

@@ -10,6 +10,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "rkse/constants.hpp"
 #include "rkse/design/control.hpp"
 #include "rkse/servo.hpp"
 
@@ -37,7 +38,7 @@ const Input& input() {
     Input r;
     rkse::Servo<double> servo(make(design::Experiment::a).coeffs);
     double y = 0, v = 0, a = 0;
-    const double w0 = 2 * 3.14159265358979323846 * 10;
+    const double w0 = rkse::kTwoPi * 10;
     for (std::size_t k = 0; k < 3 * kSamples; ++k) {  // record the last 4000 of 12000 (settled)
       const double yr = 100 * std::sin(w0 * static_cast<double>(k) * kTs);
       const rkse::Count c = rkse::quantize_count(y, kDelta);

@@ -14,6 +14,7 @@
 #include <memory>
 #include <string>
 
+#include "rkse/constants.hpp"
 #include "rkse/bias_estimator.hpp"
 #include "rkse/design/baselines.hpp"
 #include "rkse/design/bias.hpp"
@@ -166,13 +167,13 @@ void run_servo(rkse::design::Experiment exp, int n, rkse::DiscreteForm form = rk
   std::unique_ptr<ServoLoop<S>> loop;  // on the heap: the loop holds a 4096-sample reference
   if constexpr (std::is_same<S, float>::value) loop = std::make_unique<ServoLoop<S>>(rkse::design::to_float(d.coeffs));
   else loop = std::make_unique<ServoLoop<S>>(d.coeffs);
-  for (int i = 0; i < 4096; ++i) loop->yr[i] = static_cast<S>(50 * std::sin(2 * 3.14159265358979323846 * 10 * i * 2e-4));
+  for (int i = 0; i < 4096; ++i) loop->yr[i] = static_cast<S>(50 * std::sin(rkse::kTwoPi * 10 * i * 2e-4));
   run_steps(*loop, n);
 }
 
 int main(int argc, char** argv) {
   rkse::common::NormalGenerator noise(2024);
-  const double w = 2 * 3.14159265358979323846 * 4 / (4096 * 50e-6);
+  const double w = rkse::kTwoPi * 4 / (4096 * 50e-6);
   double last_edge = -1;
   for (int k = 0; k < 4096; ++k) {
     const double t = k * 50e-6;

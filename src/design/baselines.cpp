@@ -1,11 +1,11 @@
 #include "rkse/design/baselines.hpp"
+#include "rkse/constants.hpp"
 
 #include <cmath>
 
 namespace rkse::design {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 }  // namespace
 
 double accel_psd_from_sample_std(double sigma_mps2, double step_s) {

@@ -1,4 +1,5 @@
 #include "rkse/design/bias.hpp"
+#include "rkse/constants.hpp"
 
 #include <cmath>
 
@@ -7,7 +8,6 @@
 namespace rkse::design {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 }
 
 Eigen::Vector3d bias_gain_from_bandwidth(double bandwidth_hz, double zeta, double bias_bandwidth_hz, double ky) {

@@ -1,4 +1,5 @@
 #include "rkse/design/control.hpp"
+#include "rkse/constants.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +7,6 @@
 namespace rkse::design {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 
 std::string pole_text(std::complex<double> p) {
   return format_value(p.real()) + (p.imag() < 0 ? "" : "+") + format_value(p.imag()) + "i";

@@ -1,4 +1,5 @@
 #include "rkse/design/guard.hpp"
+#include "rkse/constants.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,7 +11,6 @@ namespace rkse::design {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr std::size_t kMaxResponse = std::size_t{1} << 22;  // samples
 constexpr std::size_t kQuietRun = 64;                       // a response has decayed after this many tiny values
 constexpr double kSettle = 1e-3;                            // suspend_samples: the start's bound down to 1e-3

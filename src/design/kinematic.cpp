@@ -1,4 +1,5 @@
 #include "rkse/design/kinematic.hpp"
+#include "rkse/constants.hpp"
 
 #include <cmath>
 
@@ -8,7 +9,6 @@
 namespace rkse::design {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 }
 
 Eigen::Vector2d gain_from_bandwidth(double bandwidth_hz, double zeta, double ky) {

@@ -14,7 +14,6 @@ namespace rkse::sim {
 namespace {
 
 using namespace toml_keys;
-constexpr double kTwoPi = 2 * 3.14159265358979323846;
 
 // A stage file's key and the ServoSpec field it sets, as design::design_servo's errors name it.
 struct StageKey {

@@ -1,4 +1,5 @@
 #include "rkse/tools/log_twin.hpp"
+#include "rkse/constants.hpp"
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -17,7 +18,6 @@ namespace rkse::tools {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 // The band where the encoder sees the accelerometer's error: the real residual's spectrum at least
 // kSeenRatio times the quantisation's, octave-smoothed, from the lowest frequency up.
 constexpr double kSeenRatio = 10;

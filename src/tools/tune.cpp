@@ -1,4 +1,5 @@
 #include "rkse/tools/tune.hpp"
+#include "rkse/constants.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -15,7 +16,6 @@ namespace {
 
 using nlohmann::json;
 using estimators::Value;
-constexpr double kPi = 3.14159265358979323846;
 constexpr int kRefinePoints = 4;           // between the best coarse point and each neighbour
 constexpr double kFlatFraction = 0.01;     // a criterion that moves less than this over the grid is flat
 constexpr std::uint64_t kMinTransitions = 10;  // fewer count changes: the log shows no motion to tune on

@@ -6,6 +6,7 @@
 #include <complex>
 #include <vector>
 
+#include "rkse/constants.hpp"
 #include "rkse/design/kinematic.hpp"
 #include "rkse/design/linalg.hpp"
 #include "rkse/disturbance_observer.hpp"
@@ -97,7 +98,7 @@ enum class ImpDiscretisation {
 
 struct ImpSpec {
   std::vector<std::complex<double>> poles{{-88.8, 88.9}, {-88.8, -88.9}, {-107, 107}, {-107, -107}};  // rad/s
-  double w0_rad_s = 2 * 3.14159265358979323846 * 10;  // eq. (39)
+  double w0_rad_s = kTwoPi * 10;  // eq. (39)
   double step_s = 2e-4;                              // T_s
   double u_limit_v = 10;                             // drive limit
   PlantNominal plant{};

@@ -15,12 +15,13 @@
 #include <string>
 #include <vector>
 
+#include "rkse/constants.hpp"
 #include "rkse/kinematic_estimator.hpp"  // DiscreteForm, TransitionRule
 
 namespace rkse::sim {
 
-inline constexpr double kPi = 3.141592653589793238462643383279;
-inline constexpr double kTwoPi = 2 * kPi;
+using rkse::kPi;  // rkse/constants.hpp
+using rkse::kTwoPi;
 
 /// A parameter that is out of range or inconsistent; what() names the parameter and its value.
 class ConfigError : public std::invalid_argument {
