@@ -17,6 +17,7 @@
 #include <type_traits>
 
 #include "rkse/detail/count_delta.hpp"
+#include "rkse/detail/estimator_base.hpp"
 #include "rkse/detail/field_list.hpp"
 #include "rkse/detail/period.hpp"
 #include "rkse/estimator_fields.h"
@@ -33,7 +34,8 @@ struct BiasCoeffs {
   RKSE_DETAIL_FIELD_MEMBERS(RKSE_BIAS_COEFF_FIELDS)
 };
 
-RKSE_DETAIL_FIELD_FUNCTIONS(RKSE_BIAS_COEFF_FIELDS, BiasCoeffs, for_each_bias_coeff, copy_bias_coeff_fields)
+/// visit_fields(c, v) and copy_bias_coeff_fields<To, From, ToScalar>(to, from), over this list.
+RKSE_DETAIL_FIELD_FUNCTIONS(RKSE_BIAS_COEFF_FIELDS, BiasCoeffs, copy_bias_coeff_fields)
 
 namespace detail {
 
@@ -65,17 +67,17 @@ inline BiasTransition<S> bias_transition(const S k[3], S ky, S delta, S h) noexc
 
 template <class S>
 inline bool bias_coeffs_valid(const BiasCoeffs<S>& c) noexcept {
-  bool ok = true;
-  for_each_bias_coeff(c, [&ok](const char*, S x) { ok = ok && std::isfinite(x); }, [](const char*, unsigned) {});
+  bool ok = fields_finite(c);
   ok = ok && (c.transition == TransitionRule::boundary || c.transition == TransitionRule::if_outside);
   return ok && c.step_s > 0 && c.delta_um > 0 && c.ky > 0 && c.reset_interval_s >= 0 && c.h[0] == S(1);
 }
 
 }  // namespace detail
 
+/// The shared block is detail::EstimatorBase; x = [y_off um; v m/s; b_a m/s^2].
 template <class S>
-class BiasEstimator {
-  static_assert(std::is_floating_point<S>::value, "Scalar must be float or double");
+class BiasEstimator : public detail::EstimatorBase<BiasEstimator<S>, S, BiasCoeffs<S>, 3> {
+  using Base = detail::EstimatorBase<BiasEstimator<S>, S, BiasCoeffs<S>, 3>;
 
  public:
   BiasEstimator() noexcept = default;
@@ -84,9 +86,6 @@ class BiasEstimator {
   /// Install coefficients; invalid_config (and refuses to run) if any is non-finite, h <= 0,
   /// Delta <= 0, k_y <= 0, T < 0, h[0] != 1 or the transition rule is out of range.
   Status configure(const BiasCoeffs<S>& c) noexcept {
-    c_ = c;
-    initialized_ = false;
-    valid_ = detail::bias_coeffs_valid(c);
     half_ = S(0.5) * c.delta_um;
     to_boundary_ = c.transition == TransitionRule::boundary;
     reset_due_s_ = detail::saturation_due_s(c.reset_interval_s);
@@ -97,24 +96,16 @@ class BiasEstimator {
     nominal_.jump[0] = (S(1) - c.k[0]) * c.delta_um;
     nominal_.jump[1] = c.k[1] * c.delta_um;
     nominal_.jump[2] = c.k[2] * c.delta_um;
-    return valid_ ? Status::ok : Status::invalid_config;
+    return this->install(c, detail::bias_coeffs_valid(c));
   }
 
   /// State at t_0: offset (um, relative to count*Delta), v (m/s), bias (m/s^2); a_m0 the first input.
   Status init(Count count, S a_m0, S y_offset_um = 0, S v_mps = 0, S bias_mps2 = 0) noexcept {
-    if (!valid_) return Status::invalid_config;
-    Status st = Status::ok;
-    count_ = count;
-    const S in[3] = {y_offset_um, v_mps, bias_mps2};
-    for (int i = 0; i < 3; ++i) {
-      x_[i] = std::isfinite(in[i]) ? in[i] : S(0);
-      if (!std::isfinite(in[i])) st |= Status::input_rejected;
-    }
+    if (!this->valid_) return Status::invalid_config;
     u_held_ = 0;
-    if (std::isfinite(a_m0)) u_held_ = a_m0;
-    else st |= Status::input_rejected;
     since_sat_s_ = 0;
-    initialized_ = true;
+    Status st = this->start_state(count, {y_offset_um, v_mps, bias_mps2});
+    this->hold(u_held_, a_m0, a_m0, st);
     return st;
   }
 
@@ -123,40 +114,35 @@ class BiasEstimator {
 
   /// One sample after an arbitrary period h (s): predicted exactly over h, corrected with the nominal K.
   Status step(Count count, S a_m, S h_s) noexcept {
-    if (!(std::isfinite(h_s) && h_s > 0)) return Status::step_rejected;
-    if (detail::is_nominal_period(h_s, c_.step_s)) return advance(count, a_m, c_.step_s, nominal_, Status::ok);
-    const detail::BiasTransition<S> t = detail::bias_transition(c_.k, c_.ky, c_.delta_um, h_s);
-    return advance(count, a_m, h_s, t, Status::rediscretized);
+    return this->at_period(
+        h_s, [&] { return advance(count, a_m, c_.step_s, nominal_, Status::ok); },
+        [&] {
+          const detail::BiasTransition<S> t = detail::bias_transition(c_.k, c_.ky, c_.delta_um, h_s);
+          return advance(count, a_m, h_s, t, Status::rediscretized);
+        });
   }
 
   /// The saturation reset (27) now, whatever the reset clock says (the clock is not moved).
   Status saturate_now() noexcept {
-    if (!valid_) return Status::invalid_config;
-    if (!initialized_) return Status::ok;
+    if (!this->valid_) return Status::invalid_config;
+    if (!this->initialized_) return Status::ok;
     return clamp_to_cell() ? Status::saturation_reset : Status::ok;
   }
 
-  /// Moves the anchor count by dc, the rest of the state untouched.
-  Status shift_count(Count dc) noexcept { return detail::shift_anchor(count_, dc); }
-  Count count() const noexcept { return count_; }
-  S y_offset_um() const noexcept { return x_[0]; }
-  double y_um() const noexcept { return absolute_position(count_, x_[0], static_cast<double>(c_.delta_um)); }
-  S v_mps() const noexcept { return x_[1]; }
   /// Accelerometer bias estimate b_a (m/s^2).
   S bias_mps2() const noexcept { return x_[2]; }
-  bool initialized() const noexcept { return initialized_; }
-  bool valid() const noexcept { return valid_; }
-  const BiasCoeffs<S>& coeffs() const noexcept { return c_; }
 
  private:
+  using Base::c_;
+  using Base::count_;
+  using Base::x_;
+
   Status advance(Count count, S a_m, S h, const detail::BiasTransition<S>& t, Status st) noexcept {
-    if (!valid_) return Status::invalid_config;
-    if (!initialized_) return init(count, a_m) | Status::not_initialized;
+    if (Status s{}; this->opening(count, a_m, s)) return s;
     S x[3];
     for (int i = 0; i < 3; ++i) x[i] = t.phi[i][0] * x_[0] + t.phi[i][1] * x_[1] + t.phi[i][2] * x_[2] + t.gamma[i] * u_held_;
     for (int i = 0; i < 3; ++i) x_[i] = x[i];
-    if (std::isfinite(a_m)) u_held_ = a_m;
-    else st |= Status::input_rejected;
+    this->hold(u_held_, a_m, a_m, st);
     const Count prev = count_;
     if (count != prev) {
       const S jump = detail::count_delta<S>(count, prev);
@@ -175,12 +161,7 @@ class BiasEstimator {
     // eq. (27) with (24): every reset interval T.
     const bool due = detail::saturation_clock(since_sat_s_, h, c_.reset_interval_s, reset_due_s_);
     if (due && clamp_to_cell()) st |= Status::saturation_reset;
-    // Never emit NaN/Inf: only overflow of absurd inputs gets here; fall back to the reading at rest.
-    if (!std::isfinite(x_[0]) || !std::isfinite(x_[1]) || !std::isfinite(x_[2])) {
-      x_[0] = x_[1] = x_[2] = 0;
-      st |= Status::state_fallback;
-    }
-    return st;
+    return this->keep_finite(st);
   }
 
   void move_along_h(const detail::CellReset<S>& rs) noexcept {
@@ -196,16 +177,11 @@ class BiasEstimator {
     return true;
   }
 
-  BiasCoeffs<S> c_{};
+  bool to_boundary_ = false;
   detail::BiasTransition<S> nominal_{};
-  Count count_ = 0;
-  S x_[3] = {0, 0, 0};
   S u_held_ = 0;
   S half_ = 5;
   S since_sat_s_ = 0, reset_due_s_ = 0;
-  bool to_boundary_ = false;
-  bool initialized_ = false;
-  bool valid_ = false;
 };
 
 }  // namespace rkse

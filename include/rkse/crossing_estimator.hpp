@@ -34,6 +34,7 @@
 #include <type_traits>
 
 #include "rkse/detail/count_delta.hpp"
+#include "rkse/detail/estimator_base.hpp"
 #include "rkse/detail/field_list.hpp"
 #include "rkse/detail/period.hpp"
 #include "rkse/estimator_fields.h"
@@ -62,9 +63,9 @@ struct CrossingCoeffs {
   RKSE_DETAIL_FIELD_MEMBERS(RKSE_CROSSING_COEFF_FIELDS)
 };
 
-/// for_each_crossing_coeff(c, f, g) and copy_crossing_fields<To, From, ToScalar>(to, from): as
-/// for_each_coeff and copy_coeff_fields of the kinematic estimator, over this list.
-RKSE_DETAIL_FIELD_FUNCTIONS(RKSE_CROSSING_COEFF_FIELDS, CrossingCoeffs, for_each_crossing_coeff, copy_crossing_fields)
+/// visit_fields(c, v) and copy_crossing_fields<To, From, ToScalar>(to, from): as for the
+/// kinematic estimator's coefficients, over this list.
+RKSE_DETAIL_FIELD_FUNCTIONS(RKSE_CROSSING_COEFF_FIELDS, CrossingCoeffs, copy_crossing_fields)
 
 namespace detail {
 
@@ -121,8 +122,7 @@ constexpr bool known_input_hold(CrossingInput h) noexcept {
 /// the caps > 0, q_w >= 0, Q and P0 positive semidefinite, a known input hold.
 template <class S>
 inline bool crossing_coeffs_valid(const CrossingCoeffs<S>& c) noexcept {
-  bool ok = true;
-  for_each_crossing_coeff(c, [&ok](const char*, S x) { ok = ok && std::isfinite(x); }, [](const char*, unsigned) {});
+  bool ok = fields_finite(c);
   ok = ok && known_input_hold(c.input_hold);
   ok = ok && c.ky > 0 && c.delta_um > 0 && c.step_s > 0 && c.q_w >= 0 && c.r_min_um2 > 0 && c.p_yy_max > 0 &&
        c.p_ww_max > 0 && (c.noise_held == 0 || c.noise_held == 1);
@@ -131,9 +131,11 @@ inline bool crossing_coeffs_valid(const CrossingCoeffs<S>& c) noexcept {
 
 }  // namespace detail
 
+/// The shared block is detail::EstimatorBase; x = [y_off um; w = k_y v um/s], with its covariance P.
 template <class S>
-class CrossingEstimator {
-  static_assert(std::is_floating_point<S>::value, "Scalar must be float or double");
+class CrossingEstimator
+    : public detail::EstimatorBase<CrossingEstimator<S>, S, CrossingCoeffs<S>, 2, detail::VelocityUnit::balanced> {
+  using Base = detail::EstimatorBase<CrossingEstimator<S>, S, CrossingCoeffs<S>, 2, detail::VelocityUnit::balanced>;
 
  public:
   CrossingEstimator() noexcept = default;
@@ -142,9 +144,6 @@ class CrossingEstimator {
   /// Install coefficients; invalid_config (and the object refuses to run) for non-finite values,
   /// h, Delta, k_y, r_min or a cap <= 0, q_w < 0, Q or P0 not positive semidefinite.
   Status configure(const CrossingCoeffs<S>& c) noexcept {
-    c_ = c;
-    initialized_ = false;
-    valid_ = detail::crossing_coeffs_valid(c);
     half_ = S(0.5) * c.delta_um;
     nominal_.h = c.step_s;
     for (int i = 0; i < 2; ++i) {
@@ -152,22 +151,16 @@ class CrossingEstimator {
       nominal_.g_new[i] = c.gamma_new[i];
     }
     for (int i = 0; i < 3; ++i) nominal_.q[i] = c.q[i];
-    return valid_ ? Status::ok : Status::invalid_config;
+    return this->install(c, detail::crossing_coeffs_valid(c));
   }
 
   /// State at t_0: offset (um, relative to count*Delta), v (m/s), first input a_m(0); P = P0.
   Status init(Count count, S a_m0, S y_offset_um = 0, S v_mps = 0) noexcept {
-    if (!valid_) return Status::invalid_config;
-    Status st = Status::ok;
-    count_ = count;
-    y_ = std::isfinite(y_offset_um) ? y_offset_um : S(0);
-    w_ = std::isfinite(v_mps * c_.ky) ? v_mps * c_.ky : S(0);
-    if (!std::isfinite(y_offset_um) || !std::isfinite(v_mps * c_.ky)) st |= Status::input_rejected;
+    if (!this->valid_) return Status::invalid_config;
     a_held_ = 0;
-    if (std::isfinite(a_m0 * c_.ky)) a_held_ = a_m0;
-    else st |= Status::input_rejected;
-    for (int i = 0; i < 3; ++i) p_[i] = c_.p0[i];
-    initialized_ = true;
+    reset_covariance();
+    Status st = this->start_state(count, {y_offset_um, v_mps * c_.ky});
+    this->hold(a_held_, a_m0, a_m0 * c_.ky, st);
     return st;
   }
 
@@ -187,34 +180,34 @@ class CrossingEstimator {
     return advance(count, a_m, nominal_, edge_age_s, Status::ok);
   }
   Status step_edge(Count count, S a_m, S edge_age_s, S h_s) noexcept {
-    if (!(std::isfinite(h_s) && h_s > 0)) return Status::step_rejected;
-    if (detail::is_nominal_period(h_s, c_.step_s)) return advance(count, a_m, nominal_, edge_age_s, Status::ok);
-    const Period p = detail::crossing_period(h_s, c_.ky, c_.q_w, c_.noise_held > S(0.5), c_.input_hold);
-    return advance(count, a_m, p, edge_age_s, Status::rediscretized);
+    return this->at_period(
+        h_s, [&] { return advance(count, a_m, nominal_, edge_age_s, Status::ok); },
+        [&] {
+          const Period p = detail::crossing_period(h_s, c_.ky, c_.q_w, c_.noise_held > S(0.5), c_.input_hold);
+          return advance(count, a_m, p, edge_age_s, Status::rediscretized);
+        });
   }
 
-  /// Moves the anchor count by dc, the rest of the state untouched (see KinematicEstimator).
-  Status shift_count(Count dc) noexcept { return detail::shift_anchor(count_, dc); }
-  Count count() const noexcept { return count_; }
-  S y_offset_um() const noexcept { return y_; }
-  double y_um() const noexcept { return absolute_position(count_, y_, static_cast<double>(c_.delta_um)); }
-  S v_mps() const noexcept { return w_ / c_.ky; }
   /// Covariance [P_yy, P_yw, P_ww] after the last step (balanced units um, um/s).
   S p(int i) const noexcept { return p_[i]; }
-  bool initialized() const noexcept { return initialized_; }
-  bool valid() const noexcept { return valid_; }
-  const CrossingCoeffs<S>& coeffs() const noexcept { return c_; }
 
  private:
   using Period = detail::CrossingPeriod<S>;
+  using Base::c_;
+  using Base::count_;
+  using Base::x_;
   static constexpr S kNoEdge = S(-1);
 
+  void reset_covariance() noexcept {
+    for (int i = 0; i < 3; ++i) p_[i] = c_.p0[i];
+  }
+
   Status advance(Count count, S a_m, const Period& p, S edge_age_s, Status st) noexcept {
-    if (!valid_) return Status::invalid_config;
-    if (!initialized_) return init(count, a_m) | Status::not_initialized;
+    if (Status s{}; this->opening(count, a_m, s)) return s;
+    S& y_ = x_[0];  // offset from count_ * Delta, um
+    S& w_ = x_[1];  // k_y v, um/s
     S a_new = a_held_;  // a non-finite a_m(k): a_m(k-1) continues
-    if (std::isfinite(a_m * c_.ky)) a_new = a_m;
-    else st |= Status::input_rejected;
+    this->hold(a_new, a_m, a_m * c_.ky, st);
     const S h = p.h;
     y_ += h * w_ + p.g_prev[0] * a_held_ + p.g_new[0] * a_new;
     w_ += p.g_prev[1] * a_held_ + p.g_new[1] * a_new;
@@ -292,26 +285,15 @@ class CrossingEstimator {
       p_[1] *= r / s;
       p_[0] = c_.p_yy_max;
     }
-    bool finite = std::isfinite(y_) && std::isfinite(w_);
-    for (int i = 0; i < 3; ++i) finite = finite && std::isfinite(p_[i]);
-    if (!finite) {
-      // Only reachable through overflow of absurd inputs: the cell centre at rest, P = P0.
-      y_ = 0;
-      w_ = 0;
-      for (int i = 0; i < 3; ++i) p_[i] = c_.p0[i];
-      st |= Status::state_fallback;
-    }
-    return st;
+    // Only reachable through overflow of absurd inputs: the cell centre at rest, P = P0.
+    const bool p_finite = std::isfinite(p_[0]) && std::isfinite(p_[1]) && std::isfinite(p_[2]);
+    return this->keep_finite(st, p_finite, [this] { reset_covariance(); });
   }
 
-  CrossingCoeffs<S> c_{};
-  Period nominal_{};
-  bool valid_ = false;
-  bool initialized_ = false;
-  Count count_ = 0;
-  S y_ = 0, w_ = 0, a_held_ = 0;  // a_held_: a_m(k-1), m/s^2
-  S p_[3] = {0, 0, 0};
+  S a_held_ = 0;  // a_m(k-1), m/s^2
   S half_ = 5;
+  S p_[3] = {0, 0, 0};
+  Period nominal_{};
 };
 
 }  // namespace rkse

@@ -14,24 +14,30 @@
 #include <type_traits>
 
 #include "rkse/detail/count_delta.hpp"
+#include "rkse/detail/estimator_base.hpp"
+#include "rkse/detail/field_list.hpp"
 #include "rkse/detail/period.hpp"
+#include "rkse/estimator_fields.h"
 #include "rkse/quantizer.hpp"
 #include "rkse/status.hpp"
 
 namespace rkse {
 
+/// Coefficients from rkse::design::design_diff; the fields are the one list
+/// RKSE_DIFF_COEFF_FIELDS of rkse/estimator_fields.h.
 template <class S>
 struct DiffCoeffs {
-  S ky = S(1e6);         // um per m
-  S delta_um = 10;       // Delta
-  S step_s = S(50e-6);   // nominal h
-  S cutoff_rad_s = 0;    // w_c = 2 pi f_c
-  S alpha = 0;           // exp(-w_c h) for the nominal h
+  RKSE_DETAIL_FIELD_MEMBERS(RKSE_DIFF_COEFF_FIELDS)
 };
 
+/// visit_fields(c, v) and copy_diff_fields<To, From, ToScalar>(to, from), over this list.
+RKSE_DETAIL_FIELD_FUNCTIONS(RKSE_DIFF_COEFF_FIELDS, DiffCoeffs, copy_diff_fields)
+
+/// The shared block is detail::EstimatorBase; x = [0; v m/s]: the position is the count itself
+/// (the offset x[0] stays 0).
 template <class S>
-class DiffEstimator {
-  static_assert(std::is_floating_point<S>::value, "Scalar must be float or double");
+class DiffEstimator : public detail::EstimatorBase<DiffEstimator<S>, S, DiffCoeffs<S>, 2> {
+  using Base = detail::EstimatorBase<DiffEstimator<S>, S, DiffCoeffs<S>, 2>;
 
  public:
   DiffEstimator() noexcept = default;
@@ -39,66 +45,45 @@ class DiffEstimator {
 
   /// invalid_config unless every coefficient is finite, h, Delta, k_y, w_c > 0 and 0 <= alpha < 1.
   Status configure(const DiffCoeffs<S>& c) noexcept {
-    c_ = c;
-    initialized_ = false;
-    valid_ = std::isfinite(c.ky) && std::isfinite(c.delta_um) && std::isfinite(c.step_s) &&
-             std::isfinite(c.cutoff_rad_s) && std::isfinite(c.alpha) && c.ky > 0 && c.delta_um > 0 &&
-             c.step_s > 0 && c.cutoff_rad_s > 0 && c.alpha >= 0 && c.alpha < 1;
     // (1 - alpha) Delta / (k_y h): the low-pass gain times one count of finite difference, m/s.
     gain_ = (1 - c.alpha) * c.delta_um / (c.ky * c.step_s);
-    return valid_ ? Status::ok : Status::invalid_config;
+    return this->install(c, detail::fields_finite(c) && c.ky > 0 && c.delta_um > 0 && c.step_s > 0 &&
+                                c.cutoff_rad_s > 0 && c.alpha >= 0 && c.alpha < 1);
   }
 
-  /// State at t_0: y_hat = count * Delta; v (m/s) initialises the filter. a_m0 is ignored.
+  /// State at t_0: y_hat = count * Delta; v (m/s) initialises the filter. a_m0 and the offset are
+  /// ignored.
   Status init(Count count, S /*a_m0*/, S /*y_offset_um*/ = 0, S v_mps = 0) noexcept {
-    if (!valid_) return Status::invalid_config;
-    count_ = count;
-    initialized_ = true;
-    v_ = std::isfinite(v_mps) ? v_mps : S(0);
-    return std::isfinite(v_mps) ? Status::ok : Status::input_rejected;
+    if (!this->valid_) return Status::invalid_config;
+    return this->start_state(count, {S(0), v_mps});
   }
 
   Status step(Count count, S a_m) noexcept { return advance(count, a_m, c_.alpha, gain_, Status::ok); }
 
   /// Arbitrary period h: alpha = exp(-w_c h) recomputed.
   Status step(Count count, S a_m, S h_s) noexcept {
-    if (!(std::isfinite(h_s) && h_s > 0)) return Status::step_rejected;
-    if (detail::is_nominal_period(h_s, c_.step_s)) return step(count, a_m);
-    const S alpha = std::exp(-c_.cutoff_rad_s * h_s);
-    return advance(count, a_m, alpha, (1 - alpha) * c_.delta_um / (c_.ky * h_s), Status::rediscretized);
+    return this->at_period(
+        h_s, [&] { return step(count, a_m); },
+        [&] {
+          const S alpha = std::exp(-c_.cutoff_rad_s * h_s);
+          return advance(count, a_m, alpha, (1 - alpha) * c_.delta_um / (c_.ky * h_s), Status::rediscretized);
+        });
   }
 
-  /// Moves the anchor count by dc, the rest of the state untouched: the estimate shifts by
-  /// dc * Delta (a miscount recognised by the caller, e.g. the sensor guard's re-anchor).
-  Status shift_count(Count dc) noexcept { return detail::shift_anchor(count_, dc); }
-  Count count() const noexcept { return count_; }
-  S y_offset_um() const noexcept { return S(0); }
-  double y_um() const noexcept { return count_to_position(count_, static_cast<double>(c_.delta_um)); }
-  S v_mps() const noexcept { return v_; }
-  bool initialized() const noexcept { return initialized_; }
-  bool valid() const noexcept { return valid_; }
-  const DiffCoeffs<S>& coeffs() const noexcept { return c_; }
-
  private:
+  using Base::c_;
+  using Base::count_;
+  using Base::x_;
+
   Status advance(Count count, S /*a_m*/, S alpha, S gain, Status st) noexcept {
-    if (!valid_) return Status::invalid_config;
-    if (!initialized_) return init(count, S(0)) | Status::not_initialized;
+    if (Status s{}; this->opening(count, S(0), s)) return s;
     // Exact int64 difference; converting to S rounds only beyond 2^24 (float) counts per sample.
     const S dq = detail::count_delta<S>(count, count_);
     count_ = count;
-    v_ = alpha * v_ + gain * dq;
-    if (!std::isfinite(v_)) {
-      v_ = 0;
-      st |= Status::state_fallback;
-    }
-    return st;
+    x_[1] = alpha * x_[1] + gain * dq;
+    return this->keep_finite(st);
   }
 
-  DiffCoeffs<S> c_{};
-  bool valid_ = false;
-  bool initialized_ = false;
-  Count count_ = 0;
-  S v_ = 0;
   S gain_ = 0;
 };
 

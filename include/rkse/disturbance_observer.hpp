@@ -25,20 +25,22 @@
 #include <cstdint>
 #include <type_traits>
 
+#include "rkse/control_fields.h"
+#include "rkse/detail/field_list.hpp"
 #include "rkse/quantizer.hpp"
 #include "rkse/status.hpp"
 
 namespace rkse {
 
-/// Coefficients of the acceleration DOB (rkse::design::design_accel_dob).
+/// Coefficients of the acceleration DOB (rkse::design::design_accel_dob); the fields are the one
+/// list RKSE_ACCEL_DOB_COEFF_FIELDS of rkse/control_fields.h.
 template <class S>
 struct AccelDobCoeffs {
-  S kf_n_per_v = 50;   // k_f, N/V
-  S mass_kg = S(3.31); // nominal M, kg
-  S tau = 0;           // tau of eq. (8), N s/V (bandwidth k_f/(2 pi tau) Hz)
-  S gamma = 0;         // per-sample integrator gain, V per N (T_s/tau for the ZOH integrator)
-  S step_s = S(2e-4);  // controller period T_s
+  RKSE_DETAIL_FIELD_MEMBERS(RKSE_ACCEL_DOB_COEFF_FIELDS)
 };
+
+/// visit_fields(c, v) and copy_accel_dob_fields<To, From, ToScalar>(to, from), over this list.
+RKSE_DETAIL_FIELD_FUNCTIONS(RKSE_ACCEL_DOB_COEFF_FIELDS, AccelDobCoeffs, copy_accel_dob_fields)
 
 template <class S>
 class AccelDob {
@@ -52,9 +54,7 @@ class AccelDob {
   /// or the sampled loop pole 1 - gamma k_f is outside (-1, 1).
   Status configure(const AccelDobCoeffs<S>& c) noexcept {
     c_ = c;
-    const S all[] = {c.kf_n_per_v, c.mass_kg, c.tau, c.gamma, c.step_s};
-    valid_ = true;
-    for (S x : all) valid_ = valid_ && std::isfinite(x) && x > 0;
+    valid_ = detail::fields_finite(c) && c.kf_n_per_v > 0 && c.mass_kg > 0 && c.tau > 0 && c.gamma > 0 && c.step_s > 0;
     const S pole = S(1) - c.gamma * c.kf_n_per_v;
     valid_ = valid_ && pole > S(-1) && pole < S(1);
     reset();
@@ -87,16 +87,15 @@ class AccelDob {
   S u_d_ = 0;
 };
 
-/// Coefficients of the position DOB (rkse::design::design_position_dob). Row-major.
+/// Coefficients of the position DOB (rkse::design::design_position_dob), row major; the fields
+/// are the one list RKSE_POSITION_DOB_COEFF_FIELDS of rkse/control_fields.h.
 template <class S>
 struct PositionDobCoeffs {
-  S phi[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};  // expm(A T_s)
-  S gamma_u[3] = {0, 0, 0};                        // ZOH column of B_u over T_s, per V
-  S s_y[3] = {0, 0, 0};                            // A^{-1} B_y: jump of e per um of y_q
-  S c[3] = {0, 0, 0};                              // d_hat = C e, V
-  S delta_um = 10;                                 // encoder resolution, um per count
-  S step_s = S(2e-4);                              // controller period T_s
+  RKSE_DETAIL_FIELD_MEMBERS(RKSE_POSITION_DOB_COEFF_FIELDS)
 };
+
+/// visit_fields(c, v) and copy_position_dob_fields<To, From, ToScalar>(to, from), over this list.
+RKSE_DETAIL_FIELD_FUNCTIONS(RKSE_POSITION_DOB_COEFF_FIELDS, PositionDobCoeffs, copy_position_dob_fields)
 
 template <class S>
 class PositionDob {
@@ -108,11 +107,7 @@ class PositionDob {
 
   Status configure(const PositionDobCoeffs<S>& c) noexcept {
     c_ = c;
-    valid_ = std::isfinite(c.delta_um) && c.delta_um > 0 && std::isfinite(c.step_s) && c.step_s > 0;
-    for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < 3; ++j) valid_ = valid_ && std::isfinite(c.phi[i][j]);
-      valid_ = valid_ && std::isfinite(c.gamma_u[i]) && std::isfinite(c.s_y[i]) && std::isfinite(c.c[i]);
-    }
+    valid_ = detail::fields_finite(c) && c.delta_um > 0 && c.step_s > 0;
     initialized_ = false;
     e_[0] = e_[1] = e_[2] = 0;
     d_hat_ = 0;

@@ -22,21 +22,21 @@
 #include <cmath>
 #include <type_traits>
 
+#include "rkse/control_fields.h"
+#include "rkse/detail/field_list.hpp"
 #include "rkse/status.hpp"
 
 namespace rkse {
 
-/// Coefficients of the IMP controller (rkse::design::design_imp). Units: um, m/s, V, s.
+/// Coefficients of the IMP controller (rkse::design::design_imp); the fields are the one list
+/// RKSE_IMP_COEFF_FIELDS of rkse/control_fields.h. Units: um, m/s, V, s.
 template <class S>
 struct ImpCoeffs {
-  S e_im[2][2] = {{0, 0}, {0, 0}};  // Phi_im - I
-  S gamma_im[2] = {0, 0};           // ZOH input column of the internal model, per um
-  S kq[2] = {0, 0};                 // gains on q (k1, k2 for the emulation)
-  S kx[2] = {0, 0};                 // gains on x_hat = [y_hat um; v_hat m/s] (k3, k4 for the emulation)
-  S u_limit_v = 10;                 // drive limit, V
-  S w0_rad_s = S(2 * 3.14159265358979323846 * 10);  // reference frequency w0 of eq. (39)
-  S step_s = S(2e-4);               // controller period T_s
+  RKSE_DETAIL_FIELD_MEMBERS(RKSE_IMP_COEFF_FIELDS)
 };
+
+/// visit_fields(c, v) and copy_imp_fields<To, From, ToScalar>(to, from), over this list.
+RKSE_DETAIL_FIELD_FUNCTIONS(RKSE_IMP_COEFF_FIELDS, ImpCoeffs, copy_imp_fields)
 
 template <class S>
 class ImpController {
@@ -49,12 +49,7 @@ class ImpController {
   /// Installs coefficients; invalid_config if any is non-finite, u_limit_v <= 0 or T_s <= 0.
   Status configure(const ImpCoeffs<S>& c) noexcept {
     c_ = c;
-    const S all[] = {c.e_im[0][0], c.e_im[0][1], c.e_im[1][0], c.e_im[1][1], c.gamma_im[0], c.gamma_im[1],
-                     c.kq[0],      c.kq[1],      c.kx[0],      c.kx[1],      c.u_limit_v,   c.w0_rad_s,
-                     c.step_s};
-    valid_ = true;
-    for (S x : all) valid_ = valid_ && std::isfinite(x);
-    valid_ = valid_ && c.u_limit_v > 0 && c.step_s > 0;
+    valid_ = detail::fields_finite(c) && c.u_limit_v > 0 && c.step_s > 0;
     reset();
     return valid_ ? Status::ok : Status::invalid_config;
   }

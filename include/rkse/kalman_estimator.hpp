@@ -29,33 +29,31 @@
 #include <type_traits>
 
 #include "rkse/detail/count_delta.hpp"
+#include "rkse/detail/estimator_base.hpp"
+#include "rkse/detail/field_list.hpp"
 #include "rkse/detail/period.hpp"
+#include "rkse/estimator_fields.h"
 #include "rkse/quantizer.hpp"
 #include "rkse/status.hpp"
 
 namespace rkse {
 
 /// Time-varying covariance (full Kalman filter) or the design-time steady-state gain.
-enum class KalmanGainMode : std::uint8_t { steady_state = 0, time_varying = 1 };
+enum class KalmanGainMode : std::uint8_t {
+  steady_state = RKSE_GAIN_STEADY_STATE,
+  time_varying = RKSE_GAIN_TIME_VARYING,
+};
 
-/// Coefficients from rkse::design::design_kalman. All matrices in balanced units (um, um/s,
+/// Coefficients from rkse::design::design_kalman; the fields are the one list
+/// RKSE_KALMAN_COEFF_FIELDS of rkse/estimator_fields.h. All matrices in balanced units (um, um/s,
 /// um/s^2); 3x3 storage, the 2-state filter uses the upper-left 2x2.
 template <class S>
 struct KalmanCoeffs {
-  S ky = S(1e6);             // um per m, eq. (12)
-  S delta_um = 10;           // Delta, eq. (3)
-  S step_s = S(50e-6);       // nominal h
-  S q_w = 0;                 // k_y^2 q_a, um^2/s^3 (continuous two-sided density of n_w)
-  S q_beta = 0;              // bias random-walk density, um^2/s^5 (3-state filter only)
-  S noise_held = 0;          // 1: a_m noise is one sample held over h; 0: continuous white
-  S r_um2 = S(100.0 / 12);   // R = Delta^2 / 12
-  KalmanGainMode mode = KalmanGainMode::steady_state;
-  S phi[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-  S gamma[3] = {0, 0, 0};    // input column for k_y a_m
-  S q[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};  // discrete Q for the nominal h
-  S k[3] = {0, 0, 0};        // steady-state (a posteriori) gain, balanced units
-  S p0[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};  // covariance at init (time-varying mode)
+  RKSE_DETAIL_FIELD_MEMBERS(RKSE_KALMAN_COEFF_FIELDS)
 };
+
+/// visit_fields(c, v) and copy_kalman_fields<To, From, ToScalar>(to, from), over this list.
+RKSE_DETAIL_FIELD_FUNCTIONS(RKSE_KALMAN_COEFF_FIELDS, KalmanCoeffs, copy_kalman_fields)
 
 namespace detail {
 /// Phi, Gamma and Q of the balanced kinematic model over h (closed form, see the file comment).
@@ -81,55 +79,41 @@ inline void kalman_discretize(S h, S q_w, S q_beta, bool held, S phi[3][3], S ga
 /// noise densities >= 0, Q and P0 symmetric, a known gain mode.
 template <class S>
 inline bool kalman_coeffs_valid(const KalmanCoeffs<S>& c) noexcept {
-  bool ok = std::isfinite(c.ky) && std::isfinite(c.delta_um) && std::isfinite(c.step_s) && std::isfinite(c.q_w) &&
-            std::isfinite(c.q_beta) && std::isfinite(c.noise_held) && std::isfinite(c.r_um2);
-  for (int i = 0; i < 3; ++i) {
-    ok = ok && std::isfinite(c.gamma[i]) && std::isfinite(c.k[i]);
-    for (int j = 0; j < 3; ++j)
-      ok = ok && std::isfinite(c.phi[i][j]) && std::isfinite(c.q[i][j]) && std::isfinite(c.p0[i][j]) &&
-           c.q[i][j] == c.q[j][i] && c.p0[i][j] == c.p0[j][i];
-  }
+  bool ok = fields_finite(c);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) ok = ok && c.q[i][j] == c.q[j][i] && c.p0[i][j] == c.p0[j][i];
   ok = ok && c.ky > 0 && c.delta_um > 0 && c.step_s > 0 && c.r_um2 > 0 && c.q_w >= 0 && c.q_beta >= 0 &&
        (c.mode == KalmanGainMode::steady_state || c.mode == KalmanGainMode::time_varying);
   return ok;
 }
 }  // namespace detail
 
-/// N = 2: x = [y; v]. N = 3: x = [y; v; b_a] with the accelerometer-bias state.
+/// N = 2: x = [y; v]. N = 3: x = [y; v; b_a] with the accelerometer-bias state. The shared
+/// block is detail::EstimatorBase; x in balanced units [y_off um; w um/s; beta um/s^2].
 template <class S, int N = 2>
-class KalmanEstimator {
-  static_assert(std::is_floating_point<S>::value, "Scalar must be float or double");
+class KalmanEstimator
+    : public detail::EstimatorBase<KalmanEstimator<S, N>, S, KalmanCoeffs<S>, N, detail::VelocityUnit::balanced> {
   static_assert(N == 2 || N == 3, "2 states (y, v) or 3 (y, v, accelerometer bias)");
+  using Base = detail::EstimatorBase<KalmanEstimator<S, N>, S, KalmanCoeffs<S>, N, detail::VelocityUnit::balanced>;
 
  public:
-  static constexpr int kStates = N;
   KalmanEstimator() noexcept = default;
   explicit KalmanEstimator(const KalmanCoeffs<S>& c) noexcept { configure(c); }
 
   /// Install coefficients; invalid_config if any is non-finite, h, Delta, k_y or R <= 0, a noise
   /// density < 0, or P0 / Q not symmetric.
-  Status configure(const KalmanCoeffs<S>& c) noexcept {
-    c_ = c;
-    initialized_ = false;
-    valid_ = detail::kalman_coeffs_valid(c);
-    return valid_ ? Status::ok : Status::invalid_config;
-  }
+  Status configure(const KalmanCoeffs<S>& c) noexcept { return this->install(c, detail::kalman_coeffs_valid(c)); }
 
   /// State at t_0: offset (um, relative to count*Delta), v (m/s), bias (m/s^2, N = 3); P = P0.
   Status init(Count count, S a_m0, S y_offset_um = 0, S v_mps = 0, S bias_mps2 = 0) noexcept {
-    if (!valid_) return Status::invalid_config;
-    Status st = Status::ok;
-    count_ = count;
-    const S in[3] = {y_offset_um, v_mps * c_.ky, bias_mps2 * c_.ky};
-    for (int i = 0; i < 3; ++i) {
-      x_[i] = (i < N && std::isfinite(in[i])) ? in[i] : S(0);
-      if (i < N && !std::isfinite(in[i])) st |= Status::input_rejected;
-    }
+    if (!this->valid_) return Status::invalid_config;
     u_held_ = 0;
-    if (std::isfinite(a_m0 * c_.ky)) u_held_ = a_m0 * c_.ky;
-    else st |= Status::input_rejected;
     reset_covariance();
-    initialized_ = true;
+    const S w = v_mps * c_.ky;
+    Status st;
+    if constexpr (N == 3) st = this->start_state(count, {y_offset_um, w, bias_mps2 * c_.ky});
+    else st = this->start_state(count, {y_offset_um, w});
+    this->hold(u_held_, a_m0 * c_.ky, a_m0 * c_.ky, st);
     return st;
   }
 
@@ -139,32 +123,31 @@ class KalmanEstimator {
   /// One sample after an arbitrary period h (s): Phi, Gamma, Q recomputed in closed form. In
   /// steady-state mode the design-time gain is kept (it is the gain for the nominal h).
   Status step(Count count, S a_m, S h_s) noexcept {
-    if (!(std::isfinite(h_s) && h_s > 0)) return Status::step_rejected;
-    if (detail::is_nominal_period(h_s, c_.step_s)) return step(count, a_m);
-    S phi[3][3], gamma[3], q[3][3];
-    detail::kalman_discretize(h_s, c_.q_w, c_.q_beta, c_.noise_held > S(0.5), phi, gamma, q);
-    return advance(count, a_m, phi, gamma, q, Status::rediscretized);
+    return this->at_period(
+        h_s, [&] { return step(count, a_m); },
+        [&] {
+          S phi[3][3], gamma[3], q[3][3];
+          detail::kalman_discretize(h_s, c_.q_w, c_.q_beta, c_.noise_held > S(0.5), phi, gamma, q);
+          return advance(count, a_m, phi, gamma, q, Status::rediscretized);
+        });
   }
 
-  /// Moves the anchor count by dc, the rest of the state untouched: the estimate shifts by
-  /// dc * Delta (a miscount recognised by the caller, e.g. the sensor guard's re-anchor).
-  Status shift_count(Count dc) noexcept { return detail::shift_anchor(count_, dc); }
-  Count count() const noexcept { return count_; }
-  S y_offset_um() const noexcept { return x_[0]; }
-  double y_um() const noexcept { return absolute_position(count_, x_[0], static_cast<double>(c_.delta_um)); }
-  S v_mps() const noexcept { return x_[1] / c_.ky; }
   /// Accelerometer bias estimate b_a (m/s^2); 0 for the 2-state filter.
-  S bias_mps2() const noexcept { return N == 3 ? x_[2] / c_.ky : S(0); }
+  S bias_mps2() const noexcept {
+    if constexpr (N == 3) return x_[2] / c_.ky;
+    else return S(0);
+  }
   /// Covariance entry (balanced units um, um/s, um/s^2): the a posteriori P of the last step
   /// (time-varying mode); P0 in steady-state mode.
   S p(int i, int j) const noexcept { return p_[i][j]; }
   /// Gain used in the last step (balanced units).
   S gain(int i) const noexcept { return k_[i]; }
-  bool initialized() const noexcept { return initialized_; }
-  bool valid() const noexcept { return valid_; }
-  const KalmanCoeffs<S>& coeffs() const noexcept { return c_; }
 
  private:
+  using Base::c_;
+  using Base::count_;
+  using Base::x_;
+
   void reset_covariance() noexcept {
     for (int i = 0; i < 3; ++i) {
       k_[i] = c_.k[i];
@@ -173,8 +156,7 @@ class KalmanEstimator {
   }
 
   Status advance(Count count, S a_m, const S (&phi)[3][3], const S (&gamma)[3], const S (&q)[3][3], Status st) noexcept {
-    if (!valid_) return Status::invalid_config;
-    if (!initialized_) return init(count, a_m) | Status::not_initialized;
+    if (Status s{}; this->opening(count, a_m, s)) return s;
     // Propagation over [t_{k-1}, t_k] with a_m(k-1) held; y_q(k-1) - c Delta = 0 (anchoring).
     S xp[N];
     for (int i = 0; i < N; ++i) {
@@ -182,8 +164,7 @@ class KalmanEstimator {
       for (int j = 0; j < N; ++j) s += phi[i][j] * x_[j];
       xp[i] = s;
     }
-    if (std::isfinite(a_m * c_.ky)) u_held_ = a_m * c_.ky;  // k_y a_m may overflow in float
-    else st |= Status::input_rejected;
+    this->hold(u_held_, a_m * c_.ky, a_m * c_.ky, st);  // k_y a_m may overflow in float
     if (count != count_) {
       xp[0] -= detail::count_delta<S>(count, count_) * c_.delta_um;
       count_ = count;
@@ -219,25 +200,14 @@ class KalmanEstimator {
         }
     }
     for (int i = 0; i < N; ++i) x_[i] = xp[i] + k_[i] * innovation;
-    bool finite = true;
-    for (int i = 0; i < N; ++i) finite = finite && std::isfinite(x_[i]);
+    // Only reachable through overflow of absurd inputs: fall back to the reading at rest.
+    bool p_finite = true;
     if (c_.mode == KalmanGainMode::time_varying)
       for (int i = 0; i < N; ++i)
-        for (int j = i; j < N; ++j) finite = finite && std::isfinite(p_[i][j]);
-    if (!finite) {
-      // Only reachable through overflow of absurd inputs: fall back to the reading at rest.
-      for (S& xi : x_) xi = 0;
-      reset_covariance();
-      st |= Status::state_fallback;
-    }
-    return st;
+        for (int j = i; j < N; ++j) p_finite = p_finite && std::isfinite(p_[i][j]);
+    return this->keep_finite(st, p_finite, [this] { reset_covariance(); });
   }
 
-  KalmanCoeffs<S> c_{};
-  bool valid_ = false;
-  bool initialized_ = false;
-  Count count_ = 0;
-  S x_[3] = {0, 0, 0};
   S u_held_ = 0;  // k_y a_m(k-1), um/s^2
   S p_[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
   S k_[3] = {0, 0, 0};

@@ -30,6 +30,7 @@
 
 #include "rkse/detail/count_delta.hpp"
 #include "rkse/detail/current_form.hpp"
+#include "rkse/detail/estimator_base.hpp"
 #include "rkse/detail/expm_zoh.hpp"
 #include "rkse/detail/field_list.hpp"
 #include "rkse/detail/period.hpp"
@@ -69,11 +70,10 @@ struct EstimatorCoeffs {
   static_assert(sizeof(phi) == 4 * sizeof(S), "the MATRIX default of detail/field_list.hpp is written for 2 x 2");
 };
 
-/// for_each_coeff(c, f, g): f(name, value) for every scalar of c (arrays element by element) and
-/// g(name, choice_value_as_unsigned) for every enumeration, in the order of the field list.
+/// visit_fields(c, v): every field of c in the order of the field list (detail/field_list.hpp).
 /// copy_coeff_fields<To, From, ToScalar>(to, from): every field of `from` into `to` (any two
 /// structs with the field list's names, e.g. the C and C++ coefficients, or double and float).
-RKSE_DETAIL_FIELD_FUNCTIONS(RKSE_ESTIMATOR_COEFF_FIELDS, EstimatorCoeffs, for_each_coeff, copy_coeff_fields)
+RKSE_DETAIL_FIELD_FUNCTIONS(RKSE_ESTIMATOR_COEFF_FIELDS, EstimatorCoeffs, copy_coeff_fields)
 
 /// Which estimator: SSE (no resets) or RKSE (resets (26) and (27)).
 enum class ResetMode : std::uint8_t { none = 0, reset = 1 };
@@ -94,8 +94,7 @@ struct KinematicTransition {
 /// h > 0, Delta > 0, k_y > 0, T >= 0, h1 = 1, and K = 0 in the paper form.
 template <class S>
 inline bool kinematic_coeffs_valid(const EstimatorCoeffs<S>& c) noexcept {
-  bool ok = true;
-  for_each_coeff(c, [&ok](const char*, S x) { ok = ok && std::isfinite(x); }, [](const char*, unsigned) {});
+  bool ok = fields_finite(c);
   ok = ok && (c.form == DiscreteForm::paper || c.form == DiscreteForm::current);
   ok = ok && (c.transition == TransitionRule::boundary || c.transition == TransitionRule::if_outside);
   ok = ok && c.step_s > 0 && c.delta_um > 0 && c.ky > 0 && c.reset_interval_s >= 0 && c.h1 == S(1);
@@ -175,9 +174,11 @@ inline bool saturation_clock(S& since_s, S h_s, S interval_s, S due_s) noexcept 
 
 }  // namespace detail
 
+/// SSE or RKSE: the shared block (count, state, flags, accessors, openings, fallback) is
+/// detail::EstimatorBase (detail/estimator_base.hpp); x = [y_off um; v m/s].
 template <class S>
-class KinematicEstimator {
-  static_assert(std::is_floating_point<S>::value, "Scalar must be float or double");
+class KinematicEstimator : public detail::EstimatorBase<KinematicEstimator<S>, S, EstimatorCoeffs<S>, 2> {
+  using Base = detail::EstimatorBase<KinematicEstimator<S>, S, EstimatorCoeffs<S>, 2>;
 
  public:
   KinematicEstimator() noexcept = default;
@@ -186,30 +187,21 @@ class KinematicEstimator {
   /// Install coefficients; returns invalid_config (and refuses to run) if any is non-finite,
   /// h <= 0, Delta <= 0, k_y <= 0, h1 != 1, or an enumeration is out of range.
   Status configure(const EstimatorCoeffs<S>& c, ResetMode mode) noexcept {
-    c_ = c;
     mode_ = mode;
-    initialized_ = false;
-    valid_ = detail::kinematic_coeffs_valid(c);
     half_ = S(0.5) * c.delta_um;
     to_boundary_ = c.transition == TransitionRule::boundary;
     reset_due_s_ = detail::saturation_due_s(c.reset_interval_s);
     nominal_ = detail::nominal_transition(c);
-    return valid_ ? Status::ok : Status::invalid_config;
+    return this->install(c, detail::kinematic_coeffs_valid(c));
   }
 
   /// State at t_0: offset y_off (um, relative to count*Delta) and v (m/s); u0 is the first input.
   Status init(Count count, S u0, S y_offset_um = 0, S v_mps = 0) noexcept {
-    if (!valid_) return Status::invalid_config;
-    Status st = Status::ok;
-    count_ = count;
-    y_ = std::isfinite(y_offset_um) ? y_offset_um : S(0);
-    v_ = std::isfinite(v_mps) ? v_mps : S(0);
-    if (!std::isfinite(y_offset_um) || !std::isfinite(v_mps)) st |= Status::input_rejected;
+    if (!this->valid_) return Status::invalid_config;
     u_held_ = 0;
-    if (std::isfinite(u0)) u_held_ = u0;
-    else st |= Status::input_rejected;
     since_sat_s_ = 0;
-    initialized_ = true;
+    Status st = this->start_state(count, {y_offset_um, v_mps});
+    this->hold(u_held_, u0, u0, st);
     return st;
   }
 
@@ -230,52 +222,46 @@ class KinematicEstimator {
     return advance(count, u, c_.step_s, nominal_, edge_age_s, Status::ok);
   }
   Status step_edge(Count count, S u, S edge_age_s, S h_s) noexcept {
-    if (!(std::isfinite(h_s) && h_s > 0)) return Status::step_rejected;
-    if (detail::is_nominal_period(h_s, c_.step_s)) return advance(count, u, c_.step_s, nominal_, edge_age_s, Status::ok);
-    const Transition t = detail::transition_over(c_, h_s);
-    return advance(count, u, h_s, t, edge_age_s, Status::rediscretized);
+    return this->at_period(
+        h_s, [&] { return advance(count, u, c_.step_s, nominal_, edge_age_s, Status::ok); },
+        [&] {
+          const Transition t = detail::transition_over(c_, h_s);
+          return advance(count, u, h_s, t, edge_age_s, Status::rediscretized);
+        });
   }
 
   /// Replace the held input u(k) of the current sample (for an input known only after the step,
   /// such as the control u_c(k) of the model-based SSE, which is computed from this estimate).
   /// A non-finite u is ignored (the previous value stays held).
   Status hold_input(S u) noexcept {
-    if (!std::isfinite(u)) return Status::input_rejected;
-    u_held_ = u;
-    return Status::ok;
+    Status st = Status::ok;
+    this->hold(u_held_, u, u, st);
+    return st;
   }
 
   /// The saturation reset (27) now, at the current sample, whatever the reset clock says: with it
   /// right after init() the first reset falls at t = 0 (k = 0 in eq. (22)) instead of at T.
   /// RKSE only (an SSE returns ok and does nothing); the reset clock is not moved.
   Status saturate_now() noexcept {
-    if (!valid_) return Status::invalid_config;
-    if (mode_ != ResetMode::reset || !initialized_) return Status::ok;
+    if (!this->valid_) return Status::invalid_config;
+    if (mode_ != ResetMode::reset || !this->initialized_) return Status::ok;
     return clamp_to_cell() ? Status::saturation_reset : Status::ok;
   }
 
-  /// Moves the anchor count by dc, the rest of the state untouched: the estimate shifts by
-  /// dc * Delta (a miscount recognised by the caller, e.g. the sensor guard's re-anchor).
-  Status shift_count(Count dc) noexcept { return detail::shift_anchor(count_, dc); }
-  Count count() const noexcept { return count_; }
-  /// y_hat - count*Delta, um: the part of the estimate inside (or near) the current cell.
-  S y_offset_um() const noexcept { return y_; }
-  /// Estimated position y_hat in um (double, so that the count's bits are kept).
-  double y_um() const noexcept { return absolute_position(count_, y_, static_cast<double>(c_.delta_um)); }
-  S v_mps() const noexcept { return v_; }
-  bool initialized() const noexcept { return initialized_; }
-  bool valid() const noexcept { return valid_; }
-  const EstimatorCoeffs<S>& coeffs() const noexcept { return c_; }
   ResetMode mode() const noexcept { return mode_; }
 
  private:
   using Transition = detail::KinematicTransition<S>;
+  using Base::c_;
+  using Base::count_;
+  using Base::x_;
 
   static constexpr S kNoEdge = S(-1);
 
   Status advance(Count count, S u, S h, const Transition& t, S edge_age_s, Status st) noexcept {
-    if (!valid_) return Status::invalid_config;
-    if (!initialized_) return init(count, u) | Status::not_initialized;
+    if (Status s{}; this->opening(count, u, s)) return s;
+    S& y_ = x_[0];  // offset from count_ * Delta, um
+    S& v_ = x_[1];  // m/s
     // Propagation over [t_{k-1}, t_k] with u(k-1) held and y_q relative to the previous count
     // (zero by the anchoring); in the current form this includes the correction by that count.
     const S y = t.phi[0][0] * y_ + t.phi[0][1] * v_ + t.gamma[0] * u_held_;
@@ -283,8 +269,7 @@ class KinematicEstimator {
     y_ = y;
     v_ = v;
     const S u_prev = u_held_;
-    if (std::isfinite(u)) u_held_ = u;
-    else st |= Status::input_rejected;
+    this->hold(u_held_, u, u, st);
     const Count prev = count_;
     if (count != prev) {
       // Re-anchor: y_off relative to the new count (the difference is exact in int64 and rounded
@@ -320,33 +305,22 @@ class KinematicEstimator {
       const bool due = detail::saturation_clock(since_sat_s_, h, c_.reset_interval_s, reset_due_s_);
       if (due && clamp_to_cell()) st |= Status::saturation_reset;
     }
-    // Never emit NaN/Inf: a non-finite state can only come from overflow of absurd inputs; fall
-    // back to the encoder reading at rest and say so.
-    if (!std::isfinite(y_) || !std::isfinite(v_)) {
-      y_ = 0;
-      v_ = 0;
-      st |= Status::state_fallback;
-    }
-    return st;
+    return this->keep_finite(st);
   }
 
   // eq. (27) with (24): y_hat clamped to within Delta/2 of y_q, v moved along H; true if it acted.
   bool clamp_to_cell() noexcept {
-    const detail::CellReset<S> s = detail::saturation_reset(y_, half_);
+    const detail::CellReset<S> s = detail::saturation_reset(x_[0], half_);
     if (!s.act) return false;
-    y_ = s.target;
-    v_ -= c_.h2 * s.r;
+    x_[0] = s.target;
+    x_[1] -= c_.h2 * s.r;
     return true;
   }
 
-  EstimatorCoeffs<S> c_{};
-  Transition nominal_{};  // the nominal period's, from configure()
   ResetMode mode_ = ResetMode::none;
-  bool valid_ = false;
-  bool initialized_ = false;
   bool to_boundary_ = true;  // TransitionRule::boundary, from configure()
-  Count count_ = 0;
-  S y_ = 0, v_ = 0, u_held_ = 0;
+  Transition nominal_{};     // the nominal period's, from configure()
+  S u_held_ = 0;
   S since_sat_s_ = 0;
   S half_ = 5, reset_due_s_ = 0;  // Delta/2 and T (1 - 1e-6), from configure()
 };

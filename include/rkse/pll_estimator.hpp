@@ -18,24 +18,29 @@
 #include <type_traits>
 
 #include "rkse/detail/count_delta.hpp"
+#include "rkse/detail/estimator_base.hpp"
+#include "rkse/detail/field_list.hpp"
 #include "rkse/detail/period.hpp"
+#include "rkse/estimator_fields.h"
 #include "rkse/quantizer.hpp"
 #include "rkse/status.hpp"
 
 namespace rkse {
 
+/// Coefficients from rkse::design::design_pll; the fields are the one list RKSE_PLL_COEFF_FIELDS
+/// of rkse/estimator_fields.h.
 template <class S>
 struct PllCoeffs {
-  S ky = S(1e6);        // um per m
-  S delta_um = 10;      // Delta
-  S step_s = S(50e-6);  // nominal h
-  S kp_per_s = 0;       // k_p = 2 w, 1/s
-  S ki_per_s2 = 0;      // k_i = w^2, 1/s^2
+  RKSE_DETAIL_FIELD_MEMBERS(RKSE_PLL_COEFF_FIELDS)
 };
 
+/// visit_fields(c, v) and copy_pll_fields<To, From, ToScalar>(to, from), over this list.
+RKSE_DETAIL_FIELD_FUNCTIONS(RKSE_PLL_COEFF_FIELDS, PllCoeffs, copy_pll_fields)
+
+/// The shared block is detail::EstimatorBase; x = [y_off um; v m/s].
 template <class S>
-class PllEstimator {
-  static_assert(std::is_floating_point<S>::value, "Scalar must be float or double");
+class PllEstimator : public detail::EstimatorBase<PllEstimator<S>, S, PllCoeffs<S>, 2> {
+  using Base = detail::EstimatorBase<PllEstimator<S>, S, PllCoeffs<S>, 2>;
 
  public:
   PllEstimator() noexcept = default;
@@ -44,27 +49,17 @@ class PllEstimator {
   /// invalid_config unless every coefficient is finite, h, Delta, k_y, k_p, k_i > 0 and the
   /// discrete loop is stable at the nominal h (k_p h < 2 and 0 < k_i h^2 < 4 - 2 k_p h; Jury).
   Status configure(const PllCoeffs<S>& c) noexcept {
-    c_ = c;
-    initialized_ = false;
-    valid_ = std::isfinite(c.ky) && std::isfinite(c.delta_um) && std::isfinite(c.step_s) &&
-             std::isfinite(c.kp_per_s) && std::isfinite(c.ki_per_s2) && c.ky > 0 && c.delta_um > 0 &&
-             c.step_s > 0 && c.kp_per_s > 0 && c.ki_per_s2 > 0 && stable(c.step_s);
     kp_h_ = c.kp_per_s * c.step_s;
     ki_h_ = c.ki_per_s2 * c.step_s / c.ky;
     h_ky_ = c.step_s * c.ky;
-    return valid_ ? Status::ok : Status::invalid_config;
+    return this->install(c, detail::fields_finite(c) && c.ky > 0 && c.delta_um > 0 && c.step_s > 0 &&
+                                c.kp_per_s > 0 && c.ki_per_s2 > 0 && stable(c, c.step_s));
   }
 
   /// State at t_0; a_m0 is ignored (encoder-only).
   Status init(Count count, S /*a_m0*/, S y_offset_um = 0, S v_mps = 0) noexcept {
-    if (!valid_) return Status::invalid_config;
-    Status st = Status::ok;
-    count_ = count;
-    y_ = std::isfinite(y_offset_um) ? y_offset_um : S(0);
-    v_ = std::isfinite(v_mps) ? v_mps : S(0);
-    if (!std::isfinite(y_offset_um) || !std::isfinite(v_mps)) st |= Status::input_rejected;
-    initialized_ = true;
-    return st;
+    if (!this->valid_) return Status::invalid_config;
+    return this->start_state(count, {y_offset_um, v_mps});
   }
 
   Status step(Count count, S a_m) noexcept { return advance(count, a_m, h_ky_, kp_h_, ki_h_, Status::ok); }
@@ -75,12 +70,26 @@ class PllEstimator {
   /// (the count in between is unknown): the loop stays stable for any h, and m <= 1100 for any
   /// finite h (the sub-steps are applied by repeated squaring of the loop's 2x2 matrix).
   Status step(Count count, S a_m, S h_s) noexcept {
-    if (!(std::isfinite(h_s) && h_s > 0)) return Status::step_rejected;
-    if (detail::is_nominal_period(h_s, c_.step_s)) return step(count, a_m);
-    if (!valid_) return Status::invalid_config;
+    return this->at_period(h_s, [&] { return step(count, a_m); }, [&] { return gap(count, a_m, h_s); });
+  }
+
+ private:
+  using Base::c_;
+  using Base::count_;
+  using Base::x_;
+
+  // Characteristic polynomial of the discrete loop: z^2 - (2 - a - b) z + (1 - a), a = k_p h,
+  // b = k_i h^2; Jury: 0 < a < 2 and 0 < b < 4 - 2 a.
+  static bool stable(const PllCoeffs<S>& c, S h) noexcept {
+    const S a = c.kp_per_s * h, b = c.ki_per_s2 * h * h;
+    return a > 0 && a < 2 && b > 0 && b < 4 - 2 * a;
+  }
+
+  Status gap(Count count, S a_m, S h_s) noexcept {
+    if (!this->valid_) return Status::invalid_config;
     if (c_.kp_per_s * h_s < 1)
       return advance(count, a_m, h_s * c_.ky, c_.kp_per_s * h_s, c_.ki_per_s2 * h_s / c_.ky, Status::rediscretized);
-    if (!initialized_) return init(count, S(0)) | Status::not_initialized;
+    if (Status s{}; this->opening(count, S(0), s)) return s;
     S hs = h_s;
     int m = 0;
     while (!(c_.kp_per_s * hs < 1) && m < 2048) {
@@ -99,66 +108,30 @@ class PllEstimator {
       m10 = n10;
       m11 = n11;
     }
-    S y = y_;
+    S y = x_[0];
     if (count != count_) {
       y -= detail::count_delta<S>(count, count_) * c_.delta_um;
       count_ = count;
     }
-    const S v = v_;
-    y_ = m00 * y + m01 * v;
-    v_ = m10 * y + m11 * v;
-    Status st = Status::rediscretized;
-    if (!std::isfinite(y_) || !std::isfinite(v_)) {
-      y_ = 0;
-      v_ = 0;
-      st |= Status::state_fallback;
-    }
-    return st;
-  }
-
-  /// Moves the anchor count by dc, the rest of the state untouched: the estimate shifts by
-  /// dc * Delta (a miscount recognised by the caller, e.g. the sensor guard's re-anchor).
-  Status shift_count(Count dc) noexcept { return detail::shift_anchor(count_, dc); }
-  Count count() const noexcept { return count_; }
-  S y_offset_um() const noexcept { return y_; }
-  double y_um() const noexcept { return absolute_position(count_, y_, static_cast<double>(c_.delta_um)); }
-  S v_mps() const noexcept { return v_; }
-  bool initialized() const noexcept { return initialized_; }
-  bool valid() const noexcept { return valid_; }
-  const PllCoeffs<S>& coeffs() const noexcept { return c_; }
-
- private:
-  // Characteristic polynomial of the discrete loop: z^2 - (2 - a - b) z + (1 - a), a = k_p h,
-  // b = k_i h^2; Jury: 0 < a < 2 and 0 < b < 4 - 2 a.
-  bool stable(S h) const noexcept {
-    const S a = c_.kp_per_s * h, b = c_.ki_per_s2 * h * h;
-    return a > 0 && a < 2 && b > 0 && b < 4 - 2 * a;
+    const S v = x_[1];
+    x_[0] = m00 * y + m01 * v;
+    x_[1] = m10 * y + m11 * v;
+    return this->keep_finite(Status::rediscretized);
   }
 
   Status advance(Count count, S /*a_m*/, S h_ky, S kp_h, S ki_h, Status st) noexcept {
-    if (!valid_) return Status::invalid_config;
-    if (!initialized_) return init(count, S(0)) | Status::not_initialized;
-    S y = y_ + h_ky * v_;  // propagation with v held
+    if (Status s{}; this->opening(count, S(0), s)) return s;
+    S y = x_[0] + h_ky * x_[1];  // propagation with v held
     if (count != count_) {
       y -= detail::count_delta<S>(count, count_) * c_.delta_um;
       count_ = count;
     }
     const S e = -y;  // phase detector: y_q(k) - y_hat, y_q(k) = count * Delta
-    y_ = y + kp_h * e;
-    v_ += ki_h * e;
-    if (!std::isfinite(y_) || !std::isfinite(v_)) {
-      y_ = 0;
-      v_ = 0;
-      st |= Status::state_fallback;
-    }
-    return st;
+    x_[0] = y + kp_h * e;
+    x_[1] += ki_h * e;
+    return this->keep_finite(st);
   }
 
-  PllCoeffs<S> c_{};
-  bool valid_ = false;
-  bool initialized_ = false;
-  Count count_ = 0;
-  S y_ = 0, v_ = 0;
   S kp_h_ = 0, ki_h_ = 0, h_ky_ = 0;
 };
 

@@ -84,6 +84,11 @@ void copy_guard_fields(To& to, const From& from) noexcept {
 #undef RKSE_FIELD_SCALAR
 #undef RKSE_FIELD_INTEGER
 }
+/// The same into a GuardConfig<S> (the overloaded name of detail/field_list.hpp).
+template <class S, class From>
+void copy_fields(GuardConfig<S>& to, const From& from) noexcept {
+  copy_guard_fields<GuardConfig<S>, From, S>(to, from);
+}
 
 /// Every scalar finite and >= 0, the poles in [0, 1), the integers >= 0 (encoder_check 0 or 1).
 template <class S>

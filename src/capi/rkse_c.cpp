@@ -9,11 +9,16 @@
 #include <cstdint>
 #include <new>
 #include <type_traits>
+#include <utility>
 
+#include "rkse/bias_estimator.hpp"
 #include "rkse/crossing_estimator.hpp"
+#include "rkse/diff_estimator.hpp"
 #include "rkse/disturbance_observer.hpp"
 #include "rkse/imp_controller.hpp"
+#include "rkse/kalman_estimator.hpp"
 #include "rkse/kinematic_estimator.hpp"
+#include "rkse/pll_estimator.hpp"
 #include "rkse/sensor_guard.hpp"
 #include "rkse/servo.hpp"
 #include "rkse/status.hpp"
@@ -49,6 +54,9 @@ static_assert(RKSE_INPUT_HOLD_ZOH == static_cast<unsigned>(rkse::CrossingInput::
                   RKSE_INPUT_HOLD_FOH == static_cast<unsigned>(rkse::CrossingInput::foh) &&
                   RKSE_INPUT_HOLD_NEWEST == static_cast<unsigned>(rkse::CrossingInput::newest),
               "input holds");
+static_assert(RKSE_GAIN_STEADY_STATE == static_cast<unsigned>(rkse::KalmanGainMode::steady_state) &&
+                  RKSE_GAIN_TIME_VARYING == static_cast<unsigned>(rkse::KalmanGainMode::time_varying),
+              "Kalman gain modes");
 static_assert(RKSE_INPUT_ACCELERATION == static_cast<unsigned>(rkse::EstimatorInput::acceleration) &&
                   RKSE_INPUT_CONTROL == static_cast<unsigned>(rkse::EstimatorInput::control),
               "estimator inputs");
@@ -78,119 +86,99 @@ T* construct(H* h) noexcept {
   return t;
 }
 
-// ---- coefficients, field by field ----------------------------------------------------------
-template <class S, class C>
-rkse::EstimatorCoeffs<S> estimator_coeffs(const C& c) noexcept {
-  rkse::EstimatorCoeffs<S> r;
-  rkse::copy_coeff_fields<rkse::EstimatorCoeffs<S>, C, S>(r, c);  // the field list of estimator_fields.h
-  return r;
-}
-template <class S, class C>
-rkse::CrossingCoeffs<S> crossing_coeffs(const C& c) noexcept {
-  rkse::CrossingCoeffs<S> r;
-  rkse::copy_crossing_fields<rkse::CrossingCoeffs<S>, C, S>(r, c);  // RKSE_CROSSING_COEFF_FIELDS
-  return r;
-}
-template <class S, class C>
-rkse::AccelDobCoeffs<S> accel_dob_coeffs(const C& c) noexcept {
-  rkse::AccelDobCoeffs<S> r;
-  r.kf_n_per_v = c.kf_n_per_v;
-  r.mass_kg = c.mass_kg;
-  r.tau = c.tau;
-  r.gamma = c.gamma;
-  r.step_s = c.step_s;
-  return r;
-}
-template <class S, class C>
-rkse::PositionDobCoeffs<S> position_dob_coeffs(const C& c) noexcept {
-  rkse::PositionDobCoeffs<S> r;
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) r.phi[i][j] = c.phi[i][j];
-    r.gamma_u[i] = c.gamma_u[i];
-    r.s_y[i] = c.s_y[i];
-    r.c[i] = c.c[i];
-  }
-  r.delta_um = c.delta_um;
-  r.step_s = c.step_s;
-  return r;
-}
-template <class S, class C>
-rkse::ImpCoeffs<S> imp_coeffs(const C& c) noexcept {
-  rkse::ImpCoeffs<S> r;
-  for (int i = 0; i < 2; ++i) {
-    for (int j = 0; j < 2; ++j) r.e_im[i][j] = c.e_im[i][j];
-    r.gamma_im[i] = c.gamma_im[i];
-    r.kq[i] = c.kq[i];
-    r.kx[i] = c.kx[i];
-  }
-  r.u_limit_v = c.u_limit_v;
-  r.w0_rad_s = c.w0_rad_s;
-  r.step_s = c.step_s;
-  return r;
+// ---- coefficients, field by field: every list's copy_fields (rkse/detail/field_list.hpp) -------
+template <class X, class C>
+void copy_in(X& to, const C& from) noexcept {
+  rkse::copy_fields(to, from);
 }
 // An enumeration value outside the core's set is kept out of range so that configure() refuses it
 // (casting an arbitrary byte to the enum would be valid C++, but the core compares with its values).
 template <class S, class C>
-rkse::ServoCoeffs<S> servo_coeffs(const C& c) noexcept {
-  rkse::ServoCoeffs<S> r;
+void copy_in(rkse::ServoCoeffs<S>& r, const C& c) noexcept {
   r.dob = static_cast<rkse::DobKind>(c.dob);
-  r.accel_dob = accel_dob_coeffs<S>(c.accel_dob);
-  r.position_dob = position_dob_coeffs<S>(c.position_dob);
-  r.estimator = estimator_coeffs<S>(c.estimator);
+  copy_in(r.accel_dob, c.accel_dob);
+  copy_in(r.position_dob, c.position_dob);
+  copy_in(r.estimator, c.estimator);
   r.reset_mode = static_cast<rkse::ResetMode>(c.reset_mode);
   r.estimator_input = static_cast<rkse::EstimatorInput>(c.estimator_input);
-  r.imp = imp_coeffs<S>(c.imp);
+  copy_in(r.imp, c.imp);
   r.step_s = c.step_s;
   r.estimator_ratio = static_cast<int>(c.estimator_ratio);
   r.encoder_offset_um = c.encoder_offset_um;
+}
+template <class T>
+using CoeffsOf = std::decay_t<decltype(std::declval<const T&>().coeffs())>;
+template <class T, class C>
+CoeffsOf<T> coeffs_from(const C& c) noexcept {
+  CoeffsOf<T> r;
+  copy_in(r, c);
   return r;
 }
 
-// ---- bodies shared by the float and double entry points -----------------------------------
+// ---- bodies shared by every object and both scalars (T the core class, H its C handle) ----
+// The call f(object) on a configured handle; RKSE_STATUS_INVALID_CONFIG for NULL or unconfigured.
+template <class T, class H, class F>
+rkse_status_t with(H* h, F&& f) noexcept {
+  T* o = object<T>(h);
+  return o ? rkse::bits(f(*o)) : kInvalid;
+}
+// A getter's value, 0 for NULL or unconfigured.
+template <class T, class H, class F>
+auto value(const H* h, F&& f) noexcept {
+  const T* o = object<T>(h);
+  return o ? f(*o) : decltype(f(*o))(0);
+}
+template <class T, class H, class C>
+rkse_status_t configure(H* h, const C* c) noexcept {
+  if (h == nullptr) return kInvalid;
+  T* o = construct<T>(h);
+  return c ? rkse::bits(o->configure(coeffs_from<T>(*c))) : kInvalid;  // without c: refuses every step
+}
 template <class S, class H, class C>
 rkse_status_t estimator_configure(H* h, const C* c, std::uint8_t mode) noexcept {
   if (h == nullptr) return kInvalid;
   auto* e = construct<rkse::KinematicEstimator<S>>(h);
   if (c == nullptr) return kInvalid;  // constructed but invalid: every step refuses
   if (mode != RKSE_RESET_NONE && mode != RKSE_RESET) return kInvalid;  // stays unconfigured (valid() false)
-  return rkse::bits(e->configure(estimator_coeffs<S>(*c), static_cast<rkse::ResetMode>(mode)));
+  return rkse::bits(e->configure(coeffs_from<rkse::KinematicEstimator<S>>(*c), static_cast<rkse::ResetMode>(mode)));
 }
-// Any estimator with count(), y_offset_um(), v_mps(), y_um(), initialized() (kinematic, crossing).
-template <class S, class Est, class E>
-void fill_estimate(const Est* e, E* out) noexcept {
-  if (e == nullptr) {
-    out->count = 0;
-    out->y_offset_um = 0;
-    out->v_mps = 0;
-    out->y_um = 0;
-    out->initialized = 0;
-    return;
-  }
-  out->count = e->count();
-  out->y_offset_um = e->y_offset_um();
-  out->v_mps = e->v_mps();
-  out->y_um = e->y_um();
-  out->initialized = e->initialized() ? 1 : 0;
+// Back to not initialised: the object configured again with its own coefficients.
+template <class E>
+Status reconfigure(E& e) noexcept {
+  const CoeffsOf<E> c = e.coeffs();
+  return e.configure(c);
 }
-template <class S, class H, class C>
-rkse_status_t crossing_configure(H* h, const C* c) noexcept {
-  if (h == nullptr) return kInvalid;
-  auto* e = construct<rkse::CrossingEstimator<S>>(h);
-  return c ? rkse::bits(e->configure(crossing_coeffs<S>(*c))) : kInvalid;  // without c: refuses every step
+template <class S>
+Status reconfigure(rkse::KinematicEstimator<S>& e) noexcept {
+  const rkse::EstimatorCoeffs<S> c = e.coeffs();
+  return e.configure(c, e.mode());
 }
-template <class S, class H>
-rkse_status_t crossing_reset(H* h) noexcept {
-  auto* e = object<rkse::CrossingEstimator<S>>(h);
-  if (e == nullptr) return kInvalid;
-  const rkse::CrossingCoeffs<S> c = e->coeffs();
-  return rkse::bits(e->configure(c));
+template <class T, class H>
+rkse_status_t reset(H* h) noexcept {
+  return with<T>(h, [](T& o) { return reconfigure(o); });
 }
-template <class S, class H>
-rkse_status_t estimator_reset(H* h) noexcept {
-  auto* e = object<rkse::KinematicEstimator<S>>(h);
-  if (e == nullptr) return kInvalid;
-  const rkse::EstimatorCoeffs<S> c = e->coeffs();
-  return rkse::bits(e->configure(c, e->mode()));
+// The estimate of any estimator (count(), y_offset_um(), v_mps(), y_um(), initialized()).
+template <class Est, class E>
+rkse_status_t fill_estimate(const Est* e, E* out) noexcept {
+  if (out == nullptr) return kInvalid;
+  out->count = e ? e->count() : 0;
+  out->y_offset_um = e ? e->y_offset_um() : 0;
+  out->v_mps = e ? e->v_mps() : 0;
+  out->y_um = e ? e->y_um() : 0;
+  out->initialized = e && e->initialized() ? 1 : 0;
+  return e && e->valid() ? RKSE_STATUS_OK : kInvalid;
+}
+template <class T, class H, class E>
+rkse_status_t get(const H* h, E* out) noexcept {
+  return fill_estimate(object<T>(h), out);
+}
+// The objects the two resettable-in-place parts keep (DOB, IMP, servo: reset() keeps the coefficients).
+template <class T, class H>
+rkse_status_t reset_in_place(H* h) noexcept {
+  return with<T>(h, [](T& o) {
+    o.reset();
+    return o.valid() ? Status::ok : Status::invalid_config;
+  });
 }
 template <class S>
 using Guarded = rkse::SensorGuard<rkse::KinematicEstimator<S>, S>;
@@ -200,10 +188,10 @@ rkse_status_t guard_configure(H* h, const C* c, std::uint8_t mode, const G* g) n
   rkse::KinematicEstimator<S> est;
   rkse_status_t st = kInvalid;
   if (c != nullptr && (mode == RKSE_RESET_NONE || mode == RKSE_RESET))
-    st = rkse::bits(est.configure(estimator_coeffs<S>(*c), static_cast<rkse::ResetMode>(mode)));
+    st = rkse::bits(est.configure(coeffs_from<rkse::KinematicEstimator<S>>(*c), static_cast<rkse::ResetMode>(mode)));
   rkse::GuardConfig<S> cfg;
   if (g != nullptr) {
-    rkse::copy_guard_fields<rkse::GuardConfig<S>, G, S>(cfg, *g);
+    copy_in(cfg, *g);
     if (!rkse::guard_config_valid(cfg)) st = kInvalid;
   } else {
     st = kInvalid;
@@ -213,231 +201,196 @@ rkse_status_t guard_configure(H* h, const C* c, std::uint8_t mode, const G* g) n
   h->magic = kMagic;
   return st;
 }
-
-template <class S, class H>
-rkse_status_t position_dob_reset(H* h) noexcept {
-  auto* d = object<rkse::PositionDob<S>>(h);
-  if (d == nullptr) return kInvalid;
-  const rkse::PositionDobCoeffs<S> c = d->coeffs();
-  return rkse::bits(d->configure(c));
+// The guard's calls go to a guard whose estimator is valid.
+template <class S, class H, class F>
+rkse_status_t with_guard(H* h, F&& f) noexcept {
+  Guarded<S>* o = object<Guarded<S>>(h);
+  return o && o->estimator().valid() ? rkse::bits(f(*o)) : kInvalid;
 }
 
 }  // namespace
 
+// The calls every estimator has (rkse.h): P the prefix letter (f, d), S the scalar, name its C
+// name, T its core class. step, step_h, reset and get; _EDGE: step_edge, step_edge_h.
+#define RKSE_C_ESTIMATOR_CALLS(P, S, name, T)                                                              \
+  rkse_status_t rkse_##P##_##name##_step(rkse_##P##_##name* e, int64_t count, S a_m_mps2) {                \
+    return with<T>(e, [&](T& o) { return o.step(count, a_m_mps2); });                                      \
+  }                                                                                                        \
+  rkse_status_t rkse_##P##_##name##_step_h(rkse_##P##_##name* e, int64_t count, S a_m_mps2, S h_s) {       \
+    return with<T>(e, [&](T& o) { return o.step(count, a_m_mps2, h_s); });                                 \
+  }                                                                                                        \
+  rkse_status_t rkse_##P##_##name##_reset(rkse_##P##_##name* e) { return reset<T>(e); }                    \
+  rkse_status_t rkse_##P##_##name##_get(const rkse_##P##_##name* e, rkse_##P##_estimate* out) {            \
+    return get<T>(e, out);                                                                                 \
+  }
+#define RKSE_C_EDGE_CALLS(P, S, name, T)                                                                   \
+  rkse_status_t rkse_##P##_##name##_step_edge(rkse_##P##_##name* e, int64_t count, S a_m_mps2, S age_s) {  \
+    return with<T>(e, [&](T& o) { return o.step_edge(count, a_m_mps2, age_s); });                          \
+  }                                                                                                        \
+  rkse_status_t rkse_##P##_##name##_step_edge_h(rkse_##P##_##name* e, int64_t count, S a_m_mps2, S age_s,  \
+                                                S h_s) {                                                   \
+    return with<T>(e, [&](T& o) { return o.step_edge(count, a_m_mps2, age_s, h_s); });                     \
+  }
+// configure from the coefficient struct rkse_P_<coeffs>; init with the (count, a_m, offset, v) of
+// every estimator, or with the bias estimate too (_BIAS).
+#define RKSE_C_CONFIGURE_INIT(P, S, name, T, coeffs)                                                       \
+  rkse_status_t rkse_##P##_##name##_configure(rkse_##P##_##name* e, const rkse_##P##_##coeffs* c) {        \
+    return configure<T>(e, c);                                                                             \
+  }                                                                                                        \
+  rkse_status_t rkse_##P##_##name##_init(rkse_##P##_##name* e, int64_t count, S a_m0, S y_offset_um, S v_mps) { \
+    return with<T>(e, [&](T& o) { return o.init(count, a_m0, y_offset_um, v_mps); });                      \
+  }
+#define RKSE_C_CONFIGURE_INIT_BIAS(P, S, name, T, coeffs)                                                  \
+  rkse_status_t rkse_##P##_##name##_configure(rkse_##P##_##name* e, const rkse_##P##_##coeffs* c) {        \
+    return configure<T>(e, c);                                                                             \
+  }                                                                                                        \
+  rkse_status_t rkse_##P##_##name##_init(rkse_##P##_##name* e, int64_t count, S a_m0, S y_offset_um, S v_mps, \
+                                         S bias_mps2) {                                                    \
+    return with<T>(e, [&](T& o) { return o.init(count, a_m0, y_offset_um, v_mps, bias_mps2); });          \
+  }                                                                                                        \
+  S rkse_##P##_##name##_accel_bias(const rkse_##P##_##name* e) {                                           \
+    return value<T>(e, [](const T& o) { return o.bias_mps2(); });                                          \
+  }
+#define RKSE_C_KALMAN_COVARIANCE(P, S, name, T)                                                            \
+  S rkse_##P##_##name##_covariance(const rkse_##P##_##name* e, int i, int j) {                             \
+    const int n = T::kStates;                                                                              \
+    return value<T>(e, [&](const T& o) { return i >= 0 && i < n && j >= 0 && j < n ? o.p(i, j) : S(0); });  \
+  }
+
 // The entry points of one scalar: P is the prefix letter (f, d), S the scalar.
 #define RKSE_C_ENTRY_POINTS(P, S)                                                                          \
   static_assert(fits<rkse::KinematicEstimator<S>, rkse_##P##_estimator>(), "estimator storage");           \
+  static_assert(fits<rkse::CrossingEstimator<S>, rkse_##P##_crossing>(), "crossing storage");              \
+  static_assert(fits<rkse::BiasEstimator<S>, rkse_##P##_bias>(), "bias storage");                          \
+  static_assert(fits<rkse::Kkf<S>, rkse_##P##_kkf>(), "kkf storage");                                      \
+  static_assert(fits<rkse::KkfBias<S>, rkse_##P##_kkf_bias>(), "kkf_bias storage");                        \
+  static_assert(fits<rkse::PllEstimator<S>, rkse_##P##_pll>(), "pll storage");                             \
+  static_assert(fits<rkse::DiffEstimator<S>, rkse_##P##_diff>(), "diff storage");                          \
   static_assert(fits<rkse::AccelDob<S>, rkse_##P##_accel_dob>(), "accel DOB storage");                     \
   static_assert(fits<rkse::PositionDob<S>, rkse_##P##_position_dob>(), "position DOB storage");            \
   static_assert(fits<rkse::ImpController<S>, rkse_##P##_imp>(), "IMP storage");                            \
   static_assert(fits<rkse::Servo<S>, rkse_##P##_servo>(), "servo storage");                                \
   static_assert(fits<Guarded<S>, rkse_##P##_guard>(), "guard storage");                                    \
-  static_assert(fits<rkse::CrossingEstimator<S>, rkse_##P##_crossing>(), "crossing storage");              \
   extern "C" {                                                                                             \
-  rkse_status_t rkse_##P##_crossing_configure(rkse_##P##_crossing* e, const rkse_##P##_crossing_coeffs* c) { \
-    return crossing_configure<S>(e, c);                                                                    \
-  }                                                                                                        \
-  rkse_status_t rkse_##P##_crossing_init(rkse_##P##_crossing* e, int64_t count, S a_m0, S y_offset_um, S v_mps) { \
-    auto* o = object<rkse::CrossingEstimator<S>>(e);                                                       \
-    return o ? rkse::bits(o->init(count, a_m0, y_offset_um, v_mps)) : kInvalid;                            \
-  }                                                                                                        \
-  rkse_status_t rkse_##P##_crossing_step(rkse_##P##_crossing* e, int64_t count, S a_m_mps2) {              \
-    auto* o = object<rkse::CrossingEstimator<S>>(e);                                                       \
-    return o ? rkse::bits(o->step(count, a_m_mps2)) : kInvalid;                                            \
-  }                                                                                                        \
-  rkse_status_t rkse_##P##_crossing_step_h(rkse_##P##_crossing* e, int64_t count, S a_m_mps2, S h_s) {     \
-    auto* o = object<rkse::CrossingEstimator<S>>(e);                                                       \
-    return o ? rkse::bits(o->step(count, a_m_mps2, h_s)) : kInvalid;                                       \
-  }                                                                                                        \
-  rkse_status_t rkse_##P##_crossing_step_edge(rkse_##P##_crossing* e, int64_t count, S a_m_mps2, S age_s) { \
-    auto* o = object<rkse::CrossingEstimator<S>>(e);                                                       \
-    return o ? rkse::bits(o->step_edge(count, a_m_mps2, age_s)) : kInvalid;                                \
-  }                                                                                                        \
-  rkse_status_t rkse_##P##_crossing_step_edge_h(rkse_##P##_crossing* e, int64_t count, S a_m_mps2, S age_s, \
-                                                S h_s) {                                                   \
-    auto* o = object<rkse::CrossingEstimator<S>>(e);                                                       \
-    return o ? rkse::bits(o->step_edge(count, a_m_mps2, age_s, h_s)) : kInvalid;                           \
-  }                                                                                                        \
-  rkse_status_t rkse_##P##_crossing_reset(rkse_##P##_crossing* e) { return crossing_reset<S>(e); }         \
-  rkse_status_t rkse_##P##_crossing_get(const rkse_##P##_crossing* e, rkse_##P##_estimate* out) {          \
-    if (out == nullptr) return kInvalid;                                                                   \
-    const auto* o = object<rkse::CrossingEstimator<S>>(e);                                                 \
-    fill_estimate<S>(o, out);                                                                              \
-    return o && o->valid() ? RKSE_STATUS_OK : kInvalid;                                                    \
-  }                                                                                                        \
-  S rkse_##P##_crossing_covariance(const rkse_##P##_crossing* e, int i) {                                  \
-    const auto* o = object<rkse::CrossingEstimator<S>>(e);                                                 \
-    return o && i >= 0 && i < 3 ? o->p(i) : S(0);                                                          \
-  }                                                                                                        \
-  rkse_status_t rkse_##P##_guard_configure(rkse_##P##_guard* e, const rkse_##P##_estimator_coeffs* c,      \
-                                           uint8_t mode, const rkse_##P##_guard_config* g) {               \
-    return guard_configure<S>(e, c, mode, g);                                                              \
-  }                                                                                                        \
-  rkse_status_t rkse_##P##_guard_init(rkse_##P##_guard* e, int64_t count, S a_m_mps2, S y_offset_um,       \
-                                      S v_mps) {                                                           \
-    auto* o = object<Guarded<S>>(e);                                                                       \
-    return o && o->estimator().valid() ? rkse::bits(o->init(count, a_m_mps2, y_offset_um, v_mps)) : kInvalid; \
-  }                                                                                                        \
-  rkse_status_t rkse_##P##_guard_step(rkse_##P##_guard* e, int64_t count, S a_m_mps2) {                    \
-    auto* o = object<Guarded<S>>(e);                                                                       \
-    return o && o->estimator().valid() ? rkse::bits(o->step(count, a_m_mps2)) : kInvalid;                  \
-  }                                                                                                        \
-  rkse_status_t rkse_##P##_guard_step_h(rkse_##P##_guard* e, int64_t count, S a_m_mps2, S h_s) {           \
-    auto* o = object<Guarded<S>>(e);                                                                       \
-    return o && o->estimator().valid() ? rkse::bits(o->step(count, a_m_mps2, h_s)) : kInvalid;             \
-  }                                                                                                        \
-  rkse_status_t rkse_##P##_guard_get(const rkse_##P##_guard* e, rkse_##P##_estimate* out) {                \
-    if (out == nullptr) return kInvalid;                                                                   \
-    const auto* o = object<Guarded<S>>(e);                                                                 \
-    fill_estimate<S>(o ? &o->estimator() : nullptr, out);                                                  \
-    return o && o->estimator().valid() ? RKSE_STATUS_OK : kInvalid;                                        \
-  }                                                                                                        \
-  int64_t rkse_##P##_guard_accepted_count(const rkse_##P##_guard* e) {                                     \
-    const auto* o = object<Guarded<S>>(e);                                                                 \
-    return o ? o->accepted_count() : 0;                                                                    \
-  }                                                                                                        \
-  S rkse_##P##_guard_encoder_accel(const rkse_##P##_guard* e) {                                            \
-    const auto* o = object<Guarded<S>>(e);                                                                 \
-    return o ? o->encoder_accel_mps2() : S(0);                                                             \
-  }                                                                                                        \
-  S rkse_##P##_guard_accel_bias(const rkse_##P##_guard* e) {                                               \
-    const auto* o = object<Guarded<S>>(e);                                                                 \
-    return o ? o->accel_bias_mps2() : S(0);                                                                \
-  }                                                                                                        \
   rkse_status_t rkse_##P##_estimator_configure(rkse_##P##_estimator* e, const rkse_##P##_estimator_coeffs* c, \
                                                uint8_t mode) {                                             \
     return estimator_configure<S>(e, c, mode);                                                             \
   }                                                                                                        \
   rkse_status_t rkse_##P##_estimator_init(rkse_##P##_estimator* e, int64_t count, S u0, S y_offset_um,     \
                                           S v_mps) {                                                       \
-    auto* o = object<rkse::KinematicEstimator<S>>(e);                                                      \
-    return o ? rkse::bits(o->init(count, u0, y_offset_um, v_mps)) : kInvalid;                              \
+    return with<rkse::KinematicEstimator<S>>(e, [&](auto& o) { return o.init(count, u0, y_offset_um, v_mps); }); \
   }                                                                                                        \
-  rkse_status_t rkse_##P##_estimator_step(rkse_##P##_estimator* e, int64_t count, S u) {                   \
-    auto* o = object<rkse::KinematicEstimator<S>>(e);                                                      \
-    return o ? rkse::bits(o->step(count, u)) : kInvalid;                                                   \
-  }                                                                                                        \
-  rkse_status_t rkse_##P##_estimator_step_h(rkse_##P##_estimator* e, int64_t count, S u, S h_s) {          \
-    auto* o = object<rkse::KinematicEstimator<S>>(e);                                                      \
-    return o ? rkse::bits(o->step(count, u, h_s)) : kInvalid;                                              \
-  }                                                                                                        \
-  rkse_status_t rkse_##P##_estimator_step_edge(rkse_##P##_estimator* e, int64_t count, S u, S age_s) {    \
-    auto* o = object<rkse::KinematicEstimator<S>>(e);                                                      \
-    return o ? rkse::bits(o->step_edge(count, u, age_s)) : kInvalid;                                       \
-  }                                                                                                        \
-  rkse_status_t rkse_##P##_estimator_step_edge_h(rkse_##P##_estimator* e, int64_t count, S u, S age_s,     \
-                                                 S h_s) {                                                  \
-    auto* o = object<rkse::KinematicEstimator<S>>(e);                                                      \
-    return o ? rkse::bits(o->step_edge(count, u, age_s, h_s)) : kInvalid;                                  \
-  }                                                                                                        \
+  RKSE_C_ESTIMATOR_CALLS(P, S, estimator, rkse::KinematicEstimator<S>)                                     \
+  RKSE_C_EDGE_CALLS(P, S, estimator, rkse::KinematicEstimator<S>)                                          \
   rkse_status_t rkse_##P##_estimator_hold_input(rkse_##P##_estimator* e, S u) {                            \
-    auto* o = object<rkse::KinematicEstimator<S>>(e);                                                      \
-    return o ? rkse::bits(o->hold_input(u)) : kInvalid;                                                    \
+    return with<rkse::KinematicEstimator<S>>(e, [&](auto& o) { return o.hold_input(u); });                 \
   }                                                                                                        \
-  rkse_status_t rkse_##P##_estimator_reset(rkse_##P##_estimator* e) { return estimator_reset<S>(e); }      \
-  rkse_status_t rkse_##P##_estimator_get(const rkse_##P##_estimator* e, rkse_##P##_estimate* out) {        \
-    if (out == nullptr) return kInvalid;                                                                   \
-    const auto* o = object<rkse::KinematicEstimator<S>>(e);                                                \
-    fill_estimate<S>(o, out);                                                                              \
-    return o && o->valid() ? RKSE_STATUS_OK : kInvalid;                                                    \
+  RKSE_C_CONFIGURE_INIT(P, S, crossing, rkse::CrossingEstimator<S>, crossing_coeffs)                       \
+  RKSE_C_ESTIMATOR_CALLS(P, S, crossing, rkse::CrossingEstimator<S>)                                       \
+  RKSE_C_EDGE_CALLS(P, S, crossing, rkse::CrossingEstimator<S>)                                            \
+  S rkse_##P##_crossing_covariance(const rkse_##P##_crossing* e, int i) {                                  \
+    return value<rkse::CrossingEstimator<S>>(e, [&](const auto& o) { return i >= 0 && i < 3 ? o.p(i) : S(0); }); \
+  }                                                                                                        \
+  RKSE_C_CONFIGURE_INIT_BIAS(P, S, bias, rkse::BiasEstimator<S>, bias_coeffs)                              \
+  RKSE_C_ESTIMATOR_CALLS(P, S, bias, rkse::BiasEstimator<S>)                                               \
+  RKSE_C_CONFIGURE_INIT(P, S, kkf, rkse::Kkf<S>, kalman_coeffs)                                            \
+  RKSE_C_ESTIMATOR_CALLS(P, S, kkf, rkse::Kkf<S>)                                                          \
+  RKSE_C_KALMAN_COVARIANCE(P, S, kkf, rkse::Kkf<S>)                                                        \
+  RKSE_C_CONFIGURE_INIT_BIAS(P, S, kkf_bias, rkse::KkfBias<S>, kalman_coeffs)                              \
+  RKSE_C_ESTIMATOR_CALLS(P, S, kkf_bias, rkse::KkfBias<S>)                                                 \
+  RKSE_C_KALMAN_COVARIANCE(P, S, kkf_bias, rkse::KkfBias<S>)                                               \
+  RKSE_C_CONFIGURE_INIT(P, S, pll, rkse::PllEstimator<S>, pll_coeffs)                                      \
+  RKSE_C_ESTIMATOR_CALLS(P, S, pll, rkse::PllEstimator<S>)                                                 \
+  RKSE_C_CONFIGURE_INIT(P, S, diff, rkse::DiffEstimator<S>, diff_coeffs)                                   \
+  RKSE_C_ESTIMATOR_CALLS(P, S, diff, rkse::DiffEstimator<S>)                                               \
+  rkse_status_t rkse_##P##_guard_configure(rkse_##P##_guard* e, const rkse_##P##_estimator_coeffs* c,      \
+                                           uint8_t mode, const rkse_##P##_guard_config* g) {               \
+    return guard_configure<S>(e, c, mode, g);                                                              \
+  }                                                                                                        \
+  rkse_status_t rkse_##P##_guard_init(rkse_##P##_guard* e, int64_t count, S a_m_mps2, S y_offset_um,       \
+                                      S v_mps) {                                                           \
+    return with_guard<S>(e, [&](auto& o) { return o.init(count, a_m_mps2, y_offset_um, v_mps); });         \
+  }                                                                                                        \
+  rkse_status_t rkse_##P##_guard_step(rkse_##P##_guard* e, int64_t count, S a_m_mps2) {                    \
+    return with_guard<S>(e, [&](auto& o) { return o.step(count, a_m_mps2); });                             \
+  }                                                                                                        \
+  rkse_status_t rkse_##P##_guard_step_h(rkse_##P##_guard* e, int64_t count, S a_m_mps2, S h_s) {           \
+    return with_guard<S>(e, [&](auto& o) { return o.step(count, a_m_mps2, h_s); });                        \
+  }                                                                                                        \
+  rkse_status_t rkse_##P##_guard_get(const rkse_##P##_guard* e, rkse_##P##_estimate* out) {                \
+    const auto* o = object<Guarded<S>>(e);                                                                 \
+    const rkse_status_t st = fill_estimate(o ? &o->estimator() : nullptr, out);                            \
+    return o && o->estimator().valid() ? st : kInvalid;                                                    \
+  }                                                                                                        \
+  int64_t rkse_##P##_guard_accepted_count(const rkse_##P##_guard* e) {                                     \
+    return value<Guarded<S>>(e, [](const auto& o) { return o.accepted_count(); });                         \
+  }                                                                                                        \
+  S rkse_##P##_guard_encoder_accel(const rkse_##P##_guard* e) {                                            \
+    return value<Guarded<S>>(e, [](const auto& o) { return o.encoder_accel_mps2(); });                     \
+  }                                                                                                        \
+  S rkse_##P##_guard_accel_bias(const rkse_##P##_guard* e) {                                               \
+    return value<Guarded<S>>(e, [](const auto& o) { return o.accel_bias_mps2(); });                        \
   }                                                                                                        \
   rkse_status_t rkse_##P##_accel_dob_configure(rkse_##P##_accel_dob* d, const rkse_##P##_accel_dob_coeffs* c) { \
-    if (d == nullptr) return kInvalid;                                                                     \
-    auto* o = construct<rkse::AccelDob<S>>(d);                                                             \
-    return c ? rkse::bits(o->configure(accel_dob_coeffs<S>(*c))) : kInvalid;                               \
+    return configure<rkse::AccelDob<S>>(d, c);                                                             \
   }                                                                                                        \
   rkse_status_t rkse_##P##_accel_dob_step(rkse_##P##_accel_dob* d, S a_m_mps2, S u_prev_v) {               \
-    auto* o = object<rkse::AccelDob<S>>(d);                                                                \
-    return o ? rkse::bits(o->step(a_m_mps2, u_prev_v)) : kInvalid;                                         \
+    return with<rkse::AccelDob<S>>(d, [&](auto& o) { return o.step(a_m_mps2, u_prev_v); });                \
   }                                                                                                        \
-  rkse_status_t rkse_##P##_accel_dob_reset(rkse_##P##_accel_dob* d) {                                      \
-    auto* o = object<rkse::AccelDob<S>>(d);                                                                \
-    if (o == nullptr) return kInvalid;                                                                     \
-    o->reset();                                                                                            \
-    return o->valid() ? RKSE_STATUS_OK : kInvalid;                                                         \
-  }                                                                                                        \
+  rkse_status_t rkse_##P##_accel_dob_reset(rkse_##P##_accel_dob* d) { return reset_in_place<rkse::AccelDob<S>>(d); } \
   S rkse_##P##_accel_dob_u_d(const rkse_##P##_accel_dob* d) {                                              \
-    const auto* o = object<rkse::AccelDob<S>>(d);                                                          \
-    return o ? o->u_d() : S(0);                                                                            \
+    return value<rkse::AccelDob<S>>(d, [](const auto& o) { return o.u_d(); });                             \
   }                                                                                                        \
   S rkse_##P##_accel_dob_force_n(const rkse_##P##_accel_dob* d) {                                          \
-    const auto* o = object<rkse::AccelDob<S>>(d);                                                          \
-    return o ? o->force_estimate_n() : S(0);                                                               \
+    return value<rkse::AccelDob<S>>(d, [](const auto& o) { return o.force_estimate_n(); });                \
   }                                                                                                        \
   rkse_status_t rkse_##P##_position_dob_configure(rkse_##P##_position_dob* d,                              \
                                                   const rkse_##P##_position_dob_coeffs* c) {               \
-    if (d == nullptr) return kInvalid;                                                                     \
-    auto* o = construct<rkse::PositionDob<S>>(d);                                                          \
-    return c ? rkse::bits(o->configure(position_dob_coeffs<S>(*c))) : kInvalid;                            \
+    return configure<rkse::PositionDob<S>>(d, c);                                                          \
   }                                                                                                        \
   rkse_status_t rkse_##P##_position_dob_init(rkse_##P##_position_dob* d, int64_t count) {                  \
-    auto* o = object<rkse::PositionDob<S>>(d);                                                             \
-    return o ? rkse::bits(o->init(count)) : kInvalid;                                                      \
+    return with<rkse::PositionDob<S>>(d, [&](auto& o) { return o.init(count); });                          \
   }                                                                                                        \
   rkse_status_t rkse_##P##_position_dob_step(rkse_##P##_position_dob* d, int64_t count, S u_prev_v) {      \
-    auto* o = object<rkse::PositionDob<S>>(d);                                                             \
-    return o ? rkse::bits(o->step(count, u_prev_v)) : kInvalid;                                            \
+    return with<rkse::PositionDob<S>>(d, [&](auto& o) { return o.step(count, u_prev_v); });                \
   }                                                                                                        \
-  rkse_status_t rkse_##P##_position_dob_reset(rkse_##P##_position_dob* d) { return position_dob_reset<S>(d); } \
+  rkse_status_t rkse_##P##_position_dob_reset(rkse_##P##_position_dob* d) { return reset<rkse::PositionDob<S>>(d); } \
   S rkse_##P##_position_dob_d_hat(const rkse_##P##_position_dob* d) {                                      \
-    const auto* o = object<rkse::PositionDob<S>>(d);                                                       \
-    return o ? o->d_hat() : S(0);                                                                          \
+    return value<rkse::PositionDob<S>>(d, [](const auto& o) { return o.d_hat(); });                        \
   }                                                                                                        \
   rkse_status_t rkse_##P##_imp_configure(rkse_##P##_imp* m, const rkse_##P##_imp_coeffs* c) {              \
-    if (m == nullptr) return kInvalid;                                                                     \
-    auto* o = construct<rkse::ImpController<S>>(m);                                                        \
-    return c ? rkse::bits(o->configure(imp_coeffs<S>(*c))) : kInvalid;                                     \
+    return configure<rkse::ImpController<S>>(m, c);                                                        \
   }                                                                                                        \
   rkse_status_t rkse_##P##_imp_step(rkse_##P##_imp* m, S y_hat_um, S v_hat_mps, S y_r_um, S u_other_v) {   \
-    auto* o = object<rkse::ImpController<S>>(m);                                                           \
-    return o ? rkse::bits(o->step(y_hat_um, v_hat_mps, y_r_um, u_other_v)) : kInvalid;                     \
+    return with<rkse::ImpController<S>>(m, [&](auto& o) { return o.step(y_hat_um, v_hat_mps, y_r_um, u_other_v); }); \
   }                                                                                                        \
-  rkse_status_t rkse_##P##_imp_reset(rkse_##P##_imp* m) {                                                  \
-    auto* o = object<rkse::ImpController<S>>(m);                                                           \
-    if (o == nullptr) return kInvalid;                                                                     \
-    o->reset();                                                                                            \
-    return o->valid() ? RKSE_STATUS_OK : kInvalid;                                                         \
-  }                                                                                                        \
+  rkse_status_t rkse_##P##_imp_reset(rkse_##P##_imp* m) { return reset_in_place<rkse::ImpController<S>>(m); } \
   S rkse_##P##_imp_u_c(const rkse_##P##_imp* m) {                                                          \
-    const auto* o = object<rkse::ImpController<S>>(m);                                                     \
-    return o ? o->u_c() : S(0);                                                                            \
+    return value<rkse::ImpController<S>>(m, [](const auto& o) { return o.u_c(); });                        \
   }                                                                                                        \
   rkse_status_t rkse_##P##_servo_configure(rkse_##P##_servo* s, const rkse_##P##_servo_coeffs* c) {        \
-    if (s == nullptr) return kInvalid;                                                                     \
-    auto* o = construct<rkse::Servo<S>>(s);                                                                \
-    return c ? rkse::bits(o->configure(servo_coeffs<S>(*c))) : kInvalid;                                   \
+    return configure<rkse::Servo<S>>(s, c);                                                                \
   }                                                                                                        \
   rkse_status_t rkse_##P##_servo_step(rkse_##P##_servo* s, int64_t count, S a_m_mps2, S y_r_um) {          \
-    auto* o = object<rkse::Servo<S>>(s);                                                                   \
-    return o ? rkse::bits(o->step(count, a_m_mps2, y_r_um)) : kInvalid;                                    \
+    return with<rkse::Servo<S>>(s, [&](auto& o) { return o.step(count, a_m_mps2, y_r_um); });              \
   }                                                                                                        \
   rkse_status_t rkse_##P##_servo_estimator_step(rkse_##P##_servo* s, int64_t count, S a_m_mps2) {          \
-    auto* o = object<rkse::Servo<S>>(s);                                                                   \
-    return o ? rkse::bits(o->estimator_step(count, a_m_mps2)) : kInvalid;                                  \
+    return with<rkse::Servo<S>>(s, [&](auto& o) { return o.estimator_step(count, a_m_mps2); });            \
   }                                                                                                        \
-  rkse_status_t rkse_##P##_servo_reset(rkse_##P##_servo* s) {                                              \
-    auto* o = object<rkse::Servo<S>>(s);                                                                   \
-    if (o == nullptr) return kInvalid;                                                                     \
-    o->reset();                                                                                            \
-    return o->valid() ? RKSE_STATUS_OK : kInvalid;                                                         \
-  }                                                                                                        \
+  rkse_status_t rkse_##P##_servo_reset(rkse_##P##_servo* s) { return reset_in_place<rkse::Servo<S>>(s); }  \
   S rkse_##P##_servo_u(const rkse_##P##_servo* s) {                                                        \
-    const auto* o = object<rkse::Servo<S>>(s);                                                             \
-    return o ? o->u() : S(0);                                                                              \
+    return value<rkse::Servo<S>>(s, [](const auto& o) { return o.u(); });                                  \
   }                                                                                                        \
   S rkse_##P##_servo_u_c(const rkse_##P##_servo* s) {                                                      \
-    const auto* o = object<rkse::Servo<S>>(s);                                                             \
-    return o ? o->u_c() : S(0);                                                                            \
+    return value<rkse::Servo<S>>(s, [](const auto& o) { return o.u_c(); });                                \
   }                                                                                                        \
   S rkse_##P##_servo_u_d(const rkse_##P##_servo* s) {                                                      \
-    const auto* o = object<rkse::Servo<S>>(s);                                                             \
-    return o ? o->u_d() : S(0);                                                                            \
+    return value<rkse::Servo<S>>(s, [](const auto& o) { return o.u_d(); });                                \
   }                                                                                                        \
   rkse_status_t rkse_##P##_servo_estimate(const rkse_##P##_servo* s, rkse_##P##_estimate* out) {           \
-    if (out == nullptr) return kInvalid;                                                                   \
     const auto* o = object<rkse::Servo<S>>(s);                                                             \
-    fill_estimate<S>(o ? &o->estimator() : nullptr, out);                                                  \
-    return o && o->valid() ? RKSE_STATUS_OK : kInvalid;                                                    \
+    const rkse_status_t st = fill_estimate(o ? &o->estimator() : nullptr, out);                            \
+    return o && o->valid() ? st : kInvalid;                                                                \
   }                                                                                                        \
   } /* extern "C" */
 

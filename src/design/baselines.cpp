@@ -1,4 +1,5 @@
 #include "rkse/design/baselines.hpp"
+#include "float_fields.hpp"
 
 #include <cmath>
 
@@ -103,27 +104,7 @@ KalmanDesign design_kalman(const KalmanSpec& spec) {
   return d;
 }
 
-KalmanCoeffs<float> to_float(const KalmanCoeffs<double>& c) {
-  KalmanCoeffs<float> f;
-  f.ky = static_cast<float>(c.ky);
-  f.delta_um = static_cast<float>(c.delta_um);
-  f.step_s = static_cast<float>(c.step_s);
-  f.q_w = static_cast<float>(c.q_w);
-  f.q_beta = static_cast<float>(c.q_beta);
-  f.noise_held = static_cast<float>(c.noise_held);
-  f.r_um2 = static_cast<float>(c.r_um2);
-  f.mode = c.mode;
-  for (int i = 0; i < 3; ++i) {
-    f.gamma[i] = static_cast<float>(c.gamma[i]);
-    f.k[i] = static_cast<float>(c.k[i]);
-    for (int j = 0; j < 3; ++j) {
-      f.phi[i][j] = static_cast<float>(c.phi[i][j]);
-      f.q[i][j] = static_cast<float>(c.q[i][j]);
-      f.p0[i][j] = static_cast<float>(c.p0[i][j]);
-    }
-  }
-  return f;
-}
+KalmanCoeffs<float> to_float(const KalmanCoeffs<double>& c) { return detail::float_fields(c); }
 
 double pll_minus3db_ratio() { return std::sqrt(3 + std::sqrt(10.0)); }
 
@@ -154,15 +135,7 @@ PllDesign design_pll(const PllSpec& spec) {
   return d;
 }
 
-PllCoeffs<float> to_float(const PllCoeffs<double>& c) {
-  PllCoeffs<float> f;
-  f.ky = static_cast<float>(c.ky);
-  f.delta_um = static_cast<float>(c.delta_um);
-  f.step_s = static_cast<float>(c.step_s);
-  f.kp_per_s = static_cast<float>(c.kp_per_s);
-  f.ki_per_s2 = static_cast<float>(c.ki_per_s2);
-  return f;
-}
+PllCoeffs<float> to_float(const PllCoeffs<double>& c) { return detail::float_fields(c); }
 
 DiffDesign design_diff(const DiffSpec& spec) {
   require_positive("cutoff_hz", spec.cutoff_hz);
@@ -184,14 +157,6 @@ DiffDesign design_diff(const DiffSpec& spec) {
   return d;
 }
 
-DiffCoeffs<float> to_float(const DiffCoeffs<double>& c) {
-  DiffCoeffs<float> f;
-  f.ky = static_cast<float>(c.ky);
-  f.delta_um = static_cast<float>(c.delta_um);
-  f.step_s = static_cast<float>(c.step_s);
-  f.cutoff_rad_s = static_cast<float>(c.cutoff_rad_s);
-  f.alpha = static_cast<float>(c.alpha);
-  return f;
-}
+DiffCoeffs<float> to_float(const DiffCoeffs<double>& c) { return detail::float_fields(c); }
 
 }  // namespace rkse::design

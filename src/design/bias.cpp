@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "rkse/design/errors.hpp"
+#include "float_fields.hpp"
 
 namespace rkse::design {
 
@@ -96,10 +97,6 @@ BiasDesign design_bias(const BiasSpec& spec_in) {
   return d;
 }
 
-BiasCoeffs<float> to_float(const BiasCoeffs<double>& c) {
-  BiasCoeffs<float> f;
-  copy_bias_coeff_fields<BiasCoeffs<float>, BiasCoeffs<double>, float>(f, c);
-  return f;
-}
+BiasCoeffs<float> to_float(const BiasCoeffs<double>& c) { return detail::float_fields(c); }
 
 }  // namespace rkse::design

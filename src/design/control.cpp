@@ -1,4 +1,5 @@
 #include "rkse/design/control.hpp"
+#include "float_fields.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -294,42 +295,11 @@ ServoDesign design_servo(const ServoSpec& spec) {
 
 // ---- float copies -------------------------------------------------------------------------
 
-AccelDobCoeffs<float> to_float(const AccelDobCoeffs<double>& c) {
-  AccelDobCoeffs<float> f;
-  f.kf_n_per_v = static_cast<float>(c.kf_n_per_v);
-  f.mass_kg = static_cast<float>(c.mass_kg);
-  f.tau = static_cast<float>(c.tau);
-  f.gamma = static_cast<float>(c.gamma);
-  f.step_s = static_cast<float>(c.step_s);
-  return f;
-}
+AccelDobCoeffs<float> to_float(const AccelDobCoeffs<double>& c) { return detail::float_fields(c); }
 
-PositionDobCoeffs<float> to_float(const PositionDobCoeffs<double>& c) {
-  PositionDobCoeffs<float> f;
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) f.phi[i][j] = static_cast<float>(c.phi[i][j]);
-    f.gamma_u[i] = static_cast<float>(c.gamma_u[i]);
-    f.s_y[i] = static_cast<float>(c.s_y[i]);
-    f.c[i] = static_cast<float>(c.c[i]);
-  }
-  f.delta_um = static_cast<float>(c.delta_um);
-  f.step_s = static_cast<float>(c.step_s);
-  return f;
-}
+PositionDobCoeffs<float> to_float(const PositionDobCoeffs<double>& c) { return detail::float_fields(c); }
 
-ImpCoeffs<float> to_float(const ImpCoeffs<double>& c) {
-  ImpCoeffs<float> f;
-  for (int i = 0; i < 2; ++i) {
-    for (int j = 0; j < 2; ++j) f.e_im[i][j] = static_cast<float>(c.e_im[i][j]);
-    f.gamma_im[i] = static_cast<float>(c.gamma_im[i]);
-    f.kq[i] = static_cast<float>(c.kq[i]);
-    f.kx[i] = static_cast<float>(c.kx[i]);
-  }
-  f.u_limit_v = static_cast<float>(c.u_limit_v);
-  f.w0_rad_s = static_cast<float>(c.w0_rad_s);
-  f.step_s = static_cast<float>(c.step_s);
-  return f;
-}
+ImpCoeffs<float> to_float(const ImpCoeffs<double>& c) { return detail::float_fields(c); }
 
 ServoCoeffs<float> to_float(const ServoCoeffs<double>& c) {
   ServoCoeffs<float> f;

@@ -1,4 +1,5 @@
 #include "rkse/design/crossing.hpp"
+#include "float_fields.hpp"
 
 #include <cmath>
 
@@ -73,10 +74,6 @@ CrossingDesign design_crossing(const CrossingSpec& spec) {
   return d;
 }
 
-CrossingCoeffs<float> to_float(const CrossingCoeffs<double>& c) {
-  CrossingCoeffs<float> f;
-  copy_crossing_fields<CrossingCoeffs<float>, CrossingCoeffs<double>, float>(f, c);
-  return f;
-}
+CrossingCoeffs<float> to_float(const CrossingCoeffs<double>& c) { return detail::float_fields(c); }
 
 }  // namespace rkse::design

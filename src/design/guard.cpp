@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "rkse/design/errors.hpp"
+#include "float_fields.hpp"
 
 namespace rkse::design {
 
@@ -423,10 +424,6 @@ double repeat_probability(double sigma, double q, int n) {
   return std::min(1.0, worst);
 }
 
-GuardConfig<float> to_float(const GuardConfig<double>& c) {
-  GuardConfig<float> f;
-  copy_guard_fields<GuardConfig<float>, GuardConfig<double>, float>(f, c);
-  return f;
-}
+GuardConfig<float> to_float(const GuardConfig<double>& c) { return detail::float_fields(c); }
 
 }  // namespace rkse::design

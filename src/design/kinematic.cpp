@@ -4,6 +4,7 @@
 
 #include "rkse/design/names.hpp"
 #include "rkse/detail/current_form.hpp"
+#include "float_fields.hpp"
 
 namespace rkse::design {
 
@@ -158,10 +159,6 @@ KinematicDesign design_kinematic(const KinematicSpec& spec_in) {
   return d;
 }
 
-EstimatorCoeffs<float> to_float(const EstimatorCoeffs<double>& c) {
-  EstimatorCoeffs<float> f;
-  copy_coeff_fields<EstimatorCoeffs<float>, EstimatorCoeffs<double>, float>(f, c);
-  return f;
-}
+EstimatorCoeffs<float> to_float(const EstimatorCoeffs<double>& c) { return detail::float_fields(c); }
 
 }  // namespace rkse::design

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "capi_c_side.h"
+#include "fields.hpp"
 #include "rkse/design/guard.hpp"
 #include "rkse/io/emit_c.hpp"
 #include "rkse/sensor_guard.hpp"
@@ -24,59 +25,21 @@ using rkse::Count;
 namespace design = rkse::design;
 constexpr double kPi = 3.14159265358979323846;
 
-template <class T>
-std::uint64_t bits_of(T x) {
-  std::uint64_t b = 0;
-  std::memcpy(&b, &x, sizeof x);
-  return b;
-}
+using rkse::capi_test::bits_of;
 #define EXPECT_BITEQ(a, b) EXPECT_EQ(bits_of(a), bits_of(b)) << #a " = " << (a) << ", " #b " = " << (b)
 
 // ---- coefficients from the emitted headers equal the design's bits -------------------------
-template <class CE, class S>
-void expect_same(const CE& c, const rkse::EstimatorCoeffs<S>& r) {
-  // Every field of the one field list (rkse/estimator_fields.h), by name in both structs.
-#define RKSE_T_SCALAR(f, def, doc) EXPECT_BITEQ(c.f, r.f);
-#define RKSE_T_VECTOR(f, n, doc) \
-  for (int i = 0; i < n; ++i) EXPECT_BITEQ(c.f[i], r.f[i]);
-#define RKSE_T_MATRIX(f, n, doc) \
-  for (int i = 0; i < n; ++i)    \
-    for (int j = 0; j < n; ++j) EXPECT_BITEQ(c.f[i][j], r.f[i][j]);
-#define RKSE_T_CHOICE(f, type, def, doc) EXPECT_EQ(static_cast<unsigned>(c.f), static_cast<unsigned>(r.f));
-  RKSE_ESTIMATOR_COEFF_FIELDS(RKSE_T_SCALAR, RKSE_T_VECTOR, RKSE_T_MATRIX, RKSE_T_CHOICE)
-#undef RKSE_T_SCALAR
-#undef RKSE_T_VECTOR
-#undef RKSE_T_MATRIX
-#undef RKSE_T_CHOICE
-}
+using rkse::capi_test::expect_same_fields;
 template <class CS, class S>
 void expect_same(const CS& c, const rkse::ServoCoeffs<S>& r) {
+  // Every field of the parts' field lists (rkse/estimator_fields.h, rkse/control_fields.h).
   EXPECT_EQ(c.dob, static_cast<unsigned>(r.dob));
-  EXPECT_BITEQ(c.accel_dob.kf_n_per_v, r.accel_dob.kf_n_per_v);
-  EXPECT_BITEQ(c.accel_dob.mass_kg, r.accel_dob.mass_kg);
-  EXPECT_BITEQ(c.accel_dob.tau, r.accel_dob.tau);
-  EXPECT_BITEQ(c.accel_dob.gamma, r.accel_dob.gamma);
-  EXPECT_BITEQ(c.accel_dob.step_s, r.accel_dob.step_s);
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) EXPECT_BITEQ(c.position_dob.phi[i][j], r.position_dob.phi[i][j]);
-    EXPECT_BITEQ(c.position_dob.gamma_u[i], r.position_dob.gamma_u[i]);
-    EXPECT_BITEQ(c.position_dob.s_y[i], r.position_dob.s_y[i]);
-    EXPECT_BITEQ(c.position_dob.c[i], r.position_dob.c[i]);
-  }
-  EXPECT_BITEQ(c.position_dob.delta_um, r.position_dob.delta_um);
-  EXPECT_BITEQ(c.position_dob.step_s, r.position_dob.step_s);
-  expect_same(c.estimator, r.estimator);
+  expect_same_fields(c.accel_dob, r.accel_dob);
+  expect_same_fields(c.position_dob, r.position_dob);
+  expect_same_fields(c.estimator, r.estimator);
   EXPECT_EQ(c.reset_mode, static_cast<unsigned>(r.reset_mode));
   EXPECT_EQ(c.estimator_input, static_cast<unsigned>(r.estimator_input));
-  for (int i = 0; i < 2; ++i) {
-    for (int j = 0; j < 2; ++j) EXPECT_BITEQ(c.imp.e_im[i][j], r.imp.e_im[i][j]);
-    EXPECT_BITEQ(c.imp.gamma_im[i], r.imp.gamma_im[i]);
-    EXPECT_BITEQ(c.imp.kq[i], r.imp.kq[i]);
-    EXPECT_BITEQ(c.imp.kx[i], r.imp.kx[i]);
-  }
-  EXPECT_BITEQ(c.imp.u_limit_v, r.imp.u_limit_v);
-  EXPECT_BITEQ(c.imp.w0_rad_s, r.imp.w0_rad_s);
-  EXPECT_BITEQ(c.imp.step_s, r.imp.step_s);
+  expect_same_fields(c.imp, r.imp);
   EXPECT_BITEQ(c.step_s, r.step_s);
   EXPECT_EQ(c.estimator_ratio, r.estimator_ratio);
   EXPECT_BITEQ(c.encoder_offset_um, r.encoder_offset_um);

@@ -12,6 +12,8 @@
 #include <vector>
 
 #include "crossing_c_side.h"
+#include "fields.hpp"
+#include "logs.hpp"
 #include "rkse/crossing_estimator.hpp"
 #include "rkse/design/crossing.hpp"
 #include "rkse/design/kinematic.hpp"
@@ -21,58 +23,12 @@ namespace {
 
 using rkse::Count;
 namespace design = rkse::design;
-constexpr double kPi = 3.14159265358979323846;
 
-template <class T>
-std::uint64_t bits_of(T x) {
-  std::uint64_t b = 0;
-  std::memcpy(&b, &x, sizeof x);
-  return b;
-}
+using rkse::capi_test::bits_of;
 
-// A stage moving 0.05 .. 1.5 cells per sample at 8 kHz with a reversal, far from the origin, a
-// multi-level jump, a non-finite a_m, two off-nominal periods, and the exact age of each sample's
-// latest crossing (RKSE_NO_EDGE before the first and on a few samples, as a missed capture).
-struct Log {
-  std::vector<Count> count;
-  std::vector<double> a, age, h;
-};
-Log make_log(int n, double h0, double delta) {
-  Log L;
-  const double w = 2 * kPi * 15, amp_um = 900, y0 = 3e6;
-  auto y = [&](double t) { return y0 + amp_um * std::sin(w * t) + 4e4 * t; };  // um
-  double t = 0, last_edge = -1;
-  Count prev = rkse::quantize_count(y(0), delta);
-  for (int k = 0; k < n; ++k) {
-    const double h = (k == 400 || k == 401) ? 3.5 * h0 : h0;
-    const double t1 = k == 0 ? 0 : t + h;
-    Count c = rkse::quantize_count(y(t1), delta);
-    if (k > 0 && c != prev) {
-      // the last crossing in (t, t1]: bisect on the boundary next to the new level
-      const double b = (static_cast<double>(c) + (c > prev ? -0.5 : 0.5)) * delta;
-      double lo = t, hi = t1;
-      for (int i = 0; i < 60; ++i) {
-        const double mid = 0.5 * (lo + hi);
-        ((y(mid) - b) * (y(hi) - b) > 0 ? hi : lo) = mid;
-      }
-      last_edge = hi;
-    }
-    if (k == 700) c += 4;  // a multi-level jump the motion does not explain
-    prev = rkse::quantize_count(y(t1), delta);
-    t = t1;
-    L.count.push_back(c);
-    L.a.push_back(-amp_um * 1e-6 * w * w * std::sin(w * t1) + 0.1 * std::sin(7.3 * k));
-    L.age.push_back(last_edge < 0 || k % 97 == 5 ? RKSE_NO_EDGE : t1 - last_edge);
-    L.h.push_back(h);
-  }
-  L.a[300] = std::numeric_limits<double>::quiet_NaN();
-  return L;
-}
-
-template <class S>
-std::vector<S> as(const std::vector<double>& x) {
-  return std::vector<S>(x.begin(), x.end());
-}
+using rkse::capi_test::as;
+using rkse::capi_test::Log;
+using rkse::capi_test::make_log;
 
 template <class S>
 struct Api;
@@ -138,7 +94,7 @@ TYPED_TEST(CrossingCApi, SameBitsAsTheCoreWithAndWithoutEdgeTimes) {
   // The log exercises what it claims to: crossings with edge times, the off-nominal periods.
   EXPECT_GT(transitions, 400);
   EXPECT_GT(edges_used, 200);
-  EXPECT_EQ(rediscretized, 4);
+  EXPECT_EQ(rediscretized, 6);  // k = 400, 401, 900, with and without edge times
 }
 
 TYPED_TEST(CrossingCApi, KinematicEdgeStepSameBitsAsTheCore) {

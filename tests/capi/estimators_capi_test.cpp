@@ -1,0 +1,268 @@
+// rkse_bias, kkf (steady-state and time-varying gain), kkf with its bias state, pll and diff through
+// the C API, used from C99 (estimators_c_side.c), against the C++ core on the same inputs: every
+// status and output bit for bit, float and double, nominal and off-nominal periods, a long gap,
+// a refused period, a non-finite a_m, a multi-level jump, init and reset; storage sizes; NULL,
+// unconfigured and bad coefficients refuse.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <type_traits>
+#include <vector>
+
+#include "estimators_c_side.h"
+#include "fields.hpp"
+#include "logs.hpp"
+#include "rkse/bias_estimator.hpp"
+#include "rkse/design/baselines.hpp"
+#include "rkse/design/bias.hpp"
+#include "rkse/diff_estimator.hpp"
+#include "rkse/kalman_estimator.hpp"
+#include "rkse/pll_estimator.hpp"
+
+namespace {
+
+using rkse::Count;
+using rkse::capi_test::bits_of;
+namespace design = rkse::design;
+constexpr double kStep = 125e-6;
+constexpr double kDelta = 10;
+
+using rkse::capi_test::as;
+using rkse::capi_test::Log;
+using rkse::capi_test::make_log;
+
+// The C side's arguments for scalar S.
+template <class S>
+using Args = std::conditional_t<std::is_same<S, float>::value, ctest_run_f, ctest_run_d>;
+
+// The C side of a C++ coefficient struct: its C struct, the copy into it (the list's named copy)
+// and the C side's run (estimators_c_side.c; `bias` picks kkf_bias for the Kalman coefficients).
+template <class Cxx>
+struct CSide;
+#define RKSE_TEST_C_SIDE(Cxx, S, P, coeffs, copy, fn, fn_bias)                                   \
+  template <>                                                                                      \
+  struct CSide<Cxx<S>> {                                                                           \
+    using C = rkse_##P##_##coeffs;                                                                 \
+    static C from(const Cxx<S>& cc) {                                                              \
+      C c{};                                                                                       \
+      rkse::copy<C, Cxx<S>, S>(c, cc);                                                             \
+      return c;                                                                                    \
+    }                                                                                              \
+    static void run(const C* c, const ctest_run_##P* r, bool bias) {                               \
+      (bias ? ctest_run_##fn_bias##_##P : ctest_run_##fn##_##P)(c, r);                           \
+    }                                                                                              \
+  };
+RKSE_TEST_C_SIDE(rkse::BiasCoeffs, float, f, bias_coeffs, copy_bias_coeff_fields, bias, bias)
+RKSE_TEST_C_SIDE(rkse::BiasCoeffs, double, d, bias_coeffs, copy_bias_coeff_fields, bias, bias)
+RKSE_TEST_C_SIDE(rkse::KalmanCoeffs, float, f, kalman_coeffs, copy_kalman_fields, kkf, kkf_bias)
+RKSE_TEST_C_SIDE(rkse::KalmanCoeffs, double, d, kalman_coeffs, copy_kalman_fields, kkf, kkf_bias)
+RKSE_TEST_C_SIDE(rkse::PllCoeffs, float, f, pll_coeffs, copy_pll_fields, pll, pll)
+RKSE_TEST_C_SIDE(rkse::PllCoeffs, double, d, pll_coeffs, copy_pll_fields, pll, pll)
+RKSE_TEST_C_SIDE(rkse::DiffCoeffs, float, f, diff_coeffs, copy_diff_fields, diff, diff)
+RKSE_TEST_C_SIDE(rkse::DiffCoeffs, double, d, diff_coeffs, copy_diff_fields, diff, diff)
+#undef RKSE_TEST_C_SIDE
+
+// A run of the C side with coefficients cc (converted to the C struct).
+template <class Cxx>
+auto c_side(const Cxx& cc, bool bias = false) {
+  return [c = CSide<Cxx>::from(cc), bias](const auto* r) { CSide<Cxx>::run(&c, r, bias); };
+}
+
+template <class C>
+auto scalar_design(const C& c, double) {
+  return c;
+}
+template <class C>
+auto scalar_design(const C& c, float) {
+  return design::to_float(c);
+}
+
+// What the C side returned.
+template <class S>
+struct Outputs {
+  explicit Outputs(int n) : y_off(n), v(n), extra(n), y_um(n), st(n) {}
+  std::vector<S> y_off, v, extra;
+  std::vector<double> y_um;
+  std::vector<std::uint32_t> st;
+};
+
+// Runs the C side (`c_run(args)`) and the C++ object `e` over the log, with init at the start
+// (y0, v0, b0) and a reset after sample reset_at, and compares every sample bit for bit;
+// `extra(e)` is the C side's extra output. Returns the OR of the statuses.
+template <class S, class E, class CRun, class Extra, class Init>
+std::uint32_t compare(E e, const Log& L, CRun&& c_run, Extra&& extra, Init&& init, bool init_at_start, int reset_at) {
+  const int n = static_cast<int>(L.count.size());
+  const std::vector<S> a = as<S>(L.a), h = as<S>(L.h);
+  Outputs<S> out(n);
+  Args<S> args{};
+  args.n = n;
+  args.count = L.count.data();
+  args.a = a.data();
+  args.h = h.data();
+  args.init_at_start = init_at_start;
+  args.y0 = S(2.5);
+  args.v0 = S(0.01);
+  args.b0 = S(0.03);
+  args.reset_at = reset_at;
+  args.y_off = out.y_off.data();
+  args.v = out.v.data();
+  args.extra = out.extra.data();
+  args.y_um = out.y_um.data();
+  args.st = out.st.data();
+  c_run(&args);
+  std::uint32_t all = 0;
+  const E fresh = e;
+  for (int k = 0; k < n; ++k) {
+    rkse::Status s;
+    if (k == 0 && init_at_start) s = init(e, L.count[0], a[0], args.y0, args.v0, args.b0);
+    else if (h[k] == e.coeffs().step_s) s = e.step(L.count[k], a[k]);
+    else s = e.step(L.count[k], a[k], h[k]);
+    EXPECT_EQ(out.st[k], rkse::bits(s)) << "k = " << k;
+    EXPECT_EQ(bits_of(out.y_off[k]), bits_of(e.y_offset_um())) << k;
+    EXPECT_EQ(bits_of(out.v[k]), bits_of(e.v_mps())) << k;
+    EXPECT_EQ(bits_of(out.y_um[k]), bits_of(e.y_um())) << k;
+    EXPECT_EQ(bits_of(out.extra[k]), bits_of(extra(e))) << k;
+    EXPECT_TRUE(std::isfinite(out.y_off[k]) && std::isfinite(out.v[k]) && std::isfinite(out.y_um[k])) << k;
+    if (::testing::Test::HasFailure()) return all;
+    all |= out.st[k];
+    if (k == reset_at) e = fresh;  // reset: configured, not initialised
+  }
+  return all;
+}
+
+// Every path the log is meant to exercise was taken.
+void expect_exercised(std::uint32_t all) {
+  EXPECT_NE(all & RKSE_STATUS_NOT_INITIALIZED, 0u);
+  EXPECT_NE(all & RKSE_STATUS_REDISCRETIZED, 0u);
+  EXPECT_NE(all & RKSE_STATUS_STEP_REJECTED, 0u);
+  EXPECT_EQ(all & RKSE_STATUS_INVALID_CONFIG, 0u);
+}
+
+template <class S>
+class EstimatorCApi : public ::testing::Test {};
+using Scalars = ::testing::Types<float, double>;
+TYPED_TEST_SUITE(EstimatorCApi, Scalars);
+
+constexpr int kN = 2000;
+
+design::BiasSpec bias_spec() {
+  design::BiasSpec b;
+  b.step_s = kStep;
+  b.resolution_um = kDelta;
+  b.bandwidth_hz = 60;
+  b.bias_bandwidth_hz = 15;
+  b.reset_interval_s = 4 * kStep;
+  return b;
+}
+design::KalmanSpec kalman_spec(rkse::KalmanGainMode mode, bool bias) {
+  design::KalmanSpec k;
+  k.step_s = kStep;
+  k.resolution_um = kDelta;
+  k.accel_noise_psd_m2ps3 = 4e-6;
+  k.mode = mode;
+  k.bias_state = bias;
+  return k;
+}
+
+TYPED_TEST(EstimatorCApi, BiasBitForBit) {
+  using S = TypeParam;
+  const rkse::BiasCoeffs<S> cc = scalar_design(design::design_bias(bias_spec()).coeffs, S{});
+  const Log L = make_log(kN, kStep, kDelta);
+  for (bool init_at_start : {false, true}) {
+    const std::uint32_t all = compare<S>(
+        rkse::BiasEstimator<S>(cc), L, c_side(cc),
+        [](const auto& e) { return e.bias_mps2(); },
+        [](auto& e, Count n, S a, S y, S v, S b) { return e.init(n, a, y, v, b); }, init_at_start, 1500);
+    expect_exercised(all);
+    EXPECT_NE(all & RKSE_STATUS_TRANSITION_RESET, 0u);
+    EXPECT_NE(all & RKSE_STATUS_SATURATION_RESET, 0u);
+    EXPECT_NE(all & RKSE_STATUS_MULTI_LEVEL_JUMP, 0u);
+    EXPECT_NE(all & RKSE_STATUS_INPUT_REJECTED, 0u);
+  }
+}
+
+TYPED_TEST(EstimatorCApi, KkfBothGainModesWithAndWithoutTheBiasStateBitForBit) {
+  using S = TypeParam;
+  const Log L = make_log(kN, kStep, kDelta);
+  for (auto mode : {rkse::KalmanGainMode::steady_state, rkse::KalmanGainMode::time_varying}) {
+    for (bool bias : {false, true}) {
+      const rkse::KalmanCoeffs<S> cc = scalar_design(design::design_kalman(kalman_spec(mode, bias)).coeffs, S{});
+      const auto c_run = c_side(cc, bias);
+      for (bool init_at_start : {false, true}) {
+        std::uint32_t all = 0;
+        if (bias)
+          all = compare<S>(
+              rkse::KkfBias<S>(cc), L, c_run, [](const auto& e) { return e.bias_mps2(); },
+              [](auto& e, Count n, S a, S y, S v, S b) { return e.init(n, a, y, v, b); }, init_at_start, 1500);
+        else
+          all = compare<S>(
+              rkse::Kkf<S>(cc), L, c_run, [](const auto& e) { return e.p(0, 0); },
+              [](auto& e, Count n, S a, S y, S v, S) { return e.init(n, a, y, v); }, init_at_start, 1500);
+        expect_exercised(all);
+        EXPECT_NE(all & RKSE_STATUS_INPUT_REJECTED, 0u);
+      }
+    }
+  }
+}
+
+TYPED_TEST(EstimatorCApi, PllAndDiffBitForBit) {
+  using S = TypeParam;
+  const Log L = make_log(kN, kStep, kDelta);
+  design::PllSpec ps;
+  ps.bandwidth_hz = 60;
+  ps.step_s = kStep;
+  ps.resolution_um = kDelta;
+  const rkse::PllCoeffs<S> pc = scalar_design(design::design_pll(ps).coeffs, S{});
+  ASSERT_GE(static_cast<double>(pc.kp_per_s) * 40 * kStep, 1.0);  // the gap at k = 900 takes the sub-steps
+  design::DiffSpec ds;
+  ds.cutoff_hz = 400;
+  ds.step_s = kStep;
+  ds.resolution_um = kDelta;
+  const rkse::DiffCoeffs<S> dc = scalar_design(design::design_diff(ds).coeffs, S{});
+  auto zero = [](const auto&) { return S(0); };
+  auto init4 = [](auto& e, Count n, S a, S y, S v, S) { return e.init(n, a, y, v); };
+  for (bool init_at_start : {false, true}) {
+    expect_exercised(compare<S>(rkse::PllEstimator<S>(pc), L, c_side(pc), zero, init4,
+                                init_at_start, 1500));
+    expect_exercised(compare<S>(rkse::DiffEstimator<S>(dc), L, c_side(dc), zero, init4,
+                                init_at_start, 1500));
+  }
+}
+
+TEST(EstimatorCApi, ObjectSizesAgreeBetweenCAndCxxAndTheStorageIsTheObject) {
+  size_t objects[10], coeffs[8];
+  ctest_sizes(objects, coeffs);
+  const size_t cxx_objects[10] = {sizeof(rkse_f_bias), sizeof(rkse_f_kkf), sizeof(rkse_f_kkf_bias), sizeof(rkse_f_pll),
+                                  sizeof(rkse_f_diff), sizeof(rkse_d_bias), sizeof(rkse_d_kkf), sizeof(rkse_d_kkf_bias),
+                                  sizeof(rkse_d_pll),  sizeof(rkse_d_diff)};
+  const size_t cxx_coeffs[8] = {sizeof(rkse_f_bias_coeffs), sizeof(rkse_f_kalman_coeffs), sizeof(rkse_f_pll_coeffs),
+                                sizeof(rkse_f_diff_coeffs), sizeof(rkse_d_bias_coeffs), sizeof(rkse_d_kalman_coeffs),
+                                sizeof(rkse_d_pll_coeffs),  sizeof(rkse_d_diff_coeffs)};
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(objects[i], cxx_objects[i]) << i;
+  for (int i = 0; i < 8; ++i) EXPECT_EQ(coeffs[i], cxx_coeffs[i]) << i;
+  // The storage is the C++ object's size exactly (the header promises the same on 32-bit targets).
+  EXPECT_EQ(sizeof(rkse_f_bias::storage), sizeof(rkse::BiasEstimator<float>));
+  EXPECT_EQ(sizeof(rkse_d_bias::storage), sizeof(rkse::BiasEstimator<double>));
+  EXPECT_EQ(sizeof(rkse_f_kkf::storage), sizeof(rkse::Kkf<float>));
+  EXPECT_EQ(sizeof(rkse_d_kkf::storage), sizeof(rkse::Kkf<double>));
+  EXPECT_EQ(sizeof(rkse_f_kkf_bias::storage), sizeof(rkse::KkfBias<float>));
+  EXPECT_EQ(sizeof(rkse_d_kkf_bias::storage), sizeof(rkse::KkfBias<double>));
+  EXPECT_EQ(sizeof(rkse_f_pll::storage), sizeof(rkse::PllEstimator<float>));
+  EXPECT_EQ(sizeof(rkse_d_pll::storage), sizeof(rkse::PllEstimator<double>));
+  EXPECT_EQ(sizeof(rkse_f_diff::storage), sizeof(rkse::DiffEstimator<float>));
+  EXPECT_EQ(sizeof(rkse_d_diff::storage), sizeof(rkse::DiffEstimator<double>));
+}
+
+TEST(EstimatorCApi, UnconfiguredNullAndBadCoefficientsRefuse) {
+  using rkse::KalmanGainMode;
+  const auto b = CSide<rkse::BiasCoeffs<double>>::from(design::design_bias(bias_spec()).coeffs);
+  const auto k = CSide<rkse::KalmanCoeffs<double>>::from(design::design_kalman(kalman_spec(KalmanGainMode::steady_state, false)).coeffs);
+  const auto kb = CSide<rkse::KalmanCoeffs<double>>::from(design::design_kalman(kalman_spec(KalmanGainMode::time_varying, true)).coeffs);
+  const auto p = CSide<rkse::PllCoeffs<double>>::from(design::design_pll(design::PllSpec{}).coeffs);
+  const auto d = CSide<rkse::DiffCoeffs<double>>::from(design::design_diff(design::DiffSpec{}).coeffs);
+  EXPECT_EQ(ctest_estimator_refusals(&b, &k, &kb, &p, &d), 0);
+}
+
+}  // namespace
