@@ -13,7 +13,7 @@
 
 #include "crossing_c_side.h"
 #include "fields.hpp"
-#include "logs.hpp"
+#include "cases.hpp"
 #include "rkse/crossing_estimator.hpp"
 #include "rkse/design/crossing.hpp"
 #include "rkse/design/kinematic.hpp"
@@ -58,10 +58,7 @@ TYPED_TEST_SUITE(CrossingCApi, Scalars);
 
 TYPED_TEST(CrossingCApi, SameBitsAsTheCoreWithAndWithoutEdgeTimes) {
   using S = TypeParam;
-  design::CrossingSpec cs;
-  cs.step_s = 125e-6;
-  cs.accel_noise_psd_m2ps3 = 4e-6;
-  cs.edge_resolution_s = 1e-6;
+  const design::CrossingSpec cs = rkse::capi_test::crossing_spec(true);
   const rkse::CrossingCoeffs<S> cc = Api<S>::coeffs(design::design_crossing(cs).coeffs);
   typename Api<S>::Coeffs c{};
   rkse::copy_crossing_fields<typename Api<S>::Coeffs, rkse::CrossingCoeffs<S>, S>(c, cc);
@@ -99,10 +96,7 @@ TYPED_TEST(CrossingCApi, SameBitsAsTheCoreWithAndWithoutEdgeTimes) {
 
 TYPED_TEST(CrossingCApi, KinematicEdgeStepSameBitsAsTheCore) {
   using S = TypeParam;
-  design::KinematicSpec ks;
-  ks.form = rkse::DiscreteForm::current;
-  ks.step_s = 125e-6;
-  ks.bandwidth_hz = 40;
+  const design::KinematicSpec ks = rkse::capi_test::kinematic_spec();
   const rkse::EstimatorCoeffs<S> kc = Api<S>::coeffs(design::design_kinematic(ks).coeffs);
   typename Api<S>::KCoeffs c{};
   rkse::copy_coeff_fields<typename Api<S>::KCoeffs, rkse::EstimatorCoeffs<S>, S>(c, kc);

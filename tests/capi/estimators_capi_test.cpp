@@ -13,7 +13,7 @@
 
 #include "estimators_c_side.h"
 #include "fields.hpp"
-#include "logs.hpp"
+#include "cases.hpp"
 #include "rkse/bias_estimator.hpp"
 #include "rkse/design/baselines.hpp"
 #include "rkse/design/bias.hpp"
@@ -26,8 +26,10 @@ namespace {
 using rkse::Count;
 using rkse::capi_test::bits_of;
 namespace design = rkse::design;
-constexpr double kStep = 125e-6;
-constexpr double kDelta = 10;
+using rkse::capi_test::bias_spec;
+using rkse::capi_test::kalman_spec;
+constexpr double kStep = rkse::capi_test::kCaseStep;
+constexpr double kDelta = rkse::capi_test::kCaseDelta;
 
 using rkse::capi_test::as;
 using rkse::capi_test::Log;
@@ -147,25 +149,6 @@ TYPED_TEST_SUITE(EstimatorCApi, Scalars);
 
 constexpr int kN = 2000;
 
-design::BiasSpec bias_spec() {
-  design::BiasSpec b;
-  b.step_s = kStep;
-  b.resolution_um = kDelta;
-  b.bandwidth_hz = 60;
-  b.bias_bandwidth_hz = 15;
-  b.reset_interval_s = 4 * kStep;
-  return b;
-}
-design::KalmanSpec kalman_spec(rkse::KalmanGainMode mode, bool bias) {
-  design::KalmanSpec k;
-  k.step_s = kStep;
-  k.resolution_um = kDelta;
-  k.accel_noise_psd_m2ps3 = 4e-6;
-  k.mode = mode;
-  k.bias_state = bias;
-  return k;
-}
-
 TYPED_TEST(EstimatorCApi, BiasBitForBit) {
   using S = TypeParam;
   const rkse::BiasCoeffs<S> cc = scalar_design(design::design_bias(bias_spec()).coeffs, S{});
@@ -210,17 +193,9 @@ TYPED_TEST(EstimatorCApi, KkfBothGainModesWithAndWithoutTheBiasStateBitForBit) {
 TYPED_TEST(EstimatorCApi, PllAndDiffBitForBit) {
   using S = TypeParam;
   const Log L = make_log(kN, kStep, kDelta);
-  design::PllSpec ps;
-  ps.bandwidth_hz = 60;
-  ps.step_s = kStep;
-  ps.resolution_um = kDelta;
-  const rkse::PllCoeffs<S> pc = scalar_design(design::design_pll(ps).coeffs, S{});
+  const rkse::PllCoeffs<S> pc = scalar_design(design::design_pll(rkse::capi_test::pll_spec()).coeffs, S{});
   ASSERT_GE(static_cast<double>(pc.kp_per_s) * 40 * kStep, 1.0);  // the gap at k = 900 takes the sub-steps
-  design::DiffSpec ds;
-  ds.cutoff_hz = 400;
-  ds.step_s = kStep;
-  ds.resolution_um = kDelta;
-  const rkse::DiffCoeffs<S> dc = scalar_design(design::design_diff(ds).coeffs, S{});
+  const rkse::DiffCoeffs<S> dc = scalar_design(design::design_diff(rkse::capi_test::diff_spec()).coeffs, S{});
   auto zero = [](const auto&) { return S(0); };
   auto init4 = [](auto& e, Count n, S a, S y, S v, S) { return e.init(n, a, y, v); };
   for (bool init_at_start : {false, true}) {

@@ -39,11 +39,16 @@ endif()
 
 # Host side: designs, closed-loop vectors in double, float coefficient headers.
 add_executable(rkse_target_gen_vectors gen_vectors.cpp)
-target_include_directories(rkse_target_gen_vectors PRIVATE ${PROJECT_SOURCE_DIR}/src/io)
+target_include_directories(rkse_target_gen_vectors PRIVATE ${PROJECT_SOURCE_DIR}/src/io ${PROJECT_SOURCE_DIR}/tests/capi)
 target_link_libraries(rkse_target_gen_vectors PRIVATE rkse::design rkse_warnings)
 set(RKSE_TARGET_GEN ${CMAKE_CURRENT_BINARY_DIR}/generated)
 set(_rkse_gen_files ${RKSE_TARGET_GEN}/rkse_tv.h ${RKSE_TARGET_GEN}/rkse_tv_a.h ${RKSE_TARGET_GEN}/rkse_tv_b.h
-    ${RKSE_TARGET_GEN}/rkse_tv_rkse.h)
+    ${RKSE_TARGET_GEN}/rkse_tv_rkse.h ${RKSE_TARGET_GEN}/rkse_tv_est.h)
+# The estimators alone (gen_vectors.cpp, estimator_cases()): one coefficient header each.
+set(RKSE_TARGET_ESTIMATORS sse rkse rkse_paper rkse_edge rkse_ct rkse_ct_edge rkse_bias kkf kkf_tv kkf_bias kkf_bias_tv pll diff)
+foreach(e ${RKSE_TARGET_ESTIMATORS})
+  list(APPEND _rkse_gen_files ${RKSE_TARGET_GEN}/rkse_tv_est_${e}.h)
+endforeach()
 add_custom_command(OUTPUT ${_rkse_gen_files}
   COMMAND ${CMAKE_COMMAND} -E make_directory ${RKSE_TARGET_GEN}
   COMMAND rkse_target_gen_vectors ${RKSE_TARGET_GEN}

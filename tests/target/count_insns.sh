@@ -1,18 +1,25 @@
 #!/usr/bin/env bash
 # Instructions per step on the target, counted from the image: runs the bench image
 # (tests/target/firmware/bench.c) under QEMU with one guest instruction per translation block
-# (-singlestep) and logs every block executed (-d exec,nochain), then counts the instructions
-# between the rkse_bench_begin/rkse_bench_end markers of its four windows:
-#   servo step = (window 1 - window 2) / N + 2,   RKSE step = (window 3 - window 4) / N + 2
-# (+2: the empty function's own movs/bx, which windows 2 and 4 execute instead of the step).
+# (-singlestep -d exec,nochain) and logs every block executed (-d exec,nochain), then counts the
+# instructions between the rkse_bench_begin/rkse_bench_end markers. The windows come in pairs, the
+# call over N samples and the same loop calling an empty function; the image prints each pair's
+# label ("bench window 1: rkse_f_servo_step ...") and
+#   instructions per call = (first window - second window) / N + 2
+# (+2: the empty function's own movs/bx, which the second window executes instead of the call).
+# Pair 1 is the composed servo step, whose count is bounded.
 # usage: count_insns.sh QEMU BENCH_ELF N [MAX_SERVO_INSNS]  -- exits 1 if the servo step exceeds MAX.
 set -euo pipefail
 qemu=$1 elf=$2 n=$3 max=${4:-0}
-log=$(mktemp)
-trap 'rm -f "$log"' EXIT
+log=$(mktemp) out=$(mktemp)
+trap 'rm -f "$log" "$out"' EXIT
 "$qemu" -machine mps2-an386 -cpu cortex-m4 -nographic -monitor none -serial none \
-  -semihosting-config enable=on,target=native -singlestep -d exec,nochain -D "$log" -kernel "$elf"
+  -semihosting-config enable=on,target=native -singlestep -d exec,nochain -D "$log" -kernel "$elf" >"$out" 2>&1
 awk -v n="$n" -v max="$max" '
+  FILENAME == ARGV[1] {
+    if ($1 == "bench" && $2 == "window") { i = $3; sub(":", "", i); l = $0; sub(/^bench window [0-9]+: /, "", l); label[i] = l }
+    next
+  }
   /^Trace / {
     sym = $NF
     if (sym == "rkse_bench_begin") { if (!inside) { inside = 1; w++; c[w] = 0 } next }
@@ -20,12 +27,13 @@ awk -v n="$n" -v max="$max" '
     if (inside) c[w]++
   }
   END {
-    if (w != 4) { print "count_insns: expected 4 marker windows, found " w; exit 1 }
-    servo = (c[1] - c[2]) / n + 2
-    rkse = (c[3] - c[4]) / n + 2
-    printf "windows: %d %d %d %d instructions over %d steps each\n", c[1], c[2], c[3], c[4], n
-    printf "instructions per rkse_f_servo_step (Exp A, N = 1): %.1f\n", servo
-    printf "instructions per rkse_f_estimator_step (RKSE): %.1f\n", rkse
+    pairs = w / 2
+    if (w < 2 || w % 2 != 0 || !(pairs in label)) { print "count_insns: expected labelled pairs of marker windows, found " w " windows"; exit 1 }
+    for (p = 1; p <= pairs; ++p) {
+      x = (c[2 * p - 1] - c[2 * p]) / n + 2
+      if (p == 1) servo = x
+      printf "instructions per %s: %.1f\n", label[p], x
+    }
     if (max > 0 && servo >= max) { printf "FAIL: servo step %.1f >= bound %d\n", servo, max; exit 1 }
     if (max > 0) printf "within the bound of %d instructions per composed step\n", max
-  }' "$log"
+  }' "$out" "$log"

@@ -8,14 +8,25 @@
 // host's own float-vs-double difference is not well inside the bounds that the target must meet,
 // so that the bounds are known to be float precision and not a property of the emulator.
 //
-// gen_vectors DIR  ->  DIR/rkse_tv.h, DIR/rkse_tv_a.h, DIR/rkse_tv_b.h, DIR/rkse_tv_rkse.h
+// Every other real-time estimator of the C API alone (sse, rkse_paper, rkse_edge, rkse_ct,
+// rkse_ct_edge, rkse_bias, kkf in both gain modes with and without its bias state, pll, diff):
+// the inputs and designs of tests/capi/cases.hpp (8 kHz, 3 m from the origin, a NaN a_m, late samples, a
+// multi-level jump, a 40-period gap, a refused period, edge times), the host's double outputs and
+// its float statuses, and each estimator's float coefficients written by
+// rkse::io::emit_c_estimator_header (what `rkse design --emit-c --estimator` writes).
+//
+// gen_vectors DIR  ->  DIR/rkse_tv.h, DIR/rkse_tv_a.h, DIR/rkse_tv_b.h, DIR/rkse_tv_rkse.h,
+//                      DIR/rkse_tv_est.h, DIR/rkse_tv_est_<estimator>.h
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <string>
+#include <type_traits>
+#include <variant>
 #include <vector>
 
+#include "cases.hpp"
 #include "rkse/io/emit_c.hpp"
 #include "rkse/servo.hpp"
 
@@ -53,6 +64,7 @@ struct Out {
 };
 
 std::string lit_f(float x) {
+  if (std::isnan(x)) return "NAN";  // <math.h>: a constant expression in C99
   char b[40];
   std::snprintf(b, sizeof b, "%.9g", static_cast<double>(x));
   std::string s(b);
@@ -144,6 +156,149 @@ void emit(const std::string& path, const design::ServoDesign& d, const char* nam
   std::ofstream f(path);
   rkse::io::emit_c_header(d, true, f, name, "tests/target/gen_vectors");
   if (!f) throw std::runtime_error("cannot write " + path);
+}
+
+// ---- every other real-time estimator alone -------------------------------------------------
+constexpr int kEstN = 2000;
+
+// One estimator of the vectors: its header (name, coefficients, edge steps) and the bounds of
+// |target float - host double| (float's 2^-24 on offsets of a cell, ~10 um, and velocities of
+// ~0.1 m/s, through each filter's gains, with a margin of ~10: the host's own float run must stay
+// within a quarter of them).
+struct EstCase {
+  rkse::io::EstimatorHeader h;
+  double bound_y_um, bound_v_mps;
+};
+
+std::vector<EstCase> estimator_cases() {
+  namespace cases = rkse::capi_test;
+  using rkse::io::EstimatorHeader;
+  using M = rkse::KalmanGainMode;
+  const auto kin = [](rkse::DiscreteForm form, rkse::ResetMode m) {
+    return rkse::io::KinematicCoeffsAndMode{design::design_kinematic(cases::kinematic_spec(form)).coeffs, m};
+  };
+  const auto kalman = [](M mode, bool bias) {
+    return rkse::io::KalmanCoeffsAndStates{design::design_kalman(cases::kalman_spec(mode, bias)).coeffs, bias};
+  };
+  const auto current = rkse::DiscreteForm::current, paper = rkse::DiscreteForm::paper;
+  const auto reset = rkse::ResetMode::reset;
+  const std::vector<EstimatorHeader> h = {
+      {"sse", "SSE (15), the current form", false, kin(current, rkse::ResetMode::none)},
+      {"rkse", "RKSE, the current form", false, kin(current, reset)},
+      {"rkse_paper", "RKSE (25)-(28), the paper's form", false, kin(paper, reset)},
+      {"rkse_edge", "RKSE with the edge times", true, kin(current, reset)},
+      {"rkse_ct", "crossing-time RKSE", false, design::design_crossing(cases::crossing_spec(false)).coeffs},
+      {"rkse_ct_edge", "crossing-time RKSE with the edge times", true, design::design_crossing(cases::crossing_spec(true)).coeffs},
+      {"rkse_bias", "RKSE with an accelerometer-bias state", false, design::design_bias(cases::bias_spec()).coeffs},
+      {"kkf", "kinematic Kalman filter, steady-state gain", false, kalman(M::steady_state, false)},
+      {"kkf_tv", "kinematic Kalman filter, time-varying gain", false, kalman(M::time_varying, false)},
+      {"kkf_bias", "kinematic Kalman filter with its bias state", false, kalman(M::steady_state, true)},
+      {"kkf_bias_tv", "kinematic Kalman filter with its bias state, time-varying gain", false, kalman(M::time_varying, true)},
+      {"pll", "encoder tracking loop", false, design::design_pll(cases::pll_spec()).coeffs},
+      {"diff", "encoder differentiator", false, design::design_diff(cases::diff_spec()).coeffs},
+  };
+  std::vector<EstCase> c;
+  for (const EstimatorHeader& e : h) c.push_back({e, 4e-3, 4e-5});  // as the RKSE's bounds above
+  return c;
+}
+
+struct EstOut {
+  double y, v;
+  std::uint32_t status;
+};
+
+// Runs the core object e (scalar S) over the log as the firmware does: *_step at the nominal
+// period, *_step_h otherwise; *_step_edge(_h) with the edge ages when `edge`.
+template <class S, class E>
+std::vector<EstOut> run_estimator(E e, const rkse::capi_test::Log& L, bool edge) {
+  std::vector<EstOut> out;
+  const S h0 = e.coeffs().step_s;
+  for (std::size_t k = 0; k < L.count.size(); ++k) {
+    const S a = static_cast<S>(L.a[k]), h = static_cast<S>(L.h[k]), age = static_cast<S>(L.age[k]);
+    rkse::Status st;
+    if constexpr (std::is_same<E, rkse::KinematicEstimator<S>>::value || std::is_same<E, rkse::CrossingEstimator<S>>::value) {
+      if (edge) st = h == h0 ? e.step_edge(L.count[k], a, age) : e.step_edge(L.count[k], a, age, h);
+      else st = h == h0 ? e.step(L.count[k], a) : e.step(L.count[k], a, h);
+    } else {
+      st = h == h0 ? e.step(L.count[k], a) : e.step(L.count[k], a, h);
+    }
+    out.push_back({e.y_um(), static_cast<double>(e.v_mps()), rkse::bits(st)});
+  }
+  return out;
+}
+
+// The case's estimator in scalar S (its coefficients rounded once for float) over the log.
+template <class S>
+std::vector<EstOut> run_case(const rkse::io::EstimatorHeader& h, const rkse::capi_test::Log& L) {
+  auto conv = [](const auto& c) {
+    if constexpr (std::is_same<S, float>::value) return design::to_float(c);
+    else return c;
+  };
+  return std::visit(
+      [&](const auto& v) -> std::vector<EstOut> {
+        using V = std::decay_t<decltype(v)>;
+        if constexpr (std::is_same<V, rkse::io::KinematicCoeffsAndMode>::value)
+          return run_estimator<S>(rkse::KinematicEstimator<S>(conv(v.coeffs), v.mode), L, h.edge);
+        else if constexpr (std::is_same<V, rkse::io::KalmanCoeffsAndStates>::value)
+          return v.bias_state ? run_estimator<S>(rkse::KkfBias<S>(conv(v.coeffs)), L, h.edge)
+                              : run_estimator<S>(rkse::Kkf<S>(conv(v.coeffs)), L, h.edge);
+        else if constexpr (std::is_same<V, rkse::CrossingCoeffs<double>>::value)
+          return run_estimator<S>(rkse::CrossingEstimator<S>(conv(v)), L, h.edge);
+        else if constexpr (std::is_same<V, rkse::BiasCoeffs<double>>::value)
+          return run_estimator<S>(rkse::BiasEstimator<S>(conv(v)), L, h.edge);
+        else if constexpr (std::is_same<V, rkse::PllCoeffs<double>>::value)
+          return run_estimator<S>(rkse::PllEstimator<S>(conv(v)), L, h.edge);
+        else
+          return run_estimator<S>(rkse::DiffEstimator<S>(conv(v)), L, h.edge);
+      },
+      h.coeffs);
+}
+
+// rkse_tv_est.h: the inputs, every case's host double outputs and host float statuses, its
+// bounds, and the host's float-vs-double differences; rkse_tv_est_<name>.h: its float coefficients.
+// Returns false when a host float run is not within a quarter of its bounds.
+bool write_estimators(const std::string& dir) {
+  const rkse::capi_test::Log L = rkse::capi_test::make_log(kEstN, rkse::capi_test::kCaseStep, rkse::capi_test::kCaseDelta);
+  std::ofstream f(dir + "/rkse_tv_est.h");
+  f << "/* Generated by tests/target/gen_vectors: the estimators alone on the log of tests/capi/cases.hpp;\n"
+    << " * per estimator the host's double outputs, the host's float statuses and the bounds. */\n"
+    << "#ifndef RKSE_TV_EST_H\n#define RKSE_TV_EST_H\n#include <math.h>\n#include <stdint.h>\n\n"
+    << "#define RKSE_TV_EST_N " << kEstN << "\n"
+    << "typedef struct { int64_t count; float a_m_mps2; float edge_age_s; float h_s; } rkse_tv_est_in;\n"
+    << "typedef struct { double y_hat_um; double v_hat_mps; uint32_t status_float; } rkse_tv_est_out;\n\n"
+    << "static const rkse_tv_est_in rkse_tv_est_in_[RKSE_TV_EST_N] = {\n";
+  for (std::size_t k = 0; k < L.count.size(); ++k)
+    f << "  {" << L.count[k] << "LL, " << lit_f(static_cast<float>(L.a[k])) << ", " << lit_f(static_cast<float>(L.age[k]))
+      << ", " << lit_f(static_cast<float>(L.h[k])) << "},\n";
+  f << "};\n";
+  bool inside = true;
+  for (const EstCase& c : estimator_cases()) {
+    const std::string& n = c.h.estimator;
+    const std::vector<EstOut> d = run_case<double>(c.h, L), fl = run_case<float>(c.h, L);
+    double dy = 0, dv = 0;
+    for (std::size_t k = 0; k < d.size(); ++k) {
+      dy = std::fmax(dy, std::fabs(fl[k].y - d[k].y));
+      dv = std::fmax(dv, std::fabs(fl[k].v - d[k].v));
+    }
+    std::printf("host float vs double, %s: dy %.3g um, dv %.3g m/s\n", n.c_str(), dy, dv);
+    if (!(dy < c.bound_y_um / 4 && dv < c.bound_v_mps / 4)) {
+      std::fprintf(stderr, "gen_vectors: %s: the host's float-vs-double difference is not inside a quarter of the bounds\n",
+                   n.c_str());
+      inside = false;
+    }
+    f << "\n/* " << n << ": host float vs double dy " << dy << " um, dv " << dv << " m/s */\n"
+      << "static const double rkse_tv_est_" << n << "_bound[2] = {" << lit_d(c.bound_y_um) << ", " << lit_d(c.bound_v_mps)
+      << "};\nstatic const rkse_tv_est_out rkse_tv_est_" << n << "_out[RKSE_TV_EST_N] = {\n";
+    for (std::size_t k = 0; k < d.size(); ++k)
+      f << "  {" << lit_d(d[k].y) << ", " << lit_d(d[k].v) << ", " << fl[k].status << "u},\n";
+    f << "};\n";
+    std::ofstream hf(dir + "/rkse_tv_est_" + n + ".h");
+    rkse::io::emit_c_estimator_header(c.h, true, hf, "rkse_tv_est_" + n, "tests/target/gen_vectors");
+    if (!hf) throw std::runtime_error("cannot write rkse_tv_est_" + n + ".h");
+  }
+  f << "\n#endif\n";
+  if (!f) throw std::runtime_error("cannot write " + dir + "/rkse_tv_est.h");
+  return inside;
 }
 
 }  // namespace
@@ -241,7 +396,7 @@ int main(int argc, char** argv) try {
     std::fprintf(stderr, "gen_vectors: the host's float-vs-double difference is not inside a quarter of the bounds\n");
     return 1;
   }
-  return 0;
+  return write_estimators(dir) ? 0 : 1;
 } catch (const std::exception& e) {
   std::fprintf(stderr, "gen_vectors: %s\n", e.what());
   return 1;

@@ -1,16 +1,19 @@
-/* Instruction budget on the target: calls the composed servo step (Exp A, N = 1) and the RKSE
- * step over recorded inputs between marker functions, and the same loops with an empty function
- * of the same signature. tests/target/count_insns.sh runs this image in QEMU one instruction per
+/* Instruction budget on the target: calls each step of the C API over recorded inputs between
+ * marker functions, and the same loop with an empty function of the same signature: the composed
+ * servo step (Exp A, N = 1), the RKSE step, and every other estimator alone at its nominal period
+ * (rkse_tv_est.h). tests/target/count_insns.sh runs this image in QEMU one instruction per
  * translation block (-singlestep -d exec,nochain) and counts the instructions executed between
- * the markers: (servo loop - empty loop) / RKSE_BENCH_N is the cost of one rkse_f_servo_step
- * call, everything it calls included, less the empty function's own two instructions. */
+ * the markers: (step loop - empty loop) / RKSE_BENCH_N is the cost of one call, everything it calls
+ * included, less the empty function's own two instructions. The image prints each pair's label
+ * ("bench window 3: rkse_bias") for the script. */
 #include "rkse/rkse.h"
 #include "rkse_tv.h"
 #include "rkse_tv_a.h"
 #include "rkse_tv_rkse.h"
 #include "semihost.h"
+#include "tv_estimators.h"
 
-#define RKSE_BENCH_N 200
+#define RKSE_BENCH_N 200 /* rkse_tv_est.h's log is at the nominal period up to sample 399 */
 
 __attribute__((noipa)) void rkse_bench_begin(void) { __asm__ volatile("" ::: "memory"); }
 __attribute__((noipa)) void rkse_bench_end(void) { __asm__ volatile("" ::: "memory"); }
@@ -21,16 +24,55 @@ __attribute__((noipa)) rkse_status_t rkse_bench_empty_servo(rkse_f_servo* s, int
   (void)r;
   return 0;
 }
-__attribute__((noipa)) rkse_status_t rkse_bench_empty_estimator(rkse_f_estimator* e, int64_t count, float a) {
+__attribute__((noipa)) rkse_status_t rkse_bench_empty_step(void* e, int64_t count, float a) {
   (void)e;
   (void)count;
   (void)a;
+  return 0;
+}
+__attribute__((noipa)) rkse_status_t rkse_bench_empty_edge(void* e, int64_t count, float a, float age) {
+  (void)e;
+  (void)count;
+  (void)a;
+  (void)age;
   return 0;
 }
 
 static rkse_f_servo g_servo;
 static rkse_f_estimator g_est;
 volatile rkse_status_t g_sink;
+static int g_windows = 0;
+
+static void print_label(const char* name) {
+  rkse_semihost_puts("bench window ");
+  rkse_semihost_put_int(++g_windows);
+  rkse_semihost_puts(": ");
+  rkse_semihost_puts(name);
+  rkse_semihost_puts("\n");
+}
+
+/* The pair of windows of one estimator alone (tv_estimators.h) over the inputs of rkse_tv_est.h:
+ * its step on samples 1..N (sample 0 initialises first), then the empty function of the same
+ * arguments. */
+#define TV_EMPTY_plain(e, in) rkse_bench_empty_step(e, (in)->count, (in)->a_m_mps2)
+#define TV_EMPTY_edge(e, in) rkse_bench_empty_edge(e, (in)->count, (in)->a_m_mps2, (in)->edge_age_s)
+#define BENCH_PAIR(name, obj, MODE, kind, label)                                                    \
+  static rkse_status_t bench_##name(void) {                                                         \
+    static rkse_f_##obj e;                                                                          \
+    rkse_status_t st = TV_CONFIGURE(name, obj, MODE, &e);                                           \
+    int k;                                                                                          \
+    st |= TV_STEP(obj, kind, &e, &rkse_tv_est_in_[0]);                                              \
+    rkse_bench_begin();                                                                             \
+    for (k = 1; k <= RKSE_BENCH_N; ++k) st |= TV_STEP(obj, kind, &e, &rkse_tv_est_in_[k]);          \
+    rkse_bench_end();                                                                               \
+    rkse_bench_begin();                                                                             \
+    for (k = 1; k <= RKSE_BENCH_N; ++k) st |= TV_EMPTY_##kind(&e, &rkse_tv_est_in_[k]);             \
+    rkse_bench_end();                                                                               \
+    print_label(label);                                                                             \
+    return st;                                                                                      \
+  }
+TV_ESTIMATORS(BENCH_PAIR)
+#define BENCH_CALL(name, obj, MODE, kind, label) st |= bench_##name();
 
 int main(void) {
   rkse_status_t st = 0;
@@ -41,18 +83,22 @@ int main(void) {
   st |= rkse_f_servo_step(&g_servo, rkse_tv_a_in[0].count, rkse_tv_a_in[0].a_m_mps2, rkse_tv_a_in[0].y_r_um);
   st |= rkse_f_estimator_step(&g_est, rkse_tv_rkse_in_[0].count, rkse_tv_rkse_in_[0].a_m_mps2);
 
-  rkse_bench_begin(); /* window 1: servo */
+  rkse_bench_begin(); /* pair 1: servo */
   for (k = 1; k <= RKSE_BENCH_N; ++k) st |= rkse_f_servo_step(&g_servo, rkse_tv_a_in[k].count, rkse_tv_a_in[k].a_m_mps2, rkse_tv_a_in[k].y_r_um);
   rkse_bench_end();
-  rkse_bench_begin(); /* window 2: empty function, same loop */
+  rkse_bench_begin();
   for (k = 1; k <= RKSE_BENCH_N; ++k) st |= rkse_bench_empty_servo(&g_servo, rkse_tv_a_in[k].count, rkse_tv_a_in[k].a_m_mps2, rkse_tv_a_in[k].y_r_um);
   rkse_bench_end();
-  rkse_bench_begin(); /* window 3: RKSE alone */
+  print_label("rkse_f_servo_step (Exp A, N = 1)");
+  rkse_bench_begin(); /* pair 2: RKSE alone, the vectors of rkse_tv.h */
   for (k = 1; k <= RKSE_BENCH_N; ++k) st |= rkse_f_estimator_step(&g_est, rkse_tv_rkse_in_[k].count, rkse_tv_rkse_in_[k].a_m_mps2);
   rkse_bench_end();
-  rkse_bench_begin(); /* window 4: empty function, same loop */
-  for (k = 1; k <= RKSE_BENCH_N; ++k) st |= rkse_bench_empty_estimator(&g_est, rkse_tv_rkse_in_[k].count, rkse_tv_rkse_in_[k].a_m_mps2);
+  rkse_bench_begin();
+  for (k = 1; k <= RKSE_BENCH_N; ++k) st |= rkse_bench_empty_step(&g_est, rkse_tv_rkse_in_[k].count, rkse_tv_rkse_in_[k].a_m_mps2);
   rkse_bench_end();
+  print_label("rkse_f_estimator_step (RKSE, current form; the RKSE vectors of rkse_tv.h)");
+
+  TV_ESTIMATORS(BENCH_CALL)
   g_sink = st;
   rkse_semihost_puts("rkse bench: done, steps = ");
   rkse_semihost_put_int(RKSE_BENCH_N);

@@ -5,7 +5,10 @@
  *   |u_c - u_c,host| <= RKSE_TV_BOUND_UC_V, |y_hat - y_hat,host| <= RKSE_TV_BOUND_Y_*_UM, same for v;
  *   |u_d - u_d,host| <= G sum_{j<k} |u_c(j) - u_c,host(j)| + RKSE_TV_BOUND_UD_ROUND_V, because the
  *   replay has no plant in the loop and the DOB integrates the controller's differences (gain G);
- * no status error flag after the first sample, and every output finite. */
+ * no status error flag after the first sample, and every output finite. Then every other estimator
+ * of the C API alone (rkse_tv_est.h, coefficients from rkse::io::emit_c_estimator_header) on a log
+ * with a NaN a_m, late samples, a gap, a refused period and edge times: within float-precision
+ * bounds of the host's double run, every status equal to the host's float run, every output finite. */
 #include <math.h>
 
 #include "rkse/rkse.h"
@@ -14,6 +17,7 @@
 #include "rkse_tv_b.h"
 #include "rkse_tv_rkse.h"
 #include "semihost.h"
+#include "tv_estimators.h"
 
 static int g_failed = 0;
 
@@ -101,6 +105,41 @@ static void rkse_case(void) {
   }
 }
 
+/* One estimator alone over the log of rkse_tv_est.h (tv_estimators.h: its vectors `name`, its C
+ * object `obj`, reset mode, kind of steps): the emitted coefficients installed, every sample
+ * stepped at the nominal period or after its h. */
+#define TV_EST_CASE(name, obj, MODE, kind, label)                                                   \
+  static void est_case_##name(void) {                                                               \
+    static rkse_f_##obj e; /* caller memory: .bss */                                                \
+    double dy = 0, dv = 0;                                                                          \
+    long status_diff = 0, nonfinite = 0;                                                            \
+    int k;                                                                                          \
+    rkse_semihost_puts(#name " alone (8 kHz, 3 m from the origin, NaN, gap, refused period)\n");    \
+    if (TV_CONFIGURE(name, obj, MODE, &e) != RKSE_STATUS_OK) {                                      \
+      rkse_semihost_puts("  FAIL configure\n");                                                     \
+      g_failed = 1;                                                                                 \
+      return;                                                                                       \
+    }                                                                                               \
+    for (k = 0; k < RKSE_TV_EST_N; ++k) {                                                           \
+      const rkse_tv_est_in* in = &rkse_tv_est_in_[k];                                               \
+      const rkse_tv_est_out* out = &rkse_tv_est_##name##_out[k];                                    \
+      rkse_f_estimate x;                                                                            \
+      const rkse_status_t st = in->h_s == rkse_tv_est_##name##_##obj.step_s ? TV_STEP(obj, kind, &e, in) \
+                                                                             : TV_STEP_H(obj, kind, &e, in); \
+      rkse_f_##obj##_get(&e, &x);                                                                   \
+      if (st != out->status_float) ++status_diff;                                                   \
+      if (!isfinite(x.y_um) || !isfinite(x.v_mps) || !isfinite(x.y_offset_um)) ++nonfinite;         \
+      dy = dmax(dy, fabs(x.y_um - out->y_hat_um));                                                  \
+      dv = dmax(dv, fabs((double)x.v_mps - out->v_hat_mps));                                        \
+    }                                                                                               \
+    report("max |y_hat - host| [um]", dy, rkse_tv_est_##name##_bound[0]);                           \
+    report("max |v_hat - host| [m/s]", dv, rkse_tv_est_##name##_bound[1]);                          \
+    report("samples whose status differs from the host's float run", (double)status_diff, 0);       \
+    report("non-finite outputs", (double)nonfinite, 0);                                             \
+  }
+TV_ESTIMATORS(TV_EST_CASE)
+#define TV_EST_CALL(name, obj, MODE, kind, label) est_case_##name();
+
 int main(void) {
   rkse_semihost_puts("rkse target vectors: Cortex-M4F, float C API vs host double\n");
   servo_case("servo Exp A (accel DOB + RKSE + IMP, T_s = 0.2 ms)", &rkse_tv_a_servo, rkse_tv_a_in, rkse_tv_a_out,
@@ -108,6 +147,7 @@ int main(void) {
   servo_case("servo Exp B (position DOB + SSE on u_c + IMP)", &rkse_tv_b_servo, rkse_tv_b_in, rkse_tv_b_out,
              RKSE_TV_B_DOB_GAIN);
   rkse_case();
+  TV_ESTIMATORS(TV_EST_CALL)
   rkse_semihost_puts(g_failed ? "RKSE TARGET FAIL\n" : "RKSE TARGET PASS\n");
   return g_failed;
 }

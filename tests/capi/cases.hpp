@@ -1,4 +1,5 @@
-// The samples the C API tests run through the C API and the C++ core alike: a stage moving 0.05 ..
+// The samples and the designs that the C API tests (tests/capi) and the target vectors
+// (tests/target/gen_vectors.cpp) run through the C API and the C++ core alike. The samples: a stage moving 0.05 ..
 // 1.5 cells per sample with a reversal, far from the origin (3 m), a non-finite a_m (k = 300),
 // two late samples (k = 400, 401: 3.5 periods), a multi-level jump the motion does not explain
 // (k = 700), a gap of 40 periods (k = 900: the pll's sub-steps), a refused period (k = 1100:
@@ -9,6 +10,10 @@
 #include <limits>
 #include <vector>
 
+#include "rkse/design/baselines.hpp"
+#include "rkse/design/bias.hpp"
+#include "rkse/design/crossing.hpp"
+#include "rkse/design/kinematic.hpp"
 #include "rkse/quantizer.hpp"
 #include "rkse/rkse.h"
 
@@ -59,5 +64,46 @@ template <class S>
 std::vector<S> as(const std::vector<double>& x) {
   return std::vector<S>(x.begin(), x.end());
 }
+
+// The designs: every estimator at 8 kHz on a 10 um encoder.
+inline constexpr double kCaseStep = 125e-6, kCaseDelta = 10;
+
+inline design::KinematicSpec kinematic_spec(DiscreteForm form = DiscreteForm::current) {
+  design::KinematicSpec k;
+  k.form = form;
+  k.step_s = kCaseStep;
+  k.resolution_um = kCaseDelta;
+  k.bandwidth_hz = 40;
+  return k;
+}
+/// rkse_ct; with `edge` (rkse_ct_edge) the edge times' 1 us capture clock.
+inline design::CrossingSpec crossing_spec(bool edge) {
+  design::CrossingSpec c;
+  c.step_s = kCaseStep;
+  c.resolution_um = kCaseDelta;
+  c.accel_noise_psd_m2ps3 = 4e-6;
+  c.edge_resolution_s = edge ? 1e-6 : 0;
+  return c;
+}
+inline design::BiasSpec bias_spec() {
+  design::BiasSpec b;
+  b.step_s = kCaseStep;
+  b.resolution_um = kCaseDelta;
+  b.bandwidth_hz = 60;
+  b.bias_bandwidth_hz = 15;
+  b.reset_interval_s = 4 * kCaseStep;
+  return b;
+}
+inline design::KalmanSpec kalman_spec(KalmanGainMode mode, bool bias_state) {
+  design::KalmanSpec k;
+  k.step_s = kCaseStep;
+  k.resolution_um = kCaseDelta;
+  k.accel_noise_psd_m2ps3 = 4e-6;
+  k.mode = mode;
+  k.bias_state = bias_state;
+  return k;
+}
+inline design::PllSpec pll_spec() { return {60, kCaseDelta, kCaseStep, 1e6}; }
+inline design::DiffSpec diff_spec() { return {400, kCaseDelta, kCaseStep, 1e6}; }
 
 }  // namespace rkse::capi_test
