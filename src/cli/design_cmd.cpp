@@ -7,6 +7,9 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <type_traits>
+#include <variant>
+#include <vector>
 
 #include "cli_common.hpp"
 #include "rkse/design/control.hpp"
@@ -16,6 +19,7 @@
 #include "rkse/io/emit_c.hpp"
 #include "rkse/io/errors.hpp"
 #include "rkse/io/format.hpp"
+#include "rkse/pf/any_estimator.hpp"
 #include "rkse/sim/stage.hpp"
 
 namespace rkse::cli {
@@ -52,6 +56,25 @@ design::KinematicSpec spec_from(const EstimatorFlags& f, double step_s) {
   s.form = design::parse_form("discrete_form", f.form);
   if (!f.transition.empty()) s.transition = design::parse_transition("transition_reset", f.transition);
   return s;
+}
+
+void add_estimator_setting_flags(CLI::App* cmd, studies::ReplayOptions& o, std::string& kalman_mode) {
+  cmd->add_option("--pll-bandwidth-hz", o.pll.bandwidth_hz, "pll: loop bandwidth w/(2 pi), Hz (its -3 dB point is 2.48 times this)")
+      ->check(PositiveFinite)->capture_default_str();
+  cmd->add_option("--diff-cutoff-hz", o.diff.cutoff_hz, "diff: corner of the velocity low-pass, Hz")
+      ->check(PositiveFinite)->capture_default_str();
+  cmd->add_option("--bias-bandwidth-hz", o.bias_bandwidth_hz,
+                  "rkse_bias: the real pole of its bias state, Hz (how fast a bias is learnt)")
+      ->check(PositiveFinite)->capture_default_str();
+  cmd->add_option("--accel-noise-psd", o.kalman.accel_noise_psd_m2ps3,
+                  "kkf/pf/rkse_ct/rkse_ct_edge: accelerometer white-noise density q_a (two-sided), (m/s^2)^2/Hz; from a "
+                  "datasheet's n ug/sqrt(Hz): (n * 9.80665e-6)^2 / 2")->check(PositiveFinite)->capture_default_str();
+  cmd->add_option("--edge-resolution-s", o.edge_resolution_s,
+                  "rkse_ct_edge: period of the clock that timestamps the encoder edges (column t_edge_<unit>), s")
+      ->check(NonNegativeFinite)->capture_default_str();
+  cmd->add_option("--kalman-mode", kalman_mode, "kkf: steady (DARE gain) or time-varying")
+      ->check(CLI::IsMember(design::choice_names(design::kKalmanModeNames)))->capture_default_str();
+  cmd->add_flag("--bias-state", o.kalman.bias_state, "kkf: estimate an accelerometer bias (3 states)");
 }
 
 void add_guard_flags(CLI::App* cmd, GuardFlags& f, const std::string& what) {
@@ -173,6 +196,66 @@ void print_design(const design::KinematicDesign& d, bool json) {
   }
 }
 
+// The estimators `rkse design --emit-c --estimator NAME` writes: the replay's estimator that
+// designs it (studies::make_replay_estimator, so the settings mean what they mean there), the
+// paper form imposed, the edge-time steps, and a line for the header's comment.
+struct EmitEstimator {
+  const char* name;
+  const char* replay;
+  bool paper, edge;
+  const char* what;
+};
+constexpr EmitEstimator kEmitEstimators[] = {
+    {"rkse", "rkse", false, false, "RKSE, the current form"},
+    {"rkse_paper", "rkse", true, false, "RKSE (25)-(28), the paper's discrete form"},
+    {"sse", "sse", false, false, "SSE (15)-(16)"},
+    {"rkse_ct", "rkse_ct", false, false, "crossing-time RKSE"},
+    {"rkse_edge", "rkse_edge", false, true, "RKSE, the current form, with the edge times"},
+    {"rkse_ct_edge", "rkse_ct_edge", false, true, "crossing-time RKSE with the edge times"},
+    {"rkse_bias", "rkse_bias", false, false, "RKSE with an accelerometer-bias state"},
+    {"kkf", "kkf", false, false, "kinematic Kalman filter"},
+    {"pll", "pll", false, false, "encoder tracking loop"},
+    {"diff", "diff", false, false, "encoder differentiator"},
+};
+
+std::vector<std::string> emit_estimator_names() {
+  std::vector<std::string> v;
+  for (const EmitEstimator& e : kEmitEstimators) v.emplace_back(e.name);
+  return v;
+}
+
+// "--pll-bandwidth-hz" -> "pll_bandwidth_hz": the replay's name of a setting.
+std::string setting_name(const CLI::Option* op) {
+  std::string s = op->get_lnames().front();
+  for (char& c : s)
+    if (c == '-') c = '_';
+  return s;
+}
+
+// The coefficients of the designed estimator, as the emitter takes them.
+io::EstimatorHeader estimator_header(const EmitEstimator& k, const pf::AnyEstimator<double>& e, const std::string& what) {
+  io::EstimatorHeader h;
+  h.estimator = k.name;
+  h.what = what;
+  h.edge = k.edge;
+  std::visit(
+      [&](const auto& x) {
+        using E = std::decay_t<decltype(x)>;
+        if constexpr (std::is_same<E, KinematicEstimator<double>>::value)
+          h.coeffs = io::KinematicCoeffsAndMode{x.coeffs(), x.mode()};
+        else if constexpr (std::is_same<E, Kkf<double>>::value)
+          h.coeffs = io::KalmanCoeffsAndStates{x.coeffs(), false};
+        else if constexpr (std::is_same<E, KkfBias<double>>::value)
+          h.coeffs = io::KalmanCoeffsAndStates{x.coeffs(), true};
+        else if constexpr (std::is_same<E, pf::ParticleFilter<double>>::value)
+          throw io::InputError(std::string("--estimator ") + k.name + ": not a real-time estimator");
+        else
+          h.coeffs = x.coeffs();
+      },
+      e.variant());
+  return h;
+}
+
 }  // namespace
 
 void add_design_command(CLI::App& app) {
@@ -203,15 +286,78 @@ void add_design_command(CLI::App& app) {
                   "With --emit-c: the servo of your own stage from a TOML stage file (mass, force constant, resolution, "
                   "periods, IMP poles, DOB, estimator; docs/target.md) instead of the paper's with the flags")
       ->needs(emit_opt);
+  // --estimator: one real-time estimator's coefficients instead of the servo's (docs/target.md).
+  auto estimator = std::make_shared<std::string>();
+  auto settings = std::make_shared<studies::ReplayOptions>();
+  auto kalman_mode = std::make_shared<std::string>("steady");
+  cmd->add_option("--estimator", *estimator,
+                  "With --emit-c: that estimator's coefficients alone (the C API's rkse_f_<object>_configure) instead of "
+                  "the servo's, with its own settings")
+      ->check(CLI::IsMember(emit_estimator_names()))->needs(emit_opt);
+  add_estimator_setting_flags(cmd, *settings, *kalman_mode);
   auto guard = std::make_shared<GuardFlags>();
   add_guard_flags(cmd, *guard,
                   "With --emit-c: also the sensor guard's configuration for the estimator (<name>_guard; needs "
                   "--guard-accel-noise-mps2; with --stage too; docs/estimators.md, sensor faults)");
-  cmd->callback([cmd, flags, step_s, json, emit, use_float, experiment, ratio, c_name, stage, guard] {
+  cmd->callback([cmd, flags, step_s, json, emit, use_float, experiment, ratio, c_name, stage, guard, estimator, settings,
+                 kalman_mode] {
+    // Each setting given must be one the designed estimator uses (the replay's table of them): the
+    // other estimators' settings need --estimator, and the chosen one's must be its own.
+    const EmitEstimator* k = nullptr;
+    for (const EmitEstimator& e : kEmitEstimators)
+      if (*estimator == e.name) k = &e;
+    for (const CLI::Option* op : cmd->get_options()) {
+      if (op->count() == 0 || op->get_lnames().empty()) continue;
+      const std::string name = setting_name(op), users = studies::replay_setting_users(name), flag = op->get_lnames().front();
+      if (users.empty()) continue;
+      if (k == nullptr && !studies::replay_setting_used(name, "rkse"))
+        throw io::InputError("--" + flag + ": needs --estimator (a setting of " + users + ")");
+      if (k != nullptr && (!studies::replay_setting_used(name, k->replay) || (k->paper && name == "discrete_form")))
+        throw io::InputError("--" + flag + ": --estimator " + k->name + " does not use it (a setting of " + users + ")");
+    }
     if (guard->on && emit->empty()) throw io::InputError("--guard: needs --emit-c (the guard's configuration is emitted with the servo's)");
     if (emit->empty()) return print_design(design::design_kinematic(spec_from(*flags, *step_s)), *json);
     if (guard->on && !guard->noise->count())
       throw io::InputError("--guard-accel-noise-mps2: needed with --guard (the std of one accelerometer sample's noise, m/s^2)");
+    if (k != nullptr) {
+      for (const char* servo : {"stage", "experiment", "estimator-ratio"})
+        if (cmd->get_option(std::string("--") + servo)->count())
+          throw io::InputError(std::string("--") + servo + ": not with --estimator (a setting of the servo)");
+      studies::ReplayOptions o = *settings;
+      o.estimator = k->replay;
+      o.spec = spec_from(*flags, *step_s);
+      if (k->paper) o.spec.form = DiscreteForm::paper;
+      o.kalman.mode = design::require_choice(design::kKalmanModeNames, "kalman_mode", *kalman_mode);
+      const pf::AnyEstimator<double> e = studies::make_replay_estimator(o, o.spec, studies::ReplaySummary{});
+      std::string what = k->what;
+      if (std::string(k->name) == "kkf")
+        what += std::string(o.kalman.bias_state ? " with its bias state" : "") +
+                (o.kalman.mode == KalmanGainMode::time_varying ? ", time-varying gain" : ", steady-state gain");
+      const io::EstimatorHeader h = estimator_header(*k, e, what);
+      std::string provenance = "rkse design --emit-c --estimator " + *estimator;
+      for (const CLI::Option* op : cmd->get_options()) {
+        if (op->count() == 0 || op->get_lnames().empty()) continue;
+        const std::string n = op->get_lnames().front();
+        if (n == "emit-c" || n == "estimator" || n == "c-name" || n == "float") continue;
+        provenance += " --" + n;
+        for (const std::string& r : op->results()) provenance += " " + r;
+      }
+      if (!io::is_c_identifier(*c_name)) throw io::InputError("--c-name: '" + *c_name + "' is not a C identifier");
+      std::optional<design::GuardDesign> gd;
+      if (guard->on) {
+        const auto* kin = std::get_if<io::KinematicCoeffsAndMode>(&h.coeffs);
+        if (kin == nullptr || h.edge)
+          throw io::InputError("--guard: the C API guards the SSE/RKSE stepped without edge times (rkse, rkse_paper, sse), not " +
+                               *estimator);
+        design::GuardSpec g = guard_spec_from(*guard);
+        if (!guard->tracker->count()) g.tracker_hz = studies::default_tracker_hz(kin->coeffs.step_s);
+        gd = studies::design_guard_flags(g, kin->coeffs);
+      }
+      io::AtomicFile out(*emit);
+      io::emit_c_estimator_header(h, *use_float, out.stream(), *c_name, provenance, gd ? &gd->config : nullptr);
+      out.commit();
+      return;
+    }
     std::string provenance;
     design::ServoDesign d;
     if (!stage->empty()) {

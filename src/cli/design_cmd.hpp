@@ -25,6 +25,11 @@ struct EstimatorFlags {
 };
 void add_estimator_flags(CLI::App* cmd, EstimatorFlags& f);
 design::KinematicSpec spec_from(const EstimatorFlags& f, double step_s);
+/// The other estimators' settings (--pll-bandwidth-hz, --diff-cutoff-hz, --bias-bandwidth-hz,
+/// --accel-noise-psd, --edge-resolution-s, --kalman-mode, --bias-state), shared by `rkse replay`,
+/// `rkse tune` and `rkse design --emit-c --estimator`: into the replay's options, the Kalman mode's
+/// name into kalman_mode.
+void add_estimator_setting_flags(CLI::App* cmd, studies::ReplayOptions& o, std::string& kalman_mode);
 
 /// The sensor guard's flags (--guard and --guard-*), shared by `rkse design --emit-c` and
 /// `rkse replay`: what the guard is told of the sensors (docs/estimators.md "Sensor faults").

@@ -156,22 +156,7 @@ void add_log_flags(CLI::App* cmd, LogFlags& f, const std::vector<std::string>& e
   std::string names;
   for (const std::string& e : estimators) names += (names.empty() ? "" : ", ") + e;
   cmd->add_option("--estimator", opt->estimator, "Estimator: " + names)->check(CLI::IsMember(estimators))->capture_default_str();
-  cmd->add_option("--pll-bandwidth-hz", opt->pll.bandwidth_hz, "pll: loop bandwidth w/(2 pi), Hz (its -3 dB point is 2.48 times this)")
-      ->check(PositiveFinite)->capture_default_str();
-  cmd->add_option("--diff-cutoff-hz", opt->diff.cutoff_hz, "diff: corner of the velocity low-pass, Hz")
-      ->check(PositiveFinite)->capture_default_str();
-  cmd->add_option("--bias-bandwidth-hz", opt->bias_bandwidth_hz,
-                  "rkse_bias: the real pole of its bias state, Hz (how fast a bias is learnt)")
-      ->check(PositiveFinite)->capture_default_str();
-  cmd->add_option("--accel-noise-psd", opt->kalman.accel_noise_psd_m2ps3,
-                  "kkf/pf/rkse_ct/rkse_ct_edge: accelerometer white-noise density q_a (two-sided), (m/s^2)^2/Hz; from a "
-                  "datasheet's n ug/sqrt(Hz): (n * 9.80665e-6)^2 / 2")->check(PositiveFinite)->capture_default_str();
-  cmd->add_option("--edge-resolution-s", opt->edge_resolution_s,
-                  "rkse_ct_edge: period of the clock that timestamps the encoder edges (column t_edge_<unit>), s")
-      ->check(NonNegativeFinite)->capture_default_str();
-  cmd->add_option("--kalman-mode", f.kalman_mode, "kkf: steady (DARE gain) or time-varying")
-      ->check(CLI::IsMember(design::choice_names(design::kKalmanModeNames)))->capture_default_str();
-  cmd->add_flag("--bias-state", opt->kalman.bias_state, "kkf: estimate an accelerometer bias (3 states)");
+  add_estimator_setting_flags(cmd, *opt, f.kalman_mode);
   cmd->add_option("--particles", opt->particles, "pf: number of particles")->check(CLI::Range(1, 10000000))->capture_default_str();
   // CLI11 2.1 reads "-1" into an unsigned as 2^64 - 1 and saturates beyond it: refused here.
   const CLI::Validator unsigned_int(
