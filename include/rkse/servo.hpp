@@ -17,12 +17,23 @@
 //   3. IMP: u_c(k) from x_hat(k), y_r(k), limited so that |u_c + u_d| <= u_limit_v;
 //   4. u(k) = u_c(k) + u_d(k), held by the DAC over [t_k, t_{k+1});
 //   5. Exp B: u_c(k) becomes the estimator's held input for [t_k, t_{k+1}).
+//
+// The estimator is a template parameter (Servo<S, Est>, default the kinematic SSE/RKSE of the
+// paper): any real-time estimator of the core with the shared block of detail/estimator_base.hpp
+// -- KinematicEstimator (SSE/RKSE, either discrete form; rkse_edge through step_edge),
+// CrossingEstimator (rkse_ct; rkse_ct_edge through step_edge), BiasEstimator (rkse_bias), Kkf and
+// KkfBias (kkf), PllEstimator (pll), DiffEstimator (diff). The composition is the same for each;
+// only the kinematic estimator takes the reset mode and can be driven by u_c (Exp B's model-based
+// SSE). With edge times, step_edge(count, edge_age_s, a_m, y_r) passes the age of the latest count
+// change (t_k - t_edge) with the count (KinematicEstimator and CrossingEstimator only).
 #pragma once
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <type_traits>
+#include <utility>
 
+#include "rkse/detail/estimator_base.hpp"
 #include "rkse/disturbance_observer.hpp"
 #include "rkse/imp_controller.hpp"
 #include "rkse/kinematic_estimator.hpp"
@@ -35,14 +46,14 @@ enum class DobKind : std::uint8_t { none = 0, acceleration = 1, position = 2 };
 /// u_c (model-based SSE of Exp B, b = k_f/M).
 enum class EstimatorInput : std::uint8_t { acceleration = 0, control = 1 };
 
-template <class S>
+template <class S, class Est = KinematicEstimator<S>>
 struct ServoCoeffs {
   DobKind dob = DobKind::acceleration;
   AccelDobCoeffs<S> accel_dob{};
   PositionDobCoeffs<S> position_dob{};
-  EstimatorCoeffs<S> estimator{};
-  ResetMode reset_mode = ResetMode::reset;
-  EstimatorInput estimator_input = EstimatorInput::acceleration;
+  typename Est::CoeffsType estimator{};
+  ResetMode reset_mode = ResetMode::reset;  // the kinematic estimator's (SSE or RKSE); others ignore it
+  EstimatorInput estimator_input = EstimatorInput::acceleration;  // control: the kinematic estimator only
   ImpCoeffs<S> imp{};
   S step_s = S(2e-4);         // controller period T_s
   int estimator_ratio = 1;    // N = T_s / T
@@ -51,20 +62,52 @@ struct ServoCoeffs {
   S encoder_offset_um = 0;
 };
 
-template <class S>
+/// The servo coefficients c with another estimator (its coefficients e): the DOB, the controller,
+/// the periods, the reset mode and the estimator input kept.
+template <class Est, class S, class From>
+ServoCoeffs<S, Est> with_estimator(const ServoCoeffs<S, From>& c, const typename Est::CoeffsType& e) noexcept {
+  ServoCoeffs<S, Est> r;
+  r.dob = c.dob;
+  r.accel_dob = c.accel_dob;
+  r.position_dob = c.position_dob;
+  r.estimator = e;
+  r.reset_mode = c.reset_mode;
+  r.estimator_input = c.estimator_input;
+  r.imp = c.imp;
+  r.step_s = c.step_s;
+  r.estimator_ratio = c.estimator_ratio;
+  r.encoder_offset_um = c.encoder_offset_um;
+  return r;
+}
+
+namespace detail {
+/// Whether Est has the edge-time step (KinematicEstimator, CrossingEstimator).
+template <class Est, class = void>
+struct has_step_edge : std::false_type {};
+template <class Est>
+struct has_step_edge<Est, std::void_t<decltype(std::declval<Est&>().step_edge(Count{}, typename Est::Scalar{},
+                                                                                typename Est::Scalar{}))>>
+    : std::true_type {};
+}  // namespace detail
+
+template <class S, class Est = KinematicEstimator<S>>
 class Servo {
   static_assert(std::is_floating_point<S>::value, "Scalar must be float or double");
+  static_assert(std::is_same<typename Est::Scalar, S>::value, "the estimator's scalar is the servo's");
+  static constexpr bool kKinematic = std::is_same<Est, KinematicEstimator<S>>::value;
 
  public:
+  using Coeffs = ServoCoeffs<S, Est>;
   Servo() noexcept = default;
-  explicit Servo(const ServoCoeffs<S>& c) noexcept { configure(c); }
+  explicit Servo(const Coeffs& c) noexcept { configure(c); }
 
   /// Installs coefficients; invalid_config unless every part is valid, N >= 1, the estimator's
-  /// period times N and each part's period equal T_s (relative 1e-6).
-  Status configure(const ServoCoeffs<S>& c) noexcept {
+  /// period times N and each part's period equal T_s (relative 1e-6), and the estimator input is
+  /// the acceleration unless the estimator is the kinematic one.
+  Status configure(const Coeffs& c) noexcept {
     c_ = c;
     valid_ = std::isfinite(c.step_s) && c.step_s > 0 && c.estimator_ratio >= 1 && std::isfinite(c.encoder_offset_um);
-    valid_ = valid_ && est_.configure(c.estimator, c.reset_mode) == Status::ok;
+    valid_ = valid_ && configure_estimator() == Status::ok;
     valid_ = valid_ && imp_.configure(c.imp) == Status::ok && same_period(c.imp.step_s, c.step_s);
     valid_ = valid_ && same_period(c.estimator.step_s * static_cast<S>(c.estimator_ratio), c.step_s);
     if (c.dob == DobKind::acceleration)
@@ -73,14 +116,15 @@ class Servo {
       valid_ = valid_ && pos_.configure(c.position_dob) == Status::ok && same_period(c.position_dob.step_s, c.step_s);
     else
       valid_ = valid_ && c.dob == DobKind::none;
-    valid_ = valid_ && (c.estimator_input == EstimatorInput::acceleration || c.estimator_input == EstimatorInput::control);
+    valid_ = valid_ && (c.estimator_input == EstimatorInput::acceleration ||
+                        (kKinematic && c.estimator_input == EstimatorInput::control));
     reset();
     return valid_ ? Status::ok : Status::invalid_config;
   }
 
   /// Back to the start: the next step initialises the estimator at its count, everything at rest.
   void reset() noexcept {
-    est_.configure(c_.estimator, c_.reset_mode);
+    configure_estimator();
     accel_.reset();
     pos_.configure(c_.position_dob);
     imp_.reset();
@@ -96,6 +140,15 @@ class Servo {
     st |= est_.step(count, estimator_input(a_m_mps2));
     return st;
   }
+  /// As estimator_step, with the age of the latest count change, edge_age_s = t_k - t_edge
+  /// (KinematicEstimator::step_edge, CrossingEstimator::step_edge; only for those two).
+  template <class E = Est, std::enable_if_t<detail::has_step_edge<E>::value, int> = 0>
+  Status estimator_step_edge(Count count, S edge_age_s, S a_m_mps2) noexcept {
+    if (!valid_) return Status::invalid_config;
+    Status st = accumulate(a_m_mps2);
+    st |= est_.step_edge(count, estimator_input(a_m_mps2), edge_age_s);
+    return st;
+  }
 
   /// Controller tick at t_k: encoder count, measured acceleration (m/s^2; ignored by Exp B
   /// except for the estimator's own use), reference y_r (um). u() is then the drive voltage.
@@ -103,6 +156,40 @@ class Servo {
     if (!valid_) return Status::invalid_config;
     Status st = accumulate(a_m_mps2);
     st |= est_.step(count, estimator_input(a_m_mps2));
+    return control(count, y_r_um, st);
+  }
+  /// As step, with the age of the latest count change, edge_age_s = t_k - t_edge, passed with the
+  /// count (rkse_edge, rkse_ct_edge).
+  template <class E = Est, std::enable_if_t<detail::has_step_edge<E>::value, int> = 0>
+  Status step_edge(Count count, S edge_age_s, S a_m_mps2, S y_r_um) noexcept {
+    if (!valid_) return Status::invalid_config;
+    Status st = accumulate(a_m_mps2);
+    st |= est_.step_edge(count, estimator_input(a_m_mps2), edge_age_s);
+    return control(count, y_r_um, st);
+  }
+
+  S u() const noexcept { return u_; }             // drive voltage u(k), V
+  S u_c() const noexcept { return u_c_; }         // controller output u_c(k), V
+  S u_d() const noexcept { return u_d_; }         // DOB compensation u_d(k), V
+  double y_hat_um() const noexcept { return est_.y_um(); }
+  S v_hat_mps() const noexcept { return est_.v_mps(); }
+  const Est& estimator() const noexcept { return est_; }
+  const ImpController<S>& controller() const noexcept { return imp_; }
+  const AccelDob<S>& accel_dob() const noexcept { return accel_; }
+  const PositionDob<S>& position_dob() const noexcept { return pos_; }
+  bool valid() const noexcept { return valid_; }
+  const Coeffs& coeffs() const noexcept { return c_; }
+
+ private:
+  static bool same_period(S a, S b) noexcept { return detail::is_nominal_period(a, b); }
+
+  Status configure_estimator() noexcept {
+    if constexpr (kKinematic) return est_.configure(c_.estimator, c_.reset_mode);
+    else return est_.configure(c_.estimator);
+  }
+
+  // Steps 2-5 of the file comment, after the estimator's step of this tick (status st).
+  Status control(Count count, S y_r_um, Status st) noexcept {
     const S a_mean = a_n_ > 0 ? a_sum_ / static_cast<S>(a_n_) : std::numeric_limits<S>::quiet_NaN();
     a_sum_ = 0;
     a_n_ = 0;
@@ -128,29 +215,16 @@ class Servo {
       u_ = 0;
       st |= Status::input_rejected;
     }
-    if (c_.estimator_input == EstimatorInput::control) {
-      // Model-based SSE: u_c(k) is held over [t_k, t_{k+1}). The estimator takes its input at the
-      // sample it is stepped, before u_c(k) exists, so the same state is re-installed with the
-      // new held input (exact: init() copies count, offset and velocity; the SSE has no reset clock).
-      est_.init(est_.count(), u_c_, est_.y_offset_um(), est_.v_mps());
+    if constexpr (kKinematic) {
+      if (c_.estimator_input == EstimatorInput::control) {
+        // Model-based SSE: u_c(k) is held over [t_k, t_{k+1}). The estimator takes its input at the
+        // sample it is stepped, before u_c(k) exists, so the same state is re-installed with the
+        // new held input (exact: init() copies count, offset and velocity; the SSE has no reset clock).
+        est_.init(est_.count(), u_c_, est_.y_offset_um(), est_.v_mps());
+      }
     }
     return st;
   }
-
-  S u() const noexcept { return u_; }             // drive voltage u(k), V
-  S u_c() const noexcept { return u_c_; }         // controller output u_c(k), V
-  S u_d() const noexcept { return u_d_; }         // DOB compensation u_d(k), V
-  double y_hat_um() const noexcept { return est_.y_um(); }
-  S v_hat_mps() const noexcept { return est_.v_mps(); }
-  const KinematicEstimator<S>& estimator() const noexcept { return est_; }
-  const ImpController<S>& controller() const noexcept { return imp_; }
-  const AccelDob<S>& accel_dob() const noexcept { return accel_; }
-  const PositionDob<S>& position_dob() const noexcept { return pos_; }
-  bool valid() const noexcept { return valid_; }
-  const ServoCoeffs<S>& coeffs() const noexcept { return c_; }
-
- private:
-  static bool same_period(S a, S b) noexcept { return detail::is_nominal_period(a, b); }
 
   Status accumulate(S a) noexcept {
     if (!std::isfinite(a)) return c_.dob == DobKind::acceleration || c_.estimator_input == EstimatorInput::acceleration
@@ -162,9 +236,9 @@ class Servo {
   }
   S estimator_input(S a_m) const noexcept { return c_.estimator_input == EstimatorInput::control ? u_c_ : a_m; }
 
-  ServoCoeffs<S> c_{};
+  Coeffs c_{};
   bool valid_ = false;
-  KinematicEstimator<S> est_{};
+  Est est_{};
   AccelDob<S> accel_{};
   PositionDob<S> pos_{};
   ImpController<S> imp_{};
