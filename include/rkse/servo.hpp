@@ -46,12 +46,12 @@ enum class DobKind : std::uint8_t { none = 0, acceleration = 1, position = 2 };
 /// u_c (model-based SSE of Exp B, b = k_f/M).
 enum class EstimatorInput : std::uint8_t { acceleration = 0, control = 1 };
 
-template <class S, class Est = KinematicEstimator<S>>
-struct ServoCoeffs {
+/// What a servo's coefficients hold besides the estimator's: the DOB, the controller, the periods.
+template <class S>
+struct ServoParts {
   DobKind dob = DobKind::acceleration;
   AccelDobCoeffs<S> accel_dob{};
   PositionDobCoeffs<S> position_dob{};
-  typename Est::CoeffsType estimator{};
   ResetMode reset_mode = ResetMode::reset;  // the kinematic estimator's (SSE or RKSE); others ignore it
   EstimatorInput estimator_input = EstimatorInput::acceleration;  // control: the kinematic estimator only
   ImpCoeffs<S> imp{};
@@ -62,21 +62,18 @@ struct ServoCoeffs {
   S encoder_offset_um = 0;
 };
 
+template <class S, class Est = KinematicEstimator<S>>
+struct ServoCoeffs : ServoParts<S> {
+  typename Est::CoeffsType estimator{};
+};
+
 /// The servo coefficients c with another estimator (its coefficients e): the DOB, the controller,
 /// the periods, the reset mode and the estimator input kept.
 template <class Est, class S, class From>
 ServoCoeffs<S, Est> with_estimator(const ServoCoeffs<S, From>& c, const typename Est::CoeffsType& e) noexcept {
   ServoCoeffs<S, Est> r;
-  r.dob = c.dob;
-  r.accel_dob = c.accel_dob;
-  r.position_dob = c.position_dob;
+  static_cast<ServoParts<S>&>(r) = c;
   r.estimator = e;
-  r.reset_mode = c.reset_mode;
-  r.estimator_input = c.estimator_input;
-  r.imp = c.imp;
-  r.step_s = c.step_s;
-  r.estimator_ratio = c.estimator_ratio;
-  r.encoder_offset_um = c.encoder_offset_um;
   return r;
 }
 

@@ -52,23 +52,22 @@ rkse::BiasCoeffs<double> estimator_coeffs<rkse::BiasEstimator<double>>() {
   b.resolution_um = kDelta;
   return design::design_bias(b).coeffs;
 }
-template <>
-rkse::KalmanCoeffs<double> estimator_coeffs<rkse::Kkf<double>>() {
+rkse::KalmanCoeffs<double> kalman(rkse::KalmanGainMode mode, bool bias_state) {
   design::KalmanSpec k;
   k.step_s = kT;
   k.resolution_um = kDelta;
   k.accel_noise_psd_m2ps3 = 1e-6;
-  k.mode = rkse::KalmanGainMode::time_varying;
+  k.mode = mode;
+  k.bias_state = bias_state;
   return design::design_kalman(k).coeffs;
 }
 template <>
+rkse::KalmanCoeffs<double> estimator_coeffs<rkse::Kkf<double>>() {
+  return kalman(rkse::KalmanGainMode::time_varying, false);
+}
+template <>
 rkse::KalmanCoeffs<double> estimator_coeffs<rkse::KkfBias<double>>() {
-  design::KalmanSpec k;
-  k.step_s = kT;
-  k.resolution_um = kDelta;
-  k.accel_noise_psd_m2ps3 = 1e-6;
-  k.bias_state = true;
-  return design::design_kalman(k).coeffs;
+  return kalman(rkse::KalmanGainMode::steady_state, true);
 }
 template <>
 rkse::PllCoeffs<double> estimator_coeffs<rkse::PllEstimator<double>>() {
@@ -78,21 +77,6 @@ template <>
 rkse::DiffCoeffs<double> estimator_coeffs<rkse::DiffEstimator<double>>() {
   return design::design_diff({300, kDelta, kT, kKy}).coeffs;
 }
-
-template <class S>
-using Kinematic = rkse::KinematicEstimator<S>;
-template <class S>
-using Crossing = rkse::CrossingEstimator<S>;
-template <class S>
-using Bias = rkse::BiasEstimator<S>;
-template <class S>
-using Pll = rkse::PllEstimator<S>;
-template <class S>
-using Diff = rkse::DiffEstimator<S>;
-template <class S>
-using Kkf = rkse::Kkf<S>;
-template <class S>
-using KkfBias = rkse::KkfBias<S>;
 
 template <class S, template <class> class Family>
 rkse::ServoCoeffs<S, Family<S>> servo_coeffs(rkse::DiscreteForm form = rkse::DiscreteForm::current) {
@@ -141,7 +125,8 @@ Status servo_tick(Sv& sv, bool controller, Count c, S a, S yr, S age, bool edge)
 // The servo against the parts composed as servo.hpp documents it, on a stage moving through the
 // cells: u, u_c, u_d, y_hat and every status bit for bit.
 template <class S, template <class> class Family>
-void composition(bool edge, rkse::DiscreteForm form = rkse::DiscreteForm::current) {
+void composition(const char* what, bool edge, rkse::DiscreteForm form = rkse::DiscreteForm::current) {
+  SCOPED_TRACE(what);
   using E = Family<S>;
   const auto c = servo_coeffs<S, Family>(form);
   rkse::Servo<S, E> servo(c);
@@ -207,46 +192,16 @@ TYPED_TEST_SUITE(ServoEstimators, Scalars);
 
 TYPED_TEST(ServoEstimators, EachStepIsTheDocumentedCompositionOfTheParts) {
   using S = TypeParam;
-  {
-    SCOPED_TRACE("rkse (current form)");
-    composition<S, Kinematic>(false);
-  }
-  {
-    SCOPED_TRACE("rkse_paper");
-    composition<S, Kinematic>(false, rkse::DiscreteForm::paper);
-  }
-  {
-    SCOPED_TRACE("rkse_edge");
-    composition<S, Kinematic>(true);
-  }
-  {
-    SCOPED_TRACE("rkse_ct");
-    composition<S, Crossing>(false);
-  }
-  {
-    SCOPED_TRACE("rkse_ct_edge");
-    composition<S, Crossing>(true);
-  }
-  {
-    SCOPED_TRACE("rkse_bias");
-    composition<S, Bias>(false);
-  }
-  {
-    SCOPED_TRACE("kkf (time-varying gain)");
-    composition<S, Kkf>(false);
-  }
-  {
-    SCOPED_TRACE("kkf with its bias state");
-    composition<S, KkfBias>(false);
-  }
-  {
-    SCOPED_TRACE("pll");
-    composition<S, Pll>(false);
-  }
-  {
-    SCOPED_TRACE("diff");
-    composition<S, Diff>(false);
-  }
+  composition<S, rkse::KinematicEstimator>("rkse (current form)", false);
+  composition<S, rkse::KinematicEstimator>("rkse_paper", false, rkse::DiscreteForm::paper);
+  composition<S, rkse::KinematicEstimator>("rkse_edge", true);
+  composition<S, rkse::CrossingEstimator>("rkse_ct", false);
+  composition<S, rkse::CrossingEstimator>("rkse_ct_edge", true);
+  composition<S, rkse::BiasEstimator>("rkse_bias", false);
+  composition<S, rkse::Kkf>("kkf (time-varying gain)", false);
+  composition<S, rkse::KkfBias>("kkf with its bias state", false);
+  composition<S, rkse::PllEstimator>("pll", false);
+  composition<S, rkse::DiffEstimator>("diff", false);
 }
 
 // The closed loop on the plant with a constant disturbance force, 10 Hz reference of 100 um:
@@ -298,11 +253,11 @@ TEST(ServoEstimators, EveryEstimatorClosesAStableLoop) {
     const char* name;
     double rms_um;
   } rows[] = {
-      {"rkse", closed_loop_rms<Kinematic>(false)},   {"rkse_edge", closed_loop_rms<Kinematic>(true)},
-      {"rkse_ct", closed_loop_rms<Crossing>(false)}, {"rkse_ct_edge", closed_loop_rms<Crossing>(true)},
-      {"rkse_bias", closed_loop_rms<Bias>(false)},   {"kkf", closed_loop_rms<Kkf>(false)},
-      {"kkf_bias", closed_loop_rms<KkfBias>(false)}, {"pll", closed_loop_rms<Pll>(false)},
-      {"diff", closed_loop_rms<Diff>(false)},
+      {"rkse", closed_loop_rms<rkse::KinematicEstimator>(false)},   {"rkse_edge", closed_loop_rms<rkse::KinematicEstimator>(true)},
+      {"rkse_ct", closed_loop_rms<rkse::CrossingEstimator>(false)}, {"rkse_ct_edge", closed_loop_rms<rkse::CrossingEstimator>(true)},
+      {"rkse_bias", closed_loop_rms<rkse::BiasEstimator>(false)},   {"kkf", closed_loop_rms<rkse::Kkf>(false)},
+      {"kkf_bias", closed_loop_rms<rkse::KkfBias>(false)}, {"pll", closed_loop_rms<rkse::PllEstimator>(false)},
+      {"diff", closed_loop_rms<rkse::DiffEstimator>(false)},
   };
   for (const Row& r : rows) {
     std::printf("closed loop, 10 um encoder, 100 um at 10 Hz: %s RMS error %.3g um\n", r.name, r.rms_um);
@@ -321,34 +276,34 @@ long allocations(bool edge) {
 
 TYPED_TEST(ServoEstimators, StepsNeverAllocate) {
   using S = TypeParam;
-  EXPECT_EQ((allocations<S, Kinematic>(true)), 0);
-  EXPECT_EQ((allocations<S, Crossing>(false)), 0);
-  EXPECT_EQ((allocations<S, Crossing>(true)), 0);
-  EXPECT_EQ((allocations<S, Bias>(false)), 0);
-  EXPECT_EQ((allocations<S, Kkf>(false)), 0);
-  EXPECT_EQ((allocations<S, KkfBias>(false)), 0);
-  EXPECT_EQ((allocations<S, Pll>(false)), 0);
-  EXPECT_EQ((allocations<S, Diff>(false)), 0);
+  EXPECT_EQ((allocations<S, rkse::KinematicEstimator>(true)), 0);
+  EXPECT_EQ((allocations<S, rkse::CrossingEstimator>(false)), 0);
+  EXPECT_EQ((allocations<S, rkse::CrossingEstimator>(true)), 0);
+  EXPECT_EQ((allocations<S, rkse::BiasEstimator>(false)), 0);
+  EXPECT_EQ((allocations<S, rkse::Kkf>(false)), 0);
+  EXPECT_EQ((allocations<S, rkse::KkfBias>(false)), 0);
+  EXPECT_EQ((allocations<S, rkse::PllEstimator>(false)), 0);
+  EXPECT_EQ((allocations<S, rkse::DiffEstimator>(false)), 0);
 }
 
 TEST(ServoEstimators, ControlInputAndInconsistentPeriodsAreRefused) {
   // Only the kinematic estimator is the model-based SSE of Exp B (input u_c, b = k_f/M).
-  auto c = servo_coeffs<double, Pll>();
+  auto c = servo_coeffs<double, rkse::PllEstimator>();
   c.estimator_input = rkse::EstimatorInput::control;
   rkse::Servo<double, rkse::PllEstimator<double>> s(c);
   EXPECT_FALSE(s.valid());
   EXPECT_EQ(s.step(0, 0.0, 0.0), Status::invalid_config);
   EXPECT_EQ(s.u(), 0.0);
-  auto b = servo_coeffs<double, Crossing>();
+  auto b = servo_coeffs<double, rkse::CrossingEstimator>();
   b.estimator_ratio = 1;  // the estimator is designed for T_s / 2
   rkse::Servo<double, rkse::CrossingEstimator<double>> sb(b);
   EXPECT_FALSE(sb.valid());
   EXPECT_EQ(sb.step_edge(0, 1e-5, 0.0, 0.0), Status::invalid_config);
-  auto k = servo_coeffs<double, Kkf>();
+  auto k = servo_coeffs<double, rkse::Kkf>();
   k.estimator.r_um2 = -1;  // the estimator's own check
   EXPECT_FALSE((rkse::Servo<double, rkse::Kkf<double>>(k).valid()));
   // Non-finite inputs never reach the output.
-  rkse::Servo<float, rkse::BiasEstimator<float>> f(servo_coeffs<float, Bias>());
+  rkse::Servo<float, rkse::BiasEstimator<float>> f(servo_coeffs<float, rkse::BiasEstimator>());
   f.step(0, 0.0f, 0.0f);
   EXPECT_TRUE(rkse::has(f.step(0, std::numeric_limits<float>::quiet_NaN(), 1.0f), Status::input_rejected));
   EXPECT_TRUE(std::isfinite(f.u()));
