@@ -15,6 +15,7 @@
 #include <string>
 
 #include "rkse/bias_estimator.hpp"
+#include "rkse/crossing_estimator.hpp"
 #include "rkse/design/baselines.hpp"
 #include "rkse/design/bias.hpp"
 #include "rkse/design/crossing.hpp"
@@ -77,10 +78,10 @@ struct None {
 };
 
 // The composed servo step (DOB + estimator + IMP) behind the same loop: y_r is a 10 Hz sinusoid
-// (precomputed); "y" reports u and "v" u_c.
-template <class S>
+// (precomputed); "y" reports u and "v" u_c. Est: the servo's estimator (Servo<S, Est>).
+template <class S, class Est = rkse::KinematicEstimator<S>>
 struct ServoLoop {
-  explicit ServoLoop(const rkse::ServoCoeffs<S>& c) : servo(c) {}
+  explicit ServoLoop(const rkse::ServoCoeffs<S, Est>& c) : servo(c) {}
   void init(rkse::Count, double) {}
   rkse::Status step(rkse::Count c, double a) {
     const rkse::Status st = servo.step(c, static_cast<S>(a), yr[k++ & 4095]);
@@ -88,7 +89,7 @@ struct ServoLoop {
   }
   double y_um() const { return static_cast<double>(servo.u()); }
   double v_mps() const { return static_cast<double>(servo.u_c()); }
-  rkse::Servo<S> servo;
+  rkse::Servo<S, Est> servo;
   std::size_t k = 0;
   S yr[4096];
 };
@@ -157,17 +158,29 @@ __attribute__((noinline)) void run_steps_sim(int n) {
   sink_s = static_cast<unsigned>(count_sum);
 }
 
+template <class S, class Est = rkse::KinematicEstimator<S>>
+void run_servo_loop(const rkse::ServoCoeffs<S, Est>& c, int n) {
+  auto loop = std::make_unique<ServoLoop<S, Est>>(c);  // on the heap: the loop holds a 4096-sample reference
+  for (int i = 0; i < 4096; ++i) loop->yr[i] = static_cast<S>(50 * std::sin(2 * 3.14159265358979323846 * 10 * i * 2e-4));
+  run_steps(*loop, n);
+}
+
 template <class S>
 void run_servo(rkse::design::Experiment exp, int n, rkse::DiscreteForm form = rkse::DiscreteForm::current) {
   rkse::design::ServoSpec spec;
   spec.experiment = exp;
   spec.estimator.form = form;
   const auto d = rkse::design::design_servo(spec);
-  std::unique_ptr<ServoLoop<S>> loop;  // on the heap: the loop holds a 4096-sample reference
-  if constexpr (std::is_same<S, float>::value) loop = std::make_unique<ServoLoop<S>>(rkse::design::to_float(d.coeffs));
-  else loop = std::make_unique<ServoLoop<S>>(d.coeffs);
-  for (int i = 0; i < 4096; ++i) loop->yr[i] = static_cast<S>(50 * std::sin(2 * 3.14159265358979323846 * 10 * i * 2e-4));
-  run_steps(*loop, n);
+  if constexpr (std::is_same<S, float>::value) run_servo_loop(rkse::design::to_float(d.coeffs), n);
+  else run_servo_loop(d.coeffs, n);
+}
+
+// Exp A's servo (N = 1, T = T_s = 0.2 ms) with another estimator designed for its period (double).
+template <class Est>
+void run_servo_with(const typename Est::CoeffsType& e, int n) {
+  rkse::design::ServoSpec spec;
+  spec.experiment = rkse::design::Experiment::a;
+  run_servo_loop(rkse::with_estimator<Est>(rkse::design::design_servo(spec).coeffs, e), n);
 }
 
 int main(int argc, char** argv) {
@@ -279,6 +292,23 @@ int main(int argc, char** argv) {
     run_servo<double>(rkse::design::Experiment::b, n);
   } else if (!std::strcmp(which, "servo_b_float")) {
     run_servo<float>(rkse::design::Experiment::b, n);
+  } else if (!std::strcmp(which, "servo_a_rkse_ct")) {
+    design::CrossingSpec cs;
+    cs.step_s = 2e-4;
+    cs.accel_noise_psd_m2ps3 = kk.accel_noise_psd_m2ps3;
+    run_servo_with<rkse::CrossingEstimator<double>>(design::design_crossing(cs).coeffs, n);
+  } else if (!std::strcmp(which, "servo_a_rkse_bias")) {
+    design::BiasSpec bs;
+    bs.step_s = 2e-4;
+    run_servo_with<rkse::BiasEstimator<double>>(design::design_bias(bs).coeffs, n);
+  } else if (!std::strcmp(which, "servo_a_kkf")) {
+    design::KalmanSpec k = kk;
+    k.step_s = 2e-4;
+    run_servo_with<rkse::Kkf<double>>(design::design_kalman(k).coeffs, n);
+  } else if (!std::strcmp(which, "servo_a_pll")) {
+    run_servo_with<rkse::PllEstimator<double>>(design::design_pll({200, 10, 2e-4, 1e6}).coeffs, n);
+  } else if (!std::strcmp(which, "servo_a_diff")) {
+    run_servo_with<rkse::DiffEstimator<double>>(design::design_diff({300, 10, 2e-4, 1e6}).coeffs, n);
   } else if (!std::strcmp(which, "sim")) {
     run_steps_sim(n);
   } else if (run_bank<8>(which, n) || run_bank<64>(which, n) || run_bank<256>(which, n)) {

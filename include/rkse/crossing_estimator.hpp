@@ -291,8 +291,8 @@ class CrossingEstimator
   }
 
   S a_held_ = 0;  // a_m(k-1), m/s^2
-  S half_ = 5;
   S p_[3] = {0, 0, 0};
+  S half_ = 5;
   Period nominal_{};
 };
 

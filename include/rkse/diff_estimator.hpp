@@ -33,11 +33,11 @@ struct DiffCoeffs {
 /// visit_fields(c, v) and copy_diff_fields<To, From, ToScalar>(to, from), over this list.
 RKSE_DETAIL_FIELD_FUNCTIONS(RKSE_DIFF_COEFF_FIELDS, DiffCoeffs, copy_diff_fields)
 
-/// The shared block is detail::EstimatorBase; x = [0; v m/s]: the position is the count itself
-/// (the offset x[0] stays 0).
+/// The shared block is detail::EstimatorBase; x = [-; v m/s]: the position is the count itself.
 template <class S>
-class DiffEstimator : public detail::EstimatorBase<DiffEstimator<S>, S, DiffCoeffs<S>, 2> {
-  using Base = detail::EstimatorBase<DiffEstimator<S>, S, DiffCoeffs<S>, 2>;
+class DiffEstimator : public detail::EstimatorBase<DiffEstimator<S>, S, DiffCoeffs<S>, 2, detail::VelocityUnit::mps,
+                                                   detail::Position::count> {
+  using Base = detail::EstimatorBase<DiffEstimator<S>, S, DiffCoeffs<S>, 2, detail::VelocityUnit::mps, detail::Position::count>;
 
  public:
   DiffEstimator() noexcept = default;

@@ -6,8 +6,8 @@
 // (refuse a bad h, take the nominal path within the period tolerance) and the NaN/overflow
 // fallback (Status::state_fallback). Each estimator keeps its own propagation, resets and input.
 //
-// EstimatorBase<Derived, S, Coeffs, N, V> is a CRTP base: Derived::init(count, u) is called by the
-// step opening. No virtual function, no heap: a derived estimator stays trivially copyable and
+// EstimatorBase<Derived, S, Coeffs, N, V, P> is a CRTP base: Derived::init(count, u) is called by
+// the step opening. No virtual function, no heap: a derived estimator stays trivially copyable and
 // destructible (the C API keeps it in caller memory).
 #pragma once
 #include <cmath>
@@ -23,8 +23,11 @@ namespace rkse::detail {
 
 /// How an estimator stores its velocity x[1]: in m/s, or balanced as w = k_y v in um/s.
 enum class VelocityUnit : std::uint8_t { mps, balanced };
+/// Whether x[0] is the estimator's position offset from count * Delta (offset), or the position
+/// is the count itself (count: the differentiator; x[0] stays 0 and is not part of the state).
+enum class Position : std::uint8_t { offset, count };
 
-template <class Derived, class S, class Coeffs, int N, VelocityUnit V = VelocityUnit::mps>
+template <class Derived, class S, class Coeffs, int N, VelocityUnit V = VelocityUnit::mps, Position P = Position::offset>
 class EstimatorBase {
   static_assert(std::is_floating_point<S>::value, "Scalar must be float or double");
   static_assert(N >= 2 && N <= 3, "the state is [y; v] or [y; v; b]");
@@ -41,9 +44,15 @@ class EstimatorBase {
   /// The latest encoder count (the anchor of the position).
   Count count() const noexcept { return count_; }
   /// y_hat - count * Delta, um: the part of the estimate inside (or near) the current cell.
-  S y_offset_um() const noexcept { return x_[0]; }
+  S y_offset_um() const noexcept {
+    if constexpr (P == Position::count) return S(0);
+    else return x_[0];
+  }
   /// Estimated position y_hat in um (double, so that the count's bits are kept).
-  double y_um() const noexcept { return absolute_position(count_, x_[0], static_cast<double>(c_.delta_um)); }
+  double y_um() const noexcept {
+    if constexpr (P == Position::count) return count_to_position(count_, static_cast<double>(c_.delta_um));
+    else return absolute_position(count_, x_[0], static_cast<double>(c_.delta_um));
+  }
   /// Estimated velocity, m/s.
   S v_mps() const noexcept {
     if constexpr (V == VelocityUnit::balanced) return x_[1] / c_.ky;
@@ -85,9 +94,9 @@ class EstimatorBase {
     else st |= Status::input_rejected;
   }
 
-  /// The opening of every step: true (and `out` the step's status) when the step ends here, as
-  /// it does on an invalid object (invalid_config) and on the first sample, which initialises
-  /// the state at its count and input (not_initialized).
+  /// The opening of every step, `if (Status s{}; opening(count, u, s)) return s;`: true (and `out`
+  /// the step's status) when the step ends here, as it does on an invalid object (invalid_config)
+  /// and on the first sample, which initialises the state at its count and input (not_initialized).
   bool opening(Count count, S u, Status& out) noexcept {
     if (!valid_) {
       out = Status::invalid_config;
@@ -114,10 +123,8 @@ class EstimatorBase {
   /// the step reports state_fallback.
   template <class Rest>
   Status keep_finite(Status st, bool rest_finite, Rest&& rest) noexcept {
-    bool finite = rest_finite;
-    for (int i = 0; i < N; ++i) finite = finite && std::isfinite(x_[i]);
-    if (finite) return st;
-    for (int i = 0; i < N; ++i) x_[i] = 0;
+    if (state_finite() && rest_finite) return st;
+    for (int i = kFirstState; i < N; ++i) x_[i] = 0;
     rest();
     return st | Status::state_fallback;
   }
@@ -130,6 +137,17 @@ class EstimatorBase {
   S x_[N] = {};
   bool valid_ = false;
   bool initialized_ = false;
+
+ private:
+  // x[0] is not state when the position is the count.
+  static constexpr int kFirstState = P == Position::count ? 1 : 0;
+  // Every state entry from I on finite (unrolled: a loop here kept GCC from hoisting the step's
+  // other tests out of a caller's loop, 19 -> 25 instructions per diff step).
+  template <int I = kFirstState>
+  bool state_finite() const noexcept {
+    if constexpr (I == N) return true;
+    else return std::isfinite(x_[I]) && state_finite<I + 1>();
+  }
 };
 
 }  // namespace rkse::detail
