@@ -80,6 +80,12 @@ typedef uint32_t rkse_status_t;
 #define RKSE_F_KKF_BIAS_STORAGE_BYTES 248
 #define RKSE_F_PLL_STORAGE_BYTES 56
 #define RKSE_F_DIFF_STORAGE_BYTES 48
+#define RKSE_F_SERVO_CROSSING_STORAGE_BYTES 656
+#define RKSE_F_SERVO_BIAS_STORAGE_BYTES 720
+#define RKSE_F_SERVO_KKF_STORAGE_BYTES 832
+#define RKSE_F_SERVO_KKF_BIAS_STORAGE_BYTES 840
+#define RKSE_F_SERVO_PLL_STORAGE_BYTES 504
+#define RKSE_F_SERVO_DIFF_STORAGE_BYTES 496
 #define RKSE_D_ESTIMATOR_STORAGE_BYTES 272
 #define RKSE_D_ACCEL_DOB_STORAGE_BYTES 72
 #define RKSE_D_POSITION_DOB_STORAGE_BYTES 256
@@ -92,6 +98,12 @@ typedef uint32_t rkse_status_t;
 #define RKSE_D_KKF_BIAS_STORAGE_BYTES 472
 #define RKSE_D_PLL_STORAGE_BYTES 96
 #define RKSE_D_DIFF_STORAGE_BYTES 80
+#define RKSE_D_SERVO_CROSSING_STORAGE_BYTES 1272
+#define RKSE_D_SERVO_BIAS_STORAGE_BYTES 1376
+#define RKSE_D_SERVO_KKF_STORAGE_BYTES 1608
+#define RKSE_D_SERVO_KKF_BIAS_STORAGE_BYTES 1616
+#define RKSE_D_SERVO_PLL_STORAGE_BYTES 952
+#define RKSE_D_SERVO_DIFF_STORAGE_BYTES 936
 
 /* ---- hardware counter unwrapping ------------------------------------------------------------ */
 /** The 64-bit count whose low 16 bits are `raw` and that is nearest to previous_count: a 16-bit
@@ -128,7 +140,11 @@ static inline int64_t rkse_unwrap_counter32(int64_t previous_count, uint32_t raw
  *   rkse_f_pll        pll                     configure, init, step, step_h, reset, get
  *   rkse_f_diff       diff                    configure, init, step, step_h, reset, get
  *   rkse_f_guard      RKSE behind the sensor guard
- *   rkse_f_accel_dob, rkse_f_position_dob, rkse_f_imp, rkse_f_servo (Fig. 6) */
+ *   rkse_f_accel_dob, rkse_f_position_dob, rkse_f_imp
+ *   rkse_f_servo      the servo of Fig. 6 with the SSE/RKSE: configure, step, estimator_step, reset,
+ *                     u, u_c, u_d, estimate, step_edge, estimator_step_edge
+ *   rkse_f_servo_crossing, _servo_bias, _servo_kkf, _servo_kkf_bias, _servo_pll, _servo_diff
+ *                     the servo with another estimator: the same calls (the edge steps: crossing) */
 
 /* Declarators of the field lists for the half being declared (RKSE_S its scalar). */
 #define RKSE_C_SCALAR(name, def, doc) RKSE_S name;

@@ -93,8 +93,8 @@ void copy_in(X& to, const C& from) noexcept {
 }
 // An enumeration value outside the core's set is kept out of range so that configure() refuses it
 // (casting an arbitrary byte to the enum would be valid C++, but the core compares with its values).
-template <class S, class C>
-void copy_in(rkse::ServoCoeffs<S>& r, const C& c) noexcept {
+template <class S, class Est, class C>
+void copy_in(rkse::ServoCoeffs<S, Est>& r, const C& c) noexcept {
   r.dob = static_cast<rkse::DobKind>(c.dob);
   copy_in(r.accel_dob, c.accel_dob);
   copy_in(r.position_dob, c.position_dob);
@@ -182,6 +182,9 @@ rkse_status_t reset_in_place(H* h) noexcept {
 }
 template <class S>
 using Guarded = rkse::SensorGuard<rkse::KinematicEstimator<S>, S>;
+// The servo with estimator Est (one template argument: the entry-point macros take it as one).
+template <class Est>
+using ServoOf = rkse::Servo<typename Est::Scalar, Est>;
 template <class S, class H, class C, class G>
 rkse_status_t guard_configure(H* h, const C* c, std::uint8_t mode, const G* g) noexcept {
   if (h == nullptr) return kInvalid;
@@ -210,10 +213,22 @@ rkse_status_t with_guard(H* h, F&& f) noexcept {
 
 }  // namespace
 
+// The per-sample entry points (the steps at the nominal period, with or without edge times, of
+// every estimator and servo) are flattened: each is one function, the core's step inlined into
+// it however many entry points share that step, so that on the target (-Os, which outlines a
+// function with several callers) a step costs what it costs alone (a servo step 13 and an
+// estimator step 2-3 instructions less on the Cortex-M4F). The off-nominal steps are not (rare,
+// and their expm is large).
+#if defined(__GNUC__)
+#define RKSE_C_PER_SAMPLE __attribute__((flatten))
+#else
+#define RKSE_C_PER_SAMPLE
+#endif
+
 // The calls every estimator has (rkse.h): P the prefix letter (f, d), S the scalar, name its C
 // name, T its core class. step, step_h, reset and get; _EDGE: step_edge, step_edge_h.
 #define RKSE_C_ESTIMATOR_CALLS(P, S, name, T)                                                              \
-  rkse_status_t rkse_##P##_##name##_step(rkse_##P##_##name* e, int64_t count, S a_m_mps2) {                \
+  RKSE_C_PER_SAMPLE rkse_status_t rkse_##P##_##name##_step(rkse_##P##_##name* e, int64_t count, S a_m_mps2) { \
     return with<T>(e, [&](T& o) { return o.step(count, a_m_mps2); });                                      \
   }                                                                                                        \
   rkse_status_t rkse_##P##_##name##_step_h(rkse_##P##_##name* e, int64_t count, S a_m_mps2, S h_s) {       \
@@ -224,7 +239,8 @@ rkse_status_t with_guard(H* h, F&& f) noexcept {
     return get<T>(e, out);                                                                                 \
   }
 #define RKSE_C_EDGE_CALLS(P, S, name, T)                                                                   \
-  rkse_status_t rkse_##P##_##name##_step_edge(rkse_##P##_##name* e, int64_t count, S a_m_mps2, S age_s) {  \
+  RKSE_C_PER_SAMPLE rkse_status_t rkse_##P##_##name##_step_edge(rkse_##P##_##name* e, int64_t count, S a_m_mps2, \
+                                                                S age_s) {                                 \
     return with<T>(e, [&](T& o) { return o.step_edge(count, a_m_mps2, age_s); });                          \
   }                                                                                                        \
   rkse_status_t rkse_##P##_##name##_step_edge_h(rkse_##P##_##name* e, int64_t count, S a_m_mps2, S age_s,  \
@@ -257,6 +273,45 @@ rkse_status_t with_guard(H* h, F&& f) noexcept {
     return value<T>(e, [&](const T& o) { return i >= 0 && i < n && j >= 0 && j < n ? o.p(i, j) : S(0); });  \
   }
 
+// The servo's calls (rkse.h), for the servo with the kinematic estimator and with each other one:
+// T the core class rkse::Servo<S, Est>, coeffs its C coefficient struct.
+#define RKSE_C_SERVO_CALLS(P, S, name, T, coeffs)                                                          \
+  rkse_status_t rkse_##P##_##name##_configure(rkse_##P##_##name* s, const rkse_##P##_##coeffs* c) {        \
+    return configure<T>(s, c);                                                                             \
+  }                                                                                                        \
+  RKSE_C_PER_SAMPLE rkse_status_t rkse_##P##_##name##_step(rkse_##P##_##name* s, int64_t count, S a_m_mps2,  \
+                                                           S y_r_um) {                                     \
+    return with<T>(s, [&](T& o) { return o.step(count, a_m_mps2, y_r_um); });                              \
+  }                                                                                                        \
+  RKSE_C_PER_SAMPLE rkse_status_t rkse_##P##_##name##_estimator_step(rkse_##P##_##name* s, int64_t count,    \
+                                                                     S a_m_mps2) {                         \
+    return with<T>(s, [&](T& o) { return o.estimator_step(count, a_m_mps2); });                            \
+  }                                                                                                        \
+  rkse_status_t rkse_##P##_##name##_reset(rkse_##P##_##name* s) { return reset_in_place<T>(s); }           \
+  S rkse_##P##_##name##_u(const rkse_##P##_##name* s) {                                                    \
+    return value<T>(s, [](const T& o) { return o.u(); });                                                  \
+  }                                                                                                        \
+  S rkse_##P##_##name##_u_c(const rkse_##P##_##name* s) {                                                  \
+    return value<T>(s, [](const T& o) { return o.u_c(); });                                                \
+  }                                                                                                        \
+  S rkse_##P##_##name##_u_d(const rkse_##P##_##name* s) {                                                  \
+    return value<T>(s, [](const T& o) { return o.u_d(); });                                                \
+  }                                                                                                        \
+  rkse_status_t rkse_##P##_##name##_estimate(const rkse_##P##_##name* s, rkse_##P##_estimate* out) {       \
+    const T* o = object<T>(s);                                                                             \
+    const rkse_status_t st = fill_estimate(o ? &o->estimator() : nullptr, out);                            \
+    return o && o->valid() ? st : kInvalid;                                                                \
+  }
+#define RKSE_C_SERVO_EDGE_CALLS(P, S, name, T)                                                             \
+  RKSE_C_PER_SAMPLE rkse_status_t rkse_##P##_##name##_step_edge(rkse_##P##_##name* s, int64_t count, S age_s, \
+                                                                S a_m_mps2, S y_r_um) {                    \
+    return with<T>(s, [&](T& o) { return o.step_edge(count, age_s, a_m_mps2, y_r_um); });                  \
+  }                                                                                                        \
+  RKSE_C_PER_SAMPLE rkse_status_t rkse_##P##_##name##_estimator_step_edge(rkse_##P##_##name* s, int64_t count, \
+                                                                          S age_s, S a_m_mps2) {           \
+    return with<T>(s, [&](T& o) { return o.estimator_step_edge(count, age_s, a_m_mps2); });                \
+  }
+
 // The entry points of one scalar: P is the prefix letter (f, d), S the scalar.
 #define RKSE_C_ENTRY_POINTS(P, S)                                                                          \
   static_assert(fits<rkse::KinematicEstimator<S>, rkse_##P##_estimator>(), "estimator storage");           \
@@ -270,6 +325,12 @@ rkse_status_t with_guard(H* h, F&& f) noexcept {
   static_assert(fits<rkse::PositionDob<S>, rkse_##P##_position_dob>(), "position DOB storage");            \
   static_assert(fits<rkse::ImpController<S>, rkse_##P##_imp>(), "IMP storage");                            \
   static_assert(fits<rkse::Servo<S>, rkse_##P##_servo>(), "servo storage");                                \
+  static_assert(fits<ServoOf<rkse::CrossingEstimator<S>>, rkse_##P##_servo_crossing>(), "servo storage");  \
+  static_assert(fits<ServoOf<rkse::BiasEstimator<S>>, rkse_##P##_servo_bias>(), "servo storage");          \
+  static_assert(fits<ServoOf<rkse::Kkf<S>>, rkse_##P##_servo_kkf>(), "servo storage");                     \
+  static_assert(fits<ServoOf<rkse::KkfBias<S>>, rkse_##P##_servo_kkf_bias>(), "servo storage");            \
+  static_assert(fits<ServoOf<rkse::PllEstimator<S>>, rkse_##P##_servo_pll>(), "servo storage");            \
+  static_assert(fits<ServoOf<rkse::DiffEstimator<S>>, rkse_##P##_servo_diff>(), "servo storage");          \
   static_assert(fits<Guarded<S>, rkse_##P##_guard>(), "guard storage");                                    \
   extern "C" {                                                                                             \
   rkse_status_t rkse_##P##_estimator_configure(rkse_##P##_estimator* e, const rkse_##P##_estimator_coeffs* c, \
@@ -311,7 +372,7 @@ rkse_status_t with_guard(H* h, F&& f) noexcept {
                                       S v_mps) {                                                           \
     return with_guard<S>(e, [&](auto& o) { return o.init(count, a_m_mps2, y_offset_um, v_mps); });         \
   }                                                                                                        \
-  rkse_status_t rkse_##P##_guard_step(rkse_##P##_guard* e, int64_t count, S a_m_mps2) {                    \
+  RKSE_C_PER_SAMPLE rkse_status_t rkse_##P##_guard_step(rkse_##P##_guard* e, int64_t count, S a_m_mps2) {  \
     return with_guard<S>(e, [&](auto& o) { return o.step(count, a_m_mps2); });                             \
   }                                                                                                        \
   rkse_status_t rkse_##P##_guard_step_h(rkse_##P##_guard* e, int64_t count, S a_m_mps2, S h_s) {           \
@@ -368,30 +429,15 @@ rkse_status_t with_guard(H* h, F&& f) noexcept {
   S rkse_##P##_imp_u_c(const rkse_##P##_imp* m) {                                                          \
     return value<rkse::ImpController<S>>(m, [](const auto& o) { return o.u_c(); });                        \
   }                                                                                                        \
-  rkse_status_t rkse_##P##_servo_configure(rkse_##P##_servo* s, const rkse_##P##_servo_coeffs* c) {        \
-    return configure<rkse::Servo<S>>(s, c);                                                                \
-  }                                                                                                        \
-  rkse_status_t rkse_##P##_servo_step(rkse_##P##_servo* s, int64_t count, S a_m_mps2, S y_r_um) {          \
-    return with<rkse::Servo<S>>(s, [&](auto& o) { return o.step(count, a_m_mps2, y_r_um); });              \
-  }                                                                                                        \
-  rkse_status_t rkse_##P##_servo_estimator_step(rkse_##P##_servo* s, int64_t count, S a_m_mps2) {          \
-    return with<rkse::Servo<S>>(s, [&](auto& o) { return o.estimator_step(count, a_m_mps2); });            \
-  }                                                                                                        \
-  rkse_status_t rkse_##P##_servo_reset(rkse_##P##_servo* s) { return reset_in_place<rkse::Servo<S>>(s); }  \
-  S rkse_##P##_servo_u(const rkse_##P##_servo* s) {                                                        \
-    return value<rkse::Servo<S>>(s, [](const auto& o) { return o.u(); });                                  \
-  }                                                                                                        \
-  S rkse_##P##_servo_u_c(const rkse_##P##_servo* s) {                                                      \
-    return value<rkse::Servo<S>>(s, [](const auto& o) { return o.u_c(); });                                \
-  }                                                                                                        \
-  S rkse_##P##_servo_u_d(const rkse_##P##_servo* s) {                                                      \
-    return value<rkse::Servo<S>>(s, [](const auto& o) { return o.u_d(); });                                \
-  }                                                                                                        \
-  rkse_status_t rkse_##P##_servo_estimate(const rkse_##P##_servo* s, rkse_##P##_estimate* out) {           \
-    const auto* o = object<rkse::Servo<S>>(s);                                                             \
-    const rkse_status_t st = fill_estimate(o ? &o->estimator() : nullptr, out);                            \
-    return o && o->valid() ? st : kInvalid;                                                                \
-  }                                                                                                        \
+  RKSE_C_SERVO_CALLS(P, S, servo, rkse::Servo<S>, servo_coeffs)                                                    \
+  RKSE_C_SERVO_EDGE_CALLS(P, S, servo, rkse::Servo<S>)                                                            \
+  RKSE_C_SERVO_CALLS(P, S, servo_crossing, ServoOf<rkse::CrossingEstimator<S>>, servo_crossing_coeffs)     \
+  RKSE_C_SERVO_EDGE_CALLS(P, S, servo_crossing, ServoOf<rkse::CrossingEstimator<S>>)                      \
+  RKSE_C_SERVO_CALLS(P, S, servo_bias, ServoOf<rkse::BiasEstimator<S>>, servo_bias_coeffs)                 \
+  RKSE_C_SERVO_CALLS(P, S, servo_kkf, ServoOf<rkse::Kkf<S>>, servo_kalman_coeffs)                          \
+  RKSE_C_SERVO_CALLS(P, S, servo_kkf_bias, ServoOf<rkse::KkfBias<S>>, servo_kalman_coeffs)                 \
+  RKSE_C_SERVO_CALLS(P, S, servo_pll, ServoOf<rkse::PllEstimator<S>>, servo_pll_coeffs)                    \
+  RKSE_C_SERVO_CALLS(P, S, servo_diff, ServoOf<rkse::DiffEstimator<S>>, servo_diff_coeffs)                 \
   } /* extern "C" */
 
 RKSE_C_ENTRY_POINTS(f, float)

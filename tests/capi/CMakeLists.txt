@@ -82,14 +82,15 @@ foreach(c ${RKSE_EMIT_CASES})
 endforeach()
 
 # The C side: strict C99, warnings are errors whatever RKSE_WERROR says (it is test code).
-add_library(rkse_capi_c_side STATIC capi_c_side.c crossing_c_side.c estimators_c_side.c emitted_c_side.c ${RKSE_CAPI_HEADERS}
+add_library(rkse_capi_c_side STATIC capi_c_side.c crossing_c_side.c estimators_c_side.c emitted_c_side.c servo_c_side.c ${RKSE_CAPI_HEADERS}
   ${RKSE_STAGE_HEADERS} ${RKSE_EMIT_HEADERS})
 set_target_properties(rkse_capi_c_side PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_include_directories(rkse_capi_c_side PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/include PRIVATE ${RKSE_CAPI_GEN})
 target_compile_options(rkse_capi_c_side PRIVATE -Wall -Wextra -Wpedantic -Werror)
 target_link_libraries(rkse_capi_c_side PUBLIC rkse_c)
 
-add_executable(rkse_capi_tests capi_test.cpp crossing_capi_test.cpp estimators_capi_test.cpp emit_estimator_test.cpp)
+add_executable(rkse_capi_tests capi_test.cpp crossing_capi_test.cpp estimators_capi_test.cpp emit_estimator_test.cpp
+  servo_capi_test.cpp)
 target_include_directories(rkse_capi_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/io)
 target_link_libraries(rkse_capi_tests PRIVATE rkse_capi_c_side rkse::design GTest::gtest_main rkse_warnings)
 gtest_discover_tests(rkse_capi_tests DISCOVERY_TIMEOUT 60)

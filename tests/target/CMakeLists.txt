@@ -49,6 +49,10 @@ set(RKSE_TARGET_ESTIMATORS sse rkse rkse_paper rkse_edge rkse_ct rkse_ct_edge rk
 foreach(e ${RKSE_TARGET_ESTIMATORS})
   list(APPEND _rkse_gen_files ${RKSE_TARGET_GEN}/rkse_tv_est_${e}.h)
 endforeach()
+# ... and each other one at the servo's period, for the servo's instruction count with it.
+foreach(e rkse_ct rkse_bias kkf kkf_bias pll diff)
+  list(APPEND _rkse_gen_files ${RKSE_TARGET_GEN}/rkse_tv_servo_${e}.h)
+endforeach()
 add_custom_command(OUTPUT ${_rkse_gen_files}
   COMMAND ${CMAKE_COMMAND} -E make_directory ${RKSE_TARGET_GEN}
   COMMAND rkse_target_gen_vectors ${RKSE_TARGET_GEN}

@@ -16,7 +16,7 @@
 // rkse::io::emit_c_estimator_header (what `rkse design --emit-c --estimator` writes).
 //
 // gen_vectors DIR  ->  DIR/rkse_tv.h, DIR/rkse_tv_a.h, DIR/rkse_tv_b.h, DIR/rkse_tv_rkse.h,
-//                      DIR/rkse_tv_est.h, DIR/rkse_tv_est_<estimator>.h
+//                      DIR/rkse_tv_est.h, DIR/rkse_tv_est_<estimator>.h, DIR/rkse_tv_servo_<estimator>.h
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -301,6 +301,36 @@ bool write_estimators(const std::string& dir) {
   return inside;
 }
 
+// The servo of Exp A (rkse_tv_a.h: N = 1, T_s = 0.2 ms) with each other estimator, for the bench:
+// rkse_tv_servo_<name>.h holds that estimator designed for T_s (the bench composes the servo's
+// coefficients from rkse_tv_a_servo's parts and this estimator).
+void write_servo_estimators(const std::string& dir) {
+  namespace cases = rkse::capi_test;
+  auto at = [](auto spec) {
+    spec.step_s = 2e-4;
+    if constexpr (std::is_same<decltype(spec), design::BiasSpec>::value) spec.reset_interval_s = 4 * spec.step_s;
+    return spec;
+  };
+  using rkse::io::EstimatorHeader;
+  using M = rkse::KalmanGainMode;
+  const std::vector<EstimatorHeader> h = {
+      {"rkse_ct", "crossing-time RKSE", false, design::design_crossing(at(cases::crossing_spec(false))).coeffs},
+      {"rkse_bias", "RKSE with an accelerometer-bias state", false, design::design_bias(at(cases::bias_spec())).coeffs},
+      {"kkf", "kinematic Kalman filter, steady-state gain", false,
+       rkse::io::KalmanCoeffsAndStates{design::design_kalman(at(cases::kalman_spec(M::steady_state, false))).coeffs, false}},
+      {"kkf_bias", "kinematic Kalman filter with its bias state", false,
+       rkse::io::KalmanCoeffsAndStates{design::design_kalman(at(cases::kalman_spec(M::steady_state, true))).coeffs, true}},
+      {"pll", "encoder tracking loop (200 Hz: Exp A's IMP needs more than 40)", false,
+       design::design_pll({200, cases::kCaseDelta, 2e-4, 1e6}).coeffs},
+      {"diff", "encoder differentiator", false, design::design_diff(at(cases::diff_spec())).coeffs},
+  };
+  for (const EstimatorHeader& e : h) {
+    std::ofstream f(dir + "/rkse_tv_servo_" + e.estimator + ".h");
+    rkse::io::emit_c_estimator_header(e, true, f, "rkse_tv_servo_" + e.estimator, "tests/target/gen_vectors");
+    if (!f) throw std::runtime_error("cannot write rkse_tv_servo_" + e.estimator + ".h");
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) try {
@@ -396,6 +426,7 @@ int main(int argc, char** argv) try {
     std::fprintf(stderr, "gen_vectors: the host's float-vs-double difference is not inside a quarter of the bounds\n");
     return 1;
   }
+  write_servo_estimators(dir);
   return write_estimators(dir) ? 0 : 1;
 } catch (const std::exception& e) {
   std::fprintf(stderr, "gen_vectors: %s\n", e.what());

@@ -10,11 +10,14 @@
 //     copy_name<To, From, ToScalar>(to, from): every field of `from` into `to` (any two structs
 //                         with the list's names: C and C++, double and float);
 //     copy_fields(to, from): the same into a Struct<S>, one overloaded name for every list (the
-//                         C API's copies from its C structs, the float conversions).
+//                         C API's copies from its C structs, the float conversions);
+//     copy_fields_to(to, from): the same from a Struct<S> into any struct with the list's names
+//                         (its scalar that of its step_s: every list has one).
 //   fields_finite(c): every number of c finite (the first check of every configure()).
 #pragma once
 #include <cmath>
 #include <cstddef>
+#include <type_traits>
 
 #define RKSE_DETAIL_MAT_identity2 {{1, 0}, {0, 1}}
 #define RKSE_DETAIL_MAT_identity3 {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}
@@ -53,6 +56,10 @@
   template <class S, class From>                                                                       \
   void copy_fields(Struct<S>& to, const From& from) noexcept {                                         \
     copy_name<Struct<S>, From, S>(to, from);                                                           \
+  }                                                                                                    \
+  template <class To, class S>                                                                         \
+  void copy_fields_to(To& to, const Struct<S>& from) noexcept {                                        \
+    copy_name<To, Struct<S>, std::remove_cv_t<std::remove_reference_t<decltype(to.step_s)>>>(to, from); \
   }
 
 namespace rkse::detail {

@@ -65,19 +65,29 @@ typedef struct RKSE_N(imp_coeffs) {
   RKSE_C_FIELDS(RKSE_IMP_COEFF_FIELDS)
 } RKSE_N(imp_coeffs);
 
-/** The composed servo of Fig. 6 (ServoCoeffs, servo.hpp). */
-typedef struct RKSE_N(servo_coeffs) {
-  uint8_t dob; /* RKSE_DOB_NONE, RKSE_DOB_ACCELERATION (Exp A) or RKSE_DOB_POSITION (Exp B) */
-  RKSE_N(accel_dob_coeffs) accel_dob;
-  RKSE_N(position_dob_coeffs) position_dob;
-  RKSE_N(estimator_coeffs) estimator;
-  uint8_t reset_mode;      /* RKSE_RESET_NONE (SSE) or RKSE_RESET (RKSE) */
-  uint8_t estimator_input; /* RKSE_INPUT_ACCELERATION or RKSE_INPUT_CONTROL */
-  RKSE_N(imp_coeffs) imp;
-  RKSE_S step_s;            /* controller period T_s, s */
-  int32_t estimator_ratio;  /* N = T_s / T, >= 1 */
-  RKSE_S encoder_offset_um; /* the encoder counts y + this (a homing offset); y_r is in the frame of y */
-} RKSE_N(servo_coeffs);
+/** The composed servo of Fig. 6 (ServoCoeffs, servo.hpp) with the estimator of coefficients `est`:
+ * rkse_*_servo_coeffs (the kinematic SSE/RKSE, the paper's servo), and rkse_*_servo_<est>_coeffs for
+ * the other estimators (crossing, bias, kalman, pll, diff). */
+#define RKSE_DECL_SERVO_COEFFS(name, est)                                                             \
+  typedef struct RKSE_N(name) {                                                                      \
+    uint8_t dob; /* RKSE_DOB_NONE, RKSE_DOB_ACCELERATION (Exp A) or RKSE_DOB_POSITION (Exp B) */     \
+    RKSE_N(accel_dob_coeffs) accel_dob;                                                              \
+    RKSE_N(position_dob_coeffs) position_dob;                                                        \
+    RKSE_N(est) estimator;                                                                           \
+    uint8_t reset_mode;       /* the kinematic estimator: RKSE_RESET_NONE (SSE) or RKSE_RESET (RKSE) */ \
+    uint8_t estimator_input;  /* RKSE_INPUT_ACCELERATION, or RKSE_INPUT_CONTROL (kinematic only) */    \
+    RKSE_N(imp_coeffs) imp;                                                                          \
+    RKSE_S step_s;            /* controller period T_s, s */                                         \
+    int32_t estimator_ratio;  /* N = T_s / T, >= 1 */                                                \
+    RKSE_S encoder_offset_um; /* the encoder counts y + this (a homing offset); y_r is in the frame of y */ \
+  } RKSE_N(name);
+RKSE_DECL_SERVO_COEFFS(servo_coeffs, estimator_coeffs)
+RKSE_DECL_SERVO_COEFFS(servo_crossing_coeffs, crossing_coeffs)
+RKSE_DECL_SERVO_COEFFS(servo_bias_coeffs, bias_coeffs)
+RKSE_DECL_SERVO_COEFFS(servo_kalman_coeffs, kalman_coeffs)
+RKSE_DECL_SERVO_COEFFS(servo_pll_coeffs, pll_coeffs)
+RKSE_DECL_SERVO_COEFFS(servo_diff_coeffs, diff_coeffs)
+#undef RKSE_DECL_SERVO_COEFFS
 
 /** Configuration of the sensor guard (GuardConfig, sensor_guard.hpp): the fields of
  * rkse/guard_fields.h, in its order, every number precomputed by `rkse design --emit-c FILE --guard`
@@ -103,6 +113,12 @@ RKSE_C_OBJECT(accel_dob, ACCEL_DOB)
 RKSE_C_OBJECT(position_dob, POSITION_DOB)
 RKSE_C_OBJECT(imp, IMP)
 RKSE_C_OBJECT(servo, SERVO)
+RKSE_C_OBJECT(servo_crossing, SERVO_CROSSING)
+RKSE_C_OBJECT(servo_bias, SERVO_BIAS)
+RKSE_C_OBJECT(servo_kkf, SERVO_KKF)
+RKSE_C_OBJECT(servo_kkf_bias, SERVO_KKF_BIAS)
+RKSE_C_OBJECT(servo_pll, SERVO_PLL)
+RKSE_C_OBJECT(servo_diff, SERVO_DIFF)
 
 /** Estimate of any estimator after a step. */
 typedef struct RKSE_N(estimate) {
@@ -235,22 +251,40 @@ rkse_status_t RKSE_N(imp_reset)(RKSE_N(imp)* m);
 /** u_c(k) of the last step, V (0 if not configured). */
 RKSE_S RKSE_N(imp_u_c)(const RKSE_N(imp)* m);
 
-/* -- composed servo, Fig. 6 (servo.hpp) -- */
-rkse_status_t RKSE_N(servo_configure)(RKSE_N(servo)* s, const RKSE_N(servo_coeffs)* c);
-/** Controller tick at t_k: encoder count, measured acceleration (m/s^2), reference y_r (um).
- * *_servo_u() is then the drive voltage u(k) to hold over [t_k, t_{k+1}). */
-rkse_status_t RKSE_N(servo_step)(RKSE_N(servo)* s, int64_t count, RKSE_S a_m_mps2, RKSE_S y_r_um);
-/** Estimator tick between controller ticks (estimator_ratio N > 1). */
-rkse_status_t RKSE_N(servo_estimator_step)(RKSE_N(servo)* s, int64_t count, RKSE_S a_m_mps2);
-/** Back to the start: the next step initialises the estimator at its count, everything at rest. */
-rkse_status_t RKSE_N(servo_reset)(RKSE_N(servo)* s);
-/** Drive voltage u(k) = u_c(k) + u_d(k), V; never NaN (0 if not configured). */
-RKSE_S RKSE_N(servo_u)(const RKSE_N(servo)* s);
-/** Controller output u_c(k) and DOB compensation u_d(k), V. */
-RKSE_S RKSE_N(servo_u_c)(const RKSE_N(servo)* s);
-RKSE_S RKSE_N(servo_u_d)(const RKSE_N(servo)* s);
-/** The servo's estimator state (count, offset, velocity, y_hat in double). */
-rkse_status_t RKSE_N(servo_estimate)(const RKSE_N(servo)* s, RKSE_N(estimate)* out);
+/* -- composed servo, Fig. 6 (servo.hpp): rkse_*_servo with the kinematic estimator (the paper's),
+ * rkse_*_servo_<est> with another (crossing: rkse_ct; bias: rkse_bias; kkf, kkf_bias; pll; diff) -- */
+#define RKSE_DECL_SERVO_CALLS(name, coeffs)                                                           \
+  rkse_status_t RKSE_N(name##_configure)(RKSE_N(name)* s, const RKSE_N(coeffs)* c);                   \
+  /* Controller tick at t_k: encoder count, measured acceleration (m/s^2), reference y_r (um);       \
+   * *_u() is then the drive voltage u(k) to hold over [t_k, t_{k+1}). */                            \
+  rkse_status_t RKSE_N(name##_step)(RKSE_N(name)* s, int64_t count, RKSE_S a_m_mps2, RKSE_S y_r_um);  \
+  /* Estimator tick between controller ticks (estimator_ratio N > 1). */                             \
+  rkse_status_t RKSE_N(name##_estimator_step)(RKSE_N(name)* s, int64_t count, RKSE_S a_m_mps2);       \
+  /* Back to the start: the next step initialises the estimator at its count, everything at rest. */ \
+  rkse_status_t RKSE_N(name##_reset)(RKSE_N(name)* s);                                                \
+  /* Drive voltage u(k) = u_c(k) + u_d(k), V; never NaN (0 if not configured). */                    \
+  RKSE_S RKSE_N(name##_u)(const RKSE_N(name)* s);                                                     \
+  /* Controller output u_c(k) and DOB compensation u_d(k), V. */                                      \
+  RKSE_S RKSE_N(name##_u_c)(const RKSE_N(name)* s);                                                   \
+  RKSE_S RKSE_N(name##_u_d)(const RKSE_N(name)* s);                                                   \
+  /* The servo's estimator state (count, offset, velocity, y_hat in double). */                      \
+  rkse_status_t RKSE_N(name##_estimate)(const RKSE_N(name)* s, RKSE_N(estimate)* out);
+/* With the edge age of the latest count change passed with the count (rkse_edge, rkse_ct_edge). */
+#define RKSE_DECL_SERVO_EDGE_CALLS(name)                                                              \
+  rkse_status_t RKSE_N(name##_step_edge)(RKSE_N(name)* s, int64_t count, RKSE_S edge_age_s, RKSE_S a_m_mps2, \
+                                         RKSE_S y_r_um);                                              \
+  rkse_status_t RKSE_N(name##_estimator_step_edge)(RKSE_N(name)* s, int64_t count, RKSE_S edge_age_s, RKSE_S a_m_mps2);
+RKSE_DECL_SERVO_CALLS(servo, servo_coeffs)
+RKSE_DECL_SERVO_EDGE_CALLS(servo)
+RKSE_DECL_SERVO_CALLS(servo_crossing, servo_crossing_coeffs)
+RKSE_DECL_SERVO_EDGE_CALLS(servo_crossing)
+RKSE_DECL_SERVO_CALLS(servo_bias, servo_bias_coeffs)
+RKSE_DECL_SERVO_CALLS(servo_kkf, servo_kalman_coeffs)
+RKSE_DECL_SERVO_CALLS(servo_kkf_bias, servo_kalman_coeffs)
+RKSE_DECL_SERVO_CALLS(servo_pll, servo_pll_coeffs)
+RKSE_DECL_SERVO_CALLS(servo_diff, servo_diff_coeffs)
+#undef RKSE_DECL_SERVO_CALLS
+#undef RKSE_DECL_SERVO_EDGE_CALLS
 
 #undef RKSE_DECL_STEP_CALLS
 #undef RKSE_DECL_CONFIGURE_INIT

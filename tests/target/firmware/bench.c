@@ -10,6 +10,12 @@
 #include "rkse_tv.h"
 #include "rkse_tv_a.h"
 #include "rkse_tv_rkse.h"
+#include "rkse_tv_servo_diff.h"
+#include "rkse_tv_servo_kkf.h"
+#include "rkse_tv_servo_kkf_bias.h"
+#include "rkse_tv_servo_pll.h"
+#include "rkse_tv_servo_rkse_bias.h"
+#include "rkse_tv_servo_rkse_ct.h"
 #include "semihost.h"
 #include "tv_estimators.h"
 
@@ -74,6 +80,44 @@ static void print_label(const char* name) {
 TV_ESTIMATORS(BENCH_PAIR)
 #define BENCH_CALL(name, obj, MODE, kind, label) st |= bench_##name();
 
+/* The servo of rkse_tv_a.h with another estimator (rkse_tv_servo_<name>.h, designed for T_s): its
+ * coefficients composed from rkse_tv_a_servo's parts, then the servo step over rkse_tv_a's inputs. */
+#define BENCH_SERVO(name, obj, coeffs, label)                                                              \
+  static rkse_status_t bench_servo_##name(void) {                                                         \
+    static rkse_f_servo_##coeffs c;                                                                        \
+    static rkse_f_servo_##obj s;                                                                           \
+    rkse_status_t st;                                                                                      \
+    int k;                                                                                                 \
+    c.dob = rkse_tv_a_servo.dob;                                                                           \
+    c.accel_dob = rkse_tv_a_servo.accel_dob;                                                               \
+    c.position_dob = rkse_tv_a_servo.position_dob;                                                         \
+    c.estimator = rkse_tv_servo_##name##_##obj;                                                            \
+    c.reset_mode = rkse_tv_a_servo.reset_mode;                                                             \
+    c.estimator_input = rkse_tv_a_servo.estimator_input;                                                   \
+    c.imp = rkse_tv_a_servo.imp;                                                                           \
+    c.step_s = rkse_tv_a_servo.step_s;                                                                     \
+    c.estimator_ratio = rkse_tv_a_servo.estimator_ratio;                                                   \
+    c.encoder_offset_um = rkse_tv_a_servo.encoder_offset_um;                                               \
+    st = rkse_f_servo_##obj##_configure(&s, &c);                                                           \
+    st |= rkse_f_servo_##obj##_step(&s, rkse_tv_a_in[0].count, rkse_tv_a_in[0].a_m_mps2, rkse_tv_a_in[0].y_r_um); \
+    rkse_bench_begin();                                                                                    \
+    for (k = 1; k <= RKSE_BENCH_N; ++k)                                                                    \
+      st |= rkse_f_servo_##obj##_step(&s, rkse_tv_a_in[k].count, rkse_tv_a_in[k].a_m_mps2, rkse_tv_a_in[k].y_r_um); \
+    rkse_bench_end();                                                                                      \
+    rkse_bench_begin();                                                                                    \
+    for (k = 1; k <= RKSE_BENCH_N; ++k)                                                                    \
+      st |= rkse_bench_empty_servo((rkse_f_servo*)0, rkse_tv_a_in[k].count, rkse_tv_a_in[k].a_m_mps2, rkse_tv_a_in[k].y_r_um); \
+    rkse_bench_end();                                                                                      \
+    print_label(label);                                                                                    \
+    return st;                                                                                             \
+  }
+BENCH_SERVO(rkse_ct, crossing, crossing_coeffs, "rkse_f_servo_crossing_step (Exp A, N = 1, rkse_ct)")
+BENCH_SERVO(rkse_bias, bias, bias_coeffs, "rkse_f_servo_bias_step (Exp A, N = 1, rkse_bias)")
+BENCH_SERVO(kkf, kkf, kalman_coeffs, "rkse_f_servo_kkf_step (Exp A, N = 1, kkf)")
+BENCH_SERVO(kkf_bias, kkf_bias, kalman_coeffs, "rkse_f_servo_kkf_bias_step (Exp A, N = 1, kkf with its bias state)")
+BENCH_SERVO(pll, pll, pll_coeffs, "rkse_f_servo_pll_step (Exp A, N = 1, pll)")
+BENCH_SERVO(diff, diff, diff_coeffs, "rkse_f_servo_diff_step (Exp A, N = 1, diff)")
+
 int main(void) {
   rkse_status_t st = 0;
   int k;
@@ -99,6 +143,12 @@ int main(void) {
   print_label("rkse_f_estimator_step (RKSE, current form; the RKSE vectors of rkse_tv.h)");
 
   TV_ESTIMATORS(BENCH_CALL)
+  st |= bench_servo_rkse_ct();
+  st |= bench_servo_rkse_bias();
+  st |= bench_servo_kkf();
+  st |= bench_servo_kkf_bias();
+  st |= bench_servo_pll();
+  st |= bench_servo_diff();
   g_sink = st;
   rkse_semihost_puts("rkse bench: done, steps = ");
   rkse_semihost_put_int(RKSE_BENCH_N);
