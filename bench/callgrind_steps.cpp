@@ -14,6 +14,7 @@
 #include <memory>
 #include <string>
 
+#include "rkse/constants.hpp"
 #include "rkse/bias_estimator.hpp"
 #include "rkse/crossing_estimator.hpp"
 #include "rkse/design/baselines.hpp"
@@ -31,7 +32,7 @@
 #include "rkse/servo.hpp"
 #include "rkse/sim/params.hpp"
 #include "rkse/sim/plant.hpp"
-#include "rkse/sim/random.hpp"
+#include "rkse/common/random.hpp"
 #include "rkse/sim/sensors.hpp"
 
 namespace design = rkse::design;
@@ -161,7 +162,7 @@ __attribute__((noinline)) void run_steps_sim(int n) {
 template <class S, class Est = rkse::KinematicEstimator<S>>
 void run_servo_loop(const rkse::ServoCoeffs<S, Est>& c, int n) {
   auto loop = std::make_unique<ServoLoop<S, Est>>(c);  // on the heap: the loop holds a 4096-sample reference
-  for (int i = 0; i < 4096; ++i) loop->yr[i] = static_cast<S>(50 * std::sin(2 * 3.14159265358979323846 * 10 * i * 2e-4));
+  for (int i = 0; i < 4096; ++i) loop->yr[i] = static_cast<S>(50 * std::sin(rkse::kTwoPi * 10 * i * 2e-4));
   run_steps(*loop, n);
 }
 
@@ -184,8 +185,8 @@ void run_servo_with(const typename Est::CoeffsType& e, int n) {
 }
 
 int main(int argc, char** argv) {
-  rkse::sim::NormalGenerator noise(2024);
-  const double w = 2 * 3.14159265358979323846 * 4 / (4096 * 50e-6);
+  rkse::common::NormalGenerator noise(2024);
+  const double w = rkse::kTwoPi * 4 / (4096 * 50e-6);
   double last_edge = -1;
   for (int k = 0; k < 4096; ++k) {
     const double t = k * 50e-6;

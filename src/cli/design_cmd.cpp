@@ -6,6 +6,7 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <map>
 #include <optional>
 #include <type_traits>
 #include <variant>
@@ -19,7 +20,7 @@
 #include "rkse/io/emit_c.hpp"
 #include "rkse/io/errors.hpp"
 #include "rkse/io/format.hpp"
-#include "rkse/pf/any_estimator.hpp"
+#include "rkse/estimators/registry.hpp"
 #include "rkse/sim/stage.hpp"
 
 namespace rkse::cli {
@@ -58,25 +59,6 @@ design::KinematicSpec spec_from(const EstimatorFlags& f, double step_s) {
   return s;
 }
 
-void add_estimator_setting_flags(CLI::App* cmd, studies::ReplayOptions& o, std::string& kalman_mode) {
-  cmd->add_option("--pll-bandwidth-hz", o.pll.bandwidth_hz, "pll: loop bandwidth w/(2 pi), Hz (its -3 dB point is 2.48 times this)")
-      ->check(PositiveFinite)->capture_default_str();
-  cmd->add_option("--diff-cutoff-hz", o.diff.cutoff_hz, "diff: corner of the velocity low-pass, Hz")
-      ->check(PositiveFinite)->capture_default_str();
-  cmd->add_option("--bias-bandwidth-hz", o.bias_bandwidth_hz,
-                  "rkse_bias: the real pole of its bias state, Hz (how fast a bias is learnt)")
-      ->check(PositiveFinite)->capture_default_str();
-  cmd->add_option("--accel-noise-psd", o.kalman.accel_noise_psd_m2ps3,
-                  "kkf/pf/rkse_ct/rkse_ct_edge: accelerometer white-noise density q_a (two-sided), (m/s^2)^2/Hz; from a "
-                  "datasheet's n ug/sqrt(Hz): (n * 9.80665e-6)^2 / 2")->check(PositiveFinite)->capture_default_str();
-  cmd->add_option("--edge-resolution-s", o.edge_resolution_s,
-                  "rkse_ct_edge: period of the clock that timestamps the encoder edges (column t_edge_<unit>), s")
-      ->check(NonNegativeFinite)->capture_default_str();
-  cmd->add_option("--kalman-mode", kalman_mode, "kkf: steady (DARE gain) or time-varying")
-      ->check(CLI::IsMember(design::choice_names(design::kKalmanModeNames)))->capture_default_str();
-  cmd->add_flag("--bias-state", o.kalman.bias_state, "kkf: estimate an accelerometer bias (3 states)");
-}
-
 void add_guard_flags(CLI::App* cmd, GuardFlags& f, const std::string& what) {
   design::GuardSpec& gs = f.spec;
   CLI::Option* on = cmd->add_flag("--guard", f.on, what);
@@ -95,7 +77,7 @@ void add_guard_flags(CLI::App* cmd, GuardFlags& f, const std::string& what) {
   f.dropout = cmd->add_option("--guard-dropout-samples", f.dropout_samples,
                               "guard: identical a_m samples taken as a dropout (default: derived from the noise and the ADC "
                               "step; 0: off)")
-                  ->check(CLI::Range(0, studies::kMaxDropoutSamples))->needs(on);
+                  ->check(CLI::Range(0, tools::kMaxDropoutSamples))->needs(on);
   f.tracker = cmd->add_option("--guard-tracker-hz", f.tracker_hz,
                               "guard: encoder-only acceleration tracker, Hz (the accelerometer fallback; default 250, at most "
                               "a quarter of the sample rate; 0: off)")
@@ -196,47 +178,35 @@ void print_design(const design::KinematicDesign& d, bool json) {
   }
 }
 
-// The estimators `rkse design --emit-c --estimator NAME` writes: the replay's estimator that
-// designs it (studies::make_replay_estimator, so the settings mean what they mean there), the
-// paper form imposed, the edge-time steps, and a line for the header's comment.
-struct EmitEstimator {
-  const char* name;
-  const char* replay;
-  bool paper, edge;
-  const char* what;
-};
-constexpr EmitEstimator kEmitEstimators[] = {
-    {"rkse", "rkse", false, false, "RKSE, the current form"},
-    {"rkse_paper", "rkse", true, false, "RKSE (25)-(28), the paper's discrete form"},
-    {"sse", "sse", false, false, "SSE (15)-(16)"},
-    {"rkse_ct", "rkse_ct", false, false, "crossing-time RKSE"},
-    {"rkse_edge", "rkse_edge", false, true, "RKSE, the current form, with the edge times"},
-    {"rkse_ct_edge", "rkse_ct_edge", false, true, "crossing-time RKSE with the edge times"},
-    {"rkse_bias", "rkse_bias", false, false, "RKSE with an accelerometer-bias state"},
-    {"kkf", "kkf", false, false, "kinematic Kalman filter"},
-    {"pll", "pll", false, false, "encoder tracking loop"},
-    {"diff", "diff", false, false, "encoder differentiator"},
-};
-
-std::vector<std::string> emit_estimator_names() {
-  std::vector<std::string> v;
-  for (const EmitEstimator& e : kEmitEstimators) v.emplace_back(e.name);
-  return v;
+// "bandwidth_hz" -> "--bandwidth-hz": a registry setting's flag.
+std::string flag_of(const std::string& setting) {
+  std::string f = "--" + setting;
+  for (char& c : f)
+    if (c == '_') c = '-';
+  return f;
 }
 
-// "--pll-bandwidth-hz" -> "pll_bandwidth_hz": the replay's name of a setting.
-std::string setting_name(const CLI::Option* op) {
-  std::string s = op->get_lnames().front();
-  for (char& c : s)
-    if (c == '-') c = '_';
-  return s;
+// The registry's settings that `rkse design` has flags of its own for (EstimatorFlags: the servo's
+// and the printed design's kinematic estimator); the other settings get text flags as rkse replay's.
+constexpr const char* kKinematicSettings[] = {"bandwidth_hz", "zeta", "reset_interval_s", "reset_direction", "transition_reset"};
+bool is_kinematic_setting(const std::string& name) {
+  for (const char* k : kKinematicSettings)
+    if (name == k) return true;
+  return false;
+}
+// Whether a row on the emit-c surface takes setting `name` (the particle filter's do not: a
+// setting no emitted estimator takes gets no flag).
+bool emitted_setting(const std::string& name) {
+  for (const estimators::Kind& k : estimators::kinds())
+    if (k.on(estimators::kEmitC) && k.takes(name)) return true;
+  return false;
 }
 
-// The coefficients of the designed estimator, as the emitter takes them.
-io::EstimatorHeader estimator_header(const EmitEstimator& k, const pf::AnyEstimator<double>& e, const std::string& what) {
+// The coefficients of the estimator the registry designed for row k, as the emitter takes them.
+io::EstimatorHeader estimator_header(const estimators::Kind& k, const estimators::AnyEstimator<double>& e) {
   io::EstimatorHeader h;
   h.estimator = k.name;
-  h.what = what;
+  h.what = k.what;
   h.edge = k.edge;
   std::visit(
       [&](const auto& x) {
@@ -247,7 +217,7 @@ io::EstimatorHeader estimator_header(const EmitEstimator& k, const pf::AnyEstima
           h.coeffs = io::KalmanCoeffsAndStates{x.coeffs(), false};
         else if constexpr (std::is_same<E, KkfBias<double>>::value)
           h.coeffs = io::KalmanCoeffsAndStates{x.coeffs(), true};
-        else if constexpr (std::is_same<E, pf::ParticleFilter<double>>::value)
+        else if constexpr (std::is_same<E, estimators::ParticleFilter<double>>::value)
           throw io::InputError(std::string("--estimator ") + k.name + ": not a real-time estimator");
         else
           h.coeffs = x.coeffs();
@@ -286,54 +256,57 @@ void add_design_command(CLI::App& app) {
                   "With --emit-c: the servo of your own stage from a TOML stage file (mass, force constant, resolution, "
                   "periods, IMP poles, DOB, estimator; docs/target.md) instead of the paper's with the flags")
       ->needs(emit_opt);
-  // --estimator: one real-time estimator's coefficients instead of the servo's (docs/target.md).
+  // --estimator: one real-time estimator's coefficients instead of the servo's (docs/target.md),
+  // a row of the registry on the emit-c surface, with its settings: the kinematic flags above and
+  // the registry's other settings as text, checked by the registry for the row.
   auto estimator = std::make_shared<std::string>();
-  auto settings = std::make_shared<studies::ReplayOptions>();
-  auto kalman_mode = std::make_shared<std::string>("steady");
+  auto settings = std::make_shared<std::map<std::string, std::string>>();
   cmd->add_option("--estimator", *estimator,
                   "With --emit-c: that estimator's coefficients alone (the C API's rkse_f_<object>_configure) instead of "
-                  "the servo's, with its own settings")
-      ->check(CLI::IsMember(emit_estimator_names()))->needs(emit_opt);
-  add_estimator_setting_flags(cmd, *settings, *kalman_mode);
+                  "the servo's, with its own settings: " + estimators::names(estimators::kEmitC))
+      ->check(CLI::IsMember(estimators::name_list(estimators::kEmitC)))->needs(emit_opt);
+  for (const estimators::SettingInfo& st : estimators::setting_table()) {
+    if (is_kinematic_setting(st.name) || !emitted_setting(st.name)) continue;
+    cmd->add_option(flag_of(st.name), (*settings)[st.name], std::string("With --estimator: ") + st.help +
+                                                                (*st.unit ? ", " + std::string(st.unit) : std::string()))
+        ->option_text(st.type == estimators::SettingType::choice ? "TEXT" : "NUMBER")->needs(emit_opt);
+  }
   auto guard = std::make_shared<GuardFlags>();
   add_guard_flags(cmd, *guard,
                   "With --emit-c: also the sensor guard's configuration for the estimator (<name>_guard; needs "
                   "--guard-accel-noise-mps2; with --stage too; docs/estimators.md, sensor faults)");
-  cmd->callback([cmd, flags, step_s, json, emit, use_float, experiment, ratio, c_name, stage, guard, estimator, settings,
-                 kalman_mode] {
-    // Each setting given must be one the designed estimator uses (the replay's table of them): the
-    // other estimators' settings need --estimator, and the chosen one's must be its own.
-    const EmitEstimator* k = nullptr;
-    for (const EmitEstimator& e : kEmitEstimators)
-      if (*estimator == e.name) k = &e;
-    for (const CLI::Option* op : cmd->get_options()) {
-      if (op->count() == 0 || op->get_lnames().empty()) continue;
-      const std::string name = setting_name(op), users = studies::replay_setting_users(name), flag = op->get_lnames().front();
-      if (users.empty()) continue;
-      if (k == nullptr && !studies::replay_setting_used(name, "rkse"))
-        throw io::InputError("--" + flag + ": needs --estimator (a setting of " + users + ")");
-      if (k != nullptr && (!studies::replay_setting_used(name, k->replay) || (k->paper && name == "discrete_form")))
-        throw io::InputError("--" + flag + ": --estimator " + k->name + " does not use it (a setting of " + users + ")");
-    }
+  cmd->callback([cmd, flags, step_s, json, emit, use_float, experiment, ratio, c_name, stage, guard, estimator, settings] {
+    // The registry's other settings are the chosen estimator's: without --estimator they are refused.
+    if (estimator->empty())
+      for (const estimators::SettingInfo& st : estimators::setting_table())
+        if (!is_kinematic_setting(st.name) && emitted_setting(st.name) && cmd->get_option(flag_of(st.name))->count() > 0)
+          throw io::InputError(flag_of(st.name) + ": needs --estimator (a setting of " + estimators::setting_users(st.name) + ")");
     if (guard->on && emit->empty()) throw io::InputError("--guard: needs --emit-c (the guard's configuration is emitted with the servo's)");
     if (emit->empty()) return print_design(design::design_kinematic(spec_from(*flags, *step_s)), *json);
     if (guard->on && !guard->noise->count())
       throw io::InputError("--guard-accel-noise-mps2: needed with --guard (the std of one accelerometer sample's noise, m/s^2)");
-    if (k != nullptr) {
-      for (const char* servo : {"stage", "experiment", "estimator-ratio"})
+    if (!estimator->empty()) {
+      for (const char* servo : {"stage", "experiment", "estimator-ratio", "discrete-form"})
         if (cmd->get_option(std::string("--") + servo)->count())
-          throw io::InputError(std::string("--") + servo + ": not with --estimator (a setting of the servo)");
-      studies::ReplayOptions o = *settings;
-      o.estimator = k->replay;
-      o.spec = spec_from(*flags, *step_s);
-      if (k->paper) o.spec.form = DiscreteForm::paper;
-      o.kalman.mode = design::require_choice(design::kKalmanModeNames, "kalman_mode", *kalman_mode);
-      const pf::AnyEstimator<double> e = studies::make_replay_estimator(o, o.spec, studies::ReplaySummary{});
-      std::string what = k->what;
-      if (std::string(k->name) == "kkf")
-        what += std::string(o.kalman.bias_state ? " with its bias state" : "") +
-                (o.kalman.mode == KalmanGainMode::time_varying ? ", time-varying gain" : ", steady-state gain");
-      const io::EstimatorHeader h = estimator_header(*k, e, what);
+          throw io::InputError(std::string("--") + servo + ": not with --estimator (" +
+                               (std::string(servo) == "discrete-form" ? "the row names its form: rkse, rkse_paper" : "a setting of the servo") + ")");
+      const estimators::Kind& k = estimators::kind(*estimator, "--estimator");
+      // Every setting given, checked by the registry for the row (one it does not take is an error).
+      std::vector<std::pair<std::string, estimators::Value>> values;
+      for (const estimators::SettingInfo& st : estimators::setting_table()) {
+        if (!is_kinematic_setting(st.name) && !emitted_setting(st.name)) continue;
+        const CLI::Option* op = cmd->get_option(flag_of(st.name));
+        if (op->count() == 0) continue;
+        values.emplace_back(st.name, estimators::Value(is_kinematic_setting(st.name) ? op->results().front() : settings->at(st.name)));
+      }
+      estimators::Settings set = estimators::defaults(k);
+      try {
+        estimators::apply_settings(k, set, values, flag_of, "--estimator");
+      } catch (const estimators::SettingError& e) {
+        throw io::InputError(e.what());
+      }
+      const estimators::AnyEstimator<double> e = estimators::make(k, set, {flags->resolution_um, *step_s, flags->ky});
+      const io::EstimatorHeader h = estimator_header(k, e);
       std::string provenance = "rkse design --emit-c --estimator " + *estimator;
       for (const CLI::Option* op : cmd->get_options()) {
         if (op->count() == 0 || op->get_lnames().empty()) continue;
@@ -347,11 +320,10 @@ void add_design_command(CLI::App& app) {
       if (guard->on) {
         const auto* kin = std::get_if<io::KinematicCoeffsAndMode>(&h.coeffs);
         if (kin == nullptr || h.edge)
-          throw io::InputError("--guard: the C API guards the SSE/RKSE stepped without edge times (rkse, rkse_paper, sse), not " +
-                               *estimator);
+          throw io::InputError("--guard: the C API guards the SSE/RKSE stepped without edge times, not " + *estimator);
         design::GuardSpec g = guard_spec_from(*guard);
-        if (!guard->tracker->count()) g.tracker_hz = studies::default_tracker_hz(kin->coeffs.step_s);
-        gd = studies::design_guard_flags(g, kin->coeffs);
+        if (!guard->tracker->count()) g.tracker_hz = tools::default_tracker_hz(kin->coeffs.step_s);
+        gd = tools::design_guard_flags(g, kin->coeffs);
       }
       io::AtomicFile out(*emit);
       io::emit_c_estimator_header(h, *use_float, out.stream(), *c_name, provenance, gd ? &gd->config : nullptr);
@@ -393,8 +365,8 @@ void add_design_command(CLI::App& app) {
     std::optional<design::GuardDesign> gd;
     if (guard->on) {
       design::GuardSpec g = guard_spec_from(*guard);
-      if (!guard->tracker->count()) g.tracker_hz = studies::default_tracker_hz(d.coeffs.estimator.step_s);
-      gd = studies::design_guard_flags(g, d.coeffs.estimator);
+      if (!guard->tracker->count()) g.tracker_hz = tools::default_tracker_hz(d.coeffs.estimator.step_s);
+      gd = tools::design_guard_flags(g, d.coeffs.estimator);
       provenance += ", --guard";
     }
     io::AtomicFile out(*emit);

@@ -1,4 +1,5 @@
 #include "rkse/design/baselines.hpp"
+#include "rkse/constants.hpp"
 #include "float_fields.hpp"
 
 #include <cmath>
@@ -6,7 +7,6 @@
 namespace rkse::design {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 }  // namespace
 
 double accel_psd_from_sample_std(double sigma_mps2, double step_s) {

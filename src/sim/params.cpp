@@ -4,6 +4,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 
 namespace rkse::sim {
 
@@ -23,6 +24,17 @@ void positive(const std::string& n, double x) {
 void non_negative(const std::string& n, double x) {
   finite(n, x);
   if (!(x >= 0)) fail(n, x, "must be >= 0");
+}
+
+// The coupled mode's rate times the plant step, at most (compliance with a reaction).
+constexpr double kComplianceRateLimit = 0.01;
+
+// A uniform jitter of +-jitter_s (the fault's or the clock's): whole steps, and shorter than T / 2
+// so that the jittered samples keep their order.
+void uniform_jitter(const std::string& n, double jitter_s, const LoopParams& l) {
+  const std::int64_t j = steps_per(jitter_s, l.step_s, n);
+  if (2 * j >= steps_per(l.estimator_period_s, l.step_s, "loop.estimator_period_s"))
+    fail(n, jitter_s, "must be shorter than half of loop.estimator_period_s = " + io::format_double(l.estimator_period_s));
 }
 
 }  // namespace
@@ -105,6 +117,17 @@ void validate(const Scenario& s) {
   positive("loop.duration_s", l.duration_s);
   if (l.duration_s / l.step_s > 1e13) fail("loop.duration_s", l.duration_s, "too many steps");
   non_negative("loop.dac_resolution_v", l.dac_resolution_v);
+  non_negative("loop.estimator_jitter_s", l.estimator_jitter_s);
+  if (l.estimator_jitter_s > 0) {
+    if (l.estimator_jitter_distribution == JitterDistribution::uniform) {
+      uniform_jitter("loop.estimator_jitter_s", l.estimator_jitter_s, l);
+    } else if (2 * std::round(4 * l.estimator_jitter_s / l.step_s) >=
+               static_cast<double>(steps_per(l.estimator_period_s, l.step_s, "loop.estimator_period_s"))) {
+      fail("loop.estimator_jitter_s", l.estimator_jitter_s,
+           "4 standard deviations must be shorter than half of loop.estimator_period_s = " +
+               io::format_double(l.estimator_period_s) + " (the normal is truncated there)");
+    }
+  }
 
   const auto& a = s.accelerometer;
   non_negative("accelerometer.noise_variance_mps2sq", a.noise_variance_mps2sq);
@@ -123,6 +146,39 @@ void validate(const Scenario& s) {
   finite("accelerometer.scale_factor_error", a.scale_factor_error);
   if (!(a.scale_factor_error > -1)) fail("accelerometer.scale_factor_error", a.scale_factor_error, "must be > -1");
   non_negative("accelerometer.adc_resolution_mps2", a.adc_resolution_mps2);
+  non_negative("accelerometer.bias_walk_mps2_per_sqrt_s", a.bias_walk_mps2_per_sqrt_s);
+  non_negative("accelerometer.output_rate_hz", a.output_rate_hz);
+  if (a.output_rate_hz * l.step_s > 1)
+    fail("accelerometer.output_rate_hz", a.output_rate_hz,
+         "must be <= 1 / loop.step_s = " + io::format_double(1 / l.step_s) + " (one conversion a plant step at most)");
+  non_negative("accelerometer.latency_s", a.latency_s);
+  if (a.latency_s > 0.1) fail("accelerometer.latency_s", a.latency_s, "must be <= 0.1 s");
+  if (a.latency_s > 0) steps_per(a.latency_s, l.step_s, "accelerometer.latency_s");
+
+  const auto& cp = s.compliance;
+  positive("compliance.frequency_hz", cp.frequency_hz);
+  non_negative("compliance.damping_ratio", cp.damping_ratio);
+  if (cp.damping_ratio > 10) fail("compliance.damping_ratio", cp.damping_ratio, "must be <= 10");
+  non_negative("compliance.mass_ratio", cp.mass_ratio);
+  if (cp.mass_ratio > 100) fail("compliance.mass_ratio", cp.mass_ratio, "must be <= 100");
+  if (cp.enabled) {
+    // The coupled mode's fastest rate (natural frequency w sqrt(1 + mu), damping zeta sqrt(1 + mu))
+    // resolved by the plant step: the reaction's half-step prediction is explicit. Without a
+    // reaction z is exact; the bound then only keeps the held input's error small, as for the
+    // sensor's bandwidth.
+    const double k = std::sqrt(1 + cp.mass_ratio);
+    const double per_hz = cp.mass_ratio > 0 ? k * std::fmax(1.0, 2 * cp.damping_ratio * k) : std::fmax(1.0, 2 * cp.damping_ratio);
+    const double limit = cp.mass_ratio > 0 ? kComplianceRateLimit : 0.1;
+    if (cp.frequency_hz * per_hz * l.step_s > limit) {
+      char max_hz[32];
+      std::snprintf(max_hz, sizeof max_hz, "%.6g", limit / (per_hz * l.step_s));
+      fail("compliance.frequency_hz", cp.frequency_hz,
+           std::string("must be <= ") + max_hz +
+               (cp.mass_ratio > 0 ? " (the coupled mode, frequency_hz sqrt(1 + mass_ratio) max(1, 2 damping_ratio sqrt(1 + "
+                                    "mass_ratio)), below " + io::format_double(limit) + " / loop.step_s)"
+                                  : " (frequency_hz max(1, 2 damping_ratio) below 0.1 / loop.step_s)"));
+    }
+  }
 
   const auto& r = s.reference;
   finite("reference.offset_um", r.offset_um);
@@ -176,12 +232,7 @@ void validate(const Scenario& s) {
           fail(n + "delay_s", ft.delay_s, "must be shorter than loop.estimator_period_s = " + io::format_double(l.estimator_period_s));
         break;
       }
-      case FaultKind::jitter: {
-        const std::int64_t j = steps_per(ft.jitter_s, l.step_s, n + "jitter_s");
-        if (2 * j >= steps_per(l.estimator_period_s, l.step_s, "loop.estimator_period_s"))
-          fail(n + "jitter_s", ft.jitter_s, "must be shorter than half of loop.estimator_period_s = " + io::format_double(l.estimator_period_s));
-        break;
-      }
+      case FaultKind::jitter: uniform_jitter(n + "jitter_s", ft.jitter_s, l); break;
       case FaultKind::edge_missed:
         if (!s.encoder.edge_capture)
           throw ConfigError(n + "kind", "\"edge_missed\"", "needs encoder.edge_capture = true (there is no capture to miss)");

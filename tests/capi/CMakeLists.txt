@@ -54,20 +54,21 @@ foreach(stage a b example)
   rkse_emit_headers(RKSE_STAGE_HEADERS rkse_ctest_stage_${stage} ${file} --stage ${file} ${guard_flags})
 endforeach()
 
-# One real-time estimator each through the command line (rkse design --emit-c --estimator NAME and
-# its own settings), double and float: emit_estimator_test.cpp designs the same estimators from the
+# One real-time estimator each through the command line (rkse design --emit-c --estimator NAME, a
+# row of the registry, and its own settings), double and float: emit_estimator_test.cpp designs the same estimators from the
 # same settings written out in C++ and compares coefficients and runs bit for bit. A case is
 # "name|flags".
 set(RKSE_EMIT_CASES
   "rkse|--estimator rkse --bandwidth-hz 35 --zeta 0.8 --resolution-um 5 --step-s 1e-4 --reset-interval-s 2e-4 --transition-reset boundary"
   "rkse_paper|--estimator rkse_paper --bandwidth-hz 45 --resolution-um 2 --step-s 5e-5 --reset-direction balanced"
-  "sse|--estimator sse --bandwidth-hz 25 --step-s 1.25e-4 --discrete-form paper"
+  "sse_paper|--estimator sse_paper --bandwidth-hz 25 --step-s 1.25e-4"
   "rkse_edge|--estimator rkse_edge --bandwidth-hz 40 --step-s 1.25e-4"
   "rkse_ct|--estimator rkse_ct --accel-noise-psd 4e-6 --step-s 1.25e-4"
   "rkse_ct_edge|--estimator rkse_ct_edge --accel-noise-psd 2e-6 --edge-resolution-s 1e-6 --step-s 1.25e-4"
   "rkse_bias|--estimator rkse_bias --bandwidth-hz 60 --bias-bandwidth-hz 15 --reset-interval-s 5e-4 --step-s 1.25e-4"
   "kkf|--estimator kkf --accel-noise-psd 4e-6 --step-s 1.25e-4"
-  "kkf_tv_bias|--estimator kkf --kalman-mode time-varying --bias-state --accel-noise-psd 4e-6 --step-s 1.25e-4"
+  "kkf_tv|--estimator kkf_tv --accel-noise-psd 4e-6 --step-s 1.25e-4"
+  "kkf_bias|--estimator kkf_bias --accel-noise-psd 4e-6 --bias-walk-psd 2e-6 --step-s 1.25e-4"
   "pll|--estimator pll --pll-bandwidth-hz 60 --step-s 1.25e-4"
   "diff|--estimator diff --diff-cutoff-hz 400 --step-s 1.25e-4"
   "rkse_guard|--estimator rkse --step-s 1.25e-4 --guard --guard-accel-noise-mps2 0.2")

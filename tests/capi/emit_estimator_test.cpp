@@ -57,13 +57,13 @@ design::KinematicSpec sse_spec() {
   k.form = rkse::DiscreteForm::paper;
   return k;
 }
-// The command designs through the replay (studies::make_replay_estimator), which takes the
-// crossing filter's edge clock from --edge-resolution-s, 1 us by default, for rkse_ct too.
-design::CrossingSpec crossing(double psd) {
+// The command designs through the registry (estimators::make): the edge clock of
+// --edge-resolution-s for rkse_ct_edge only.
+design::CrossingSpec crossing(double psd, double edge_resolution_s) {
   design::CrossingSpec c;
   c.step_s = 1.25e-4;
   c.accel_noise_psd_m2ps3 = psd;
-  c.edge_resolution_s = 1e-6;
+  c.edge_resolution_s = edge_resolution_s;
   return c;
 }
 design::BiasSpec bias() {
@@ -80,6 +80,7 @@ design::KalmanSpec kalman(rkse::KalmanGainMode mode, bool bias_state) {
   k.accel_noise_psd_m2ps3 = 4e-6;
   k.mode = mode;
   k.bias_state = bias_state;
+  if (bias_state) k.bias_walk_psd_m2ps5 = 2e-6;
   return k;
 }
 
@@ -137,7 +138,7 @@ TYPED_TEST(EmittedEstimator, KinematicEstimatorsRunAsTheCoreDesignedFromTheSameS
   guarded.step_s = 1.25e-4;
   kinematic_case<S>(RKSE_EMITTED(S, rkse), modes[o + 0], ResetMode::reset, rkse_spec(), false, "rkse");
   kinematic_case<S>(RKSE_EMITTED(S, rkse_paper), modes[o + 1], ResetMode::reset, rkse_paper_spec(), false, "rkse_paper");
-  kinematic_case<S>(RKSE_EMITTED(S, sse), modes[o + 2], ResetMode::none, sse_spec(), false, "sse");
+  kinematic_case<S>(RKSE_EMITTED(S, sse_paper), modes[o + 2], ResetMode::none, sse_spec(), false, "sse_paper");
   kinematic_case<S>(RKSE_EMITTED(S, rkse_edge), modes[o + 3], ResetMode::reset, kinematic(40, 10, 1.25e-4), true, "rkse_edge");
   kinematic_case<S>(RKSE_EMITTED(S, rkse_guard), modes[o + 4], ResetMode::reset, guarded, false, "rkse_guard");
 }
@@ -168,8 +169,8 @@ TYPED_TEST(EmittedEstimator, CrossingEstimatorsRunAsTheCoreDesignedFromTheSameSe
     const typename std::remove_pointer<decltype(RKSE_EMITTED(S, rkse_ct))>::type* c;
     design::CrossingSpec spec;
     bool edge;
-  } cases[] = {{"rkse_ct", RKSE_EMITTED(S, rkse_ct), crossing(4e-6), false},
-               {"rkse_ct_edge", RKSE_EMITTED(S, rkse_ct_edge), crossing(2e-6), true}};
+  } cases[] = {{"rkse_ct", RKSE_EMITTED(S, rkse_ct), crossing(4e-6, 0), false},
+               {"rkse_ct_edge", RKSE_EMITTED(S, rkse_ct_edge), crossing(2e-6, 1e-6), true}};
   for (const Case& c : cases) {
     SCOPED_TRACE(c.what);
     const rkse::CrossingCoeffs<S> cc = scalar_design(design::design_crossing(c.spec).coeffs, S{});
@@ -221,8 +222,10 @@ TYPED_TEST(EmittedEstimator, OtherEstimatorsRunAsTheCoreDesignedFromTheSameSetti
                                         bias_of, init5, false, "rkse_bias");
   other_case<S, rkse::Kkf<S>>(scalar_design(design::design_kalman(kalman(M::steady_state, false)).coeffs, S{}),
                               RKSE_EMITTED(S, kkf), p00, init4, false, "kkf");
-  other_case<S, rkse::KkfBias<S>>(scalar_design(design::design_kalman(kalman(M::time_varying, true)).coeffs, S{}),
-                                  RKSE_EMITTED(S, kkf_tv_bias), bias_of, init5, true, "kkf --kalman-mode time-varying --bias-state");
+  other_case<S, rkse::Kkf<S>>(scalar_design(design::design_kalman(kalman(M::time_varying, false)).coeffs, S{}),
+                              RKSE_EMITTED(S, kkf_tv), p00, init4, false, "kkf_tv");
+  other_case<S, rkse::KkfBias<S>>(scalar_design(design::design_kalman(kalman(M::steady_state, true)).coeffs, S{}),
+                                  RKSE_EMITTED(S, kkf_bias), bias_of, init5, true, "kkf_bias");
   other_case<S, rkse::PllEstimator<S>>(scalar_design(design::design_pll({60, 10, 1.25e-4, 1e6}).coeffs, S{}),
                                        RKSE_EMITTED(S, pll), zero, init4, false, "pll");
   other_case<S, rkse::DiffEstimator<S>>(scalar_design(design::design_diff({400, 10, 1.25e-4, 1e6}).coeffs, S{}),

@@ -6,8 +6,8 @@
 #include "rkse_ctest_est_rkse_f.h"
 #include "rkse_ctest_est_rkse_paper_d.h"
 #include "rkse_ctest_est_rkse_paper_f.h"
-#include "rkse_ctest_est_sse_d.h"
-#include "rkse_ctest_est_sse_f.h"
+#include "rkse_ctest_est_sse_paper_d.h"
+#include "rkse_ctest_est_sse_paper_f.h"
 #include "rkse_ctest_est_rkse_edge_d.h"
 #include "rkse_ctest_est_rkse_edge_f.h"
 #include "rkse_ctest_est_rkse_guard_d.h"
@@ -20,8 +20,10 @@
 #include "rkse_ctest_est_rkse_bias_f.h"
 #include "rkse_ctest_est_kkf_d.h"
 #include "rkse_ctest_est_kkf_f.h"
-#include "rkse_ctest_est_kkf_tv_bias_d.h"
-#include "rkse_ctest_est_kkf_tv_bias_f.h"
+#include "rkse_ctest_est_kkf_tv_d.h"
+#include "rkse_ctest_est_kkf_tv_f.h"
+#include "rkse_ctest_est_kkf_bias_d.h"
+#include "rkse_ctest_est_kkf_bias_f.h"
 #include "rkse_ctest_est_pll_d.h"
 #include "rkse_ctest_est_pll_f.h"
 #include "rkse_ctest_est_diff_d.h"
@@ -37,8 +39,8 @@ void ctest_emitted_modes(uint8_t modes[10]) {
   modes[5] = RKSE_CTEST_EST_RKSE_D_RESET_MODE;
   modes[1] = RKSE_CTEST_EST_RKSE_PAPER_F_RESET_MODE;
   modes[6] = RKSE_CTEST_EST_RKSE_PAPER_D_RESET_MODE;
-  modes[2] = RKSE_CTEST_EST_SSE_F_RESET_MODE;
-  modes[7] = RKSE_CTEST_EST_SSE_D_RESET_MODE;
+  modes[2] = RKSE_CTEST_EST_SSE_PAPER_F_RESET_MODE;
+  modes[7] = RKSE_CTEST_EST_SSE_PAPER_D_RESET_MODE;
   modes[3] = RKSE_CTEST_EST_RKSE_EDGE_F_RESET_MODE;
   modes[8] = RKSE_CTEST_EST_RKSE_EDGE_D_RESET_MODE;
   modes[4] = RKSE_CTEST_EST_RKSE_GUARD_F_RESET_MODE;

@@ -14,14 +14,15 @@ extern "C" {
 #define CTEST_EMITTED(X)                          \
   X(rkse, estimator, estimator_coeffs)            \
   X(rkse_paper, estimator, estimator_coeffs)      \
-  X(sse, estimator, estimator_coeffs)             \
+  X(sse_paper, estimator, estimator_coeffs)       \
   X(rkse_edge, estimator, estimator_coeffs)       \
   X(rkse_guard, estimator, estimator_coeffs)      \
   X(rkse_ct, crossing, crossing_coeffs)           \
   X(rkse_ct_edge, crossing, crossing_coeffs)      \
   X(rkse_bias, bias, bias_coeffs)                 \
   X(kkf, kkf, kalman_coeffs)                      \
-  X(kkf_tv_bias, kkf_bias, kalman_coeffs)         \
+  X(kkf_tv, kkf, kalman_coeffs)                   \
+  X(kkf_bias, kkf_bias, kalman_coeffs)            \
   X(pll, pll, pll_coeffs)                         \
   X(diff, diff, diff_coeffs)
 
@@ -33,7 +34,7 @@ CTEST_EMITTED(CTEST_EMITTED_DECL)
 #undef CTEST_EMITTED_DECL
 
 /* The reset modes the kinematic cases' headers define (<NAME>_RESET_MODE), float then double:
- * rkse, rkse_paper, sse, rkse_edge, rkse_guard. */
+ * rkse, rkse_paper, sse_paper, rkse_edge, rkse_guard. */
 void ctest_emitted_modes(uint8_t modes[10]);
 /* The guard emitted beside rkse_guard's estimator. */
 const rkse_f_guard_config* ctest_emitted_guard_f(void);

@@ -43,7 +43,7 @@ TEST(Scenario, PaperFileIsTheSetupOfTheExperiment) {
 }
 
 TEST(Scenario, OtherShippedScenariosLoad) {
-  for (const char* f : {"step_payload.toml", "point_to_point.toml"})
+  for (const char* f : {"step_payload.toml", "point_to_point.toml", "realistic_sensors.toml"})
     EXPECT_NO_THROW(load_scenario_file(std::string(RKSE_SOURCE_DIR) + "/scenarios/" + f)) << f;
 }
 
@@ -127,4 +127,75 @@ TEST(Scenario, ControlCharactersAreRejectedBeforeParsing) {
             "x.toml:2: non-ASCII character outside a comment (scenario files are ASCII)");  // toml++ 3.3 UB in strings too
   // Also found by the fuzzer: a header that starts with '+' (toml++ asserts only without NDEBUG).
   EXPECT_EQ(error_of("[+encoder]\nresolution_um = 10\n").rfind("x.toml:1: TOML parse error:", 0), 0u);
+}
+
+TEST(Scenario, BiasWalkKey) {
+  const Scenario s = load_scenario_string("[accelerometer]\nbias_walk_mps2_per_sqrt_s = 1e-3\n", "x.toml");
+  EXPECT_EQ(s.accelerometer.bias_walk_mps2_per_sqrt_s, 1e-3);
+  const std::string text = scenario_to_toml(s);
+  EXPECT_NE(text.find("bias_walk_mps2_per_sqrt_s = 0.001\n"), std::string::npos);
+  EXPECT_EQ(scenario_to_toml(load_scenario_string(text, "back")), text);
+  EXPECT_EQ(error_of("[accelerometer]\n\nbias_walk_mps2_per_sqrt_s = -1\n"),
+            "x.toml:3: key 'accelerometer.bias_walk_mps2_per_sqrt_s' = -1: must be >= 0");
+}
+
+TEST(Scenario, EstimatorJitterKeys) {
+  const Scenario s = load_scenario_string("[loop]\nestimator_jitter_s = 5e-6\nestimator_jitter_distribution = \"gaussian\"\n", "x.toml");
+  EXPECT_EQ(s.loop.estimator_jitter_s, 5e-6);
+  EXPECT_EQ(s.loop.estimator_jitter_distribution, JitterDistribution::gaussian);
+  const std::string text = scenario_to_toml(s);
+  EXPECT_NE(text.find("estimator_jitter_distribution = \"gaussian\"\n"), std::string::npos);
+  EXPECT_EQ(scenario_to_toml(load_scenario_string(text, "back")), text);
+  EXPECT_EQ(error_of("[loop]\nestimator_jitter_s = 2.5e-5\n"),
+            "x.toml:2: key 'loop.estimator_jitter_s' = 2.5e-05: must be shorter than half of loop.estimator_period_s = 5e-05");
+  EXPECT_EQ(error_of("[loop]\nestimator_jitter_s = 2.5e-7\n"),
+            "x.toml:2: key 'loop.estimator_jitter_s' = 2.5e-07: must be an integer multiple of loop.step_s = 1e-06 (ratio 0.25)");
+  // Gaussian: any standard deviation, but the truncation at 4 sigma must stay within T / 2.
+  EXPECT_EQ(error_of("[loop]\nestimator_jitter_s = 2.5e-7\nestimator_jitter_distribution = \"gaussian\"\n"), "accepted");
+  EXPECT_EQ(error_of("[loop]\nestimator_jitter_distribution = \"gaussian\"\nestimator_jitter_s = 7e-6\n"),
+            "x.toml:3: key 'loop.estimator_jitter_s' = 7e-06: 4 standard deviations must be shorter than half of "
+            "loop.estimator_period_s = 5e-05 (the normal is truncated there)");
+  EXPECT_EQ(error_of("[loop]\nestimator_jitter_distribution = \"cauchy\"\n"),
+            "x.toml:2: key 'loop.estimator_jitter_distribution' = \"cauchy\": must be one of \"uniform\", \"gaussian\"");
+  EXPECT_EQ(error_of("[loop]\nestimator_jitter_s = -1e-6\n"), "x.toml:2: key 'loop.estimator_jitter_s' = -1e-06: must be >= 0");
+}
+
+TEST(Scenario, OutputRateAndLatencyKeys) {
+  const Scenario s = load_scenario_string("[accelerometer]\noutput_rate_hz = 3200\nlatency_s = 3e-4\n", "x.toml");
+  EXPECT_EQ(s.accelerometer.output_rate_hz, 3200.0);
+  EXPECT_EQ(s.accelerometer.latency_s, 3e-4);
+  const std::string text = scenario_to_toml(s);
+  EXPECT_EQ(scenario_to_toml(load_scenario_string(text, "back")), text);
+  EXPECT_EQ(error_of("[accelerometer]\noutput_rate_hz = 2e6\n"),
+            "x.toml:2: key 'accelerometer.output_rate_hz' = 2e+06: must be <= 1 / loop.step_s = 1e+06 (one "
+            "conversion a plant step at most)");
+  EXPECT_EQ(error_of("[accelerometer]\noutput_rate_hz = -1\n"), "x.toml:2: key 'accelerometer.output_rate_hz' = -1: must be >= 0");
+  EXPECT_EQ(error_of("[accelerometer]\nlatency_s = 2.5e-7\n"),
+            "x.toml:2: key 'accelerometer.latency_s' = 2.5e-07: must be an integer multiple of loop.step_s = 1e-06 (ratio 0.25)");
+  EXPECT_EQ(error_of("[accelerometer]\nlatency_s = 0.2\n"), "x.toml:2: key 'accelerometer.latency_s' = 0.2: must be <= 0.1 s");
+}
+
+TEST(Scenario, ComplianceKeys) {
+  const Scenario s = load_scenario_string(
+      "[compliance]\nenabled = true\nfrequency_hz = 180\ndamping_ratio = 0.04\nmass_ratio = 0.3\n", "x.toml");
+  EXPECT_TRUE(s.compliance.enabled);
+  EXPECT_EQ(s.compliance.frequency_hz, 180.0);
+  EXPECT_EQ(s.compliance.damping_ratio, 0.04);
+  EXPECT_EQ(s.compliance.mass_ratio, 0.3);
+  const std::string text = scenario_to_toml(s);
+  EXPECT_NE(text.find("[compliance]\nenabled = true\nfrequency_hz = 180.0\n"), std::string::npos) << text;
+  EXPECT_EQ(scenario_to_toml(load_scenario_string(text, "back")), text);
+  EXPECT_EQ(error_of("[compliance]\nenabled = 1\n"), "x.toml:2: key 'compliance.enabled' = 1: must be a boolean");
+  EXPECT_EQ(error_of("[compliance]\nfrequency_hz = 0\n"), "x.toml:2: key 'compliance.frequency_hz' = 0: must be > 0");
+  EXPECT_EQ(error_of("[compliance]\ndamping_ratio = -0.1\n"), "x.toml:2: key 'compliance.damping_ratio' = -0.1: must be >= 0");
+  EXPECT_EQ(error_of("[compliance]\ndamping_ratio = 11\n"), "x.toml:2: key 'compliance.damping_ratio' = 11: must be <= 10");
+  EXPECT_EQ(error_of("[compliance]\nmass_ratio = 101\n"), "x.toml:2: key 'compliance.mass_ratio' = 101: must be <= 100");
+  EXPECT_EQ(error_of("[compliance]\nmass_ratio = 1\nfrequency_hz = 8000\n"), "accepted");  // off: not checked against the step
+  EXPECT_EQ(error_of("[compliance]\nenabled = true\nmass_ratio = 1\nfrequency_hz = 8000\n"),
+            "x.toml:4: key 'compliance.frequency_hz' = 8000: must be <= 7071.07 (the coupled mode, frequency_hz sqrt(1 + "
+            "mass_ratio) max(1, 2 damping_ratio sqrt(1 + mass_ratio)), below 0.01 / loop.step_s)");
+  EXPECT_EQ(error_of("[compliance]\nenabled = true\nfrequency_hz = 8000\n"), "accepted");  // no reaction: exact
+  EXPECT_EQ(error_of("[compliance]\nenabled = true\ndamping_ratio = 2\nfrequency_hz = 30000\n"),
+            "x.toml:4: key 'compliance.frequency_hz' = 30000: must be <= 25000 (frequency_hz max(1, 2 damping_ratio) "
+            "below 0.1 / loop.step_s)");
 }

@@ -15,12 +15,13 @@
 #include <string>
 #include <vector>
 
+#include "rkse/constants.hpp"
 #include "rkse/kinematic_estimator.hpp"  // DiscreteForm, TransitionRule
 
 namespace rkse::sim {
 
-inline constexpr double kPi = 3.141592653589793238462643383279;
-inline constexpr double kTwoPi = 2 * kPi;
+using rkse::kPi;  // rkse/constants.hpp
+using rkse::kTwoPi;
 
 /// A parameter that is out of range or inconsistent; what() names the parameter and its value.
 class ConfigError : public std::invalid_argument {
@@ -96,6 +97,18 @@ struct EncoderParams {
   double edge_latency_s = 0.0;      // constant delay of the capture
 };
 
+/// Compliance between the encoder's body (1: the motor, driven by the force, measured by the
+/// encoder) and the accelerometer's body (2), coupled by a spring-damper (docs/simulator.md
+/// "Compliance"): z = x2 - x1 obeys z'' = -2 zeta w z' - w^2 z - a1, w = 2 pi frequency_hz, and
+/// the accelerometer reads a2 = a1 + z''. With mass_ratio = m2 / m1 > 0 the spring's reaction acts
+/// on body 1 (m1 + m2 = M + m_p), so a closed loop sees the resonance; 0: base excitation only.
+struct ComplianceParams {
+  bool enabled = false;
+  double frequency_hz = 100.0;  // body 2's natural frequency on body 1 held fixed, sqrt(k / m2) / 2 pi
+  double damping_ratio = 0.05;  // c / (2 sqrt(k m2))
+  double mass_ratio = 0.0;      // m2 / m1
+};
+
 /// How the accelerometer's white noise is specified; all three map to (variance, noise period).
 enum class NoiseForm : std::uint8_t {
   variance_per_sample,  // independent N(0, variance) samples drawn every noise_period_s, held
@@ -121,6 +134,14 @@ struct AccelerometerParams {
   double bias_mps2 = 0.0;
   double scale_factor_error = 0.0;      // output = (1 + error) * filtered a
   double adc_resolution_mps2 = 0.0;     // quantisation step of a_m; 0 = off
+  // Bias instability as a random walk b(t) = bias_mps2 + K W(t) (W a Wiener process), as
+  // datasheets give the "acceleration random walk" K: Var b(t) = K^2 t. 0 = off.
+  double bias_walk_mps2_per_sqrt_s = 0.0;
+  // A digital sensor's output data rate and group delay: a_m is converted at the first plant step
+  // at or after each j / output_rate_hz and read by the loop latency_s later, held between
+  // conversions (sample-and-hold). output_rate_hz = 0: converted every plant step (continuous).
+  double output_rate_hz = 0.0;
+  double latency_s = 0.0;               // a multiple of loop.step_s, <= 0.1 s
 
   /// Variance of one noise draw, (m/s^2)^2, whatever the form.
   double white_variance_mps2sq() const noexcept {
@@ -138,12 +159,20 @@ struct AccelerometerParams {
   double white_psd_mps2sq_per_hz() const noexcept { return 2 * white_variance_mps2sq() * noise_period_s; }
 };
 
+enum class JitterDistribution : std::uint8_t { uniform, gaussian };
+
 struct LoopParams {
   double step_s = 1e-6;               // h_sim, plant integrator step
   double estimator_period_s = 50e-6;  // T: estimator and reset clock (Section V.C)
   double controller_period_s = 2e-4;  // T_s: controller and DAC update (Section VII)
   double duration_s = 0.2;            // simulated time
   double dac_resolution_v = 0.0;      // DAC quantisation step; 0 = ideal DAC
+  // Permanent timing jitter of the estimator's samples (the firmware's clock, not a fault):
+  // sample m >= 1 is taken at m T + j_m, j_m a whole number of step_s drawn independently.
+  // uniform: j_m uniform in [-jitter, jitter] (a multiple of step_s); gaussian: jitter is the
+  // standard deviation, the normal truncated at +-4 sigma then rounded to step_s. 0 = off.
+  double estimator_jitter_s = 0.0;
+  JitterDistribution estimator_jitter_distribution = JitterDistribution::uniform;
 };
 
 enum class ReferenceKind : std::uint8_t { none, sinusoid, step, point_to_point };
@@ -246,6 +275,7 @@ struct Scenario {
   DisturbanceParams disturbance;
   EncoderParams encoder;
   AccelerometerParams accelerometer;
+  ComplianceParams compliance;
   LoopParams loop;
   ReferenceParams reference;
   ControllerParams controller;

@@ -2,10 +2,12 @@
 //  - Encoder: eq. (3) through rkse::quantize_count (the project's one quantizer).
 //  - Accelerometer (Section II.B): a_m = sat((1 + s) H(a) + b - n_a) with ADC quantisation;
 //    H = sensor bandwidth (off, 1st order, 2nd-order Butterworth) discretised exactly (ZOH) at
-//    h_sim, n_a = held white samples + optional coloured (first-order Gauss-Markov) component.
+//    h_sim, n_a = held white samples + optional coloured (first-order Gauss-Markov) component;
+//    the bias b may wander as a random walk (bias instability).
 #pragma once
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 #include "rkse/quantizer.hpp"
 #include "rkse/sim/params.hpp"
@@ -51,7 +53,7 @@ class Encoder {
 /// draws. One-sided PSD below 1/(2 T_n): 2 sigma^2 T_n (exactly sigma^2 T_n (sinc f T_n)^2 * 2).
 class HeldWhiteNoise {
  public:
-  HeldWhiteNoise(double sigma, std::int64_t period_steps, NormalGenerator gen) noexcept
+  HeldWhiteNoise(double sigma, std::int64_t period_steps, common::NormalGenerator gen) noexcept
       : sigma_(sigma), period_(period_steps), gen_(gen) {}
   /// Value over the next plant step.
   double step() noexcept {
@@ -69,7 +71,7 @@ class HeldWhiteNoise {
   std::int64_t period_;
   std::int64_t countdown_ = 0;
   double value_ = 0;
-  NormalGenerator gen_;
+  common::NormalGenerator gen_;
 };
 
 /// First-order Gauss-Markov process: white noise through 1/(1 + s/w_c), sampled exactly:
@@ -78,7 +80,7 @@ class HeldWhiteNoise {
 /// with S0 the input's one-sided PSD, std^2 = S0 pi f_c / 2).
 class GaussMarkov {
  public:
-  GaussMarkov(double std, double corner_hz, double h_s, NormalGenerator gen) noexcept
+  GaussMarkov(double std, double corner_hz, double h_s, common::NormalGenerator gen) noexcept
       : alpha_(std::exp(-kTwoPi * corner_hz * h_s)), drive_(std * std::sqrt(1 - alpha_ * alpha_)), gen_(gen) {
     x_ = std * gen_.next();
   }
@@ -94,7 +96,7 @@ class GaussMarkov {
  private:
   double alpha_, drive_;
   double x_ = 0;
-  NormalGenerator gen_;
+  common::NormalGenerator gen_;
 };
 
 /// Sensor bandwidth H(s): order 0 (off, H = 1), 1: w_c / (s + w_c), 2: Butterworth
@@ -136,6 +138,7 @@ class Accelerometer {
     n_white_ = white_.step();
     if (colored_on_) n_colored_ = colored_.step();
     filter_.step(through_ ? a_mps2 - (n_white_ + n_colored_) : a_mps2);
+    if (walk_on_) walk();
   }
   /// Measured acceleration now: a_m = a - n_a through scale, bias, range and ADC.
   double output() const noexcept {
@@ -153,8 +156,11 @@ class Accelerometer {
   /// noise_through_filter is set).
   double noise_mps2() const noexcept { return n_white_ + n_colored_; }
   double filtered_mps2() const noexcept { return filter_.output(); }
+  /// Bias now (bias_mps2 plus the random walk so far).
+  double bias_mps2() const noexcept { return bias_; }
 
  private:
+  void walk() noexcept;  // out of line: keeps the common step's loop free of a third normal draw
   double unclipped() const noexcept {
     return gain_ * filter_.output() + bias_ - (through_ ? 0.0 : n_white_ + n_colored_);
   }
@@ -162,9 +168,64 @@ class Accelerometer {
   SensorFilter filter_;
   HeldWhiteNoise white_;
   GaussMarkov colored_;
-  bool colored_on_, through_;
+  common::NormalGenerator walk_;
+  bool colored_on_, through_, walk_on_;
   double gain_, bias_, range_, adc_;  // gain_ = 1 + scale_factor_error
+  double walk_step_;                  // K sqrt(h_sim)
   double n_white_ = 0, n_colored_ = 0;
+};
+
+/// The output register of a digital accelerometer (accelerometer.output_rate_hz, latency_s):
+/// conversion j of the output is taken at step n_j = ceil(j q) (q = 1 / (ODR h) steps, 1 when
+/// ODR = 0) and becomes readable at n_j + L (L = latency / h); a read returns the latest readable
+/// conversion, so the loop sees each value until the next one (sample-and-hold), and 0 (the
+/// register's reset value) before the first.
+class OutputRegister {
+ public:
+  struct Reading {
+    double a_mps2 = 0;
+    bool saturated = false;
+  };
+  /// `p` must have passed validate() with loop.step_s = step_s.
+  OutputRegister(const AccelerometerParams& p, double step_s);
+  /// An output rate or a latency: the loop reads through the register (else the sensor directly).
+  static bool used(const AccelerometerParams& p) noexcept { return p.output_rate_hz > 0 || p.latency_s > 0; }
+  bool active() const noexcept { return active_; }
+  /// The sensor after n plant steps: converted if conversion j falls due at step n.
+  void sample(std::int64_t n, const Accelerometer& a) noexcept {
+    if (n >= next_) convert(n, a);
+  }
+  /// The register after n plant steps.
+  const Reading& read(std::int64_t n) noexcept {
+    advance(n);
+    return now_;
+  }
+
+ private:
+  struct Pending {
+    std::int64_t ready;
+    Reading r;
+  };
+  void convert(std::int64_t n, const Accelerometer& a) noexcept;  // out of line: once per conversion
+  void advance(std::int64_t n) noexcept {
+    for (; size_ > 0 && ring_[head_].ready <= n; --size_) {
+      now_ = ring_[head_].r;
+      head_ = (head_ + 1) % ring_.size();
+    }
+  }
+  // ceil(j q), with q an integer when it is one to 1e-9 and a margin of 1e-6 steps below an integer
+  // against the rounding of j q.
+  std::int64_t conversion_step(std::int64_t j) const noexcept {
+    return static_cast<std::int64_t>(std::ceil(static_cast<double>(j) * q_ - (integral_ ? 0.0 : 1e-6)));
+  }
+
+  bool active_, integral_;
+  double q_;
+  std::int64_t latency_;
+  std::vector<Pending> ring_;
+  std::size_t head_ = 0, size_ = 0;
+  std::int64_t j_ = 0, next_ = 0;
+  Reading now_;
 };
 
 }  // namespace rkse::sim
