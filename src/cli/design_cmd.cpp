@@ -6,7 +6,11 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <map>
 #include <optional>
+#include <type_traits>
+#include <variant>
+#include <vector>
 
 #include "cli_common.hpp"
 #include "rkse/design/control.hpp"
@@ -16,6 +20,7 @@
 #include "rkse/io/emit_c.hpp"
 #include "rkse/io/errors.hpp"
 #include "rkse/io/format.hpp"
+#include "rkse/estimators/registry.hpp"
 #include "rkse/sim/stage.hpp"
 
 namespace rkse::cli {
@@ -173,6 +178,54 @@ void print_design(const design::KinematicDesign& d, bool json) {
   }
 }
 
+// "bandwidth_hz" -> "--bandwidth-hz": a registry setting's flag.
+std::string flag_of(const std::string& setting) {
+  std::string f = "--" + setting;
+  for (char& c : f)
+    if (c == '_') c = '-';
+  return f;
+}
+
+// The registry's settings that `rkse design` has flags of its own for (EstimatorFlags: the servo's
+// and the printed design's kinematic estimator); the other settings get text flags as rkse replay's.
+constexpr const char* kKinematicSettings[] = {"bandwidth_hz", "zeta", "reset_interval_s", "reset_direction", "transition_reset"};
+bool is_kinematic_setting(const std::string& name) {
+  for (const char* k : kKinematicSettings)
+    if (name == k) return true;
+  return false;
+}
+// Whether a row on the emit-c surface takes setting `name` (the particle filter's do not: a
+// setting no emitted estimator takes gets no flag).
+bool emitted_setting(const std::string& name) {
+  for (const estimators::Kind& k : estimators::kinds())
+    if (k.on(estimators::kEmitC) && k.takes(name)) return true;
+  return false;
+}
+
+// The coefficients of the estimator the registry designed for row k, as the emitter takes them.
+io::EstimatorHeader estimator_header(const estimators::Kind& k, const estimators::AnyEstimator<double>& e) {
+  io::EstimatorHeader h;
+  h.estimator = k.name;
+  h.what = k.what;
+  h.edge = k.edge;
+  std::visit(
+      [&](const auto& x) {
+        using E = std::decay_t<decltype(x)>;
+        if constexpr (std::is_same<E, KinematicEstimator<double>>::value)
+          h.coeffs = io::KinematicCoeffsAndMode{x.coeffs(), x.mode()};
+        else if constexpr (std::is_same<E, Kkf<double>>::value)
+          h.coeffs = io::KalmanCoeffsAndStates{x.coeffs(), false};
+        else if constexpr (std::is_same<E, KkfBias<double>>::value)
+          h.coeffs = io::KalmanCoeffsAndStates{x.coeffs(), true};
+        else if constexpr (std::is_same<E, estimators::ParticleFilter<double>>::value)
+          throw io::InputError(std::string("--estimator ") + k.name + ": not a real-time estimator");
+        else
+          h.coeffs = x.coeffs();
+      },
+      e.variant());
+  return h;
+}
+
 }  // namespace
 
 void add_design_command(CLI::App& app) {
@@ -203,15 +256,80 @@ void add_design_command(CLI::App& app) {
                   "With --emit-c: the servo of your own stage from a TOML stage file (mass, force constant, resolution, "
                   "periods, IMP poles, DOB, estimator; docs/target.md) instead of the paper's with the flags")
       ->needs(emit_opt);
+  // --estimator: one real-time estimator's coefficients instead of the servo's (docs/target.md),
+  // a row of the registry on the emit-c surface, with its settings: the kinematic flags above and
+  // the registry's other settings as text, checked by the registry for the row.
+  auto estimator = std::make_shared<std::string>();
+  auto settings = std::make_shared<std::map<std::string, std::string>>();
+  cmd->add_option("--estimator", *estimator,
+                  "With --emit-c: that estimator's coefficients alone (the C API's rkse_f_<object>_configure) instead of "
+                  "the servo's, with its own settings: " + estimators::names(estimators::kEmitC))
+      ->check(CLI::IsMember(estimators::name_list(estimators::kEmitC)))->needs(emit_opt);
+  for (const estimators::SettingInfo& st : estimators::setting_table()) {
+    if (is_kinematic_setting(st.name) || !emitted_setting(st.name)) continue;
+    cmd->add_option(flag_of(st.name), (*settings)[st.name], std::string("With --estimator: ") + st.help +
+                                                                (*st.unit ? ", " + std::string(st.unit) : std::string()))
+        ->option_text(st.type == estimators::SettingType::choice ? "TEXT" : "NUMBER")->needs(emit_opt);
+  }
   auto guard = std::make_shared<GuardFlags>();
   add_guard_flags(cmd, *guard,
                   "With --emit-c: also the sensor guard's configuration for the estimator (<name>_guard; needs "
                   "--guard-accel-noise-mps2; with --stage too; docs/estimators.md, sensor faults)");
-  cmd->callback([cmd, flags, step_s, json, emit, use_float, experiment, ratio, c_name, stage, guard] {
+  cmd->callback([cmd, flags, step_s, json, emit, use_float, experiment, ratio, c_name, stage, guard, estimator, settings] {
+    // The registry's other settings are the chosen estimator's: without --estimator they are refused.
+    if (estimator->empty())
+      for (const estimators::SettingInfo& st : estimators::setting_table())
+        if (!is_kinematic_setting(st.name) && emitted_setting(st.name) && cmd->get_option(flag_of(st.name))->count() > 0)
+          throw io::InputError(flag_of(st.name) + ": needs --estimator (a setting of " + estimators::setting_users(st.name) + ")");
     if (guard->on && emit->empty()) throw io::InputError("--guard: needs --emit-c (the guard's configuration is emitted with the servo's)");
     if (emit->empty()) return print_design(design::design_kinematic(spec_from(*flags, *step_s)), *json);
     if (guard->on && !guard->noise->count())
       throw io::InputError("--guard-accel-noise-mps2: needed with --guard (the std of one accelerometer sample's noise, m/s^2)");
+    if (!estimator->empty()) {
+      for (const char* servo : {"stage", "experiment", "estimator-ratio", "discrete-form"})
+        if (cmd->get_option(std::string("--") + servo)->count())
+          throw io::InputError(std::string("--") + servo + ": not with --estimator (" +
+                               (std::string(servo) == "discrete-form" ? "the row names its form: rkse, rkse_paper" : "a setting of the servo") + ")");
+      const estimators::Kind& k = estimators::kind(*estimator, "--estimator");
+      // Every setting given, checked by the registry for the row (one it does not take is an error).
+      std::vector<std::pair<std::string, estimators::Value>> values;
+      for (const estimators::SettingInfo& st : estimators::setting_table()) {
+        if (!is_kinematic_setting(st.name) && !emitted_setting(st.name)) continue;
+        const CLI::Option* op = cmd->get_option(flag_of(st.name));
+        if (op->count() == 0) continue;
+        values.emplace_back(st.name, estimators::Value(is_kinematic_setting(st.name) ? op->results().front() : settings->at(st.name)));
+      }
+      estimators::Settings set = estimators::defaults(k);
+      try {
+        estimators::apply_settings(k, set, values, flag_of, "--estimator");
+      } catch (const estimators::SettingError& e) {
+        throw io::InputError(e.what());
+      }
+      const estimators::AnyEstimator<double> e = estimators::make(k, set, {flags->resolution_um, *step_s, flags->ky});
+      const io::EstimatorHeader h = estimator_header(k, e);
+      std::string provenance = "rkse design --emit-c --estimator " + *estimator;
+      for (const CLI::Option* op : cmd->get_options()) {
+        if (op->count() == 0 || op->get_lnames().empty()) continue;
+        const std::string n = op->get_lnames().front();
+        if (n == "emit-c" || n == "estimator" || n == "c-name" || n == "float") continue;
+        provenance += " --" + n;
+        for (const std::string& r : op->results()) provenance += " " + r;
+      }
+      if (!io::is_c_identifier(*c_name)) throw io::InputError("--c-name: '" + *c_name + "' is not a C identifier");
+      std::optional<design::GuardDesign> gd;
+      if (guard->on) {
+        const auto* kin = std::get_if<io::KinematicCoeffsAndMode>(&h.coeffs);
+        if (kin == nullptr || h.edge)
+          throw io::InputError("--guard: the C API guards the SSE/RKSE stepped without edge times, not " + *estimator);
+        design::GuardSpec g = guard_spec_from(*guard);
+        if (!guard->tracker->count()) g.tracker_hz = tools::default_tracker_hz(kin->coeffs.step_s);
+        gd = tools::design_guard_flags(g, kin->coeffs);
+      }
+      io::AtomicFile out(*emit);
+      io::emit_c_estimator_header(h, *use_float, out.stream(), *c_name, provenance, gd ? &gd->config : nullptr);
+      out.commit();
+      return;
+    }
     std::string provenance;
     design::ServoDesign d;
     if (!stage->empty()) {

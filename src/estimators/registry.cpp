@@ -37,9 +37,9 @@ const S kCrossingEdge{"accel_noise_psd", "accel_noise_density_ug", "input_hold",
 const S kKalmanBias{"accel_noise_psd", "accel_noise_density_ug", "bias_walk_psd"};
 const S kPf{"accel_noise_psd", "accel_noise_density_ug", "particles", "seed"};
 
-// The surfaces of a real-time row before and after its C API: every real-time row is replayed,
-// tuned, a Python class, compared and benchmarked.
-constexpr unsigned kRealtime = kReplay | kPythonClass | kComparison | kBench;
+// The surfaces of a real-time row: every real-time row is replayed, tuned, a Python class,
+// compared, benchmarked, in the C API and written by rkse design --emit-c --estimator.
+constexpr unsigned kRealtime = kReplay | kPythonClass | kComparison | kBench | kCapi | kEmitC;
 
 // Python class names and C API prefixes.
 constexpr const char* kNoC = nullptr;
@@ -79,21 +79,22 @@ const std::vector<Kind>& kinds() {
        kRealtime | kCapi | kFaultStudy, kCrossingEdge, {"accel_noise_psd", "input_hold"}, "RkseCtEdge", "crossing",
        "crossing-time RKSE with the edge times: the crossing as a measurement at the edge instant"},
       {"rkse_bias", Family::bias, kReset, kCurrent, kByForm, kPaperH, kSteady, false, false, true,
-       kRealtime | kFaultStudy, kBias, {"bandwidth_hz", "bias_bandwidth_hz"}, "RkseBias", kNoC,
+       kRealtime | kFaultStudy, kBias, {"bandwidth_hz", "bias_bandwidth_hz"}, "RkseBias", "bias",
        "RKSE with an accelerometer-bias state, the current form"},
       {"kkf", Family::kalman, kNone, kPaper, kByForm, kPaperH, kSteady, false, false, true,
-       kRealtime | kFaultStudy, kNoise, {"accel_noise_psd"}, "Kkf", kNoC, "kinematic Kalman filter, steady-state gain"},
+       kRealtime | kFaultStudy, kNoise, {"accel_noise_psd"}, "Kkf", "kkf", "kinematic Kalman filter, steady-state gain"},
       {"kkf_tv", Family::kalman, kNone, kPaper, kByForm, kPaperH, KalmanGainMode::time_varying, false, false, true,
-       kRealtime, kNoise, {"accel_noise_psd"}, "KkfTv", kNoC, "kinematic Kalman filter, time-varying gain"},
+       kRealtime, kNoise, {"accel_noise_psd"}, "KkfTv", "kkf", "kinematic Kalman filter, time-varying gain"},
       // Not in the comparison: without a bias it is kkf with a slower start; the fault study and
       // the drift scenarios compare it.
       {"kkf_bias", Family::kalman, kNone, kPaper, kByForm, kPaperH, kSteady, true, false, true,
-       kReplay | kPythonClass | kBench | kFaultStudy, kKalmanBias, {"accel_noise_psd", "bias_walk_psd"}, "KkfBias", kNoC,
+       kReplay | kPythonClass | kBench | kCapi | kEmitC | kFaultStudy, kKalmanBias, {"accel_noise_psd", "bias_walk_psd"}, "KkfBias",
+       "kkf_bias",
        "kinematic Kalman filter with an accelerometer-bias state"},
       {"pll", Family::pll, kNone, kPaper, kByForm, kPaperH, kSteady, false, false, true, kRealtime, {"pll_bandwidth_hz"},
-       {"pll_bandwidth_hz"}, "Pll", kNoC, "encoder tracking loop"},
+       {"pll_bandwidth_hz"}, "Pll", "pll", "encoder tracking loop"},
       {"diff", Family::diff, kNone, kPaper, kByForm, kPaperH, kSteady, false, false, true, kRealtime, {"diff_cutoff_hz"},
-       {"diff_cutoff_hz"}, "Diff", kNoC, "finite difference with a low-pass"},
+       {"diff_cutoff_hz"}, "Diff", "diff", "finite difference with a low-pass"},
       {"pf", Family::pf, kNone, kPaper, kByForm, kPaperH, kSteady, false, false, false, kReplay | kPythonClass | kComparison,
        kPf, {}, "Pf", kNoC, "particle filter (reference, not real-time)"},
       {"bayes", Family::bayes, kNone, kPaper, kByForm, kPaperH, kSteady, false, false, false, kComparison, {}, {}, nullptr, kNoC,
