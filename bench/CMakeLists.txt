@@ -5,4 +5,4 @@ target_link_libraries(rkse_bench PRIVATE rkse::core rkse::design rkse_sim rkse_e
 
 # Instruction counts per step under callgrind (scripts/callgrind-steps.sh).
 add_executable(rkse_callgrind_steps callgrind_steps.cpp)
-target_link_libraries(rkse_callgrind_steps PRIVATE rkse::core rkse::design rkse_sim rkse_warnings)
+target_link_libraries(rkse_callgrind_steps PRIVATE rkse::core rkse::design rkse_sim rkse_estimators rkse_warnings)

@@ -1,4 +1,5 @@
-// Cost of one estimator step (issue 6): BM_Step/<estimator>/<float|double>, one step per
+// Cost of one estimator step (issue 6): BM_Step/<estimator>/<float|double> for every registry row
+// on the benchmarks' surface (registry_steps.hpp: its defaults, the input's noise), one step per
 // iteration, so the reported time is ns per step. Input: a 100 um, 19.5 Hz sinusoid quantised to
 // Delta = 10 um and a_m with N(0, 0.5^2) m/s^2 noise per sample, precomputed (4096 samples,
 // exactly 4 periods, so the index wraps without a jump). The particle filter (not real-time) at
@@ -17,6 +18,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "registry_steps.hpp"
 #include "rkse/constants.hpp"
 #include "rkse/estimators/particle_filter.hpp"
 #include "rkse/common/random.hpp"
@@ -36,7 +38,7 @@ namespace {
 
 namespace design = rkse::design;
 constexpr std::size_t kSamples = 4096;
-constexpr double kStep = 50e-6, kDelta = 10, kSigma = 0.5;
+constexpr double kStep = 50e-6, kDelta = 10, kSigma = rkse::bench::kInputSigma;
 
 struct Input {
   std::vector<rkse::Count> count;
@@ -132,27 +134,6 @@ auto coeffs(const rkse::KalmanCoeffs<double>& c) {
   if constexpr (std::is_same<S, float>::value) return design::to_float(c);
   else return c;
 }
-template <class S>
-auto coeffs(const rkse::PllCoeffs<double>& c) {
-  if constexpr (std::is_same<S, float>::value) return design::to_float(c);
-  else return c;
-}
-template <class S>
-auto coeffs(const rkse::DiffCoeffs<double>& c) {
-  if constexpr (std::is_same<S, float>::value) return design::to_float(c);
-  else return c;
-}
-
-template <class S, rkse::DiscreteForm F = rkse::DiscreteForm::paper>
-void BM_Sse(benchmark::State& state) {
-  rkse::KinematicEstimator<S> e(coeffs<S>(kinematic_coeffs(30, F)), rkse::ResetMode::none);
-  run<S>(state, e);
-}
-template <class S, rkse::DiscreteForm F = rkse::DiscreteForm::paper, bool Edge = false>
-void BM_Rkse(benchmark::State& state) {
-  rkse::KinematicEstimator<S> e(coeffs<S>(kinematic_coeffs(30, F)), rkse::ResetMode::reset);
-  run<S, decltype(e), Edge>(state, e);
-}
 // RKSE behind the sensor guard designed for it (every check on; the consistency interval of the
 // counts, the dropout run); Tracker: plus the 250 Hz encoder-only acceleration tracker and the
 // bias estimate.
@@ -171,35 +152,6 @@ void BM_RkseGuarded(benchmark::State& state) {
   rkse::SensorGuard<KE, S> e(KE(coeffs<S>(kinematic_coeffs()), rkse::ResetMode::reset), gs);
   run<S>(state, e);
 }
-template <class S, int N, rkse::KalmanGainMode M>
-void BM_Kkf(benchmark::State& state) {
-  rkse::KalmanEstimator<S, N> e(coeffs<S>(kalman(N == 3, M).coeffs));
-  run<S>(state, e);
-}
-template <class S>
-void BM_Pll(benchmark::State& state) {
-  rkse::PllEstimator<S> e(coeffs<S>(design::design_pll({40, kDelta, kStep, 1e6}).coeffs));
-  run<S>(state, e);
-}
-template <class S>
-void BM_Diff(benchmark::State& state) {
-  rkse::DiffEstimator<S> e(coeffs<S>(design::design_diff({300, kDelta, kStep, 1e6}).coeffs));
-  run<S>(state, e);
-}
-void BM_Pf(benchmark::State& state) {
-  const auto kd = kalman(false, rkse::KalmanGainMode::steady_state);
-  rkse::estimators::PfCoeffs<double> c;
-  c.ky = kd.coeffs.ky;
-  c.delta_um = kd.coeffs.delta_um;
-  c.step_s = kd.coeffs.step_s;
-  c.q_w = kd.coeffs.q_w;
-  c.noise_held = kd.coeffs.noise_held;
-  c.particles = state.range(0);
-  c.soft_um = 0.01 * kDelta;
-  rkse::estimators::ParticleFilter<double> e(c);
-  run<double>(state, e);
-}
-
 // N lanes, one sample per iteration; lane i at bandwidth 5 * 100^(i / (N - 1)) Hz (kkf: assumed
 // noise 0.05 * 100^(i / (N - 1)) m/s^2). The bank is on the heap (it is large at N = 256).
 template <class S, std::size_t N, class Bank, class Add>
@@ -257,76 +209,43 @@ void register_bank_kernels() {
                                  [k](benchmark::State& st) { BM_KinematicBankKernel<double, N, rkse::ResetMode::reset>(st, &kernels[k]); });
 }
 
-// rkse_ct: the accelerometer noise of the input, first-order hold (its default).
-// rkse_ct_edge: the same with edge times of a 1 us capture clock.
-template <class S, bool Edge = false>
-void BM_Crossing(benchmark::State& state) {
-  design::CrossingSpec s;
-  s.accel_noise_psd_m2ps3 = design::accel_psd_from_sample_std(kSigma, kStep);
-  s.resolution_um = kDelta;
-  s.step_s = kStep;
-  if (Edge) s.edge_resolution_s = 1e-6;
-  const rkse::CrossingCoeffs<double> c = design::design_crossing(s).coeffs;
-  if constexpr (std::is_same<S, float>::value) {
-    rkse::CrossingEstimator<float> e(design::to_float(c));
-    run<S, decltype(e), Edge>(state, e);
-  } else {
-    rkse::CrossingEstimator<double> e(c);
-    run<S, decltype(e), Edge>(state, e);
-  }
-}
-
-// rkse_bias: 40 Hz, its bias pole at 10 Hz (the fault study's).
+// BM_Step/<name>/<float|double> for every registry row on the benchmarks' surface
+// (registry_steps.hpp: designed from its defaults; the edge rows step with the edge ages).
 template <class S>
-void BM_Bias(benchmark::State& state) {
-  design::BiasSpec s;
-  s.resolution_um = kDelta;
-  s.step_s = kStep;
-  const rkse::BiasCoeffs<double> c = design::design_bias(s).coeffs;
-  if constexpr (std::is_same<S, float>::value) {
-    rkse::BiasEstimator<float> e(design::to_float(c));
-    run<S>(state, e);
-  } else {
-    rkse::BiasEstimator<double> e(c);
-    run<S>(state, e);
+void register_steps() {
+  for (const rkse::estimators::Kind& k : rkse::estimators::kinds()) {
+    if (!k.on(rkse::estimators::kBench)) continue;
+    const std::string name = std::string("BM_Step/") + k.name + (std::is_same<S, float>::value ? "/float" : "/double");
+    benchmark::RegisterBenchmark(name.c_str(), [&k](benchmark::State& state) {
+      rkse::bench::with_core<S>(k, kStep, [&](auto& e) {
+        using E = std::decay_t<decltype(e)>;
+        if constexpr (rkse::bench::HasEdge<E>::value)
+          if (k.edge) return run<S, E, true>(state, e);
+        run<S>(state, e);
+      });
+    });
   }
 }
 
-using rkse::KalmanGainMode;
+// The particle filter (not real-time) at a few particle counts: BM_Step/pf/double/<N>, the
+// registry's pf with the input's noise.
+void BM_Pf(benchmark::State& state) {
+  const rkse::estimators::Kind& k = rkse::estimators::kind("pf");
+  rkse::estimators::Settings s = rkse::bench::bench_settings(k, kStep);
+  s.particles = state.range(0);
+  rkse::estimators::Scales sc;
+  sc.step_s = kStep;
+  auto any = rkse::estimators::make(k, s, sc);
+  run<double>(state, std::get<rkse::estimators::ParticleFilter<double>>(any.variant()));
+}
+
 [[maybe_unused]] const int registered = [] {
-  benchmark::RegisterBenchmark("BM_Step/sse/float", BM_Sse<float>);
-  benchmark::RegisterBenchmark("BM_Step/sse/double", BM_Sse<double>);
-  benchmark::RegisterBenchmark("BM_Step/rkse/float", BM_Rkse<float>);
-  benchmark::RegisterBenchmark("BM_Step/rkse/double", BM_Rkse<double>);
-  constexpr auto kCurrent = rkse::DiscreteForm::current;
-  benchmark::RegisterBenchmark("BM_Step/sse_current/float", BM_Sse<float, kCurrent>);
-  benchmark::RegisterBenchmark("BM_Step/sse_current/double", BM_Sse<double, kCurrent>);
-  benchmark::RegisterBenchmark("BM_Step/rkse_current/float", BM_Rkse<float, kCurrent>);
-  benchmark::RegisterBenchmark("BM_Step/rkse_current/double", BM_Rkse<double, kCurrent>);
+  register_steps<float>();
+  register_steps<double>();
   benchmark::RegisterBenchmark("BM_Step/rkse_guarded/float", BM_RkseGuarded<float, false>);
   benchmark::RegisterBenchmark("BM_Step/rkse_guarded/double", BM_RkseGuarded<double, false>);
   benchmark::RegisterBenchmark("BM_Step/rkse_guarded_tracker/float", BM_RkseGuarded<float, true>);
   benchmark::RegisterBenchmark("BM_Step/rkse_guarded_tracker/double", BM_RkseGuarded<double, true>);
-  benchmark::RegisterBenchmark("BM_Step/rkse_ct/float", BM_Crossing<float>);
-  benchmark::RegisterBenchmark("BM_Step/rkse_ct/double", BM_Crossing<double>);
-  benchmark::RegisterBenchmark("BM_Step/rkse_bias/float", BM_Bias<float>);
-  benchmark::RegisterBenchmark("BM_Step/rkse_bias/double", BM_Bias<double>);
-  benchmark::RegisterBenchmark("BM_Step/rkse_edge/float", BM_Rkse<float, kCurrent, true>);
-  benchmark::RegisterBenchmark("BM_Step/rkse_edge/double", BM_Rkse<double, kCurrent, true>);
-  benchmark::RegisterBenchmark("BM_Step/rkse_ct_edge/float", BM_Crossing<float, true>);
-  benchmark::RegisterBenchmark("BM_Step/rkse_ct_edge/double", BM_Crossing<double, true>);
-  benchmark::RegisterBenchmark("BM_Step/kkf/float", BM_Kkf<float, 2, KalmanGainMode::steady_state>);
-  benchmark::RegisterBenchmark("BM_Step/kkf/double", BM_Kkf<double, 2, KalmanGainMode::steady_state>);
-  benchmark::RegisterBenchmark("BM_Step/kkf_tv/float", BM_Kkf<float, 2, KalmanGainMode::time_varying>);
-  benchmark::RegisterBenchmark("BM_Step/kkf_tv/double", BM_Kkf<double, 2, KalmanGainMode::time_varying>);
-  benchmark::RegisterBenchmark("BM_Step/kkf_bias/float", BM_Kkf<float, 3, KalmanGainMode::steady_state>);
-  benchmark::RegisterBenchmark("BM_Step/kkf_bias/double", BM_Kkf<double, 3, KalmanGainMode::steady_state>);
-  benchmark::RegisterBenchmark("BM_Step/kkf_bias_tv/float", BM_Kkf<float, 3, KalmanGainMode::time_varying>);
-  benchmark::RegisterBenchmark("BM_Step/kkf_bias_tv/double", BM_Kkf<double, 3, KalmanGainMode::time_varying>);
-  benchmark::RegisterBenchmark("BM_Step/pll/float", BM_Pll<float>);
-  benchmark::RegisterBenchmark("BM_Step/pll/double", BM_Pll<double>);
-  benchmark::RegisterBenchmark("BM_Step/diff/float", BM_Diff<float>);
-  benchmark::RegisterBenchmark("BM_Step/diff/double", BM_Diff<double>);
   benchmark::RegisterBenchmark("BM_Step/pf/double", BM_Pf)->Arg(100)->Arg(1000)->Arg(10000);  // .../<N>
   register_banks<8>();
   register_banks<64>();

@@ -1,5 +1,5 @@
 // Instruction counts per step for `scripts/callgrind-steps.sh`: runs 1e6 steps of one estimator
-// (argv[1]) on precomputed inputs (a 100 um sinusoid through a 10 um encoder, noisy a_m) inside
+// (argv[1]: a registry row on the benchmarks' surface by its name, registry_steps.hpp) on precomputed inputs (a 100 um sinusoid through a 10 um encoder, noisy a_m) inside
 // run_steps(), which callgrind counts alone (--toggle-collect). "none" runs the same loop with a
 // do-nothing estimator so that the loop's own cost can be subtracted. "bank_<sse|rkse|kkf>_<N>"
 // steps a bank of N lanes per sample (lane N/2 reported); the script divides by N. "sim" runs
@@ -14,6 +14,7 @@
 #include <memory>
 #include <string>
 
+#include "registry_steps.hpp"
 #include "rkse/constants.hpp"
 #include "rkse/bias_estimator.hpp"
 #include "rkse/crossing_estimator.hpp"
@@ -191,7 +192,7 @@ int main(int argc, char** argv) {
   for (int k = 0; k < 4096; ++k) {
     const double t = k * 50e-6;
     cnt.push_back(rkse::quantize_count(100 * std::sin(w * t), 10.0));
-    am.push_back(-100e-6 * w * w * std::sin(w * t) + 0.5 * noise.next());
+    am.push_back(-100e-6 * w * w * std::sin(w * t) + rkse::bench::kInputSigma * noise.next());
     if (k > 0 && cnt[k] != cnt[k - 1]) {  // the crossing of the boundary next to the new level, by bisection
       const double b = (static_cast<double>(cnt[k]) + (cnt[k] > cnt[k - 1] ? -0.5 : 0.5)) * 10.0;
       double lo = t - 50e-6, hi = t;
@@ -205,30 +206,30 @@ int main(int argc, char** argv) {
   }
   const int n = 1000000;
   const char* which = argc > 1 ? argv[1] : "none";
-  // sse, rkse, rkse_guarded*: the paper's discrete form (the figures of docs/performance.md before
-  // the current form existed); sse_current, rkse_current: the current form (rkse's default).
+  // rkse_guarded*: the paper's discrete form (the figures of docs/performance.md before the
+  // current form existed). The registry's rows by their names (rkse: the current form).
   design::KinematicSpec ks;
   ks.bandwidth_hz = 30;
   ks.form = rkse::DiscreteForm::paper;
-  design::KinematicSpec kc = ks;
-  kc.form = rkse::DiscreteForm::current;
   design::KalmanSpec kk;
   kk.accel_noise_psd_m2ps3 = design::accel_psd_from_sample_std(0.5, 50e-6);
-  if (!std::strcmp(which, "none")) {
+  if (!std::strcmp(which, "--list")) {  // the registry rows it counts, for the script's default
+    for (const std::string& name : rkse::estimators::name_list(rkse::estimators::kBench)) std::printf("%s\n", name.c_str());
+  } else if (!std::strcmp(which, "none")) {
     None e;
     run_steps(e, n);
-  } else if (!std::strcmp(which, "sse")) {
-    rkse::KinematicEstimator<double> e(design::design_kinematic(ks).coeffs, rkse::ResetMode::none);
-    run_steps(e, n);
-  } else if (!std::strcmp(which, "rkse")) {
-    rkse::KinematicEstimator<double> e(design::design_kinematic(ks).coeffs, rkse::ResetMode::reset);
-    run_steps(e, n);
-  } else if (!std::strcmp(which, "sse_current")) {
-    rkse::KinematicEstimator<double> e(design::design_kinematic(kc).coeffs, rkse::ResetMode::none);
-    run_steps(e, n);
-  } else if (!std::strcmp(which, "rkse_current")) {
-    rkse::KinematicEstimator<double> e(design::design_kinematic(kc).coeffs, rkse::ResetMode::reset);
-    run_steps(e, n);
+  } else if (const rkse::estimators::Kind* k = rkse::estimators::find(which); k && k->on(rkse::estimators::kBench)) {
+    // A registry row (registry_steps.hpp); the edge rows step with the edge ages.
+    rkse::bench::with_core<double>(*k, 50e-6, [&](auto& e) {
+      using E = std::decay_t<decltype(e)>;
+      if constexpr (rkse::bench::HasEdge<E>::value) {
+        if (k->edge) {
+          Edged<E> x(e);
+          return run_steps(x, n);
+        }
+      }
+      run_steps(e, n);
+    });
   } else if (!std::strcmp(which, "rkse_guarded") || !std::strcmp(which, "rkse_guarded_tracker")) {
     // The guard designed for the RKSE (every check on); "_tracker" adds the 250 Hz encoder-only
     // acceleration tracker and the bias estimate.
@@ -241,47 +242,6 @@ int main(int argc, char** argv) {
     const rkse::GuardConfig<double> g = design::design_guard(gs, design::design_kinematic(ks).coeffs).config;
     using KE = rkse::KinematicEstimator<double>;
     rkse::SensorGuard<KE, double> e(KE(design::design_kinematic(ks).coeffs, rkse::ResetMode::reset), g);
-    run_steps(e, n);
-  } else if (!std::strcmp(which, "rkse_ct")) {
-    design::CrossingSpec cs;
-    cs.accel_noise_psd_m2ps3 = kk.accel_noise_psd_m2ps3;
-    rkse::CrossingEstimator<double> e(design::design_crossing(cs).coeffs);
-    run_steps(e, n);
-  } else if (!std::strcmp(which, "rkse_bias")) {
-    design::BiasSpec bs;  // the kinematic spec's f_n, zeta, h, Delta; the bias pole at f_n / 4
-    bs.bandwidth_hz = kc.bandwidth_hz;
-    bs.bias_bandwidth_hz = kc.bandwidth_hz / 4;
-    bs.zeta = kc.zeta;
-    bs.step_s = kc.step_s;
-    bs.resolution_um = kc.resolution_um;
-    rkse::BiasEstimator<double> e(design::design_bias(bs).coeffs);
-    run_steps(e, n);
-  } else if (!std::strcmp(which, "kkf_bias")) {
-    kk.bias_state = true;
-    rkse::KkfBias<double> e(design::design_kalman(kk).coeffs);
-    run_steps(e, n);
-  } else if (!std::strcmp(which, "rkse_edge")) {
-    Edged<rkse::KinematicEstimator<double>> e(
-        rkse::KinematicEstimator<double>(design::design_kinematic(kc).coeffs, rkse::ResetMode::reset));
-    run_steps(e, n);
-  } else if (!std::strcmp(which, "rkse_ct_edge")) {
-    design::CrossingSpec cs;
-    cs.accel_noise_psd_m2ps3 = kk.accel_noise_psd_m2ps3;
-    cs.edge_resolution_s = 1e-6;
-    Edged<rkse::CrossingEstimator<double>> e(rkse::CrossingEstimator<double>(design::design_crossing(cs).coeffs));
-    run_steps(e, n);
-  } else if (!std::strcmp(which, "kkf")) {
-    rkse::Kkf<double> e(design::design_kalman(kk).coeffs);
-    run_steps(e, n);
-  } else if (!std::strcmp(which, "kkf_tv")) {
-    kk.mode = rkse::KalmanGainMode::time_varying;
-    rkse::Kkf<double> e(design::design_kalman(kk).coeffs);
-    run_steps(e, n);
-  } else if (!std::strcmp(which, "pll")) {
-    rkse::PllEstimator<double> e(design::design_pll({40, 10, 50e-6, 1e6}).coeffs);
-    run_steps(e, n);
-  } else if (!std::strcmp(which, "diff")) {
-    rkse::DiffEstimator<double> e(design::design_diff({300, 10, 50e-6, 1e6}).coeffs);
     run_steps(e, n);
   } else if (!std::strcmp(which, "servo_a")) {
     run_servo<double>(rkse::design::Experiment::a, n);

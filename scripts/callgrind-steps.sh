@@ -4,13 +4,15 @@
 # "bank_<sse|rkse|kkf>_<N>" does N estimator-steps per sample, so its figure is divided by N.
 # Valgrind has no AVX-512: under it a bank runs its AVX2 copy. "sim" is the simulator's plant +
 # sensors at one 1 us step (BM_SimPlantSensors' loop), counted whole.
-# Usage: scripts/callgrind-steps.sh [build-dir] [estimator ...]
+# Usage: scripts/callgrind-steps.sh [build-dir] [estimator ...]   (estimators: registry names,
+# rkse_guarded*, servo_*, bank_*, sim; none given: every registry row on the benchmarks' surface)
 set -euo pipefail
 build=${1:-build}
 shift || true
 names=("$@")
-((${#names[@]})) || names=(sse rkse kkf kkf_tv pll diff)
 bin="$build/bin/rkse_callgrind_steps"
+# Default: every registry row on the benchmarks' surface (rkse_callgrind_steps --list).
+((${#names[@]})) || mapfile -t names < <("$bin" --list)
 tmp=$(mktemp -d)
 count() {
   valgrind --tool=callgrind --toggle-collect='*run_steps*' --callgrind-out-file="$tmp/$1.out" "$bin" "$1" >/dev/null 2>&1
