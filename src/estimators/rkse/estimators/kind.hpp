@@ -17,7 +17,7 @@ namespace rkse::estimators {
 /// (run_bayes), not a step object.
 enum class Family : std::uint8_t { kinematic, crossing, bias, kalman, pll, diff, pf, bayes };
 
-/// The surfaces an estimator is on; tests/estimators/registry_test.cpp walks the registry and
+/// The surfaces an estimator is on; tests/python/test_registry.py walks the registry and
 /// checks every one it claims (and that the real-time ones claim the real-time surfaces).
 enum Surface : unsigned {
   kReplay = 1u << 0,       // rkse replay, rkse tune, rkse.replay, rkse.tune
